@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(pmc VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Progressive, lossless archival of polygon meshes")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(PMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PMC_WERROR "Treat warnings as errors" OFF)
+option(PMC_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+include(GNUInstallDirs)
+
+# --- Flags live on INTERFACE targets, never globally -------------------------------------
+add_library(pmc_warnings INTERFACE)
+target_compile_options(pmc_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+  -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough
+  $<$<BOOL:${PMC_WERROR}>:-Werror>)
+
+add_library(pmc_sanitize INTERFACE)
+if(PMC_SANITIZE)
+  target_compile_options(pmc_sanitize INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(pmc_sanitize INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Everything the decoder recomputes must give the same bits on every platform: no fused
+# multiply-add contraction, no fast-math (see codec/src/format.hpp and the design notes).
+add_library(pmc_strict_fp INTERFACE)
+target_compile_options(pmc_strict_fp INTERFACE -ffp-contract=off -fno-fast-math)
+
+find_package(TBB REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(draco REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+add_subdirectory(codec)
+add_subdirectory(storage)
+add_subdirectory(daemon)
+add_subdirectory(cli)
+add_subdirectory(deploy)
+
+if(PMC_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

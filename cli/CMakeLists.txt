@@ -1,0 +1,20 @@
+# pmc and pmc-get: thin commands over the libraries.
+file(GLOB PMC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER PMC_CLI_SOURCES EXCLUDE REGEX ".*/(pmc_main|pmc_get_main)\\.cpp$")
+if(PMC_CLI_SOURCES)
+add_library(pmc_cli STATIC ${PMC_CLI_SOURCES})
+target_include_directories(pmc_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pmc_cli PUBLIC pmc_storage pmc_io pmc_codec CLI11::CLI11 pmc_sanitize
+                              PRIVATE pmc_warnings draco::draco)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pmc_main.cpp)
+  add_executable(pmc pmc_main.cpp)
+  target_link_libraries(pmc PRIVATE pmc_cli pmc_warnings)
+  install(TARGETS pmc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pmc_get_main.cpp)
+  add_executable(pmc-get pmc_get_main.cpp)
+  target_link_libraries(pmc-get PRIVATE pmc_cli pmc_warnings)
+  install(TARGETS pmc-get RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

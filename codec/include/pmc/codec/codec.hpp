@@ -1,0 +1,93 @@
+#pragma once
+// The codec's facade: encode a mesh into a progressive stream, decode any prefix of a stream,
+// inspect a stream's header and LOD table. Pure functions: no files, threads or logging.
+// Thread-safety: every function may be called concurrently on different data.
+// Safety: decode() and inspect() treat their input as hostile. Any byte string yields either
+// an error or a valid mesh; counts are validated before allocation (see DecodeLimits).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "pmc/codec/mesh.hpp"
+#include "pmc/codec/status.hpp"
+
+namespace pmc::codec {
+
+inline constexpr int k_min_bits = 4;
+inline constexpr int k_max_bits = 24;
+inline constexpr int k_default_bits = 12;
+
+struct EncodeOptions {
+    int bits = k_default_bits;               // quantization bits per axis, k_min_bits..k_max_bits
+    bool connectivity_prediction = true;     // Section 4.1 (the encoder still picks per LOD)
+    bool curvature_prediction = true;        // Section 4.2
+    bool lifting = true;                     // Section 5.1.1
+    bool adaptive_quantization = false;      // Section 5.2 (Lee's quasi-optimal rule)
+};
+
+struct LodInfo {
+    std::uint64_t byte_end = 0;  // a prefix of exactly this many bytes decodes to this LOD
+    std::uint64_t vertices = 0;
+    std::uint64_t faces = 0;
+    bool all_convex = false;
+};
+
+struct StreamInfo {
+    std::uint32_t format_version = 0;
+    EncodeOptions options;               // as recorded in the stream
+    Vec3d bbox_min{};                    // quantization grid origin
+    double step = 0;                     // quantization cell size
+    std::uint64_t vertices = 0;          // of the full-resolution mesh
+    std::uint64_t faces = 0;
+    std::uint32_t first_convex_lod = 0;  // first LOD whose faces are all convex
+    std::vector<LodInfo> lods;           // coarsest (index 0, the base mesh) first
+    std::uint64_t total_bytes() const { return lods.empty() ? 0 : lods.back().byte_end; }
+};
+
+struct EncodeStats {
+    std::uint64_t header_bytes = 0;
+    std::uint64_t base_mesh_bytes = 0;
+    std::uint64_t connectivity_bits = 0;  // face + edge symbols, over all LOD chunks
+    std::uint64_t geometry_bits = 0;      // residuals (and refinement bits)
+};
+
+struct Encoded {
+    std::vector<std::uint8_t> bytes;
+    StreamInfo info;
+    EncodeStats stats;
+};
+
+// Encodes a mesh. Fails with non_manifold / invalid_mesh (the validator's message) when the
+// mesh is not accepted, invalid_argument for bad options. Deterministic: the same mesh and
+// options give the same bytes.
+Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options = {});
+
+struct DecodeLimits {
+    std::uint32_t max_lod = UINT32_MAX;             // stop after this LOD index
+    std::uint64_t max_vertices = 1ull << 31;        // refuse streams that claim more
+    std::uint64_t max_faces = 1ull << 31;
+};
+
+struct Decoded {
+    Mesh mesh;                   // positions at cell centres of the quantization grid
+    std::uint32_t lod = 0;       // index of the LOD reached
+    std::uint32_t lod_count = 0; // LODs the header announces
+    bool complete = false;       // true when lod is the last LOD
+    StreamInfo info;
+};
+
+// Decodes the finest LOD that `prefix` holds completely (and that max_lod allows). A prefix
+// that ends inside a chunk decodes to the last complete LOD. Fails with truncated_stream if
+// not even the base mesh is complete, corrupt_stream on checksum or consistency failures,
+// unsupported_version for unknown formats.
+Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits& limits = {});
+
+// Reads the header and LOD table only. Needs only the header's bytes.
+Result<StreamInfo> inspect(std::span<const std::uint8_t> prefix);
+
+// How many leading bytes of a stream hold its header (and so its LOD table); inspect() needs
+// at least this many. Returns truncated_stream when `prefix` is too short to tell.
+Result<std::uint64_t> header_size(std::span<const std::uint8_t> prefix);
+
+}  // namespace pmc::codec

@@ -1,0 +1,48 @@
+#pragma once
+// Strict readers and writers for OFF, OBJ and PLY. "Strict" means an archive never stores a
+// silently altered mesh: a header count that disagrees with the body, an index out of range,
+// a face with fewer than 3 vertices or a repeated vertex, a NaN or infinite coordinate, or a
+// truncated body is an error naming the file, the element (line or index) and the problem.
+// Readers only parse; manifoldness is checked by pmc::validate_mesh (codec/validate.hpp).
+// OBJ texture and normal references (f 1/2/3) are accepted and ignored: positions and faces
+// are what pmc archives. PLY: ascii, binary_little_endian and binary_big_endian; face lists
+// of any integer type; a `tristrips` element (strips separated by -1) is converted to faces.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "pmc/codec/mesh.hpp"
+#include "pmc/codec/status.hpp"
+
+namespace pmc::io {
+
+enum class MeshFormat { off, obj, ply };
+enum class PlyEncoding { ascii, binary_little_endian, binary_big_endian };
+
+const char* format_name(MeshFormat format);  // "off", "obj", "ply"
+
+// From the extension (case-insensitive): .off, .obj, .ply. invalid_argument otherwise.
+Result<MeshFormat> format_from_path(const std::filesystem::path& path);
+
+// Parses a whole file held in memory. `name` is used in error messages (usually the path).
+Result<Mesh> parse_mesh(std::string_view bytes, MeshFormat format, const std::string& name);
+
+// Reads and parses a file; the format comes from its extension.
+Result<Mesh> read_mesh_file(const std::filesystem::path& path);
+
+struct WriteOptions {
+    PlyEncoding ply_encoding = PlyEncoding::binary_little_endian;
+};
+
+// Serializes a mesh. Positions are written with enough digits (max_digits10) that reading the
+// file back gives the same doubles bit for bit.
+std::string format_mesh(const Mesh& mesh, MeshFormat format, const WriteOptions& options = {});
+
+// Writes atomically: to a temporary file beside `path`, then renamed over it, so a failure
+// leaves no partial output. The format comes from the extension.
+Status write_mesh_file(const Mesh& mesh, const std::filesystem::path& path,
+                       const WriteOptions& options = {});
+
+}  // namespace pmc::io

@@ -1,0 +1,40 @@
+#pragma once
+// Synthetic meshes: the families the tests round-trip and `pmc sample` writes. All are valid
+// 2-manifolds (see validate.hpp), consistently oriented outward, deterministic for given
+// parameters, and made by the project itself (no third-party mesh data is shipped).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pmc/codec/mesh.hpp"
+
+namespace pmc::io::synthetic {
+
+Mesh quad_grid(int nx, int ny);                       // open planar grid of quads
+Mesh quad_torus(int nu, int nv);                      // closed torus of quads
+Mesh triangle_sphere(int subdivisions);               // subdivided icosahedron
+Mesh hexagon_patch(int rings);                        // open surface of hexagons (+ border)
+Mesh mixed_degree_surface(int n);                     // closed surface, degrees 3..8 mixed
+Mesh high_valence_fan(int valence);                   // a cone with one vertex of given valence
+Mesh large_polygon_prism(int sides);                  // prism: two sides-gons + quads (20+)
+Mesh grid_with_holes(int n, int holes);               // quad grid with square holes cut out
+Mesh several_components();                            // a few disjoint closed components
+Mesh with_unused_vertices(Mesh mesh, int extra);      // appends vertices no face uses
+Mesh tetrahedron();
+Mesh single_polygon(int sides);                       // one open face
+Mesh bumpy_sphere(int subdivisions, std::uint32_t seed);  // sphere with deterministic noise
+
+struct NamedMesh {
+    std::string name;
+    Mesh mesh;
+};
+
+// The sample archive of the README: a few varied polygon meshes (quads, triangles, mixed
+// degrees, one with holes, several components).
+std::vector<NamedMesh> sample_meshes();
+
+// Every family at small sizes, for round-trip tests.
+std::vector<NamedMesh> test_families();
+
+}  // namespace pmc::io::synthetic

@@ -1,0 +1,1 @@
+# Install rules and packaging for the service (filled in by the daemon work).

@@ -1,0 +1,86 @@
+#pragma once
+// One mesh file -> one stored stream + one catalog entry: the step that `pmc add` and the
+// daemon share. Split in two so callers can run the heavy, pure part in parallel and keep a
+// single writer to SQLite:
+//   prepare_archive()  reads, validates, encodes (and measures the Draco baseline). Touches no
+//                      database and no store; safe to call from many threads at once.
+//   Archiver::commit() writes the stream to the store atomically, then commits the catalog
+//                      row that points at it. Call it from one thread per catalog.
+// A source file is only ever read, never modified or deleted.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pmc/codec/codec.hpp"
+#include "pmc/codec/status.hpp"
+
+namespace pmc::storage {
+
+class Catalog;
+class StreamStore;
+
+struct ArchiveRequest {
+    std::filesystem::path source;  // the mesh file
+    std::string name;              // catalog name, e.g. "statues/lion" (see archive_name())
+    codec::EncodeOptions options;
+    bool draco_baseline = true;    // also measure Draco's size (positions only, level 7)
+};
+
+// The source file's identity, used to skip unchanged files.
+struct SourceStamp {
+    std::uint64_t size = 0;
+    std::int64_t mtime_ns = 0;
+    std::uint64_t content_hash = 0;  // XXH3-64 of the file's bytes
+};
+
+struct PreparedArchive {
+    ArchiveRequest request;
+    SourceStamp stamp;
+    std::string input_format;                  // "off", "obj", "ply"
+    std::uint64_t vertices = 0, faces = 0;
+    std::vector<std::uint64_t> degree_histogram;  // [d] = faces of degree d
+    std::optional<codec::Encoded> encoded;     // empty when failed
+    std::optional<std::uint64_t> draco_bytes;  // when measured
+    std::string error;                         // non-empty when failed (names file + problem)
+    double encode_seconds = 0, total_seconds = 0;
+    bool failed() const { return !error.empty(); }
+};
+
+// Heavy, pure step. Never throws; a bad mesh gives a PreparedArchive with `error` set.
+PreparedArchive prepare_archive(const ArchiveRequest& request);
+
+// "statues/lion" for root "/archive" and source "/archive/statues/lion.obj"; the stem alone
+// when root is empty or does not contain the source.
+std::string archive_name(const std::filesystem::path& source, const std::filesystem::path& root);
+
+struct ArchiveOutcome {
+    std::string name;
+    std::string status;              // "archived" or "failed"
+    std::string error;
+    std::uint64_t source_bytes = 0;
+    std::uint64_t stream_bytes = 0;
+    std::optional<std::uint64_t> draco_bytes;
+    double seconds = 0;
+};
+
+class Archiver {
+public:
+    Archiver(Catalog& catalog, StreamStore& store) : m_catalog(catalog), m_store(store) {}
+
+    // Stores a prepared archive: a failure is recorded as a `failed` entry (and the previous
+    // good stream, if any, stays referenced). Errors only when the store or catalog fail.
+    Result<ArchiveOutcome> commit(const PreparedArchive& prepared);
+
+    // True when the catalog already holds this source with the same size, mtime and hash
+    // (the hash is computed only when size and mtime match).
+    Result<bool> is_unchanged(const std::filesystem::path& source, const std::string& name);
+
+private:
+    Catalog& m_catalog;
+    StreamStore& m_store;
+};
+
+}  // namespace pmc::storage

@@ -1,0 +1,33 @@
+# One GoogleTest executable per library folder; tests/support holds shared helpers
+# (temporary directories, mesh comparison, the synthetic families live in pmc_io).
+include(GoogleTest)
+
+file(GLOB PMC_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(pmc_test_support STATIC ${PMC_TEST_SUPPORT})
+target_include_directories(pmc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(pmc_test_support PUBLIC pmc_io pmc_codec GTest::gtest pmc_sanitize
+                                       PRIVATE pmc_warnings)
+target_compile_definitions(pmc_test_support PUBLIC
+  PMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PMC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+function(pmc_add_test_suite name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE pmc_test_support GTest::gtest_main pmc_warnings ${ARGN})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+pmc_add_test_suite(pmc_codec_tests codec)
+pmc_add_test_suite(pmc_io_tests io)
+if(TARGET pmc_storage)
+  pmc_add_test_suite(pmc_storage_tests storage pmc_storage)
+endif()
+if(TARGET pmc_daemon)
+  pmc_add_test_suite(pmc_daemon_tests daemon pmc_daemon)
+endif()
+if(TARGET pmc_cli)
+  pmc_add_test_suite(pmc_cli_tests cli pmc_cli)
+endif()
