@@ -56,6 +56,11 @@ struct Encoded {
     std::vector<std::uint8_t> bytes;
     StreamInfo info;
     EncodeStats stats;
+    // The decoder numbers vertices in the order it creates them (base mesh first, then each
+    // LOD's inserted vertices in conquest order). vertex_order[i] is the input index of the
+    // full-resolution decoded vertex i. Not stored in the stream; tests use it to check
+    // round-trips exactly, and callers may use it to restore the input numbering.
+    std::vector<std::uint32_t> vertex_order;
 };
 
 // Encodes a mesh. Fails with non_manifold / invalid_mesh (the validator's message) when the
