@@ -16,35 +16,34 @@
 
 #include "pmc/codec/codec.hpp"
 #include "pmc/codec/status.hpp"
+#include "pmc/storage/source_stamp.hpp"
 
 namespace pmc::storage {
 
 class Catalog;
 class StreamStore;
+struct CleanupReport;
 
 struct ArchiveRequest {
     std::filesystem::path source;  // the mesh file
     std::string name;              // catalog name, e.g. "statues/lion" (see archive_name())
     codec::EncodeOptions options;
-    bool draco_baseline = true;    // also measure Draco's size (positions only, level 7)
+    bool draco_baseline = true;  // also measure Draco's size (positions only, level 7)
 };
 
-// The source file's identity, used to skip unchanged files.
-struct SourceStamp {
-    std::uint64_t size = 0;
-    std::int64_t mtime_ns = 0;
-    std::uint64_t content_hash = 0;  // XXH3-64 of the file's bytes
-};
+// SourceStamp (size, mtime, XXH3-64), used to skip unchanged files: see source_stamp.hpp.
 
 struct PreparedArchive {
     ArchiveRequest request;
     SourceStamp stamp;
-    std::string input_format;                  // "off", "obj", "ply"
+    std::string input_format;  // "off", "obj", "ply"
     std::uint64_t vertices = 0, faces = 0;
     std::vector<std::uint64_t> degree_histogram;  // [d] = faces of degree d
-    std::optional<codec::Encoded> encoded;     // empty when failed
-    std::optional<std::uint64_t> draco_bytes;  // when measured
-    std::string error;                         // non-empty when failed (names file + problem)
+    std::optional<codec::Encoded> encoded;        // empty when failed
+    std::optional<std::uint64_t> draco_bytes;     // when measured
+    double draco_encode_seconds = 0, draco_decode_seconds = 0;
+    std::string draco_error;  // why the baseline is missing (not a failure)
+    std::string error;        // non-empty when failed (names file + problem)
     double encode_seconds = 0, total_seconds = 0;
     bool failed() const { return !error.empty(); }
 };
@@ -58,27 +57,36 @@ std::string archive_name(const std::filesystem::path& source, const std::filesys
 
 struct ArchiveOutcome {
     std::string name;
-    std::string status;              // "archived" or "failed"
+    std::string status;  // "archived" or "failed"
     std::string error;
     std::uint64_t source_bytes = 0;
     std::uint64_t stream_bytes = 0;
     std::optional<std::uint64_t> draco_bytes;
     double seconds = 0;
+    bool kept_previous_stream = false;  // failed, but an older good stream is still served
+    bool unchanged_stream = false;      // archived, identical stream bytes were already stored
 };
 
 class Archiver {
-public:
+  public:
     Archiver(Catalog& catalog, StreamStore& store) : m_catalog(catalog), m_store(store) {}
 
     // Stores a prepared archive: a failure is recorded as a `failed` entry (and the previous
     // good stream, if any, stays referenced). Errors only when the store or catalog fail.
+    // Order: under the catalog's write lock, the stream is made durable in the store, then the
+    // entry and its LODs are committed; the replaced stream (if no entry references it any
+    // more) is removed afterwards, in a second write transaction.
     Result<ArchiveOutcome> commit(const PreparedArchive& prepared);
 
     // True when the catalog already holds this source with the same size, mtime and hash
     // (the hash is computed only when size and mtime match).
     Result<bool> is_unchanged(const std::filesystem::path& source, const std::string& name);
 
-private:
+    // Removes store files that no catalog entry references, and debris of interrupted writes,
+    // under the catalog's write lock (so no concurrent writer's new stream is taken).
+    Result<CleanupReport> remove_unreferenced_streams();
+
+  private:
     Catalog& m_catalog;
     StreamStore& m_store;
 };

@@ -1,0 +1,25 @@
+#pragma once
+// The catalog's tables, versioned through PRAGMA user_version. Version 0 is an empty database;
+// every migration k -> k+1 is one step in schema.cpp, and migrate() runs the missing ones in a
+// single write transaction, so a crash mid-migration leaves the old version intact.
+//
+// Version 1: meshes (one row per name) and lods (one row per LOD, cascading on delete).
+// Version 2: Draco encode/decode timings on meshes, an index on meshes.stream_location, and the
+//            meta table (key/value; records the stream store directory).
+
+#include "pmc/codec/status.hpp"
+
+namespace pmc::storage {
+
+class Database;
+
+inline constexpr int k_schema_version = 2;
+
+Result<int> schema_version(Database& db);
+
+// Brings the database up to `target` (creating it from empty). Fails with unsupported_version
+// when the database is newer than this build knows, invalid_argument for a target outside
+// 1..k_schema_version. Safe to race: the version is re-read under the write lock.
+Status migrate(Database& db, int target = k_schema_version);
+
+}  // namespace pmc::storage

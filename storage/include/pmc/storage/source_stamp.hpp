@@ -1,0 +1,40 @@
+#pragma once
+// A source file's identity: size, modification time and XXH3-64 of its bytes. The catalog keeps
+// the stamp of the last attempt at archiving a file, so an unchanged file is not redone.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "pmc/codec/status.hpp"
+
+namespace pmc::storage {
+
+struct SourceStamp {
+    std::uint64_t size = 0;
+    std::int64_t mtime_ns = 0;       // nanoseconds since the epoch (st_mtim)
+    std::uint64_t content_hash = 0;  // XXH3-64 (seed 0) of the file's bytes
+
+    bool operator==(const SourceStamp&) const = default;
+};
+
+struct FileTimes {
+    std::uint64_t size = 0;
+    std::int64_t mtime_ns = 0;
+};
+
+// stat() only: size and mtime. io_error naming the file when it cannot be read.
+Result<FileTimes> stat_file(const std::filesystem::path& path);
+
+// stat() then hashes the whole file. io_error naming the file on failure.
+Result<SourceStamp> stamp_file(const std::filesystem::path& path);
+
+// XXH3-64 of bytes in memory.
+std::uint64_t content_hash(std::string_view bytes);
+
+// 16 lowercase hex digits, and back (invalid_argument for anything else).
+std::string hash_to_hex(std::uint64_t hash);
+Result<std::uint64_t> hash_from_hex(std::string_view hex);
+
+}  // namespace pmc::storage

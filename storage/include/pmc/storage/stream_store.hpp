@@ -1,0 +1,97 @@
+#pragma once
+// The stream store: one directory holding one file per stream, named by content
+// (<XXH3-128 hex>.pmc), so identical streams are stored once. Writes are atomic: the bytes go
+// to a temporary file (.tmp-*), are fsynced, renamed to the final name, and the directory is
+// fsynced, so after a crash a final name always holds a complete stream. A temporary file that
+// is still there is debris from an interrupted write.
+//
+// Ordering with the catalog (who guarantees what): put() returns only once the stream is
+// durable; the caller commits the catalog row pointing at it afterwards. The store itself never
+// consults the catalog: remove_unreferenced() is handed the set of referenced locations.
+// Callers that mutate the store (put, remove, remove_unreferenced) hold the catalog's write
+// transaction meanwhile (Archiver does), so no writer can delete a file that another writer is
+// about to reference. Readers need no lock: a file they opened stays readable after unlink, and
+// a file removed before they opened it shows up as not_found, after which they look up the
+// catalog row again (see pmc-get).
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <set>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pmc/codec/status.hpp"
+
+namespace pmc::storage {
+
+struct StreamStoreOptions {
+    // Fault injection for tests: called after the temporary file is written and fsynced and
+    // before the rename. An error returned here aborts put() with that error and leaves the
+    // temporary file behind, exactly as a crash at that point would.
+    std::function<Status(const std::filesystem::path& temporary)> before_rename;
+};
+
+struct StoredStream {
+    std::string location;  // file name inside the store, what the catalog records
+    std::uint64_t bytes = 0;
+    bool reused = false;  // an identical stream was already stored
+};
+
+struct CleanupReport {
+    std::vector<std::string> removed_streams;  // unreferenced final files
+    std::vector<std::string> removed_temporaries;
+    std::uint64_t bytes_freed = 0;
+};
+
+class StreamStore {
+  public:
+    // Opens the store, creating the directory (and parents) when missing. io_error on failure.
+    static Result<StreamStore> open(const std::filesystem::path& directory,
+                                    StreamStoreOptions options = {});
+
+    // Stores bytes atomically and durably (see above). An existing file of the same content is
+    // reused after checking its bytes; a mismatch (hash collision or a damaged file) is
+    // replaced atomically.
+    Result<StoredStream> put(std::span<const std::uint8_t> bytes);
+
+    // Reads exactly the first `count` bytes of a stored stream: one open and reads of exactly
+    // that many bytes, never more. not_found when the file is missing, truncated_stream when it
+    // is shorter than `count`, invalid_argument for a location that is not a store file name.
+    Result<std::vector<std::uint8_t>> read_prefix(std::string_view location,
+                                                  std::uint64_t count) const;
+
+    // Size of a stored stream; not_found when missing.
+    Result<std::uint64_t> size_of(std::string_view location) const;
+    bool contains(std::string_view location) const;
+
+    // Removes one stream file (absent is not an error).
+    Status remove(std::string_view location);
+
+    // Removes every final stream file not in `referenced` and every temporary file. Files that
+    // are not the store's (other names) are left alone.
+    Result<CleanupReport> remove_unreferenced(const std::set<std::string>& referenced);
+
+    // Every final stream file's location, sorted.
+    Result<std::vector<std::string>> locations() const;
+    // Every temporary file's name, sorted.
+    Result<std::vector<std::string>> temporaries() const;
+
+    std::filesystem::path path_of(std::string_view location) const { return m_dir / location; }
+    const std::filesystem::path& directory() const { return m_dir; }
+
+    // True for names of the form <32 hex>.pmc (what put() produces).
+    static bool is_location(std::string_view name);
+
+  private:
+    StreamStore(std::filesystem::path dir, StreamStoreOptions options)
+        : m_dir(std::move(dir)), m_options(std::move(options)) {}
+    Status write_atomically(std::span<const std::uint8_t> bytes, const std::string& location);
+
+    std::filesystem::path m_dir;
+    StreamStoreOptions m_options;
+};
+
+}  // namespace pmc::storage

@@ -1,0 +1,42 @@
+#pragma once
+// RAII transaction. A transaction that is not committed is rolled back by its destructor: a
+// destructor never commits. Opened inside another transaction it becomes a SAVEPOINT, so
+// functions that write can open their own and still be grouped by a caller.
+
+#include <string>
+
+#include "pmc/codec/status.hpp"
+
+namespace pmc::storage {
+
+class Database;
+
+enum class TransactionKind {
+    read,   // BEGIN DEFERRED: a snapshot for reading
+    write,  // BEGIN IMMEDIATE: takes the write lock now (waits up to the busy timeout), so a
+            // writer never fails half-way with SQLITE_BUSY on the read-to-write upgrade
+};
+
+class Transaction {
+  public:
+    static Result<Transaction> begin(Database& db, TransactionKind kind);
+
+    Transaction(Transaction&& other) noexcept;
+    Transaction& operator=(Transaction&&) = delete;
+    Transaction(const Transaction&) = delete;
+    Transaction& operator=(const Transaction&) = delete;
+    ~Transaction();
+
+    Status commit();
+    Status rollback();
+    bool active() const { return m_db != nullptr; }
+
+  private:
+    Transaction(Database& db, std::string savepoint)
+        : m_db(&db), m_savepoint(std::move(savepoint)) {}
+
+    Database* m_db = nullptr;
+    std::string m_savepoint;  // empty for an outermost transaction
+};
+
+}  // namespace pmc::storage
