@@ -21,6 +21,10 @@ function(pmc_add_test_suite name folder)
 endfunction()
 
 pmc_add_test_suite(pmc_codec_tests codec)
+if(TARGET pmc_codec_tests)
+  # White-box tests of the codec's internals (range coder, integer rotation).
+  target_include_directories(pmc_codec_tests PRIVATE ${PROJECT_SOURCE_DIR}/codec/src)
+endif()
 pmc_add_test_suite(pmc_io_tests io)
 if(TARGET pmc_storage)
   pmc_add_test_suite(pmc_storage_tests storage pmc_storage)

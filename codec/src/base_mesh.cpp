@@ -1,0 +1,177 @@
+#include "base_mesh.hpp"
+
+#include <cstdlib>
+#include <string>
+
+#include "byte_io.hpp"
+#include "face_conquest.hpp"
+#include "lod_chunk.hpp"
+#include "models.hpp"
+#include "pmc/codec/validate.hpp"
+#include "symbol_io.hpp"
+
+namespace pmc::codec {
+namespace {
+
+struct BaseModels {
+    BitModel hole;
+    UnsignedModel degree, hole_degree, back_reference;
+    std::array<BitModel, 3> is_new{};  // context: corner 0, 1, 2+
+    std::array<SignedModel, 3> delta;
+};
+
+Error corrupt(const std::string& what) {
+    return make_error(ErrorCode::corrupt_stream, "corrupt base mesh: " + what);
+}
+
+}  // namespace
+
+EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
+                                 std::span<const Index> isolated) {
+    EncodedBaseMesh out;
+    std::vector<Index> base_id(mesh.vertex_slots(), k_none);
+    std::vector<std::uint8_t> conquered;
+    std::vector<Index> queue;
+    SymbolWriter w;
+    BaseModels models;
+    std::uint64_t face_count = 0;
+    face_conquest(mesh, departures, conquered, queue, [&](Index f, Index gate) {
+        ++face_count;
+        int hole = mesh.is_hole(f) ? 1 : 0;
+        w.bit(models.hole, hole);
+        std::uint32_t degree_minus_3 = mesh.face_degree(f) - 3;
+        w.uint(hole ? models.hole_degree : models.degree, degree_minus_3);
+        int corner = 0;
+        Index h = gate;
+        do {
+            const Index v = mesh.from(h);
+            int is_new = base_id[v] == k_none ? 1 : 0;
+            w.bit(models.is_new[std::min(corner, 2)], is_new);
+            if (is_new) {
+                base_id[v] = static_cast<Index>(out.vertex_order.size());
+                out.vertex_order.push_back(v);
+            } else {
+                std::uint32_t back =
+                    static_cast<std::uint32_t>(out.vertex_order.size()) - 1 - base_id[v];
+                w.uint(models.back_reference, back);
+            }
+            ++corner;
+            h = mesh.next(h);
+        } while (h != gate);
+    });
+    for (const Index v : isolated)
+        out.vertex_order.push_back(v);
+    IVec3 previous{0, 0, 0};
+    for (const Index v : out.vertex_order) {
+        const IVec3& p = mesh.position(v);
+        for (int k = 0; k < 3; ++k) {
+            std::int32_t d = p[k] - previous[k];
+            w.sint(models.delta[k], d);
+        }
+        previous = p;
+    }
+    ByteWriter head;
+    head.varint(out.vertex_order.size());
+    head.varint(face_count);
+    head.bytes(w.encoder().finish());
+    out.bytes = std::move(head.data());
+    return out;
+}
+
+Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
+                                         std::uint64_t expected_vertices,
+                                         std::uint64_t expected_faces) {
+    ByteReader head(chunk);
+    std::uint64_t vertex_count, face_count;
+    if (!head.varint(vertex_count) || !head.varint(face_count))
+        return corrupt("missing counts");
+    if (vertex_count != expected_vertices)
+        return corrupt("vertex count disagrees with LOD 0");
+    // Holes are at most one per boundary vertex, so this bounds every allocation below.
+    if (face_count > expected_faces + vertex_count)
+        return corrupt("too many faces");
+    SymbolReader r(chunk.subspan(head.position()));
+    BaseModels models;
+    std::vector<std::uint32_t> offsets{0}, indices;
+    std::vector<std::uint8_t> holes;
+    std::vector<Index> departure_faces;
+    holes.reserve(face_count);
+    offsets.reserve(face_count + 1);
+    std::uint64_t next_vertex = 0, real_faces = 0;
+    for (std::uint64_t f = 0; f < face_count; ++f) {
+        int hole;
+        std::uint32_t degree;
+        if (!r.bit(models.hole, hole) ||
+            !r.uint(hole ? models.hole_degree : models.degree, degree)) {
+            return corrupt("truncated face " + std::to_string(f));
+        }
+        degree += 3;
+        if (degree > vertex_count || degree < 3)
+            return corrupt("face degree out of range");
+        if (indices.size() + degree > (1ull << 31))
+            return corrupt("too many corners");
+        for (std::uint32_t c = 0; c < degree; ++c) {
+            int is_new;
+            if (!r.bit(models.is_new[std::min<std::uint32_t>(c, 2)], is_new)) {
+                return corrupt("truncated face " + std::to_string(f));
+            }
+            std::uint64_t v;
+            if (is_new) {
+                if (next_vertex >= vertex_count)
+                    return corrupt("more vertices than announced");
+                if (c == 0)
+                    departure_faces.push_back(static_cast<Index>(f));
+                v = next_vertex++;
+            } else {
+                std::uint32_t back;
+                if (!r.uint(models.back_reference, back))
+                    return corrupt("truncated reference");
+                if (back >= next_vertex)
+                    return corrupt("vertex reference out of range");
+                v = next_vertex - 1 - back;
+            }
+            indices.push_back(static_cast<std::uint32_t>(v));
+        }
+        offsets.push_back(static_cast<std::uint32_t>(indices.size()));
+        holes.push_back(static_cast<std::uint8_t>(hole));
+        if (!hole)
+            ++real_faces;
+    }
+    if (real_faces != expected_faces)
+        return corrupt("face count disagrees with LOD 0");
+    std::vector<IVec3> positions(vertex_count);
+    IVec3 previous{0, 0, 0};
+    for (IVec3& p : positions) {
+        for (int k = 0; k < 3; ++k) {
+            std::int32_t d;
+            if (!r.sint(models.delta[k], d))
+                return corrupt("truncated positions");
+            const std::int64_t c = static_cast<std::int64_t>(previous[k]) + d;
+            if (std::abs(c) > k_max_coordinate)
+                return corrupt("position out of range");
+            p[k] = static_cast<std::int32_t>(c);
+        }
+        previous = p;
+    }
+    // The base mesh, holes included, must be a closed 2-manifold.
+    Mesh check;
+    check.positions.resize(vertex_count, Vec3d{0, 0, 0});
+    check.face_offsets = offsets;
+    check.face_indices = indices;
+    ManifoldReport report;
+    if (Status s = validate_mesh(check, "", &report); !s.ok())
+        return corrupt(s.error().message);
+    if (report.boundary_edges != 0)
+        return corrupt("open edges outside hole faces");
+    PMC_TRY_ASSIGN(HalfedgeMesh mesh,
+                   HalfedgeMesh::build(std::move(positions), offsets, indices, holes));
+    DecodedBaseMesh out{std::move(mesh), {}};
+    for (const Index f : departure_faces) {
+        if (out.mesh.is_hole(f))
+            return corrupt("a component starts with a hole face");
+        out.departures.push_back(out.mesh.face_halfedge(f));
+    }
+    return out;
+}
+
+}  // namespace pmc::codec

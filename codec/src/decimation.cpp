@@ -1,0 +1,203 @@
+#include "decimation.hpp"
+
+#include "geometry.hpp"
+
+namespace pmc::codec {
+namespace {
+
+class StepRunner {
+  public:
+    StepRunner(HalfedgeMesh& mesh, DecimationState& state, ConvexOnly convex_only)
+        : m_mesh(mesh), m_state(state), m_convex_only(convex_only == ConvexOnly::yes) {}
+
+    void run(std::span<const Index> departures) {
+        const std::uint32_t step = m_state.step;
+        auto& queue = m_state.queue;
+        queue.clear();
+        for (const Index d : departures)
+            queue.push_back(m_mesh.from(d));
+        for (std::size_t head = 0; head < queue.size(); ++head) {
+            const Index v = queue[head];
+            if (m_state.vertex_mark[v] == step)
+                continue;
+            m_state.vertex_mark[v] = step;
+            if (can_be_centre(v)) {
+                remove_centre(v);
+            } else {
+                queue_neighbours(v);
+            }
+            // Long queues are compacted so memory stays O(vertices).
+            if (head > (1u << 16) && head * 2 > queue.size()) {
+                queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(head + 1));
+                head = static_cast<std::size_t>(-1);
+            }
+        }
+    }
+
+    DecimationResult take_result() { return std::move(m_result); }
+
+  private:
+    void queue_neighbours(Index v) {
+        const Index h0 = m_mesh.vertex_halfedge(v);
+        if (h0 == k_none)
+            return;
+        Index h = h0;
+        do {
+            const Index w = m_mesh.to(h);
+            if (m_state.vertex_mark[w] != m_state.step)
+                m_state.queue.push_back(w);
+            h = m_mesh.rotate(h);
+        } while (h != h0);
+    }
+
+    bool can_be_centre(Index v) {
+        if (m_state.fixed[v])
+            return false;
+        const Index h0 = m_mesh.vertex_halfedge(v);
+        if (h0 == k_none)
+            return false;
+        // Spokes, border vertices, and whether each face around v is a triangle.
+        m_spokes.clear();
+        m_border.clear();
+        m_triangle.clear();
+        Index h = h0;
+        do {
+            if (m_mesh.is_hole(m_mesh.face(h)))
+                return false;
+            m_spokes.push_back(h);
+            m_border.push_back(m_mesh.to(h));
+            m_triangle.push_back(m_mesh.next(m_mesh.next(m_mesh.next(h))) == h);
+            h = m_mesh.rotate(h);
+        } while (h != h0);
+        const std::size_t d = m_spokes.size();
+        if (d < 3)
+            return false;
+        if (!border_stays_simple(v))
+            return false;
+        if (m_convex_only && d > 3 && !border_is_convex())
+            return false;
+        return true;
+    }
+
+    // face(spoke i) lies between border vertices i and i+1. Border vertex i keeps exactly its two
+    // patch neighbours: the existing edges it has to other border vertices must be exactly
+    // those of its triangle faces around v (the others are inserted by re-edging).
+    bool border_stays_simple(Index v) {
+        if (++m_state.tag_value == 0) {
+            std::fill(m_state.tag.begin(), m_state.tag.end(), 0);
+            m_state.tag_value = 1;
+        }
+        const std::uint32_t tag = m_state.tag_value;
+        for (const Index a : m_border)
+            m_state.tag[a] = tag;
+        const std::size_t d = m_border.size();
+        for (std::size_t i = 0; i < d; ++i) {
+            const Index a = m_border[i];
+            const int expected = (m_triangle[i] ? 1 : 0) + (m_triangle[(i + d - 1) % d] ? 1 : 0);
+            int found = 0;
+            const Index s0 = m_mesh.vertex_halfedge(a);
+            Index s = s0;
+            do {
+                const Index w = m_mesh.to(s);
+                if (w != v && m_state.tag[w] == tag && ++found > expected)
+                    return false;
+                s = m_mesh.rotate(s);
+            } while (s != s0);
+        }
+        return true;
+    }
+
+    bool border_is_convex() const {
+        const std::size_t d = m_border.size();
+        DVec3 n{0, 0, 0};
+        for (std::size_t i = 0; i < d; ++i) {
+            const DVec3 p = to_double(m_mesh.position(m_border[i]));
+            const DVec3 q = to_double(m_mesh.position(m_border[(i + 1) % d]));
+            n[0] += (p[1] - q[1]) * (p[2] + q[2]);
+            n[1] += (p[2] - q[2]) * (p[0] + q[0]);
+            n[2] += (p[0] - q[0]) * (p[1] + q[1]);
+        }
+        for (std::size_t i = 0; i < d; ++i) {
+            const DVec3 a = to_double(m_mesh.position(m_border[i]));
+            const DVec3 b = to_double(m_mesh.position(m_border[(i + 1) % d]));
+            const DVec3 c = to_double(m_mesh.position(m_border[(i + 2) % d]));
+            const DVec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+            const DVec3 w{c[0] - b[0], c[1] - b[1], c[2] - b[2]};
+            const double turn = (u[1] * w[2] - u[2] * w[1]) * n[0] +
+                                (u[2] * w[0] - u[0] * w[2]) * n[1] +
+                                (u[0] * w[1] - u[1] * w[0]) * n[2];
+            if (turn < 0)
+                return false;
+        }
+        return true;
+    }
+
+    void remove_centre(Index v) {
+        const std::size_t d = m_border.size();
+        // Residual against the barycentre of the future patch face (Equation 1).
+        std::int64_t sum[3] = {0, 0, 0};
+        for (const Index a : m_border) {
+            for (int k = 0; k < 3; ++k)
+                sum[k] += m_mesh.position(a)[k];
+        }
+        Patch patch;
+        patch.centre = v;
+        for (int k = 0; k < 3; ++k) {
+            patch.residual[k] = static_cast<std::int32_t>(
+                m_mesh.position(v)[k] - div_round(sum[k], static_cast<std::int64_t>(d)));
+        }
+        // Re-edging: cut the triangle (a_i+1, v, a_i) off every larger face around v.
+        for (std::size_t i = 0; i < d; ++i) {
+            if (m_triangle[i])
+                continue;
+            const Index inserted = m_mesh.split_corner(m_mesh.prev(m_spokes[i]));
+            fit_state(m_mesh, m_state);
+            m_state.edge_inserted[inserted >> 1] = m_state.step;
+        }
+        patch.face = m_mesh.remove_vertex(v);
+        m_state.face_patch[patch.face] = m_state.step;
+        m_state.face_patch_index[patch.face] = static_cast<Index>(m_result.patches.size());
+        m_result.patches.push_back(patch);
+        for (const Index a : m_border)
+            m_state.vertex_mark[a] = m_state.step;
+        for (const Index a : m_border)
+            queue_neighbours(a);
+    }
+
+    HalfedgeMesh& m_mesh;
+    DecimationState& m_state;
+    bool m_convex_only;
+    DecimationResult m_result;
+    std::vector<Index> m_spokes, m_border;
+    std::vector<bool> m_triangle;
+};
+
+}  // namespace
+
+void fit_state(const HalfedgeMesh& mesh, DecimationState& state) {
+    if (state.vertex_mark.size() < mesh.vertex_slots()) {
+        state.vertex_mark.resize(mesh.vertex_slots(), 0);
+        state.fixed.resize(mesh.vertex_slots(), 0);
+        state.tag.resize(mesh.vertex_slots(), 0);
+    }
+    if (state.face_patch.size() < mesh.face_slots()) {
+        const std::size_t n = mesh.face_slots() + mesh.face_slots() / 2 + 16;
+        state.face_patch.resize(n, 0);
+        state.face_patch_index.resize(n, k_none);
+    }
+    if (state.edge_inserted.size() < mesh.halfedge_slots() / 2) {
+        const std::size_t n = mesh.halfedge_slots() / 2 + mesh.halfedge_slots() / 4 + 16;
+        state.edge_inserted.resize(n, 0);
+    }
+}
+
+DecimationResult decimation_step(HalfedgeMesh& mesh, std::span<const Index> departures,
+                                 DecimationState& state, ConvexOnly convex_only) {
+    ++state.step;
+    fit_state(mesh, state);
+    StepRunner runner(mesh, state, convex_only);
+    runner.run(departures);
+    return runner.take_result();
+}
+
+}  // namespace pmc::codec

@@ -1,0 +1,57 @@
+#pragma once
+// The decimation step of Section 3.1.1 (encoder only): patch decimation around centre vertices
+// with re-edging of the non-triangle faces around them. One call makes one LOD coarser.
+//
+// Centres are tried in a FIFO conquest of vertices from the departure vertices (the paper's
+// seed-and-grow order, Figure 2): a popped vertex that can be a centre is removed and the
+// vertices of its new patch face are locked for the rest of the step; either way its unvisited
+// neighbours are queued. A vertex can be a centre when it is not locked, not a departure
+// vertex, not on a boundary (hole face), has degree >= 3, and removing it keeps the mesh a
+// valid polygon mesh: no border vertex of the patch may gain an edge to another border vertex
+// beyond its two neighbours on the patch (which also forbids duplicate edges). In convex-only
+// steps the new face must also be convex.
+//
+// The decoder never sees this order: it only needs the faces and edges the step marked.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "halfedge_mesh.hpp"
+
+namespace pmc::codec {
+
+struct Patch {
+    Index face;      // the polygon left where the centre was
+    Index centre;    // the removed vertex (encoder's vertex id)
+    IVec3 residual;  // centre - barycentre of the patch's vertices (Equation 1)
+};
+
+enum class ConvexOnly { yes, no };
+
+// State kept across steps; marks are stamped with the step number, so nothing is cleared.
+struct DecimationState {
+    std::uint32_t step = 0;
+    std::vector<std::uint8_t> fixed;           // departure vertices: never removed
+    std::vector<std::uint32_t> vertex_mark;    // == step: visited or locked in this step
+    std::vector<std::uint32_t> face_patch;     // == step: a patch face of this step
+    std::vector<Index> face_patch_index;       // its index in DecimationResult::patches
+    std::vector<std::uint32_t> edge_inserted;  // == step: inserted by re-edging in this step
+    std::vector<std::uint32_t> tag;            // scratch for the manifold test
+    std::uint32_t tag_value = 0;
+    std::vector<Index> queue;
+};
+
+struct DecimationResult {
+    std::vector<Patch> patches;
+};
+
+// Runs one decimation step. Positions are read (convexity, residuals), not changed.
+// Work: O(sum of vertex valences) plus O(patch size * border valence) per patch.
+DecimationResult decimation_step(HalfedgeMesh& mesh, std::span<const Index> departures,
+                                 DecimationState& state, ConvexOnly convex_only);
+
+// Sizes the per-element arrays of `state` for the mesh's current slot counts.
+void fit_state(const HalfedgeMesh& mesh, DecimationState& state);
+
+}  // namespace pmc::codec

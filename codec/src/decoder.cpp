@@ -1,0 +1,147 @@
+// The decoder driver (Section 3.2): check the header, rebuild the base mesh, then for each
+// complete LOD chunk: check its CRC, decode face symbols and residuals, then edge symbols
+// (lod_chunk.hpp); undo the lifting; insert the removed vertices (conquest order); remove the
+// inserted edges (conquest order). Each LOD's counts must match the LOD table.
+
+#include <cstdlib>
+#include <string>
+
+#include "base_mesh.hpp"
+#include "checksum.hpp"
+#include "format.hpp"
+#include "geometry.hpp"
+#include "lifting.hpp"
+#include "lod_chunk.hpp"
+#include "pmc/codec/codec.hpp"
+#include "quantize.hpp"
+#include "symbol_io.hpp"
+
+namespace pmc::codec {
+namespace {
+
+Error corrupt_lod(std::size_t k, const std::string& what) {
+    return make_error(ErrorCode::corrupt_stream, "LOD " + std::to_string(k) + ": " + what);
+}
+
+class Decoder {
+  public:
+    Decoder(const Header& header, HalfedgeMesh mesh, std::vector<Index> departures)
+        : m_header(header), m_mesh(std::move(mesh)), m_departures(std::move(departures)) {}
+
+    Status apply_chunk(std::size_t k, std::span<const std::uint8_t> chunk) {
+        const ChunkEntry& entry = m_header.chunks[k];
+        const ChunkEntry& coarser = m_header.chunks[k - 1];
+        const std::uint64_t new_vertices = entry.vertices - coarser.vertices;
+        SymbolReader reader(chunk);
+        LodCodingOptions coding{(m_header.flags & k_flag_curvature_prediction) != 0};
+        LodContent content;
+        if (Status s = code_lod_chunk(reader, m_mesh, m_departures, nullptr, coding, new_vertices,
+                                      content, m_scratch);
+            !s.ok()) {
+            return s.error().with_context("LOD " + std::to_string(k));
+        }
+        if (content.patches.size() != new_vertices) {
+            return corrupt_lod(k, "decoded " + std::to_string(content.patches.size()) +
+                                      " new vertices, the LOD table says " +
+                                      std::to_string(new_vertices));
+        }
+        if ((m_header.flags & k_flag_lifting) != 0) {
+            apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_scratch,
+                          m_touched);
+        }
+        for (const PatchResidual& p : content.patches) {
+            const IVec3 b = face_barycentre(m_mesh, p.face);
+            IVec3 pos;
+            for (int a = 0; a < 3; ++a) {
+                const std::int64_t c = static_cast<std::int64_t>(b[a]) + p.residual[a];
+                if (std::abs(c) > k_max_coordinate)
+                    return corrupt_lod(k, "position out of range");
+                pos[a] = static_cast<std::int32_t>(c);
+            }
+            m_mesh.insert_vertex(p.face, pos);
+        }
+        for (const Index h : content.inserted_edges) {
+            if (!m_mesh.can_remove_edge(h))
+                return corrupt_lod(k, "impossible edge removal");
+            m_mesh.remove_edge(h);
+        }
+        if (m_mesh.live_real_faces() != entry.faces) {
+            return corrupt_lod(k, "face count disagrees with the LOD table");
+        }
+        return {};
+    }
+
+    Mesh output(const Grid& grid) const {
+        std::vector<Vec3d> positions(m_mesh.vertex_slots());
+        for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
+            positions[v] = grid.cell_centre(m_mesh.position(v));
+        }
+        return m_mesh.to_mesh(positions);
+    }
+
+  private:
+    const Header& m_header;
+    HalfedgeMesh m_mesh;
+    std::vector<Index> m_departures;
+    LodScratch m_scratch;
+    std::vector<std::array<std::int64_t, 3>> m_lift_scratch;
+    std::vector<Index> m_touched;
+};
+
+}  // namespace
+
+Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits& limits) {
+    PMC_TRY_ASSIGN(Header header, read_header(prefix));
+    for (std::size_t k = 0; k < header.chunks.size(); ++k) {
+        const ChunkEntry& c = header.chunks[k];
+        if (c.vertices > limits.max_vertices || c.faces > limits.max_faces) {
+            return make_error(ErrorCode::limit_exceeded,
+                              "LOD " + std::to_string(k) + " has " + std::to_string(c.vertices) +
+                                  " vertices and " + std::to_string(c.faces) +
+                                  " faces, beyond the decoder's limits");
+        }
+    }
+    // The finest LOD that is complete in the prefix and allowed by the limits.
+    std::uint64_t end = header.size;
+    std::size_t reachable = 0;
+    std::vector<std::uint64_t> starts;
+    for (std::size_t k = 0; k < header.chunks.size(); ++k) {
+        starts.push_back(end);
+        end += header.chunks[k].bytes;
+        if (end > prefix.size() || k > limits.max_lod)
+            break;
+        reachable = k + 1;
+    }
+    if (reachable == 0) {
+        return make_error(ErrorCode::truncated_stream,
+                          "the stream ends before its base mesh is complete (" +
+                              std::to_string(prefix.size()) + " bytes, the base mesh ends at " +
+                              std::to_string(header.size + header.chunks[0].bytes) + ")");
+    }
+    auto chunk_bytes = [&](std::size_t k) {
+        return prefix.subspan(starts[k], header.chunks[k].bytes);
+    };
+    for (std::size_t k = 0; k < reachable; ++k) {
+        if (crc32(chunk_bytes(k)) != header.chunks[k].crc) {
+            return corrupt_lod(k, "checksum mismatch");
+        }
+    }
+    PMC_TRY_ASSIGN(DecodedBaseMesh base, decode_base_mesh(chunk_bytes(0), header.chunks[0].vertices,
+                                                          header.chunks[0].faces));
+    Decoder decoder(header, std::move(base.mesh), std::move(base.departures));
+    for (std::size_t k = 1; k < reachable; ++k)
+        PMC_TRY(decoder.apply_chunk(k, chunk_bytes(k)));
+    Grid grid;
+    grid.min = {header.min[0], header.min[1], header.min[2]};
+    grid.step = header.step;
+    grid.bits = header.bits;
+    Decoded out;
+    out.mesh = decoder.output(grid);
+    out.lod = static_cast<std::uint32_t>(reachable - 1);
+    out.lod_count = static_cast<std::uint32_t>(header.chunks.size());
+    out.complete = reachable == header.chunks.size();
+    out.info = stream_info(header);
+    return out;
+}
+
+}  // namespace pmc::codec

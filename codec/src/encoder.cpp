@@ -1,0 +1,234 @@
+// The encoder driver (Section 3.1): validate, quantize, then repeat decimation step -> lifting
+// -> chunk coding until nothing can be removed; code the base mesh; lay out the stream
+// coarsest first (format.hpp).
+
+#include <algorithm>
+#include <string>
+
+#include "base_mesh.hpp"
+#include "checksum.hpp"
+#include "decimation.hpp"
+#include "format.hpp"
+#include "geometry.hpp"
+#include "halfedge_mesh.hpp"
+#include "lifting.hpp"
+#include "lod_chunk.hpp"
+#include "pmc/codec/codec.hpp"
+#include "pmc/codec/validate.hpp"
+#include "quantize.hpp"
+#include "symbol_io.hpp"
+
+namespace pmc::codec {
+namespace {
+
+struct LodRecord {
+    std::uint64_t vertices = 0, faces = 0;
+    bool convex = false;
+};
+
+struct StepChunk {
+    std::vector<std::uint8_t> bytes;
+    std::vector<Index> inserted_vertices;  // encoder vertex ids, in decoder insertion order
+    std::uint64_t connectivity_bits = 0, geometry_bits = 0;
+};
+
+bool all_faces_convex(const HalfedgeMesh& mesh) {
+    for (Index f = 0; f < mesh.face_slots(); ++f) {
+        if (mesh.face_alive(f) && !mesh.is_hole(f) && !is_convex_face(mesh, mesh.face_halfedge(f)))
+            return false;
+    }
+    return true;
+}
+
+LodRecord record(const HalfedgeMesh& mesh) {
+    return {mesh.live_vertices(), mesh.live_real_faces(), all_faces_convex(mesh)};
+}
+
+// One departure halfedge per connected component: the first halfedge of the component's
+// lowest-numbered input face. Components are ordered by that face.
+std::vector<Index> choose_departures(const HalfedgeMesh& mesh, Index input_faces) {
+    std::vector<Index> departures;
+    std::vector<std::uint8_t> seen(mesh.face_slots(), 0);
+    std::vector<Index> stack;
+    for (Index f = 0; f < input_faces; ++f) {
+        if (seen[f])
+            continue;
+        departures.push_back(mesh.face_halfedge(f));
+        seen[f] = 1;
+        stack.assign(1, f);
+        while (!stack.empty()) {
+            const Index g = stack.back();
+            stack.pop_back();
+            const Index h0 = mesh.face_halfedge(g);
+            Index h = h0;
+            do {
+                const Index n = mesh.face(mesh.twin(h));
+                if (!seen[n]) {
+                    seen[n] = 1;
+                    stack.push_back(n);
+                }
+                h = mesh.next(h);
+            } while (h != h0);
+        }
+    }
+    return departures;
+}
+
+class Encoder {
+  public:
+    Encoder(HalfedgeMesh mesh, const EncodeOptions& options, Index input_faces)
+        : m_mesh(std::move(mesh)), m_options(options) {
+        m_departures = choose_departures(m_mesh, input_faces);
+        fit_state(m_mesh, m_state);
+        for (const Index d : m_departures) {
+            m_state.fixed[m_mesh.from(d)] = 1;
+            m_state.fixed[m_mesh.to(d)] = 1;
+        }
+        for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
+            if (m_mesh.vertex_halfedge(v) == k_none)
+                m_isolated.push_back(v);
+        }
+    }
+
+    void decimate_all() {
+        m_lods.push_back(record(m_mesh));
+        ConvexOnly phase = ConvexOnly::yes;
+        for (;;) {
+            DecimationResult step = decimation_step(m_mesh, m_departures, m_state, phase);
+            if (step.patches.empty()) {
+                if (phase == ConvexOnly::no)
+                    break;
+                phase = ConvexOnly::no;
+                m_first_concave_step = m_chunks.size();
+                continue;
+            }
+            m_chunks.push_back(code_step(step));
+            m_lods.push_back(record(m_mesh));
+        }
+        if (phase == ConvexOnly::yes)
+            m_first_concave_step = m_chunks.size();
+    }
+
+    Encoded assemble(const Grid& grid) {
+        EncodedBaseMesh base = encode_base_mesh(m_mesh, m_departures, m_isolated);
+        Header header;
+        header.flags = flags();
+        header.bits = m_options.bits;
+        for (int k = 0; k < 3; ++k)
+            header.min[k] = grid.min[k];
+        header.step = grid.step;
+        header.vertices = m_lods.front().vertices;
+        header.faces = m_lods.front().faces;
+        // m_lods[0] is the input, m_lods.back() the base mesh; the stream is coarsest first.
+        const std::size_t lod_count = m_lods.size();
+        std::vector<std::span<const std::uint8_t>> payloads;
+        payloads.push_back(base.bytes);
+        for (std::size_t i = m_chunks.size(); i-- > 0;)
+            payloads.push_back(m_chunks[i].bytes);
+        for (std::size_t k = 0; k < lod_count; ++k) {
+            const LodRecord& lod = m_lods[lod_count - 1 - k];
+            ChunkEntry e;
+            e.bytes = payloads[k].size();
+            e.vertices = lod.vertices;
+            e.faces = lod.faces;
+            e.flags = lod.convex ? k_lod_convex : 0;
+            e.crc = crc32(payloads[k]);
+            header.chunks.push_back(e);
+        }
+        // Convex-only steps produced LODs lod_count-1 down to (lod_count-1 - first concave
+        // step); the coarsest of them is the first one worth showing.
+        header.first_convex_lod = lod_count - 1 - m_first_concave_step;
+        Encoded out;
+        out.bytes = write_header(header);
+        out.stats.header_bytes = out.bytes.size();
+        out.stats.base_mesh_bytes = base.bytes.size();
+        for (const auto& p : payloads)
+            out.bytes.insert(out.bytes.end(), p.begin(), p.end());
+        header.size = out.stats.header_bytes;
+        out.info = stream_info(header);
+        for (const StepChunk& c : m_chunks) {
+            out.stats.connectivity_bits += c.connectivity_bits;
+            out.stats.geometry_bits += c.geometry_bits;
+        }
+        out.vertex_order = std::move(base.vertex_order);
+        for (std::size_t i = m_chunks.size(); i-- > 0;) {
+            const auto& v = m_chunks[i].inserted_vertices;
+            out.vertex_order.insert(out.vertex_order.end(), v.begin(), v.end());
+        }
+        return out;
+    }
+
+  private:
+    std::uint16_t flags() const {
+        std::uint16_t f = 0;
+        if (m_options.connectivity_prediction)
+            f |= k_flag_connectivity_prediction;
+        if (m_options.curvature_prediction)
+            f |= k_flag_curvature_prediction;
+        if (m_options.lifting)
+            f |= k_flag_lifting;
+        if (m_options.adaptive_quantization)
+            f |= k_flag_adaptive_quantization;
+        return f;
+    }
+
+    StepChunk code_step(const DecimationResult& step) {
+        m_residuals.clear();
+        m_lift.clear();
+        for (const Patch& p : step.patches) {
+            m_residuals.push_back(p.residual);
+            m_lift.push_back({p.face, p.residual});
+        }
+        if (m_options.lifting) {
+            apply_lifting(m_mesh, m_lift, LiftDirection::forward, m_lift_scratch, m_touched);
+        }
+        LodTruth truth{m_state.face_patch, m_state.face_patch_index, m_residuals,
+                       m_state.edge_inserted, m_state.step};
+        SymbolWriter writer;
+        LodCodingOptions coding{m_options.curvature_prediction};
+        LodContent content;
+        Status s = code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),
+                                  content, m_scratch);
+        (void)s;  // encoding cannot fail
+        StepChunk chunk;
+        chunk.bytes = writer.encoder().finish();
+        chunk.connectivity_bits = static_cast<std::uint64_t>(content.connectivity_bits);
+        chunk.geometry_bits = static_cast<std::uint64_t>(content.geometry_bits);
+        for (const Index i : content.patch_truth_index) {
+            chunk.inserted_vertices.push_back(step.patches[i].centre);
+        }
+        return chunk;
+    }
+
+    HalfedgeMesh m_mesh;
+    EncodeOptions m_options;
+    std::vector<Index> m_departures, m_isolated;
+    DecimationState m_state;
+    std::vector<LodRecord> m_lods;
+    std::vector<StepChunk> m_chunks;
+    std::size_t m_first_concave_step = 0;
+    std::vector<IVec3> m_residuals;
+    std::vector<PatchResidual> m_lift;
+    std::vector<std::array<std::int64_t, 3>> m_lift_scratch;
+    std::vector<Index> m_touched;
+    LodScratch m_scratch;
+};
+
+}  // namespace
+
+Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
+    if (options.bits < k_min_bits || options.bits > k_max_bits) {
+        return make_error(ErrorCode::invalid_argument,
+                          "quantization bits must be in " + std::to_string(k_min_bits) + ".." +
+                              std::to_string(k_max_bits) + ", got " + std::to_string(options.bits));
+    }
+    PMC_TRY(validate_mesh(mesh));
+    const Grid grid = make_grid(mesh.positions, options.bits);
+    PMC_TRY_ASSIGN(HalfedgeMesh hm, HalfedgeMesh::build(quantize(mesh.positions, grid),
+                                                        mesh.face_offsets, mesh.face_indices));
+    Encoder encoder(std::move(hm), options, static_cast<Index>(mesh.face_count()));
+    encoder.decimate_all();
+    return encoder.assemble(grid);
+}
+
+}  // namespace pmc::codec

@@ -1,0 +1,45 @@
+#pragma once
+// The patch (face) conquest of Section 3.1.2: a gate FIFO from one fixed departure halfedge per
+// connected component, components in their fixed order. A gate is a halfedge of the face it
+// leads into; when a face is conquered, the gates to its unconquered neighbours are queued in
+// counter-clockwise order (next()) starting after the gate it was entered by.
+// The encoder and the decoder run exactly this traversal on the same mesh, so the order of
+// visits, and with it the order of the symbols, depends only on the connectivity. Hole faces
+// are visited too (they carry no symbol).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "halfedge_mesh.hpp"
+
+namespace pmc::codec {
+
+// Calls visit(face, gate) once per face reachable from the departures. `conquered` is scratch
+// memory (resized here). Work: O(halfedges).
+template <typename Visit>
+void face_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures,
+                   std::vector<std::uint8_t>& conquered, std::vector<Index>& queue, Visit&& visit) {
+    conquered.assign(mesh.face_slots(), 0);
+    for (const Index departure : departures) {
+        if (conquered[mesh.face(departure)])
+            continue;
+        queue.clear();
+        queue.push_back(departure);
+        for (std::size_t head = 0; head < queue.size(); ++head) {
+            const Index gate = queue[head];
+            const Index f = mesh.face(gate);
+            if (conquered[f])
+                continue;
+            conquered[f] = 1;
+            visit(f, gate);
+            for (Index h = mesh.next(gate); h != gate; h = mesh.next(h)) {
+                const Index t = mesh.twin(h);
+                if (!conquered[mesh.face(t)])
+                    queue.push_back(t);
+            }
+        }
+    }
+}
+
+}  // namespace pmc::codec

@@ -1,0 +1,100 @@
+#include "geometry.hpp"
+
+#include <cmath>
+
+namespace pmc::codec {
+
+std::int64_t round_to_int(double x) {
+    return static_cast<std::int64_t>(std::floor(x + 0.5));
+}
+
+IVec3 face_barycentre(const HalfedgeMesh& mesh, Index f) {
+    std::int64_t sum[3] = {0, 0, 0};
+    std::int64_t count = 0;
+    const Index h0 = mesh.face_halfedge(f);
+    Index h = h0;
+    do {
+        const IVec3& p = mesh.position(mesh.to(h));
+        for (int a = 0; a < 3; ++a)
+            sum[a] += p[a];
+        ++count;
+        h = mesh.next(h);
+    } while (h != h0);
+    IVec3 b;
+    for (int a = 0; a < 3; ++a)
+        b[a] = static_cast<std::int32_t>(div_round(sum[a], count));
+    return b;
+}
+
+DVec3 newell_normal(const HalfedgeMesh& mesh, Index start) {
+    DVec3 n{0, 0, 0};
+    const Index h0 = start;
+    Index h = h0;
+    do {
+        const DVec3 p = to_double(mesh.position(mesh.from(h)));
+        const DVec3 q = to_double(mesh.position(mesh.to(h)));
+        n[0] += (p[1] - q[1]) * (p[2] + q[2]);
+        n[1] += (p[2] - q[2]) * (p[0] + q[0]);
+        n[2] += (p[0] - q[0]) * (p[1] + q[1]);
+        h = mesh.next(h);
+    } while (h != h0);
+    return n;
+}
+
+DVec3 average_laplacian(const HalfedgeMesh& mesh, Index start) {
+    DVec3 acc{0, 0, 0};
+    double corners = 0;
+    const Index h0 = start;
+    Index h = h0;
+    do {
+        const Index v = mesh.to(h);
+        std::int64_t sum[3] = {0, 0, 0};
+        std::int64_t valence = 0;
+        const Index s0 = mesh.vertex_halfedge(v);
+        Index s = s0;
+        do {
+            const IVec3& q = mesh.position(mesh.to(s));
+            for (int a = 0; a < 3; ++a)
+                sum[a] += q[a];
+            ++valence;
+            s = mesh.rotate(s);
+        } while (s != s0);
+        const IVec3& p = mesh.position(v);
+        for (int a = 0; a < 3; ++a) {
+            acc[a] += static_cast<double>(sum[a] - valence * p[a]) / static_cast<double>(valence);
+        }
+        corners += 1;
+        h = mesh.next(h);
+    } while (h != h0);
+    for (int a = 0; a < 3; ++a)
+        acc[a] /= corners;
+    return acc;
+}
+
+double face_area(const HalfedgeMesh& mesh, Index start) {
+    const DVec3 n = newell_normal(mesh, start);
+    return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+bool is_convex_face(const HalfedgeMesh& mesh, Index start) {
+    const Index h0 = start;
+    if (mesh.next(mesh.next(mesh.next(h0))) == h0)
+        return true;
+    const DVec3 n = newell_normal(mesh, h0);
+    Index h = h0;
+    do {
+        const DVec3 a = to_double(mesh.position(mesh.from(h)));
+        const DVec3 b = to_double(mesh.position(mesh.to(h)));
+        const DVec3 c = to_double(mesh.position(mesh.to(mesh.next(h))));
+        const DVec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        const DVec3 w{c[0] - b[0], c[1] - b[1], c[2] - b[2]};
+        const DVec3 x{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                      u[0] * w[1] - u[1] * w[0]};
+        if (x[0] * n[0] + x[1] * n[1] + x[2] * n[2] < 0)
+            return false;
+        h = mesh.next(h);
+    } while (h != h0);
+    return true;
+}
+
+}  // namespace pmc::codec

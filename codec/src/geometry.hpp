@@ -1,0 +1,54 @@
+#pragma once
+// Geometry the encoder and the decoder both recompute (Sections 3.1.1, 4.1, 4.2): patch
+// barycentres, average Laplacians for the curvature prediction, Newell normals, areas and
+// convexity. Determinism rule: integer arithmetic, or IEEE double with only + - * / sqrt in a
+// fixed order (this file is compiled with -ffp-contract=off), so every platform gets the same
+// bits.
+
+#include <array>
+#include <cstdint>
+
+#include "halfedge_mesh.hpp"
+
+namespace pmc::codec {
+
+using DVec3 = std::array<double, 3>;
+
+// round(a / b) for b > 0, halves rounded up, exact for all int64 inputs in range.
+inline std::int64_t div_round(std::int64_t a, std::int64_t b) {
+    const std::int64_t n = 2 * a + b, d = 2 * b;
+    std::int64_t q = n / d;
+    if ((n % d != 0) && ((n < 0) != (d < 0)))
+        --q;
+    return q;
+}
+
+// Nearest integer, halves up; exact (floor is an exact IEEE operation).
+std::int64_t round_to_int(double x);
+
+// Barycentre of face f's vertices, rounded to the grid.
+IVec3 face_barycentre(const HalfedgeMesh& mesh, Index f);
+
+// Floating-point sums depend on their order, so everything the decoder recomputes in double
+// walks the face from a halfedge both sides agree on (the conquest gate), never from
+// face_halfedge(), whose choice depends on the history of the data structure.
+
+// Newell normal of the face of halfedge `start` (not normalised), summed from `start`.
+DVec3 newell_normal(const HalfedgeMesh& mesh, Index start);
+
+// Average of the Laplacians of the face's vertices (Section 4.2): for each vertex v,
+// mean(neighbours of v) - p_v (an exact integer sum, one division), averaged from `start`.
+DVec3 average_laplacian(const HalfedgeMesh& mesh, Index start);
+
+// Vector area magnitude (half the Newell normal's length).
+double face_area(const HalfedgeMesh& mesh, Index start);
+
+// Convex when every corner turns the same way as the Newell normal (Section 3.1.1).
+// Triangles are convex by definition.
+bool is_convex_face(const HalfedgeMesh& mesh, Index start);
+
+inline DVec3 to_double(const IVec3& p) {
+    return {static_cast<double>(p[0]), static_cast<double>(p[1]), static_cast<double>(p[2])};
+}
+
+}  // namespace pmc::codec

@@ -1,0 +1,367 @@
+#include "halfedge_mesh.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace pmc::codec {
+
+Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
+                                         std::span<const std::uint32_t> face_offsets,
+                                         std::span<const std::uint32_t> face_indices,
+                                         std::span<const std::uint8_t> hole_faces) {
+    HalfedgeMesh m;
+    const std::size_t nv = positions.size();
+    const std::size_t nf = face_offsets.empty() ? 0 : face_offsets.size() - 1;
+    const std::size_t nc = face_indices.size();
+    m.m_positions = std::move(positions);
+    m.m_vertex_he.assign(nv, k_none);
+    m.m_live_vertices = nv;
+
+    // Corners grouped by their start vertex (counting sort), to find each corner's twin.
+    std::vector<Index> start(nv + 1, 0);
+    for (std::uint32_t v : face_indices)
+        ++start[v + 1];
+    for (std::size_t v = 0; v < nv; ++v)
+        start[v + 1] += start[v];
+    std::vector<Index> corner_to(nc), by_start(nc);
+    {
+        std::vector<Index> fill(start.begin(), start.end() - 1);
+        for (std::size_t f = 0; f < nf; ++f) {
+            const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
+            for (std::uint32_t c = b; c < e; ++c) {
+                corner_to[c] = face_indices[c + 1 < e ? c + 1 : b];
+                by_start[fill[face_indices[c]]++] = c;
+            }
+        }
+    }
+    // Halfedge of each corner. A corner u->w pairs with the corner w->u if there is one;
+    // otherwise its twin is a boundary halfedge, later linked into a hole face.
+    std::vector<Index> corner_he(nc, k_none);
+    m.m_he_to.reserve(2 * nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+        if (corner_he[c] != k_none)
+            continue;
+        const Index u = face_indices[c], w = corner_to[c];
+        Index twin_corner = k_none;
+        for (Index k = start[w]; k < start[w + 1]; ++k) {
+            if (corner_to[by_start[k]] == u) {
+                twin_corner = by_start[k];
+                break;
+            }
+        }
+        if (twin_corner != k_none && corner_he[twin_corner] != k_none) {
+            return make_error(ErrorCode::non_manifold, "edge (" + std::to_string(u) + ", " +
+                                                           std::to_string(w) +
+                                                           ") is used by more than two faces");
+        }
+        const Index h = static_cast<Index>(m.m_he_to.size());
+        m.m_he_to.push_back(w);
+        m.m_he_to.push_back(u);
+        corner_he[c] = h;
+        if (twin_corner != k_none)
+            corner_he[twin_corner] = h + 1;
+    }
+    const std::size_t nh = m.m_he_to.size();
+    m.m_he_next.assign(nh, k_none);
+    m.m_he_prev.assign(nh, k_none);
+    m.m_he_face.assign(nh, k_none);
+    m.m_face_he.reserve(nf + 16);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const bool hole = !hole_faces.empty() && hole_faces[f] != 0;
+        const Index id = m.new_face(hole);
+        const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
+        for (std::uint32_t c = b; c < e; ++c) {
+            const Index h = corner_he[c];
+            const Index hn = corner_he[c + 1 < e ? c + 1 : b];
+            m.m_he_next[h] = hn;
+            m.m_he_prev[hn] = h;
+            m.m_he_face[h] = id;
+            m.m_vertex_he[face_indices[c]] = h;
+        }
+        m.m_face_he[id] = corner_he[b];
+    }
+    // Boundary halfedges: link each into a loop and give each loop a hole face.
+    std::vector<Index> hole_out(nv, k_none);
+    for (Index h = 0; h < nh; ++h) {
+        if (m.m_he_face[h] != k_none)
+            continue;
+        const Index u = m.from(h);
+        if (hole_out[u] != k_none) {
+            return make_error(ErrorCode::non_manifold,
+                              "vertex " + std::to_string(u) + " has several boundary fans");
+        }
+        hole_out[u] = h;
+    }
+    for (Index h = 0; h < nh; ++h) {
+        if (m.m_he_face[h] != k_none || m.m_he_next[h] != k_none)
+            continue;
+        const Index id = m.new_face(true);
+        m.m_face_he[id] = h;
+        Index g = h;
+        do {
+            const Index gn = hole_out[m.to(g)];
+            if (gn == k_none || (gn != h && m.m_he_face[gn] != k_none) ||
+                m.m_he_next[g] != k_none) {
+                return make_error(ErrorCode::non_manifold,
+                                  "inconsistent boundary at vertex " + std::to_string(m.to(g)));
+            }
+            m.m_he_next[g] = gn;
+            m.m_he_prev[gn] = g;
+            m.m_he_face[g] = id;
+            g = gn;
+        } while (g != h);
+    }
+    m.m_stamp.assign(nv, 0);
+    return m;
+}
+
+std::uint32_t HalfedgeMesh::face_degree(Index f) const {
+    std::uint32_t d = 0;
+    const Index h0 = m_face_he[f];
+    Index h = h0;
+    do {
+        ++d;
+        h = m_he_next[h];
+    } while (h != h0);
+    return d;
+}
+
+std::uint32_t HalfedgeMesh::vertex_valence(Index v) const {
+    const Index h0 = m_vertex_he[v];
+    if (h0 == k_none)
+        return 0;
+    std::uint32_t d = 0;
+    Index h = h0;
+    do {
+        ++d;
+        h = rotate(h);
+    } while (h != h0);
+    return d;
+}
+
+bool HalfedgeMesh::is_boundary_vertex(Index v) const {
+    const Index h0 = m_vertex_he[v];
+    if (h0 == k_none)
+        return false;
+    Index h = h0;
+    do {
+        if (is_hole(m_he_face[h]))
+            return true;
+        h = rotate(h);
+    } while (h != h0);
+    return false;
+}
+
+Index HalfedgeMesh::new_face(bool hole) {
+    Index f;
+    if (!m_free_faces.empty()) {
+        f = m_free_faces.back();
+        m_free_faces.pop_back();
+        m_face_hole[f] = hole ? 1 : 0;
+    } else {
+        f = static_cast<Index>(m_face_he.size());
+        m_face_he.push_back(k_none);
+        m_face_hole.push_back(hole ? 1 : 0);
+    }
+    if (!hole)
+        ++m_live_real_faces;
+    return f;
+}
+
+void HalfedgeMesh::free_face(Index f) {
+    if (!is_hole(f))
+        --m_live_real_faces;
+    m_face_he[f] = k_none;
+    m_free_faces.push_back(f);
+}
+
+Index HalfedgeMesh::new_edge() {
+    Index h;
+    if (!m_free_edges.empty()) {
+        h = m_free_edges.back();
+        m_free_edges.pop_back();
+    } else {
+        h = static_cast<Index>(m_he_to.size());
+        for (int i = 0; i < 2; ++i) {
+            m_he_to.push_back(k_none);
+            m_he_next.push_back(k_none);
+            m_he_prev.push_back(k_none);
+            m_he_face.push_back(k_none);
+        }
+    }
+    return h;
+}
+
+void HalfedgeMesh::free_edge(Index h) {
+    const Index e = h & ~1u;
+    m_he_face[e] = m_he_face[e + 1] = k_none;
+    m_free_edges.push_back(e);
+}
+
+Index HalfedgeMesh::split_corner(Index h_in) {
+    const Index h_out = m_he_next[h_in];
+    const Index before = m_he_prev[h_in];  // x -> a
+    const Index after = m_he_next[h_out];  // b -> y
+    const Index a = from(h_in), b = to(h_out);
+    const Index f = m_he_face[h_in];
+    const Index n0 = new_edge(), n1 = n0 + 1;  // n0: b -> a (triangle), n1: a -> b (rest)
+    m_he_to[n0] = a;
+    m_he_to[n1] = b;
+    const Index t = new_face(false);
+    // Triangle a -> v -> b -> a.
+    m_he_next[h_out] = n0;
+    m_he_prev[n0] = h_out;
+    m_he_next[n0] = h_in;
+    m_he_prev[h_in] = n0;
+    m_he_face[h_in] = m_he_face[h_out] = m_he_face[n0] = t;
+    m_face_he[t] = h_in;
+    // The rest keeps the face id: ... x -> a -> b -> y ...
+    m_he_next[before] = n1;
+    m_he_prev[n1] = before;
+    m_he_next[n1] = after;
+    m_he_prev[after] = n1;
+    m_he_face[n1] = f;
+    m_face_he[f] = n1;
+    return n0;
+}
+
+Index HalfedgeMesh::remove_vertex(Index v) {
+    // Spokes v -> a_i counter-clockwise; face(spoke_i) is the triangle (v, a_i, a_i+1) whose
+    // border halfedge next(spoke_i) = a_i -> a_i+1 becomes part of the merged polygon.
+    thread_local std::vector<Index> spokes;
+    spokes.clear();
+    const Index h0 = m_vertex_he[v];
+    Index h = h0;
+    do {
+        spokes.push_back(h);
+        h = rotate(h);
+    } while (h != h0);
+    const std::size_t d = spokes.size();
+    const Index merged = m_he_face[spokes[0]];
+    for (std::size_t i = 1; i < d; ++i)
+        free_face(m_he_face[spokes[i]]);
+    for (std::size_t i = 0; i < d; ++i) {
+        const Index g = m_he_next[spokes[i]];
+        const Index gn = m_he_next[spokes[(i + 1) % d]];
+        m_he_next[g] = gn;
+        m_he_prev[gn] = g;
+        m_he_face[g] = merged;
+        const Index a = m_he_to[spokes[i]];
+        if (m_vertex_he[a] == twin(spokes[i]))
+            m_vertex_he[a] = g;
+    }
+    m_face_he[merged] = m_he_next[spokes[0]];
+    for (std::size_t i = 0; i < d; ++i)
+        free_edge(spokes[i]);
+    m_vertex_he[v] = k_none;
+    --m_live_vertices;
+    return merged;
+}
+
+Index HalfedgeMesh::add_isolated_vertex(const IVec3& p) {
+    m_positions.push_back(p);
+    m_vertex_he.push_back(k_none);
+    m_stamp.push_back(0);
+    ++m_live_vertices;
+    return static_cast<Index>(m_positions.size() - 1);
+}
+
+Index HalfedgeMesh::insert_vertex(Index f, const IVec3& p) {
+    const Index v = add_isolated_vertex(p);
+    thread_local std::vector<Index> border, spokes;
+    border.clear();
+    spokes.clear();
+    const Index g0 = m_face_he[f];
+    Index g = g0;
+    do {
+        border.push_back(g);
+        g = m_he_next[g];
+    } while (g != g0);
+    const std::size_t d = border.size();
+    for (std::size_t i = 0; i < d; ++i) {
+        const Index s = new_edge();  // s: v -> a_i, s+1: a_i -> v
+        m_he_to[s] = from(border[i]);
+        m_he_to[s + 1] = v;
+        spokes.push_back(s);
+    }
+    for (std::size_t i = 0; i < d; ++i) {
+        // Triangle a_i -> a_i+1 -> v -> a_i.
+        const Index gi = border[i];
+        const Index in = spokes[(i + 1) % d] + 1;  // a_i+1 -> v
+        const Index out = spokes[i];               // v -> a_i
+        const Index t = i == 0 ? f : new_face(false);
+        m_he_next[gi] = in;
+        m_he_prev[in] = gi;
+        m_he_next[in] = out;
+        m_he_prev[out] = in;
+        m_he_next[out] = gi;
+        m_he_prev[gi] = out;
+        m_he_face[gi] = m_he_face[in] = m_he_face[out] = t;
+        m_face_he[t] = gi;
+    }
+    m_vertex_he[v] = spokes[0];
+    return v;
+}
+
+bool HalfedgeMesh::can_remove_edge(Index h) {
+    const Index t = twin(h);
+    const Index fa = m_he_face[h], fb = m_he_face[t];
+    if (fa == fb || is_hole(fa) || is_hole(fb))
+        return false;
+    if (++m_stamp_value == 0) {
+        std::fill(m_stamp.begin(), m_stamp.end(), 0);
+        m_stamp_value = 1;
+    }
+    for (Index g = m_he_next[h]; g != h; g = m_he_next[g])
+        m_stamp[m_he_to[g]] = m_stamp_value;
+    // Vertices of the other face, except the edge's two endpoints, must be new.
+    for (Index g = m_he_next[t]; m_he_next[g] != t; g = m_he_next[g]) {
+        if (m_stamp[m_he_to[g]] == m_stamp_value)
+            return false;
+    }
+    return true;
+}
+
+void HalfedgeMesh::remove_edge(Index h) {
+    const Index t = twin(h);
+    const Index fa = m_he_face[h], fb = m_he_face[t];
+    const Index ph = m_he_prev[h], nh = m_he_next[h], pt = m_he_prev[t], nt = m_he_next[t];
+    const Index u = from(h), w = to(h);
+    m_he_next[ph] = nt;
+    m_he_prev[nt] = ph;
+    m_he_next[pt] = nh;
+    m_he_prev[nh] = pt;
+    for (Index g = nt;; g = m_he_next[g]) {
+        m_he_face[g] = fa;
+        if (g == pt)
+            break;
+    }
+    m_face_he[fa] = nh;
+    if (m_vertex_he[u] == h)
+        m_vertex_he[u] = nt;
+    if (m_vertex_he[w] == t)
+        m_vertex_he[w] = nh;
+    free_face(fb);
+    free_edge(h);
+}
+
+Mesh HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions) const {
+    Mesh mesh;
+    mesh.positions.assign(vertex_positions.begin(), vertex_positions.end());
+    mesh.face_offsets.reserve(m_live_real_faces + 1);
+    mesh.face_indices.reserve(m_he_to.size() / 2);
+    for (Index f = 0; f < face_slots(); ++f) {
+        if (!face_alive(f) || is_hole(f))
+            continue;
+        const Index h0 = m_face_he[f];
+        Index h = h0;
+        do {
+            mesh.face_indices.push_back(from(h));
+            h = m_he_next[h];
+        } while (h != h0);
+        mesh.face_offsets.push_back(static_cast<std::uint32_t>(mesh.face_indices.size()));
+    }
+    return mesh;
+}
+
+}  // namespace pmc::codec

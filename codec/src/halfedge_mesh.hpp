@@ -1,0 +1,106 @@
+#pragma once
+// The working mesh of the encoder and the decoder: a compact halfedge structure over integer
+// (quantized) positions, with exactly the four local operations the codec needs. Boundaries
+// are closed with "hole" faces (one per boundary loop), so the structure is always a closed
+// 2-manifold; hole faces never change and are dropped on output.
+//
+// Halfedges come in pairs: twin(h) == h ^ 1, and edge e owns halfedges 2e and 2e+1. Around a
+// vertex, rotate(h) = twin(prev(h)) steps to the next outgoing halfedge counter-clockwise.
+// Elements are recycled through free lists; every traversal that affects the stream depends
+// only on the combinatorics (next/twin), never on element ids or memory order.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "pmc/codec/mesh.hpp"
+#include "pmc/codec/status.hpp"
+
+namespace pmc::codec {
+
+using Index = std::uint32_t;
+inline constexpr Index k_none = UINT32_MAX;
+using IVec3 = std::array<std::int32_t, 3>;
+
+class HalfedgeMesh {
+  public:
+    // Builds from polygon faces (indices < positions.size()) that form a valid 2-manifold
+    // (check with validate_mesh first). Boundary loops become hole faces, created in the
+    // order of their first boundary halfedge. `hole_faces`, if not empty, flags input faces
+    // that are holes already (the decoder's base mesh).
+    static Result<HalfedgeMesh> build(std::vector<IVec3> positions,
+                                      std::span<const std::uint32_t> face_offsets,
+                                      std::span<const std::uint32_t> face_indices,
+                                      std::span<const std::uint8_t> hole_faces = {});
+
+    // --- navigation --------------------------------------------------------------------
+    Index twin(Index h) const { return h ^ 1u; }
+    Index to(Index h) const { return m_he_to[h]; }
+    Index from(Index h) const { return m_he_to[h ^ 1u]; }
+    Index next(Index h) const { return m_he_next[h]; }
+    Index prev(Index h) const { return m_he_prev[h]; }
+    Index face(Index h) const { return m_he_face[h]; }
+    Index rotate(Index h) const { return twin(m_he_prev[h]); }
+    Index face_halfedge(Index f) const { return m_face_he[f]; }
+    Index vertex_halfedge(Index v) const { return m_vertex_he[v]; }  // k_none: isolated
+    bool is_hole(Index f) const { return m_face_hole[f] != 0; }
+
+    const IVec3& position(Index v) const { return m_positions[v]; }
+    IVec3& position(Index v) { return m_positions[v]; }
+
+    Index vertex_slots() const { return static_cast<Index>(m_positions.size()); }
+    Index face_slots() const { return static_cast<Index>(m_face_he.size()); }
+    Index halfedge_slots() const { return static_cast<Index>(m_he_to.size()); }
+    bool face_alive(Index f) const { return m_face_he[f] != k_none; }
+    bool edge_alive(Index h) const { return m_he_face[h] != k_none; }
+
+    std::uint64_t live_vertices() const { return m_live_vertices; }
+    std::uint64_t live_real_faces() const { return m_live_real_faces; }
+
+    std::uint32_t face_degree(Index f) const;
+    std::uint32_t vertex_valence(Index v) const;
+    bool is_boundary_vertex(Index v) const;  // incident to a hole face
+
+    // --- the codec's operations ----------------------------------------------------------
+    // Re-edging (encoder): in face(h_in), where h_in = a->v and next(h_in) = v->b, inserts the
+    // edge a-b, cutting off the triangle (a, v, b). Returns the new halfedge b->a (in the
+    // triangle); its twin a->b lies in the rest of the face, which keeps the face id.
+    Index split_corner(Index h_in);
+    // Vertex removal (encoder): every face around v must be a triangle. Merges them into one
+    // polygon over v's neighbours and returns it. v becomes isolated (removed).
+    Index remove_vertex(Index v);
+    // Vertex insertion (decoder): adds a vertex at `p` inside face f, joined to all of f's
+    // vertices (a fan of triangles). Returns the new vertex.
+    Index insert_vertex(Index f, const IVec3& p);
+    // Edge removal (decoder): merges the two faces of h's edge into face(h). The caller has
+    // checked can_remove_edge().
+    void remove_edge(Index h);
+    // The merge would keep the mesh valid: two different non-hole faces whose union repeats
+    // no vertex. O(degree of both faces).
+    bool can_remove_edge(Index h);
+
+    // Real (non-hole) faces in id order, vertices as slot ids.
+    Mesh to_mesh(std::span<const Vec3d> vertex_positions) const;
+
+    Index add_isolated_vertex(const IVec3& p);
+
+  private:
+    Index new_face(bool hole);
+    Index new_edge();
+    void free_face(Index f);
+    void free_edge(Index h);
+
+    std::vector<IVec3> m_positions;
+    std::vector<Index> m_vertex_he;
+    std::vector<Index> m_he_to, m_he_next, m_he_prev, m_he_face;
+    std::vector<Index> m_face_he;
+    std::vector<std::uint8_t> m_face_hole;
+    std::vector<Index> m_free_faces, m_free_edges;
+    std::vector<std::uint32_t> m_stamp;  // per-vertex scratch for can_remove_edge
+    std::uint32_t m_stamp_value = 0;
+    std::uint64_t m_live_vertices = 0;
+    std::uint64_t m_live_real_faces = 0;
+};
+
+}  // namespace pmc::codec

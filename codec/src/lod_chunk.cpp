@@ -1,0 +1,177 @@
+#include "lod_chunk.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+
+#include "edge_conquest.hpp"
+#include "face_conquest.hpp"
+#include "frenet.hpp"
+#include "geometry.hpp"
+#include "models.hpp"
+#include "symbol_io.hpp"
+
+namespace pmc::codec {
+namespace {
+
+constexpr int k_degree_contexts = 6;  // degree 3, 4, 5, 6, 7, 8+
+constexpr int k_across_contexts = 3;  // face across the gate: plain, patch, hole/none
+
+struct LodModels {
+    std::array<BitModel, k_degree_contexts * k_across_contexts> face{};
+    std::array<BitModel, 8> edge{};
+    SignedModel tangential, normal;
+};
+
+int degree_context(std::uint32_t degree) {
+    return static_cast<int>(std::min<std::uint32_t>(degree, 8) - 3);
+}
+
+Error corrupt(const char* what) {
+    return make_error(ErrorCode::corrupt_stream, std::string("corrupt LOD chunk: ") + what);
+}
+
+IVec3 curvature_prediction(const HalfedgeMesh& mesh, Index gate, bool enabled) {
+    if (!enabled)
+        return {0, 0, 0};
+    const DVec3 l = average_laplacian(mesh, gate);
+    return {static_cast<std::int32_t>(round_to_int(0.5 * l[0])),
+            static_cast<std::int32_t>(round_to_int(0.5 * l[1])),
+            static_cast<std::int32_t>(round_to_int(0.5 * l[2]))};
+}
+
+template <typename Io>
+bool code_residual(Io& io, LodModels& models, const HalfedgeMesh& mesh, Index gate,
+                   const LodCodingOptions& options, IVec3& residual) {
+    const IVec3 pred = curvature_prediction(mesh, gate, options.curvature_prediction);
+    const IntegerRotation rot = patch_rotation(mesh, gate);
+    IVec3 local{};
+    if constexpr (!Io::k_decoding) {
+        local = rotate_to_local(
+            rot, {residual[0] - pred[0], residual[1] - pred[1], residual[2] - pred[2]});
+    }
+    if (!io.sint(models.tangential, local[0]) || !io.sint(models.tangential, local[1]) ||
+        !io.sint(models.normal, local[2])) {
+        return false;
+    }
+    if constexpr (Io::k_decoding) {
+        for (std::int32_t c : local) {
+            if (std::abs(static_cast<std::int64_t>(c)) > k_max_coordinate)
+                return false;
+        }
+        const IVec3 world = rotate_to_world(rot, local);
+        for (int k = 0; k < 3; ++k) {
+            const std::int64_t r = static_cast<std::int64_t>(world[k]) + pred[k];
+            if (std::abs(r) > k_max_coordinate)
+                return false;
+            residual[k] = static_cast<std::int32_t>(r);
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+template <typename Io>
+Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> departures,
+                      const LodTruth* truth, const LodCodingOptions& options,
+                      std::uint64_t max_patches, LodContent& content, LodScratch& scratch) {
+    LodModels models;
+    content.patches.clear();
+    content.patch_truth_index.clear();
+    content.inserted_edges.clear();
+    content.geometry_bits = content.connectivity_bits = 0;
+    scratch.face_patch.assign(mesh.face_slots(), 0);
+    bool failed = false;
+    const char* failure = "";
+
+    face_conquest(mesh, departures, scratch.conquered, scratch.queue, [&](Index f, Index gate) {
+        if (failed || mesh.is_hole(f))
+            return;
+        const Index across = mesh.face(mesh.twin(gate));
+        const int across_state = (!scratch.conquered[across] || mesh.is_hole(across)) ? 2
+                                 : scratch.face_patch[across]                         ? 1
+                                                                                      : 0;
+        BitModel& model =
+            models.face[degree_context(mesh.face_degree(f)) * k_across_contexts + across_state];
+        int is_patch = 0;
+        if constexpr (!Io::k_decoding)
+            is_patch = truth->face_patch[f] == truth->stamp;
+        if (!io.bit(model, is_patch)) {
+            failed = true;
+            failure = "face symbols run past the chunk";
+            return;
+        }
+        if (!is_patch)
+            return;
+        if (content.patches.size() >= max_patches) {
+            failed = true;
+            failure = "more patch faces than the LOD table allows";
+            return;
+        }
+        scratch.face_patch[f] = 1;
+        IVec3 residual{};
+        if constexpr (!Io::k_decoding) {
+            const Index i = truth->face_patch_index[f];
+            residual = truth->residuals[i];
+            content.patch_truth_index.push_back(i);
+        }
+        double before = 0;
+        if constexpr (!Io::k_decoding)
+            before = io.encoder().cost_bits();
+        const bool coded = code_residual(io, models, mesh, gate, options, residual);
+        if constexpr (!Io::k_decoding)
+            content.geometry_bits += io.encoder().cost_bits() - before;
+        if (!coded) {
+            failed = true;
+            failure = "residual out of range";
+            return;
+        }
+        content.patches.push_back({f, residual});
+    });
+    if (failed)
+        return corrupt(failure);
+
+    edge_conquest(mesh, departures, scratch.edge_done, scratch.vertex_done, scratch.queue,
+                  [&](Index h) {
+                      if (failed)
+                          return;
+                      const Index fa = mesh.face(h), fb = mesh.face(mesh.twin(h));
+                      if (mesh.is_hole(fa) || mesh.is_hole(fb))
+                          return;
+                      const bool pa = scratch.face_patch[fa] != 0, pb = scratch.face_patch[fb] != 0;
+                      if (!pa && !pb)
+                          return;
+                      int context = 7;
+                      if (pa != pb) {
+                          context = std::min<int>(mesh.face_degree(pa ? fb : fa), 9) - 3;
+                      }
+                      int inserted = 0;
+                      if constexpr (!Io::k_decoding) {
+                          inserted = truth->edge_inserted[h >> 1] == truth->stamp;
+                      }
+                      if (!io.bit(models.edge[context], inserted)) {
+                          failed = true;
+                          return;
+                      }
+                      if (inserted)
+                          content.inserted_edges.push_back(h);
+                  });
+    if (failed)
+        return corrupt("edge symbols run past the chunk");
+    if constexpr (!Io::k_decoding) {
+        content.connectivity_bits = io.encoder().cost_bits() - content.geometry_bits;
+    }
+    return {};
+}
+
+template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const HalfedgeMesh&,
+                                             std::span<const Index>, const LodTruth*,
+                                             const LodCodingOptions&, std::uint64_t, LodContent&,
+                                             LodScratch&);
+template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
+                                             std::span<const Index>, const LodTruth*,
+                                             const LodCodingOptions&, std::uint64_t, LodContent&,
+                                             LodScratch&);
+
+}  // namespace pmc::codec

@@ -1,0 +1,72 @@
+#pragma once
+// One LOD chunk (Sections 3.1.2-3.1.4, 4.2): the symbols that turn LOD l-1 into LOD l, coded
+// on the mesh of LOD l-1 by the same template for both directions (symbol_io.hpp):
+//   1. face conquest: per non-hole face, "has a removed centre" (context: face degree and the
+//      state of the face across the gate); for those faces the residual minus the curvature
+//      prediction, rotated into the patch's Frenet frame (tangential and normal components
+//      modelled separately);
+//   2. edge conquest: per edge with a patch face on a side and no hole face, "was inserted by
+//      re-edging".
+// The decoder then undoes the lifting, inserts the centres and removes the inserted edges
+// (decoder.cpp); the encoder has already decimated and lifted before coding.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "halfedge_mesh.hpp"
+#include "lifting.hpp"
+#include "pmc/codec/status.hpp"
+
+namespace pmc::codec {
+
+struct LodCodingOptions {
+    bool curvature_prediction = true;
+};
+
+// What the encoder knows about the step it is coding (nullptr when decoding).
+struct LodTruth {
+    std::span<const std::uint32_t> face_patch;  // == stamp: patch face
+    std::span<const Index> face_patch_index;    // index into residuals
+    std::span<const IVec3> residuals;
+    std::span<const std::uint32_t> edge_inserted;  // == stamp: inserted edge
+    std::uint32_t stamp = 0;
+};
+
+// The chunk's content in conquest order (filled in both directions).
+struct LodContent {
+    std::vector<PatchResidual> patches;    // face + world residual r_f
+    std::vector<Index> patch_truth_index;  // encoder: index into LodTruth::residuals
+    std::vector<Index> inserted_edges;     // a halfedge of each inserted edge
+    double geometry_bits = 0;              // encoder statistics: residuals
+    double connectivity_bits = 0;          // face and edge symbols
+};
+
+struct LodScratch {
+    std::vector<std::uint8_t> conquered, edge_done, vertex_done, face_patch;
+    std::vector<Index> queue;
+};
+
+class SymbolWriter;
+class SymbolReader;
+
+// Codes one chunk. Decoding: fails with corrupt_stream on impossible symbols or when more than
+// `max_patches` patch faces appear. Work: O(faces + edges + patch sizes * valences).
+template <typename Io>
+Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> departures,
+                      const LodTruth* truth, const LodCodingOptions& options,
+                      std::uint64_t max_patches, LodContent& content, LodScratch& scratch);
+
+extern template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const HalfedgeMesh&,
+                                                    std::span<const Index>, const LodTruth*,
+                                                    const LodCodingOptions&, std::uint64_t,
+                                                    LodContent&, LodScratch&);
+extern template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
+                                                    std::span<const Index>, const LodTruth*,
+                                                    const LodCodingOptions&, std::uint64_t,
+                                                    LodContent&, LodScratch&);
+
+// Largest residual or position magnitude a valid stream can hold; larger ones are corrupt.
+inline constexpr std::int64_t k_max_coordinate = 1ll << 28;
+
+}  // namespace pmc::codec

@@ -1,0 +1,123 @@
+#include "range_coder.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace pmc::codec {
+namespace {
+constexpr std::uint32_t k_top = 1u << 24;
+
+// -log2(p / 4096) for p = 0..4096, for the encoder's statistics only.
+const std::array<float, k_probability_one + 1>& cost_table() {
+    static const auto table = [] {
+        std::array<float, k_probability_one + 1> t{};
+        t[0] = 32;
+        for (std::uint32_t p = 1; p <= k_probability_one; ++p) {
+            t[p] = static_cast<float>(-std::log2(static_cast<double>(p) / k_probability_one));
+        }
+        return t;
+    }();
+    return table;
+}
+}  // namespace
+
+void RangeEncoder::shift_low() {
+    // A byte can be emitted once no carry can reach it: either the top byte of m_low is not
+    // 0xFF, or a carry has just happened (bit 32 set).
+    if (static_cast<std::uint32_t>(m_low) < 0xFF000000u || (m_low >> 32) != 0) {
+        const auto carry = static_cast<std::uint8_t>(m_low >> 32);
+        std::uint8_t byte = m_cache;
+        do {
+            m_out.push_back(static_cast<std::uint8_t>(byte + carry));
+            byte = 0xFF;
+        } while (--m_pending != 0);
+        m_cache = static_cast<std::uint8_t>(m_low >> 24);
+    }
+    ++m_pending;
+    m_low = (m_low & 0x00FFFFFFu) << 8;
+}
+
+void RangeEncoder::encode_bit(BitModel& model, int bit) {
+    const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0;
+    m_cost += cost_table()[bit == 0 ? model.p0 : k_probability_one - model.p0];
+    if (bit == 0) {
+        m_range = bound;
+        model.p0 += (k_probability_one - model.p0) >> k_adaptation_shift;
+    } else {
+        m_low += bound;
+        m_range -= bound;
+        model.p0 -= model.p0 >> k_adaptation_shift;
+    }
+    while (m_range < k_top) {
+        m_range <<= 8;
+        shift_low();
+    }
+}
+
+void RangeEncoder::encode_raw_bits(std::uint32_t value, int count) {
+    m_cost += count;
+    for (int i = count - 1; i >= 0; --i) {
+        m_range >>= 1;
+        if ((value >> i) & 1u)
+            m_low += m_range;
+        while (m_range < k_top) {
+            m_range <<= 8;
+            shift_low();
+        }
+    }
+}
+
+std::vector<std::uint8_t> RangeEncoder::finish() {
+    for (int i = 0; i < 5; ++i)
+        shift_low();
+    // The first byte out is always the initial zero cache; the decoder skips it implicitly
+    // by reading five bytes into a 32-bit code, so drop it to save a byte.
+    if (!m_out.empty())
+        m_out.erase(m_out.begin());
+    return std::move(m_out);
+}
+
+RangeDecoder::RangeDecoder(std::span<const std::uint8_t> bytes) : m_bytes(bytes) {
+    for (int i = 0; i < 4; ++i)
+        m_code = (m_code << 8) | next_byte();
+}
+
+int RangeDecoder::decode_bit(BitModel& model) {
+    const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0;
+    int bit;
+    if (m_code < bound) {
+        m_range = bound;
+        model.p0 += (k_probability_one - model.p0) >> k_adaptation_shift;
+        bit = 0;
+    } else {
+        m_code -= bound;
+        m_range -= bound;
+        model.p0 -= model.p0 >> k_adaptation_shift;
+        bit = 1;
+    }
+    while (m_range < k_top) {
+        m_range <<= 8;
+        m_code = (m_code << 8) | next_byte();
+    }
+    return bit;
+}
+
+std::uint32_t RangeDecoder::decode_raw_bits(int count) {
+    std::uint32_t value = 0;
+    for (int i = 0; i < count; ++i) {
+        m_range >>= 1;
+        std::uint32_t bit = 0;
+        if (m_code >= m_range) {
+            m_code -= m_range;
+            bit = 1;
+        }
+        value = (value << 1) | bit;
+        while (m_range < k_top) {
+            m_range <<= 8;
+            m_code = (m_code << 8) | next_byte();
+        }
+    }
+    return value;
+}
+
+}  // namespace pmc::codec

@@ -1,0 +1,54 @@
+#pragma once
+// One code path for both directions: the chunk coders are templates over SymbolWriter (the
+// encoder: values in, bits out) and SymbolReader (the decoder: bits in, values out). Writing
+// each conquest once is what keeps the encoder and decoder from drifting apart.
+
+#include <cstdint>
+
+#include "models.hpp"
+#include "range_coder.hpp"
+
+namespace pmc::codec {
+
+class SymbolWriter {
+  public:
+    static constexpr bool k_decoding = false;
+    bool bit(BitModel& m, int& value) {
+        m_enc.encode_bit(m, value);
+        return true;
+    }
+    bool uint(UnsignedModel& m, std::uint32_t& value) {
+        m.encode(m_enc, value);
+        return true;
+    }
+    bool sint(SignedModel& m, std::int32_t& value) {
+        m.encode(m_enc, value);
+        return true;
+    }
+    RangeEncoder& encoder() { return m_enc; }
+
+  private:
+    RangeEncoder m_enc;
+};
+
+class SymbolReader {
+  public:
+    static constexpr bool k_decoding = true;
+    explicit SymbolReader(std::span<const std::uint8_t> bytes) : m_dec(bytes) {}
+    bool bit(BitModel& m, int& value) {
+        value = m_dec.decode_bit(m);
+        return !m_dec.overran();
+    }
+    bool uint(UnsignedModel& m, std::uint32_t& value) {
+        return m.decode(m_dec, value) && !m_dec.overran();
+    }
+    bool sint(SignedModel& m, std::int32_t& value) {
+        return m.decode(m_dec, value) && !m_dec.overran();
+    }
+    bool overran() const { return m_dec.overran(); }
+
+  private:
+    RangeDecoder m_dec;
+};
+
+}  // namespace pmc::codec

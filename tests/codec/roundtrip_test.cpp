@@ -1,0 +1,122 @@
+// Exact round-trips through the codec on the synthetic families: the full stream restores the
+// input (same polygons as oriented cycles, every vertex within half a cell), and every LOD
+// prefix decodes to a valid 2-manifold whose counts match the LOD table.
+
+#include <gtest/gtest.h>
+
+#include "mesh_compare.hpp"
+#include "pmc/codec/codec.hpp"
+#include "pmc/io/synthetic.hpp"
+
+namespace pmc::codec {
+namespace {
+
+using pmc::io::synthetic::NamedMesh;
+
+void expect_round_trip(const NamedMesh& input, const EncodeOptions& options) {
+    SCOPED_TRACE(input.name);
+    auto encoded = encode(input.mesh, options);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    const StreamInfo& info = encoded->info;
+    ASSERT_FALSE(info.lods.empty());
+    EXPECT_EQ(info.lods.back().byte_end, encoded->bytes.size());
+    EXPECT_EQ(info.vertices, input.mesh.vertex_count());
+    EXPECT_EQ(info.faces, input.mesh.face_count());
+
+    auto full = decode(encoded->bytes);
+    ASSERT_TRUE(full.ok()) << full.error().message;
+    EXPECT_TRUE(full->complete);
+    EXPECT_EQ(full->lod + 1, info.lods.size());
+    EXPECT_TRUE(test::same_mesh_exactly(input.mesh, full->mesh, encoded->vertex_order, info.step));
+
+    for (std::size_t k = 0; k < info.lods.size(); ++k) {
+        SCOPED_TRACE("LOD " + std::to_string(k));
+        const auto prefix = std::span(encoded->bytes).first(info.lods[k].byte_end);
+        auto lod = decode(prefix);
+        ASSERT_TRUE(lod.ok()) << lod.error().message;
+        EXPECT_EQ(lod->lod, k);
+        EXPECT_EQ(lod->mesh.vertex_count(), info.lods[k].vertices);
+        EXPECT_EQ(lod->mesh.face_count(), info.lods[k].faces);
+        EXPECT_TRUE(test::is_valid_manifold(lod->mesh));
+        if (k + 1 < info.lods.size()) {
+            // One byte short of the next LOD still gives this one.
+            auto shorter = decode(std::span(encoded->bytes).first(info.lods[k + 1].byte_end - 1));
+            ASSERT_TRUE(shorter.ok()) << shorter.error().message;
+            EXPECT_EQ(shorter->lod, k);
+        }
+    }
+}
+
+TEST(CodecRoundTrip, EveryFamilyWithDefaultOptions) {
+    for (const NamedMesh& m : io::synthetic::test_families())
+        expect_round_trip(m, {});
+}
+
+TEST(CodecRoundTrip, EveryFamilyWithEveryOptionCombination) {
+    const auto families = io::synthetic::test_families();
+    for (int mask = 0; mask < 16; ++mask) {
+        EncodeOptions options;
+        options.connectivity_prediction = (mask & 1) != 0;
+        options.curvature_prediction = (mask & 2) != 0;
+        options.lifting = (mask & 4) != 0;
+        options.adaptive_quantization = (mask & 8) != 0;
+        SCOPED_TRACE("options mask " + std::to_string(mask));
+        for (const NamedMesh& m : families)
+            expect_round_trip(m, options);
+    }
+}
+
+TEST(CodecRoundTrip, EveryQuantizationFromFourToTwentyFourBits) {
+    const Mesh mesh = io::synthetic::bumpy_sphere(2, 7);
+    for (int bits = k_min_bits; bits <= k_max_bits; ++bits) {
+        EncodeOptions options;
+        options.bits = bits;
+        SCOPED_TRACE("bits " + std::to_string(bits));
+        expect_round_trip({"bumpy sphere", mesh}, options);
+    }
+}
+
+TEST(CodecRoundTrip, DecimatesLargeMeshesDeeply) {
+    const Mesh mesh = io::synthetic::quad_torus(64, 48);
+    auto encoded = encode(mesh);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    const auto& lods = encoded->info.lods;
+    ASSERT_GT(lods.size(), 3u);
+    // The base mesh should be a small fraction of the input.
+    EXPECT_LT(lods.front().vertices * 10, lods.back().vertices);
+}
+
+TEST(CodecRoundTrip, SameInputGivesSameBytes) {
+    const Mesh mesh = io::synthetic::mixed_degree_surface(12);
+    auto a = encode(mesh);
+    auto b = encode(mesh);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a->bytes, b->bytes);
+}
+
+TEST(CodecRoundTrip, EmptyMeshAndPointCloud) {
+    Mesh empty;
+    expect_round_trip({"empty", empty}, {});
+    Mesh points;
+    points.positions = {{0, 0, 0}, {1, 2, 3}, {-1, 0.5, 2}};
+    expect_round_trip({"points", points}, {});
+}
+
+TEST(CodecRoundTrip, RejectsInvalidInputBeforeEncoding) {
+    Mesh bowtie;
+    bowtie.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
+    bowtie.add_face({0, 1, 2});
+    bowtie.add_face({0, 3, 4});
+    auto r = encode(bowtie);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, ErrorCode::non_manifold);
+
+    EncodeOptions bad;
+    bad.bits = 3;
+    auto b = encode(io::synthetic::tetrahedron(), bad);
+    ASSERT_FALSE(b.ok());
+    EXPECT_EQ(b.error().code, ErrorCode::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pmc::codec
