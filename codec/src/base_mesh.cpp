@@ -30,7 +30,7 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
                                  std::span<const Index> isolated) {
     EncodedBaseMesh out;
     std::vector<Index> base_id(mesh.vertex_slots(), k_none);
-    std::vector<std::uint8_t> conquered;
+    StampSet conquered;
     std::vector<Index> queue;
     SymbolWriter w;
     BaseModels models;

@@ -10,37 +10,41 @@
 #include <vector>
 
 #include "halfedge_mesh.hpp"
+#include "stamp_set.hpp"
 
 namespace pmc::codec {
 
 // Calls visit(h) once per edge reachable from the departures (h is the halfedge the edge was
-// reached by). Scratch vectors are resized here. Work: O(halfedges).
+// reached by). The scratch sets are reset here. Work: O(live halfedges).
 template <typename Visit>
-void edge_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                   std::vector<std::uint8_t>& edge_done, std::vector<std::uint8_t>& vertex_done,
-                   std::vector<Index>& queue, Visit&& visit) {
-    edge_done.assign(mesh.halfedge_slots() / 2, 0);
-    vertex_done.assign(mesh.vertex_slots(), 0);
+void edge_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures, StampSet& edge_done,
+                   StampSet& vertex_done, std::vector<Index>& queue, Visit&& visit) {
+    edge_done.reset(mesh.halfedge_slots() / 2);
+    vertex_done.reset(mesh.vertex_slots());
     auto expand = [&](Index out) {  // `out` leaves the vertex to expand
         const Index v = mesh.from(out);
-        if (vertex_done[v])
+        if (vertex_done.contains(v)) {
             return;
-        vertex_done[v] = 1;
+        }
+        vertex_done.insert(v);
         for (Index h = mesh.rotate(out); h != out; h = mesh.rotate(h)) {
-            if (!edge_done[h >> 1])
+            if (!edge_done.contains(h >> 1)) {
                 queue.push_back(h);
+            }
         }
     };
     for (const Index departure : departures) {
-        if (edge_done[departure >> 1])
+        if (edge_done.contains(departure >> 1)) {
             continue;
+        }
         queue.clear();
         queue.push_back(departure);
         for (std::size_t head = 0; head < queue.size(); ++head) {
             const Index h = queue[head];
-            if (edge_done[h >> 1])
+            if (edge_done.contains(h >> 1)) {
                 continue;
-            edge_done[h >> 1] = 1;
+            }
+            edge_done.insert(h >> 1);
             visit(h);
             expand(h);
             expand(mesh.twin(h));

@@ -8,6 +8,7 @@
 #include "base_mesh.hpp"
 #include "checksum.hpp"
 #include "decimation.hpp"
+#include "face_conquest.hpp"
 #include "format.hpp"
 #include "geometry.hpp"
 #include "halfedge_mesh.hpp"
@@ -32,16 +33,15 @@ struct StepChunk {
     std::uint64_t connectivity_bits = 0, geometry_bits = 0;
 };
 
-bool all_faces_convex(const HalfedgeMesh& mesh) {
-    for (Index f = 0; f < mesh.face_slots(); ++f) {
-        if (mesh.face_alive(f) && !mesh.is_hole(f) && !is_convex_face(mesh, mesh.face_halfedge(f)))
-            return false;
-    }
-    return true;
-}
-
-LodRecord record(const HalfedgeMesh& mesh) {
-    return {mesh.live_vertices(), mesh.live_real_faces(), all_faces_convex(mesh)};
+// Visits live faces only (through the conquest), so it costs O(current LOD), not O(input).
+bool all_faces_convex(const HalfedgeMesh& mesh, std::span<const Index> departures,
+                      LodScratch& scratch) {
+    bool convex = true;
+    face_conquest(mesh, departures, scratch.conquered, scratch.queue, [&](Index f, Index gate) {
+        if (convex && !mesh.is_hole(f) && !is_convex_face(mesh, gate))
+            convex = false;
+    });
+    return convex;
 }
 
 // One departure halfedge per connected component: the first halfedge of the component's
@@ -91,7 +91,7 @@ class Encoder {
     }
 
     void decimate_all() {
-        m_lods.push_back(record(m_mesh));
+        m_lods.push_back(record());
         ConvexOnly phase = ConvexOnly::yes;
         for (;;) {
             DecimationResult step = decimation_step(m_mesh, m_departures, m_state, phase);
@@ -103,7 +103,7 @@ class Encoder {
                 continue;
             }
             m_chunks.push_back(code_step(step));
-            m_lods.push_back(record(m_mesh));
+            m_lods.push_back(record());
         }
         if (phase == ConvexOnly::yes)
             m_first_concave_step = m_chunks.size();
@@ -159,6 +159,11 @@ class Encoder {
     }
 
   private:
+    LodRecord record() {
+        return {m_mesh.live_vertices(), m_mesh.live_real_faces(),
+                all_faces_convex(m_mesh, m_departures, m_scratch)};
+    }
+
     std::uint16_t flags() const {
         std::uint16_t f = 0;
         if (m_options.connectivity_prediction)

@@ -12,31 +12,35 @@
 #include <vector>
 
 #include "halfedge_mesh.hpp"
+#include "stamp_set.hpp"
 
 namespace pmc::codec {
 
-// Calls visit(face, gate) once per face reachable from the departures. `conquered` is scratch
-// memory (resized here). Work: O(halfedges).
+// Calls visit(face, gate) once per face reachable from the departures. `conquered` holds the
+// conquered faces (reset here; visit may read it). Work: O(live halfedges).
 template <typename Visit>
-void face_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                   std::vector<std::uint8_t>& conquered, std::vector<Index>& queue, Visit&& visit) {
-    conquered.assign(mesh.face_slots(), 0);
+void face_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures, StampSet& conquered,
+                   std::vector<Index>& queue, Visit&& visit) {
+    conquered.reset(mesh.face_slots());
     for (const Index departure : departures) {
-        if (conquered[mesh.face(departure)])
+        if (conquered.contains(mesh.face(departure))) {
             continue;
+        }
         queue.clear();
         queue.push_back(departure);
         for (std::size_t head = 0; head < queue.size(); ++head) {
             const Index gate = queue[head];
             const Index f = mesh.face(gate);
-            if (conquered[f])
+            if (conquered.contains(f)) {
                 continue;
-            conquered[f] = 1;
+            }
+            conquered.insert(f);
             visit(f, gate);
             for (Index h = mesh.next(gate); h != gate; h = mesh.next(h)) {
                 const Index t = mesh.twin(h);
-                if (!conquered[mesh.face(t)])
+                if (!conquered.contains(mesh.face(t))) {
                     queue.push_back(t);
+                }
             }
         }
     }

@@ -81,7 +81,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     content.patch_truth_index.clear();
     content.inserted_edges.clear();
     content.geometry_bits = content.connectivity_bits = 0;
-    scratch.face_patch.assign(mesh.face_slots(), 0);
+    scratch.face_patch.reset(mesh.face_slots());
     bool failed = false;
     const char* failure = "";
 
@@ -89,9 +89,9 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         if (failed || mesh.is_hole(f))
             return;
         const Index across = mesh.face(mesh.twin(gate));
-        const int across_state = (!scratch.conquered[across] || mesh.is_hole(across)) ? 2
-                                 : scratch.face_patch[across]                         ? 1
-                                                                                      : 0;
+        const int across_state = (!scratch.conquered.contains(across) || mesh.is_hole(across)) ? 2
+                                 : scratch.face_patch.contains(across)                         ? 1
+                                                                                               : 0;
         BitModel& model =
             models.face[degree_context(mesh.face_degree(f)) * k_across_contexts + across_state];
         int is_patch = 0;
@@ -109,7 +109,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             failure = "more patch faces than the LOD table allows";
             return;
         }
-        scratch.face_patch[f] = 1;
+        scratch.face_patch.insert(f);
         IVec3 residual{};
         if constexpr (!Io::k_decoding) {
             const Index i = truth->face_patch_index[f];
@@ -132,31 +132,31 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     if (failed)
         return corrupt(failure);
 
-    edge_conquest(mesh, departures, scratch.edge_done, scratch.vertex_done, scratch.queue,
-                  [&](Index h) {
-                      if (failed)
-                          return;
-                      const Index fa = mesh.face(h), fb = mesh.face(mesh.twin(h));
-                      if (mesh.is_hole(fa) || mesh.is_hole(fb))
-                          return;
-                      const bool pa = scratch.face_patch[fa] != 0, pb = scratch.face_patch[fb] != 0;
-                      if (!pa && !pb)
-                          return;
-                      int context = 7;
-                      if (pa != pb) {
-                          context = std::min<int>(mesh.face_degree(pa ? fb : fa), 9) - 3;
-                      }
-                      int inserted = 0;
-                      if constexpr (!Io::k_decoding) {
-                          inserted = truth->edge_inserted[h >> 1] == truth->stamp;
-                      }
-                      if (!io.bit(models.edge[context], inserted)) {
-                          failed = true;
-                          return;
-                      }
-                      if (inserted)
-                          content.inserted_edges.push_back(h);
-                  });
+    edge_conquest(
+        mesh, departures, scratch.edge_done, scratch.vertex_done, scratch.queue, [&](Index h) {
+            if (failed)
+                return;
+            const Index fa = mesh.face(h), fb = mesh.face(mesh.twin(h));
+            if (mesh.is_hole(fa) || mesh.is_hole(fb))
+                return;
+            const bool pa = scratch.face_patch.contains(fa), pb = scratch.face_patch.contains(fb);
+            if (!pa && !pb)
+                return;
+            int context = 7;
+            if (pa != pb) {
+                context = std::min<int>(mesh.face_degree(pa ? fb : fa), 9) - 3;
+            }
+            int inserted = 0;
+            if constexpr (!Io::k_decoding) {
+                inserted = truth->edge_inserted[h >> 1] == truth->stamp;
+            }
+            if (!io.bit(models.edge[context], inserted)) {
+                failed = true;
+                return;
+            }
+            if (inserted)
+                content.inserted_edges.push_back(h);
+        });
     if (failed)
         return corrupt("edge symbols run past the chunk");
     if constexpr (!Io::k_decoding) {

@@ -17,6 +17,7 @@
 #include "halfedge_mesh.hpp"
 #include "lifting.hpp"
 #include "pmc/codec/status.hpp"
+#include "stamp_set.hpp"
 
 namespace pmc::codec {
 
@@ -43,7 +44,7 @@ struct LodContent {
 };
 
 struct LodScratch {
-    std::vector<std::uint8_t> conquered, edge_done, vertex_done, face_patch;
+    StampSet conquered, edge_done, vertex_done, face_patch;
     std::vector<Index> queue;
 };
 

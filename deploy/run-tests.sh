@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian 12 machine, builds pmc with AddressSanitizer + UBSan, and runs every
+# test suite. The corpus tests use ../shared/corpus when it exists (or $PMC_CORPUS_DIR) and
+# skip, saying so, without it.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+bash deploy/install-deps.sh
+build="${PMC_BUILD_DIR:-build-test}"
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPMC_SANITIZE=ON -DPMC_WERROR=ON
+cmake --build "$build" -j "$(nproc)"
+if [ -z "${PMC_CORPUS_DIR:-}" ] && [ -d "$root/../shared/corpus" ]; then
+  export PMC_CORPUS_DIR="$(cd "$root/../shared/corpus" && pwd)"
+fi
+echo "run-tests: corpus: ${PMC_CORPUS_DIR:-<none>}"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 1200
+if [ -x deploy/check-unit.sh ]; then bash deploy/check-unit.sh; fi

@@ -1,0 +1,164 @@
+// The decoder treats every stream as hostile. Every prefix of a stream decodes to the finest
+// LOD it holds completely (or fails as truncated before the base mesh); randomly corrupted
+// copies fail with an error or decode to a valid mesh; and corruption that a forger hides from
+// the checksums (chunk CRCs recomputed) still never crashes, hangs or yields an invalid mesh.
+// Each decode gets its own exactly-sized allocation so the sanitizers see every overread.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "checksum.hpp"
+#include "format.hpp"
+#include "mesh_compare.hpp"
+#include "pmc/codec/codec.hpp"
+#include "pmc/codec/validate.hpp"
+#include "pmc/io/synthetic.hpp"
+
+namespace pmc::codec {
+namespace {
+
+std::vector<std::vector<std::uint8_t>> sample_streams() {
+    std::vector<Mesh> meshes = {io::synthetic::tetrahedron(), io::synthetic::quad_torus(8, 6),
+                                io::synthetic::grid_with_holes(8, 2),
+                                io::synthetic::mixed_degree_surface(6),
+                                io::synthetic::several_components()};
+    std::vector<std::vector<std::uint8_t>> streams;
+    for (const Mesh& m : meshes) {
+        auto e = encode(m);
+        EXPECT_TRUE(e.ok()) << e.error().message;
+        if (e.ok())
+            streams.push_back(e->bytes);
+    }
+    return streams;
+}
+
+std::uint64_t next_random(std::uint64_t& state) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return state >> 17;
+}
+
+// A decode result must be an error, or a mesh that is valid and matches the LOD table.
+void expect_safe(const std::vector<std::uint8_t>& bytes) {
+    const std::vector<std::uint8_t> exact(bytes.begin(), bytes.end());
+    auto d = decode(exact);
+    if (!d.ok())
+        return;
+    ASSERT_LT(d->lod, d->info.lods.size());
+    EXPECT_EQ(d->mesh.vertex_count(), d->info.lods[d->lod].vertices);
+    EXPECT_EQ(d->mesh.face_count(), d->info.lods[d->lod].faces);
+    EXPECT_TRUE(test::is_valid_manifold(d->mesh));
+}
+
+TEST(HostileStream, EveryPrefixDecodesToTheLastCompleteLod) {
+    for (const auto& stream : sample_streams()) {
+        auto info = inspect(stream);
+        ASSERT_TRUE(info.ok());
+        for (std::size_t n = 0; n <= stream.size(); ++n) {
+            const std::vector<std::uint8_t> prefix(stream.begin(), stream.begin() + n);
+            auto d = decode(prefix);
+            std::size_t expected = 0;
+            bool any = false;
+            for (std::size_t k = 0; k < info->lods.size(); ++k) {
+                if (info->lods[k].byte_end <= n) {
+                    expected = k;
+                    any = true;
+                }
+            }
+            if (!any) {
+                ASSERT_FALSE(d.ok()) << "prefix " << n;
+                EXPECT_EQ(d.error().code, ErrorCode::truncated_stream) << d.error().message;
+                continue;
+            }
+            ASSERT_TRUE(d.ok()) << "prefix " << n << ": " << d.error().message;
+            EXPECT_EQ(d->lod, expected) << "prefix " << n;
+            EXPECT_EQ(d->complete, expected + 1 == info->lods.size());
+        }
+    }
+}
+
+TEST(HostileStream, RandomCorruptionIsAnErrorOrAValidMesh) {
+    std::uint64_t seed = 2024;
+    for (const auto& stream : sample_streams()) {
+        for (int trial = 0; trial < 600; ++trial) {
+            std::vector<std::uint8_t> bad = stream;
+            const int edits = 1 + static_cast<int>(next_random(seed) % 4);
+            for (int e = 0; e < edits; ++e) {
+                const std::size_t at = next_random(seed) % bad.size();
+                if (next_random(seed) % 2) {
+                    bad[at] ^= static_cast<std::uint8_t>(1u << (next_random(seed) % 8));
+                } else {
+                    bad[at] = static_cast<std::uint8_t>(next_random(seed));
+                }
+            }
+            if (next_random(seed) % 4 == 0)
+                bad.resize(next_random(seed) % (bad.size() + 1));
+            expect_safe(bad);
+        }
+    }
+}
+
+// Rewrites chunk bytes at random and then fixes the chunk checksums, so the decoder's own
+// validation is all that stands between the forged chunk and memory.
+TEST(HostileStream, ForgedChunksWithValidChecksumsAreSafe) {
+    std::uint64_t seed = 77;
+    for (const auto& stream : sample_streams()) {
+        auto header = read_header(stream);
+        ASSERT_TRUE(header.ok());
+        for (int trial = 0; trial < 800; ++trial) {
+            Header h = *header;
+            std::vector<std::vector<std::uint8_t>> chunks;
+            std::size_t at = h.size;
+            for (const ChunkEntry& c : h.chunks) {
+                chunks.emplace_back(stream.begin() + at, stream.begin() + at + c.bytes);
+                at += c.bytes;
+            }
+            const std::size_t victim = next_random(seed) % chunks.size();
+            auto& chunk = chunks[victim];
+            const int edits = 1 + static_cast<int>(next_random(seed) % 6);
+            for (int e = 0; e < edits && !chunk.empty(); ++e) {
+                chunk[next_random(seed) % chunk.size()] =
+                    static_cast<std::uint8_t>(next_random(seed));
+            }
+            if (next_random(seed) % 5 == 0 && chunk.size() > 1)
+                chunk.resize(chunk.size() / 2);
+            for (std::size_t k = 0; k < chunks.size(); ++k) {
+                h.chunks[k].bytes = chunks[k].size();
+                h.chunks[k].crc = crc32(chunks[k]);
+            }
+            std::vector<std::uint8_t> forged = write_header(h);
+            for (const auto& c : chunks)
+                forged.insert(forged.end(), c.begin(), c.end());
+            expect_safe(forged);
+        }
+    }
+}
+
+TEST(HostileStream, ForgedHeadersAreRejectedBeforeAllocating) {
+    const auto stream = sample_streams().front();
+    auto header = read_header(stream);
+    ASSERT_TRUE(header.ok());
+    Header h = *header;
+    h.chunks.back().vertices = h.vertices = 1ull << 40;  // absurd counts
+    const std::vector<std::uint8_t> forged = write_header(h);
+    std::vector<std::uint8_t> bytes = forged;
+    bytes.insert(bytes.end(), stream.begin() + header->size, stream.end());
+    auto d = decode(bytes);
+    ASSERT_FALSE(d.ok());
+    EXPECT_EQ(d.error().code, ErrorCode::limit_exceeded);
+
+    std::vector<std::uint8_t> wrong_version = stream;
+    wrong_version[4] = 99;
+    auto v = decode(wrong_version);
+    ASSERT_FALSE(v.ok());
+    EXPECT_EQ(v.error().code, ErrorCode::unsupported_version);
+
+    std::vector<std::uint8_t> not_pmc = {'n', 'o', 't', ' ', 'a', ' ', 'm', 'e', 's', 'h'};
+    auto n = decode(not_pmc);
+    ASSERT_FALSE(n.ok());
+    EXPECT_EQ(n.error().code, ErrorCode::corrupt_stream);
+}
+
+}  // namespace
+}  // namespace pmc::codec
