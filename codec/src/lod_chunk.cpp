@@ -20,6 +20,9 @@ constexpr int k_across_contexts = 3;  // face across the gate: plain, patch, hol
 struct LodModels {
     std::array<BitModel, k_degree_contexts * k_across_contexts> face{};
     std::array<BitModel, 8> edge{};
+    // One model for both tangential components, one for the normal (Section 3.1.4). Measured
+    // on the corpus: separate t1/t2 models or per-degree contexts dilute the statistics and
+    // cost 0.1-0.6 bpv.
     SignedModel tangential, normal;
 };
 
@@ -31,13 +34,18 @@ Error corrupt(const char* what) {
     return make_error(ErrorCode::corrupt_stream, std::string("corrupt LOD chunk: ") + what);
 }
 
+// Section 4.2's prediction from the average Laplacian l of the patch's vertices, with the sign
+// that fits the Laplacian as the paper defines it (mean of neighbours minus the vertex): on a
+// convex region l points inwards while the removed vertex sits outside its patch, so the
+// residual is predicted as -alpha * l (alpha = 1/2). With the opposite sign the prediction
+// made the corpus 1.2 bpv larger at 12 bits; with this one it is 1.1 bpv smaller than none.
 IVec3 curvature_prediction(const HalfedgeMesh& mesh, Index gate, bool enabled) {
     if (!enabled)
         return {0, 0, 0};
     const DVec3 l = average_laplacian(mesh, gate);
-    return {static_cast<std::int32_t>(round_to_int(0.5 * l[0])),
-            static_cast<std::int32_t>(round_to_int(0.5 * l[1])),
-            static_cast<std::int32_t>(round_to_int(0.5 * l[2]))};
+    return {static_cast<std::int32_t>(round_to_int(-0.5 * l[0])),
+            static_cast<std::int32_t>(round_to_int(-0.5 * l[1])),
+            static_cast<std::int32_t>(round_to_int(-0.5 * l[2]))};
 }
 
 template <typename Io>
@@ -92,8 +100,8 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         const int across_state = (!scratch.conquered.contains(across) || mesh.is_hole(across)) ? 2
                                  : scratch.face_patch.contains(across)                         ? 1
                                                                                                : 0;
-        BitModel& model =
-            models.face[degree_context(mesh.face_degree(f)) * k_across_contexts + across_state];
+        const std::uint32_t degree = mesh.face_degree(f);
+        BitModel& model = models.face[degree_context(degree) * k_across_contexts + across_state];
         int is_patch = 0;
         if constexpr (!Io::k_decoding)
             is_patch = truth->face_patch[f] == truth->stamp;
