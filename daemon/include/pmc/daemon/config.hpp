@@ -1,0 +1,86 @@
+#pragma once
+// pmcd's configuration: typed, validated once at start-up (and again on SIGHUP), from two
+// sources. The file (--config FILE) holds `key = value` lines; flags on the command line win
+// over it. The format and every key are documented in deploy/pmcd.conf.example.
+//
+// Errors: anything wrong with the configuration is a ConfigError whose message names the file
+// and line (or the flag) and the problem. pmcd's main() catches it and exits with status 1.
+
+#include <chrono>
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace pmc::daemon {
+
+class ConfigError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class RunMode {
+    watch,  // scan, then keep watching until SIGTERM/SIGINT
+    once,   // scan, archive everything pending, exit
+};
+
+enum class DracoBaseline { yes, no };
+
+inline constexpr int k_max_threads = 256;
+inline constexpr std::chrono::milliseconds k_default_settle{1000};
+inline constexpr std::chrono::milliseconds k_max_settle{600'000};
+
+// One source of settings, before defaults: every field optional so that "not given" differs
+// from "given as the default". parse_config_text() fills one from a file, main() from flags.
+struct Settings {
+    std::vector<std::filesystem::path> watch_dirs;  // `watch` may repeat
+    std::optional<std::filesystem::path> db_path;
+    std::optional<std::filesystem::path> store_dir;
+    std::optional<int> threads;
+    std::optional<int> bits;
+    std::optional<bool> draco_baseline;
+    std::optional<long long> settle_ms;
+    std::optional<std::string> log_level;
+};
+
+// The resolved configuration the daemon runs with.
+struct Config {
+    std::vector<std::filesystem::path> watch_dirs;  // absolute, canonical, none inside another
+    std::filesystem::path db_path;                  // empty: storage's default (paths.hpp)
+    std::filesystem::path store_dir;                // empty: storage's default (paths.hpp)
+    int threads = 1;                                // encode tasks running at once
+    int bits = 12;                                  // quantization bits per axis
+    DracoBaseline draco_baseline = DracoBaseline::yes;
+    std::chrono::milliseconds settle = k_default_settle;
+    std::string log_level = "info";
+    RunMode mode = RunMode::watch;
+    std::filesystem::path config_file;  // empty when none was given
+
+    // Meshes read, encoded or waiting for the writer at any moment: bounds memory.
+    std::size_t max_in_flight() const { return static_cast<std::size_t>(threads) * 2; }
+};
+
+// Parses `key = value` lines. `origin` names the text in errors ("pmcd.conf"). Relative paths
+// are resolved against `base_dir` (the config file's directory). Throws ConfigError for an
+// unknown key, a malformed line or value, or a scalar key given twice.
+Settings parse_config_text(std::string_view text, const std::string& origin,
+                           const std::filesystem::path& base_dir);
+
+// Reads and parses a config file. Throws ConfigError when it cannot be read.
+Settings read_config_file(const std::filesystem::path& path);
+
+// Merges the file's settings under the flags' (a flag wins; --watch on the command line
+// replaces the file's watch list), applies defaults and validates: watch directories exist and
+// none lies inside another; the catalog and store are not inside a watched directory; threads
+// in 1..k_max_threads (default: the hardware's concurrency); bits in the codec's range; settle
+// delay in 0..k_max_settle; a known log level. Throws ConfigError.
+Config resolve_config(const Settings& file, const Settings& flags, RunMode mode,
+                      const std::filesystem::path& config_file);
+
+// read_config_file(config_file) when one is given, then resolve_config().
+Config load_config(const Settings& flags, RunMode mode, const std::filesystem::path& config_file);
+
+}  // namespace pmc::daemon

@@ -1,0 +1,534 @@
+#include "pmc/daemon/daemon.hpp"
+
+#include <poll.h>
+#include <spdlog/spdlog.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pmc/daemon/inotify_watcher.hpp"
+#include "pmc/daemon/notify.hpp"
+#include "pmc/daemon/pending.hpp"
+#include "pmc/daemon/scanner.hpp"
+#include "pmc/daemon/signals.hpp"
+#include "pmc/storage/archiver.hpp"
+#include "pmc/storage/paths.hpp"
+#include "pmc/storage/stream_store.hpp"
+
+namespace pmc::daemon {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Directory entries a scan visits between two looks at signals and events.
+constexpr std::size_t k_scan_step = 64;
+
+bool is_at_or_below(const fs::path& path, const fs::path& dir) {
+    const fs::path relative = path.lexically_relative(dir);
+    return !relative.empty() && *relative.begin() != "..";
+}
+
+std::string human_bytes(std::uint64_t bytes) {
+    constexpr const char* k_units[] = {"B", "kB", "MB", "GB", "TB"};
+    double value = static_cast<double>(bytes);
+    std::size_t unit = 0;
+    while (value >= 1000 && unit + 1 < std::size(k_units)) {
+        value /= 1000;
+        ++unit;
+    }
+    return unit == 0 ? std::to_string(bytes) + " B"
+                     : fmt::format("{:.1f} {}", value, k_units[unit]);
+}
+
+void log_outcome(const storage::ArchiveOutcome& outcome) {
+    if (outcome.status != "archived") {
+        spdlog::warn("failed {}: {}{}", outcome.name, outcome.error,
+                     outcome.kept_previous_stream ? " (the previous stream is kept)" : "");
+        return;
+    }
+    const double ratio = outcome.stream_bytes == 0 ? 0.0
+                                                   : static_cast<double>(outcome.source_bytes) /
+                                                         static_cast<double>(outcome.stream_bytes);
+    std::string draco = "no Draco baseline";
+    if (outcome.draco_bytes) {
+        draco = fmt::format("Draco {}", human_bytes(*outcome.draco_bytes));
+    }
+    spdlog::info("archived {}: {} -> {} ({:.1f}:1 to the source), {}, {:.2f} s", outcome.name,
+                 human_bytes(outcome.source_bytes), human_bytes(outcome.stream_bytes), ratio, draco,
+                 outcome.seconds);
+}
+
+// An eventfd the writer thread bumps when an in-flight slot frees up.
+class WakeFd {
+  public:
+    WakeFd() : m_fd(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
+        if (m_fd < 0) {
+            throw StartupError(std::string("eventfd: ") + std::strerror(errno));
+        }
+    }
+    ~WakeFd() { ::close(m_fd); }
+    WakeFd(const WakeFd&) = delete;
+    WakeFd& operator=(const WakeFd&) = delete;
+
+    int descriptor() const { return m_fd; }
+    void wake() const {
+        const std::uint64_t one = 1;
+        [[maybe_unused]] const ssize_t written = ::write(m_fd, &one, sizeof one);
+    }
+    void drain() const {
+        std::uint64_t count = 0;
+        [[maybe_unused]] const ssize_t read = ::read(m_fd, &count, sizeof count);
+    }
+
+  private:
+    int m_fd;
+};
+
+std::unique_ptr<storage::Archive> open_archive_or_throw(const Config& config,
+                                                        storage::ArchiveAccess access) {
+    auto archive = storage::open_archive({config.db_path, config.store_dir}, access);
+    if (!archive) {
+        throw StartupError("cannot open the archive (catalog " + config.db_path.string() +
+                           "): " + archive.error().message);
+    }
+    return std::make_unique<storage::Archive>(std::move(*archive));
+}
+
+}  // namespace
+
+struct Daemon::Impl {
+    Impl(Config config_, Settings flags_);
+
+    RunResult run();
+    void start_watching();
+    void cleanup_store();
+    std::unique_ptr<Scheduler> make_scheduler();
+
+    std::optional<int> poll_timeout_ms() const;
+    void wait_and_handle();
+    void handle_signals();
+    void handle_watch_events();
+    void handle_completions();
+    void dispatch_settled();
+    void submit(const fs::path& source);
+    void reload();
+    void apply_watch_dirs(const std::vector<fs::path>& wanted);
+    void maybe_rebuild_scheduler();
+    bool batch_done() const;
+    std::optional<fs::path> root_of(const fs::path& path) const;
+    bool is_unchanged(const fs::path& source);
+
+    // Writer thread.
+    void commit(storage::PreparedArchive&& prepared);
+
+    Config config;
+    Settings flags;
+    std::unique_ptr<storage::Archive> writer_archive;  // used by the writer thread only
+    std::unique_ptr<storage::Archiver> writer;
+    std::unique_ptr<storage::Archive> reader_archive;  // the main thread's connection
+    std::unique_ptr<storage::Archiver> checker;
+    SignalReader signals;
+    WakeFd wake;
+    std::unique_ptr<Watcher> watcher;  // none with --once
+    PendingSet pending;
+    Scanner scanner;
+    std::unique_ptr<Scheduler> scheduler;
+    std::set<fs::path> in_flight;       // sources submitted and not yet committed
+    std::optional<int> threads_wanted;  // a reload asked for another thread count
+    bool stop_requested = false;
+
+    std::mutex completed_mutex;  // writer -> main: sources whose commit is done
+    std::vector<fs::path> completed;
+    std::atomic<std::size_t> archived{0}, failed{0}, commit_errors{0};
+};
+
+namespace {
+
+SignalReader open_signals() {
+    auto reader = SignalReader::open();
+    if (!reader) {
+        throw StartupError(reader.error().message);
+    }
+    return std::move(*reader);
+}
+
+}  // namespace
+
+Daemon::Impl::Impl(Config config_, Settings flags_)
+    : config(std::move(config_)),
+      flags(std::move(flags_)),
+      signals(open_signals()),
+      pending(config.settle),
+      scanner(
+          [this](const fs::path& path) { return is_unchanged(path); },
+          [this](const fs::path& path, Settled settled) { pending.note_found(path, settled); }) {
+    scanner.set_settle(config.settle);
+    writer_archive = open_archive_or_throw(config, storage::ArchiveAccess::write);
+    writer = std::make_unique<storage::Archiver>(writer_archive->catalog, writer_archive->store);
+    reader_archive = open_archive_or_throw(config, storage::ArchiveAccess::read);
+    checker = std::make_unique<storage::Archiver>(reader_archive->catalog, reader_archive->store);
+    spdlog::info("catalog {}, stream store {}", writer_archive->catalog.path().string(),
+                 writer_archive->store.directory().string());
+    cleanup_store();
+    if (config.mode == RunMode::watch) {
+        start_watching();
+    }
+    for (const fs::path& root : config.watch_dirs) {
+        scanner.add(root);
+    }
+    scheduler = make_scheduler();
+}
+
+// After a crash, the store may hold a stream whose catalog row was never committed, or the
+// temporary file of an interrupted write: neither is referenced, both go.
+void Daemon::Impl::cleanup_store() {
+    auto report = writer->remove_unreferenced_streams();
+    if (!report) {
+        throw StartupError("cannot clean up the stream store: " + report.error().message);
+    }
+    if (!report->removed_streams.empty() || !report->removed_temporaries.empty()) {
+        spdlog::info("removed {} unreferenced streams and {} temporary files ({})",
+                     report->removed_streams.size(), report->removed_temporaries.size(),
+                     human_bytes(report->bytes_freed));
+    }
+}
+
+void Daemon::Impl::start_watching() {
+    auto created = InotifyWatcher::create();
+    if (!created) {
+        throw StartupError(created.error().message);
+    }
+    watcher = std::move(*created);
+    for (const fs::path& root : config.watch_dirs) {
+        if (Status watched = watcher->watch_tree(root); !watched) {
+            throw StartupError(watched.error().message);
+        }
+    }
+}
+
+std::unique_ptr<Scheduler> Daemon::Impl::make_scheduler() {
+    SchedulerHooks hooks;
+    hooks.prepare = storage::prepare_archive;
+    hooks.commit = [this](storage::PreparedArchive&& prepared) { commit(std::move(prepared)); };
+    hooks.slot_freed = [this] { wake.wake(); };
+    return std::make_unique<Scheduler>(SchedulerOptions{config.threads, config.max_in_flight()},
+                                       std::move(hooks));
+}
+
+void Daemon::Impl::commit(storage::PreparedArchive&& prepared) {
+    auto outcome = writer->commit(prepared);
+    if (!outcome) {
+        spdlog::error("cannot store {}: {}", prepared.request.name, outcome.error().message);
+        ++commit_errors;
+    } else {
+        log_outcome(*outcome);
+        ++(outcome->status == "archived" ? archived : failed);
+    }
+    std::lock_guard lock(completed_mutex);
+    completed.push_back(prepared.request.source);
+}
+
+std::optional<fs::path> Daemon::Impl::root_of(const fs::path& path) const {
+    for (const fs::path& root : config.watch_dirs) {
+        if (is_at_or_below(path, root)) {
+            return root;
+        }
+    }
+    return std::nullopt;
+}
+
+bool Daemon::Impl::is_unchanged(const fs::path& source) {
+    const std::optional<fs::path> root = root_of(source);
+    if (!root) {
+        return true;  // outside every watched tree now (a reload removed it): nothing to do
+    }
+    auto unchanged = checker->is_unchanged(source, storage::archive_name(source, *root));
+    if (!unchanged) {
+        spdlog::warn("cannot compare {} with the catalog: {}", source.string(),
+                     unchanged.error().message);
+        return false;  // archive it: at worst redone work
+    }
+    return *unchanged;
+}
+
+void Daemon::Impl::submit(const fs::path& source) {
+    if (in_flight.count(source) > 0) {
+        pending.note_written(source);  // changed while being archived: again once it settles
+        return;
+    }
+    const std::optional<fs::path> root = root_of(source);
+    if (!root || is_unchanged(source)) {
+        return;
+    }
+    storage::ArchiveRequest request;
+    request.source = source;
+    request.name = storage::archive_name(source, *root);
+    request.options.bits = config.bits;
+    request.draco_baseline = config.draco_baseline == DracoBaseline::yes;
+    in_flight.insert(source);
+    scheduler->submit(std::move(request));
+}
+
+void Daemon::Impl::dispatch_settled() {
+    if (threads_wanted) {
+        return;  // draining for a new scheduler
+    }
+    while (scheduler->has_capacity() && !pending.empty()) {
+        const std::size_t room = scheduler->options().max_in_flight - scheduler->in_flight();
+        const std::vector<fs::path> settled = pending.take_settled(room);
+        if (settled.empty()) {
+            return;
+        }
+        for (const fs::path& source : settled) {
+            if (scheduler->has_capacity()) {
+                submit(source);
+            } else {
+                pending.note_closed(source);  // taken but no room left: first in line again
+            }
+        }
+    }
+}
+
+void Daemon::Impl::handle_completions() {
+    wake.drain();
+    std::vector<fs::path> done;
+    {
+        std::lock_guard lock(completed_mutex);
+        done.swap(completed);
+    }
+    for (const fs::path& source : done) {
+        in_flight.erase(source);
+    }
+}
+
+void Daemon::Impl::handle_watch_events() {
+    auto events = watcher->read_events();
+    if (!events) {
+        spdlog::error("{}; rescanning", events.error().message);
+        for (const fs::path& root : config.watch_dirs) {
+            scanner.add(root);
+        }
+        return;
+    }
+    for (const WatchEvent& event : *events) {
+        switch (event.kind) {
+            case WatchEventKind::written:
+                if (is_mesh_path(event.path)) {
+                    pending.note_written(event.path);
+                }
+                break;
+            case WatchEventKind::closed:
+            case WatchEventKind::moved_in:
+                if (is_mesh_path(event.path)) {
+                    pending.note_closed(event.path);
+                }
+                break;
+            case WatchEventKind::removed:
+                pending.forget(event.path);
+                scanner.cancel(event.path);
+                break;
+            case WatchEventKind::directory_added:
+                scanner.add(event.path);
+                break;
+            case WatchEventKind::overflow:
+                spdlog::warn("the kernel's event queue overflowed; rescanning every watched tree");
+                for (const fs::path& root : config.watch_dirs) {
+                    scanner.add(root);
+                }
+                break;
+            case WatchEventKind::root_lost:
+                spdlog::warn("watched directory {} was removed or moved; no longer watched",
+                             event.path.string());
+                break;
+        }
+    }
+}
+
+void Daemon::Impl::handle_signals() {
+    for (const int signal : signals.read_signals()) {
+        if (signal == SIGHUP) {
+            reload();
+        } else {
+            spdlog::info("{} received: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
+            stop_requested = true;
+        }
+    }
+}
+
+std::optional<int> Daemon::Impl::poll_timeout_ms() const {
+    if (!scanner.idle() || (threads_wanted && scheduler->in_flight() == 0)) {
+        return 0;
+    }
+    if (threads_wanted || !scheduler->has_capacity()) {
+        return std::nullopt;  // a freed slot wakes us
+    }
+    const auto next = pending.time_to_next_check();
+    if (!next) {
+        return std::nullopt;
+    }
+    // Round up: waking a millisecond early would find nothing settled and spin.
+    const auto ms = std::chrono::ceil<std::chrono::milliseconds>(*next).count();
+    return static_cast<int>(std::min<long long>(ms, 60'000));
+}
+
+void Daemon::Impl::wait_and_handle() {
+    std::vector<pollfd> fds{{signals.descriptor(), POLLIN, 0}, {wake.descriptor(), POLLIN, 0}};
+    if (watcher) {
+        fds.push_back({watcher->descriptor(), POLLIN, 0});
+    }
+    const std::optional<int> timeout = poll_timeout_ms();
+    if (::poll(fds.data(), fds.size(), timeout.value_or(-1)) < 0 && errno != EINTR) {
+        throw StartupError(std::string("poll: ") + std::strerror(errno));
+    }
+    if (fds[0].revents & POLLIN) {
+        handle_signals();
+    }
+    if (fds[1].revents & POLLIN) {
+        handle_completions();
+    }
+    if (watcher && (fds[2].revents & POLLIN)) {
+        handle_watch_events();
+    }
+}
+
+bool Daemon::Impl::batch_done() const {
+    return scanner.idle() && pending.empty() && scheduler->in_flight() == 0;
+}
+
+RunResult Daemon::Impl::run() {
+    notify_service_manager("READY=1\nSTATUS=watching");
+    spdlog::info("pmcd {}: {} watched director{}, {} thread{}, {} bits, settle {} ms",
+                 config.mode == RunMode::once ? "--once" : "started", config.watch_dirs.size(),
+                 config.watch_dirs.size() == 1 ? "y" : "ies", config.threads,
+                 config.threads == 1 ? "" : "s", config.bits, config.settle.count());
+    while (!stop_requested) {
+        if (config.mode == RunMode::once && batch_done()) {
+            break;
+        }
+        wait_and_handle();
+        if (stop_requested) {
+            break;
+        }
+        scanner.step(k_scan_step);
+        maybe_rebuild_scheduler();
+        dispatch_settled();
+    }
+    notify_service_manager("STOPPING=1");
+    const bool finished = batch_done();
+    const Drained drained = scheduler->stop(k_shutdown_grace);
+    if (drained == Drained::no) {
+        spdlog::warn("abandoned the encodes still running; they will be redone at next start");
+    }
+    spdlog::info("{}: {} archived, {} failed{}", stop_requested ? "stopped" : "done",
+                 archived.load(), failed.load(),
+                 commit_errors > 0 ? fmt::format(", {} not stored", commit_errors.load()) : "");
+
+    RunResult result{0, drained};
+    if (config.mode == RunMode::once) {
+        if (commit_errors > 0 || !finished) {
+            result.exit_code = 1;
+        } else if (failed > 0) {
+            result.exit_code = 2;
+        }
+    }
+    return result;
+}
+
+void Daemon::Impl::reload() {
+    notify_service_manager("RELOADING=1");
+    if (config.config_file.empty()) {
+        spdlog::info("SIGHUP: no config file was given, nothing to reload");
+        notify_service_manager("READY=1");
+        return;
+    }
+    Config next;
+    try {
+        next = load_config(flags, config.mode, config.config_file);
+    } catch (const ConfigError& e) {
+        spdlog::error("SIGHUP: keeping the current configuration: {}", e.what());
+        notify_service_manager("READY=1");
+        return;
+    }
+    spdlog::set_level(spdlog::level::from_str(next.log_level));
+    if (next.db_path != config.db_path || next.store_dir != config.store_dir) {
+        spdlog::warn("SIGHUP: a new catalog or store path takes effect only at restart");
+    }
+    apply_watch_dirs(next.watch_dirs);
+    config.bits = next.bits;
+    config.draco_baseline = next.draco_baseline;
+    config.settle = next.settle;
+    config.log_level = next.log_level;
+    pending.set_settle(next.settle);
+    scanner.set_settle(next.settle);
+    if (next.threads != scheduler->options().threads) {
+        threads_wanted = next.threads;  // applied once the current work has drained
+    }
+    spdlog::info("SIGHUP: configuration reloaded from {}", config.config_file.string());
+    notify_service_manager("READY=1");
+}
+
+void Daemon::Impl::apply_watch_dirs(const std::vector<fs::path>& wanted) {
+    for (const fs::path& root : config.watch_dirs) {
+        if (std::find(wanted.begin(), wanted.end(), root) == wanted.end()) {
+            spdlog::info("no longer watching {}", root.string());
+            if (watcher) {
+                watcher->unwatch_tree(root);
+            }
+            scanner.cancel(root);
+            pending.forget(root);
+        }
+    }
+    std::vector<fs::path> kept;
+    for (const fs::path& root : wanted) {
+        const bool known = std::find(config.watch_dirs.begin(), config.watch_dirs.end(), root) !=
+                           config.watch_dirs.end();
+        if (!known && watcher) {
+            if (Status watched = watcher->watch_tree(root); !watched) {
+                spdlog::error("SIGHUP: {}", watched.error().message);
+                continue;
+            }
+        }
+        if (!known) {
+            spdlog::info("now watching {}", root.string());
+            scanner.add(root);
+        }
+        kept.push_back(root);
+    }
+    config.watch_dirs = std::move(kept);
+}
+
+// A oneTBB arena's size is fixed, so a new thread count means a new scheduler: built once the
+// old one has committed everything in flight (dispatch pauses meanwhile).
+void Daemon::Impl::maybe_rebuild_scheduler() {
+    if (!threads_wanted || scheduler->in_flight() > 0) {
+        return;
+    }
+    scheduler->stop(std::chrono::milliseconds::max());
+    scheduler.reset();
+    config.threads = *threads_wanted;
+    threads_wanted.reset();
+    scheduler = make_scheduler();
+    spdlog::info("now using {} thread{}", config.threads, config.threads == 1 ? "" : "s");
+}
+
+Daemon::Daemon(Config config, Settings flags)
+    : m_impl(std::make_unique<Impl>(std::move(config), std::move(flags))) {}
+
+Daemon::~Daemon() = default;
+
+RunResult Daemon::run() {
+    return m_impl->run();
+}
+
+}  // namespace pmc::daemon

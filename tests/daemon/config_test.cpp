@@ -1,0 +1,163 @@
+// pmcd's configuration: the `key = value` file format, flags over the file, and the checks
+// made at start-up.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "pmc/daemon/config.hpp"
+#include "temp_dir.hpp"
+
+namespace pmc::daemon {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string error_of(const std::function<void()>& action) {
+    try {
+        action();
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+class ConfigTest : public test::TempDirTest {
+  protected:
+    void SetUp() override {
+        fs::create_directories(watched());
+        fs::create_directories(temp_path() / "other");
+    }
+    fs::path watched() const { return temp_path() / "watched"; }
+
+    Settings flags_with_db() const {
+        Settings flags;
+        flags.db_path = temp_path() / "state" / "catalog.sqlite";
+        return flags;
+    }
+    Config resolve(const Settings& file, const Settings& flags) const {
+        return resolve_config(file, flags, RunMode::watch, {});
+    }
+};
+
+TEST_F(ConfigTest, ParsesKeysCommentsAndBlankLines) {
+    const Settings settings = parse_config_text(
+        "# pmcd\n\nwatch = /a\nwatch=/b   # the second\n  threads = 3\nbits = 14\n"
+        "draco_baseline = no\nsettle_ms = 250\nlog_level = debug\ndb = /var/x.sqlite\n"
+        "store = /var/streams\n",
+        "test.conf", "/etc/pmc");
+    EXPECT_EQ(settings.watch_dirs, (std::vector<fs::path>{"/a", "/b"}));
+    EXPECT_EQ(settings.threads, 3);
+    EXPECT_EQ(settings.bits, 14);
+    EXPECT_EQ(settings.draco_baseline, false);
+    EXPECT_EQ(settings.settle_ms, 250);
+    EXPECT_EQ(settings.log_level, "debug");
+    EXPECT_EQ(settings.db_path, fs::path("/var/x.sqlite"));
+    EXPECT_EQ(settings.store_dir, fs::path("/var/streams"));
+}
+
+TEST_F(ConfigTest, RelativePathsAreRelativeToTheConfigFile) {
+    const Settings settings =
+        parse_config_text("watch = meshes\ndb = state/c.sqlite\n", "test.conf", "/etc/pmc");
+    EXPECT_EQ(settings.watch_dirs.at(0), fs::path("/etc/pmc/meshes"));
+    EXPECT_EQ(settings.db_path, fs::path("/etc/pmc/state/c.sqlite"));
+
+    std::ofstream(temp_path() / "pmcd.conf") << "watch = watched\n";
+    EXPECT_EQ(read_config_file(temp_path() / "pmcd.conf").watch_dirs.at(0),
+              fs::canonical(temp_path()) / "watched");
+}
+
+TEST_F(ConfigTest, ErrorsNameTheLineAndTheProblem) {
+    const auto parse = [](const char* text) {
+        return error_of([&] { parse_config_text(text, "pmcd.conf", "/"); });
+    };
+    EXPECT_EQ(parse("watch = /a\nthreds = 2\n").rfind("pmcd.conf:2: unknown key `threds`", 0), 0u);
+    EXPECT_EQ(parse("just words\n"), "pmcd.conf:1: expected `key = value`, got `just words`");
+    EXPECT_EQ(parse("bits =\n"), "pmcd.conf:1: expected `key = value`, got `bits =`");
+    EXPECT_EQ(parse("threads = two\n"), "pmcd.conf:1: `threads` needs an integer, not `two`");
+    EXPECT_EQ(parse("draco_baseline = maybe\n"),
+              "pmcd.conf:1: `draco_baseline` needs yes or no, not `maybe`");
+    EXPECT_EQ(parse("bits = 12\n\nbits = 13\n"), "pmcd.conf:3: `bits` is given twice");
+    EXPECT_NE(
+        error_of([&] { read_config_file(temp_path() / "absent.conf"); }).find("cannot be opened"),
+        std::string::npos);
+}
+
+TEST_F(ConfigTest, FlagsWinOverTheFileAndWatchFlagsReplaceTheFilesList) {
+    Settings file;
+    file.watch_dirs = {temp_path() / "other"};
+    file.threads = 3;
+    file.bits = 10;
+    file.settle_ms = 50;
+    Settings flags = flags_with_db();
+    flags.threads = 2;
+    flags.watch_dirs = {watched()};
+
+    const Config config = resolve(file, flags);
+    EXPECT_EQ(config.watch_dirs, (std::vector<fs::path>{fs::canonical(watched())}));
+    EXPECT_EQ(config.threads, 2);
+    EXPECT_EQ(config.bits, 10);
+    EXPECT_EQ(config.settle.count(), 50);
+    EXPECT_EQ(config.max_in_flight(), 4u);
+
+    flags.watch_dirs.clear();
+    EXPECT_EQ(resolve(file, flags).watch_dirs,
+              (std::vector<fs::path>{fs::canonical(temp_path() / "other")}));
+}
+
+TEST_F(ConfigTest, DefaultsApplyWhenNothingIsGiven) {
+    Settings flags = flags_with_db();
+    flags.watch_dirs = {watched()};
+    const Config config = resolve({}, flags);
+    EXPECT_GE(config.threads, 1);
+    EXPECT_EQ(config.bits, 12);
+    EXPECT_EQ(config.settle, k_default_settle);
+    EXPECT_EQ(config.draco_baseline, DracoBaseline::yes);
+    EXPECT_EQ(config.log_level, "info");
+    EXPECT_EQ(config.db_path, fs::canonical(temp_path()) / "state" / "catalog.sqlite");
+}
+
+TEST_F(ConfigTest, RejectsWhatTheDaemonCannotRunWith) {
+    const auto fails_with = [&](const std::function<void(Settings&)>& change) {
+        Settings flags = flags_with_db();
+        flags.watch_dirs = {watched()};
+        change(flags);
+        return error_of([&] { resolve({}, flags); });
+    };
+    EXPECT_NE(fails_with([](Settings& s) { s.watch_dirs.clear(); }).find("no directory to watch"),
+              std::string::npos);
+    EXPECT_NE(fails_with([&](Settings& s) {
+                  s.watch_dirs = {temp_path() / "missing"};
+              }).find("watch directory"),
+              std::string::npos);
+    EXPECT_NE(fails_with([&](Settings& s) {
+                  s.watch_dirs.push_back(watched() / "..");
+              }).find("lies inside"),
+              std::string::npos);
+    EXPECT_NE(fails_with([&](Settings& s) {
+                  s.db_path = watched() / "c.sqlite";
+              }).find("never writes under watched directories"),
+              std::string::npos);
+    EXPECT_NE(fails_with([&](Settings& s) {
+                  s.store_dir = watched() / "streams";
+              }).find("the stream store"),
+              std::string::npos);
+    EXPECT_NE(fails_with([](Settings& s) { s.threads = 0; }).find("threads must be in"),
+              std::string::npos);
+    EXPECT_NE(fails_with([](Settings& s) { s.threads = k_max_threads + 1; }).find("threads"),
+              std::string::npos);
+    EXPECT_NE(fails_with([](Settings& s) { s.bits = 3; }).find("bits must be in"),
+              std::string::npos);
+    EXPECT_NE(fails_with([](Settings& s) { s.settle_ms = -1; }).find("settle delay"),
+              std::string::npos);
+    EXPECT_NE(fails_with([](Settings& s) { s.log_level = "loud"; }).find("log level"),
+              std::string::npos);
+}
+
+TEST_F(ConfigTest, DuplicateWatchDirectoriesCollapse) {
+    Settings flags = flags_with_db();
+    flags.watch_dirs = {watched(), watched() / ".", temp_path() / "other"};
+    EXPECT_EQ(resolve({}, flags).watch_dirs.size(), 2u);
+}
+
+}  // namespace
+}  // namespace pmc::daemon
