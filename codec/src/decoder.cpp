@@ -33,7 +33,9 @@ class Decoder {
         const ChunkEntry& coarser = m_header.chunks[k - 1];
         const std::uint64_t new_vertices = entry.vertices - coarser.vertices;
         SymbolReader reader(chunk);
-        LodCodingOptions coding{(m_header.flags & k_flag_curvature_prediction) != 0};
+        LodCodingOptions coding;
+        coding.curvature_prediction = (m_header.flags & k_flag_curvature_prediction) != 0;
+        coding.prediction_allowed = (m_header.flags & k_flag_connectivity_prediction) != 0;
         LodContent content;
         if (Status s = code_lod_chunk(reader, m_mesh, m_departures, nullptr, coding, new_vertices,
                                       content, m_scratch);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 
 #include "edge_conquest.hpp"
@@ -14,12 +15,13 @@
 namespace pmc::codec {
 namespace {
 
-constexpr int k_degree_contexts = 6;  // degree 3, 4, 5, 6, 7, 8+
-constexpr int k_across_contexts = 3;  // face across the gate: plain, patch, hole/none
+constexpr int k_degree_contexts = 6;      // degree 3, 4, 5, 6, 7, 8+
+constexpr int k_across_contexts = 3;      // face across the gate: plain, patch, hole/none
+constexpr int k_prediction_contexts = 3;  // predicted symbol 0, 1, or no prediction
 
 struct LodModels {
-    std::array<BitModel, k_degree_contexts * k_across_contexts> face{};
-    std::array<BitModel, 8> edge{};
+    std::array<BitModel, k_degree_contexts * k_across_contexts * k_prediction_contexts> face{};
+    std::array<BitModel, 8 * k_prediction_contexts> edge{};
     // One model for both tangential components, one for the normal (Section 3.1.4). Measured
     // on the corpus: separate t1/t2 models or per-degree contexts dilute the statistics and
     // cost 0.1-0.6 bpv.
@@ -28,6 +30,51 @@ struct LodModels {
 
 int degree_context(std::uint32_t degree) {
     return static_cast<int>(std::min<std::uint32_t>(degree, 8) - 3);
+}
+
+// Connectivity prediction from geometry (Section 4.1): running means of a measure (face area,
+// edge length) over the two classes seen so far in this conquest; the predicted class is the
+// one whose mean is closer. The prediction is used as a context of the symbol's model rather
+// than coded as "prediction verified": that keeps the other contexts and learns how reliable
+// the prediction is. Only +, -, *, /, sqrt in double, in conquest order: deterministic.
+class ClassMeans {
+  public:
+    static constexpr int k_unknown = 2;
+
+    int predict(double x) const {
+        if (m_count[0] == 0 || m_count[1] == 0)
+            return k_unknown;
+        const double m0 = m_sum[0] / m_count[0], m1 = m_sum[1] / m_count[1];
+        const double d0 = x > m0 ? x - m0 : m0 - x, d1 = x > m1 ? x - m1 : m1 - x;
+        return d0 <= d1 ? 0 : 1;
+    }
+    // The two means differ by less than 10% (the paper's threshold): area says little.
+    bool ambiguous() const {
+        if (m_count[0] == 0 || m_count[1] == 0)
+            return true;
+        const double m0 = m_sum[0] / m_count[0], m1 = m_sum[1] / m_count[1];
+        const double hi = m0 > m1 ? m0 : m1, diff = m0 > m1 ? m0 - m1 : m1 - m0;
+        return diff < 0.1 * hi;
+    }
+    void add(int cls, double x) {
+        m_sum[cls] += x;
+        ++m_count[cls];
+    }
+
+  private:
+    double m_sum[2] = {0, 0};
+    double m_count[2] = {0, 0};
+};
+
+double edge_length(const HalfedgeMesh& mesh, Index h) {
+    const IVec3& a = mesh.position(mesh.from(h));
+    const IVec3& b = mesh.position(mesh.to(h));
+    double s = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double d = static_cast<double>(b[k]) - static_cast<double>(a[k]);
+        s += d * d;
+    }
+    return std::sqrt(s);
 }
 
 Error corrupt(const char* what) {
@@ -92,6 +139,10 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     scratch.face_patch.reset(mesh.face_slots());
     bool failed = false;
     const char* failure = "";
+    int predict = options.connectivity_prediction ? 1 : 0;
+    if (options.prediction_allowed && !io.raw_bit(predict))
+        return corrupt("empty chunk");
+    ClassMeans face_means, edge_means;
 
     face_conquest(mesh, departures, scratch.conquered, scratch.queue, [&](Index f, Index gate) {
         if (failed || mesh.is_hole(f))
@@ -101,7 +152,30 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                                  : scratch.face_patch.contains(across)                         ? 1
                                                                                                : 0;
         const std::uint32_t degree = mesh.face_degree(f);
-        BitModel& model = models.face[degree_context(degree) * k_across_contexts + across_state];
+        int predicted = ClassMeans::k_unknown;
+        double area = 0;
+        if (predict) {
+            area = face_area(mesh, gate);
+            predicted = face_means.predict(area);
+            if (face_means.ambiguous()) {
+                // Regular meshes can give both classes the same mean area: predict the opposite
+                // of the type most of the conquered neighbours have.
+                int count[2] = {0, 0};
+                Index h = gate;
+                do {
+                    const Index t = mesh.face(mesh.twin(h));
+                    if (scratch.conquered.contains(t) && !mesh.is_hole(t))
+                        ++count[scratch.face_patch.contains(t) ? 1 : 0];
+                    h = mesh.next(h);
+                } while (h != gate);
+                predicted = count[1] > count[0]   ? 0
+                            : count[0] > count[1] ? 1
+                                                  : ClassMeans::k_unknown;
+            }
+        }
+        BitModel& model = models.face[(degree_context(degree) * k_across_contexts + across_state) *
+                                          k_prediction_contexts +
+                                      predicted];
         int is_patch = 0;
         if constexpr (!Io::k_decoding)
             is_patch = truth->face_patch[f] == truth->stamp;
@@ -110,6 +184,8 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             failure = "face symbols run past the chunk";
             return;
         }
+        if (predict)
+            face_means.add(is_patch, area);
         if (!is_patch)
             return;
         if (content.patches.size() >= max_patches) {
@@ -154,14 +230,22 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             if (pa != pb) {
                 context = std::min<int>(mesh.face_degree(pa ? fb : fa), 9) - 3;
             }
+            int predicted = ClassMeans::k_unknown;
+            double length = 0;
+            if (predict) {
+                length = edge_length(mesh, h);
+                predicted = edge_means.predict(length);
+            }
             int inserted = 0;
             if constexpr (!Io::k_decoding) {
                 inserted = truth->edge_inserted[h >> 1] == truth->stamp;
             }
-            if (!io.bit(models.edge[context], inserted)) {
+            if (!io.bit(models.edge[context * k_prediction_contexts + predicted], inserted)) {
                 failed = true;
                 return;
             }
+            if (predict)
+                edge_means.add(inserted, length);
             if (inserted)
                 content.inserted_edges.push_back(h);
         });

@@ -23,6 +23,10 @@ namespace pmc::codec {
 
 struct LodCodingOptions {
     bool curvature_prediction = true;
+    // The stream allows connectivity prediction: the chunk starts with one raw bit saying
+    // whether this chunk uses it (Section 4.1's per-LOD switch).
+    bool prediction_allowed = false;
+    bool connectivity_prediction = false;  // encoder: use it in this chunk
 };
 
 // What the encoder knows about the step it is coding (nullptr when decoding).
@@ -51,8 +55,9 @@ struct LodScratch {
 class SymbolWriter;
 class SymbolReader;
 
-// Codes one chunk. Decoding: fails with corrupt_stream on impossible symbols or when more than
-// `max_patches` patch faces appear. Work: O(faces + edges + patch sizes * valences).
+// Codes one chunk. When decoding, options.connectivity_prediction is read from the chunk. Decoding:
+// fails with corrupt_stream on impossible symbols or when more than `max_patches` patch faces
+// appear. Work: O(faces + edges + patch sizes * valences).
 template <typename Io>
 Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> departures,
                       const LodTruth* truth, const LodCodingOptions& options,

@@ -21,6 +21,10 @@ class SymbolWriter {
         m.encode(m_enc, value);
         return true;
     }
+    bool raw_bit(int& value) {
+        m_enc.encode_raw_bits(static_cast<std::uint32_t>(value), 1);
+        return true;
+    }
     bool sint(SignedModel& m, std::int32_t& value) {
         m.encode(m_enc, value);
         return true;
@@ -41,6 +45,10 @@ class SymbolReader {
     }
     bool uint(UnsignedModel& m, std::uint32_t& value) {
         return m.decode(m_dec, value) && !m_dec.overran();
+    }
+    bool raw_bit(int& value) {
+        value = static_cast<int>(m_dec.decode_raw_bits(1));
+        return !m_dec.overran();
     }
     bool sint(SignedModel& m, std::int32_t& value) {
         return m.decode(m_dec, value) && !m_dec.overran();
