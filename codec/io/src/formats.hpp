@@ -1,0 +1,38 @@
+#pragma once
+// The per-format readers and writers behind mesh_file.hpp's facade. Each reader parses a whole
+// file held in memory and enforces the strict rules of mesh_file.hpp; `name` only labels errors.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+
+#include "pmc/codec/mesh.hpp"
+#include "pmc/codec/status.hpp"
+#include "pmc/io/mesh_file.hpp"
+
+namespace pmc::io::detail {
+
+Result<Mesh> parse_off(std::string_view bytes, const std::string& name);
+Result<Mesh> parse_obj(std::string_view bytes, const std::string& name);
+Result<Mesh> parse_ply(std::string_view bytes, const std::string& name);
+
+std::string format_off(const Mesh& mesh);
+std::string format_obj(const Mesh& mesh);
+std::string format_ply(const Mesh& mesh, PlyEncoding encoding);
+
+// pmc::Mesh stores vertex indices and face offsets as uint32: a file needing more is refused
+// (limit_exceeded) instead of wrapping around.
+inline constexpr std::uint64_t k_max_vertices = std::numeric_limits<std::uint32_t>::max();
+inline constexpr std::uint64_t k_max_face_indices = std::numeric_limits<std::uint32_t>::max();
+
+// Capacity to reserve for `declared` records when each needs at least `min_bytes` of the
+// `available` bytes: a header can claim anything, so never reserve more than the body could
+// hold.
+inline std::size_t bounded_reserve(std::uint64_t declared, std::size_t available,
+                                   std::size_t min_bytes) {
+    const std::uint64_t fit = available / (min_bytes == 0 ? 1 : min_bytes) + 1;
+    return static_cast<std::size_t>(declared < fit ? declared : fit);
+}
+
+}  // namespace pmc::io::detail

@@ -1,0 +1,80 @@
+// The facade of mesh_file.hpp: picks the format, reads whole files into memory, and writes
+// atomically. The formats themselves live in off_format.cpp, obj_format.cpp and ply_*.cpp.
+
+#include "pmc/io/mesh_file.hpp"
+
+#include <cassert>
+#include <cctype>
+
+#include "file_io.hpp"
+#include "formats.hpp"
+
+namespace pmc::io {
+
+const char* format_name(MeshFormat format) {
+    switch (format) {
+        case MeshFormat::off:
+            return "off";
+        case MeshFormat::obj:
+            return "obj";
+        case MeshFormat::ply:
+            return "ply";
+    }
+    return "?";
+}
+
+Result<MeshFormat> format_from_path(const std::filesystem::path& path) {
+    std::string extension = path.extension().string();
+    for (char& c : extension)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (extension == ".off")
+        return MeshFormat::off;
+    if (extension == ".obj")
+        return MeshFormat::obj;
+    if (extension == ".ply")
+        return MeshFormat::ply;
+    return make_error(ErrorCode::invalid_argument,
+                      std::string("'")
+                          .append(path.string())
+                          .append("': unknown mesh file extension (expected .off, .obj or .ply)"));
+}
+
+Result<Mesh> parse_mesh(std::string_view bytes, MeshFormat format, const std::string& name) {
+    switch (format) {
+        case MeshFormat::off:
+            return detail::parse_off(bytes, name);
+        case MeshFormat::obj:
+            return detail::parse_obj(bytes, name);
+        case MeshFormat::ply:
+            return detail::parse_ply(bytes, name);
+    }
+    return make_error(ErrorCode::invalid_argument, "unknown mesh format");
+}
+
+Result<Mesh> read_mesh_file(const std::filesystem::path& path) {
+    PMC_TRY_ASSIGN(const MeshFormat format, format_from_path(path));
+    PMC_TRY_ASSIGN(const detail::FileBytes bytes, detail::read_file_bytes(path));
+    return parse_mesh(bytes.view(), format, path.string());
+}
+
+std::string format_mesh(const Mesh& mesh, MeshFormat format, const WriteOptions& options) {
+    assert(!mesh.face_offsets.empty() && mesh.face_offsets.front() == 0 &&
+           mesh.face_offsets.back() == mesh.face_indices.size() && "malformed Mesh offsets");
+    switch (format) {
+        case MeshFormat::off:
+            return detail::format_off(mesh);
+        case MeshFormat::obj:
+            return detail::format_obj(mesh);
+        case MeshFormat::ply:
+            return detail::format_ply(mesh, options.ply_encoding);
+    }
+    return {};
+}
+
+Status write_mesh_file(const Mesh& mesh, const std::filesystem::path& path,
+                       const WriteOptions& options) {
+    PMC_TRY_ASSIGN(const MeshFormat format, format_from_path(path));
+    return detail::write_file_atomically(path, format_mesh(mesh, format, options));
+}
+
+}  // namespace pmc::io
