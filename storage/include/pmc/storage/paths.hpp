@@ -2,7 +2,7 @@
 // Where the catalog and the stream store live. Defaults work without flags for a user:
 //   catalog: --db flag, else $PMC_DB, else <data>/catalog.sqlite
 //   store:   --store flag, else $PMC_STORE, else the store the catalog recorded when it was
-//            first written, else <data>/streams
+//            first written, else streams/ beside the catalog (so <data>/streams by default)
 // where <data> is $XDG_DATA_HOME/pmc, else $HOME/.local/share/pmc. pmcd and the commands all
 // resolve paths here so that they agree.
 

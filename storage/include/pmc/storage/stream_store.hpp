@@ -57,11 +57,13 @@ class StreamStore {
     // replaced atomically.
     Result<StoredStream> put(std::span<const std::uint8_t> bytes);
 
-    // Reads exactly the first `count` bytes of a stored stream: one open and reads of exactly
-    // that many bytes, never more. not_found when the file is missing, truncated_stream when it
-    // is shorter than `count`, invalid_argument for a location that is not a store file name.
-    Result<std::vector<std::uint8_t>> read_prefix(std::string_view location,
-                                                  std::uint64_t count) const;
+    // Reads exactly the first `count` bytes of a stored stream: one open and pread()s that ask
+    // for exactly the bytes still missing, never more. `bytes_read` (when given) receives the
+    // sum of what the reads returned, so tests can check that nothing past `count` was read.
+    // not_found when the file is missing, truncated_stream when it is shorter than `count`,
+    // invalid_argument for a location that is not a store file name.
+    Result<std::vector<std::uint8_t>> read_prefix(std::string_view location, std::uint64_t count,
+                                                  std::uint64_t* bytes_read = nullptr) const;
 
     // Size of a stored stream; not_found when missing.
     Result<std::uint64_t> size_of(std::string_view location) const;

@@ -1,0 +1,133 @@
+#include "pmc/storage/archiver.hpp"
+
+#include <chrono>
+#include <set>
+
+#include "pmc/storage/catalog.hpp"
+#include "pmc/storage/stream_store.hpp"
+
+namespace pmc::storage {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string absolute_string(const std::filesystem::path& path) {
+    std::error_code ec;
+    const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+    return (ec ? path : absolute.lexically_normal()).string();
+}
+
+std::string options_text(const codec::EncodeOptions& options) {
+    return "bits=" + std::to_string(options.bits) +
+           " cp=" + std::to_string(int{options.connectivity_prediction}) +
+           " curv=" + std::to_string(int{options.curvature_prediction}) +
+           " lift=" + std::to_string(int{options.lifting}) +
+           " aq=" + std::to_string(int{options.adaptive_quantization});
+}
+
+CatalogEntry entry_for(const PreparedArchive& prepared) {
+    CatalogEntry entry;
+    entry.name = prepared.request.name;
+    entry.source_path = absolute_string(prepared.request.source);
+    entry.stamp = prepared.stamp;
+    entry.input_format = prepared.input_format;
+    entry.vertices = prepared.vertices;
+    entry.faces = prepared.faces;
+    entry.degree_histogram = format_degree_histogram(prepared.degree_histogram);
+    entry.encoder_options = options_text(prepared.request.options);
+    entry.status = prepared.failed() ? EntryStatus::failed : EntryStatus::archived;
+    entry.error = prepared.error;
+    entry.draco_bytes = prepared.draco_bytes;
+    if (prepared.draco_bytes) {
+        entry.draco_encode_seconds = prepared.draco_encode_seconds;
+        entry.draco_decode_seconds = prepared.draco_decode_seconds;
+    }
+    entry.encode_seconds = prepared.encode_seconds;
+    entry.total_seconds = prepared.total_seconds;
+    if (prepared.encoded) {
+        const auto& lods = prepared.encoded->info.lods;
+        for (std::size_t i = 0; i < lods.size(); ++i) {
+            entry.lods.push_back(LodRow{static_cast<std::uint32_t>(i), lods[i].byte_end,
+                                        lods[i].vertices, lods[i].faces});
+        }
+    }
+    return entry;
+}
+
+}  // namespace
+
+Result<ArchiveOutcome> Archiver::commit(const PreparedArchive& prepared) {
+    const auto start = Clock::now();
+    ArchiveOutcome outcome;
+    outcome.name = prepared.request.name;
+    outcome.error = prepared.error;
+    outcome.source_bytes = prepared.stamp.size;
+    outcome.draco_bytes = prepared.draco_bytes;
+    CatalogEntry entry = entry_for(prepared);
+    if (prepared.failed() || !prepared.encoded) {
+        entry.status = EntryStatus::failed;
+        if (entry.error.empty()) {
+            entry.error = prepared.request.source.string() + ": nothing was encoded";
+        }
+        outcome.status = status_name(EntryStatus::failed);
+        outcome.error = entry.error;
+        PMC_TRY(m_catalog.record_failure(entry));
+        PMC_TRY_ASSIGN(const std::optional<CatalogEntry> now, m_catalog.get(entry.name));
+        outcome.kept_previous_stream = now && now->has_stream();
+        outcome.seconds = prepared.total_seconds + seconds_since(start);
+        return outcome;
+    }
+    std::optional<std::string> replaced;
+    {
+        // The stream is durable before the row that points at it commits; both under the write
+        // lock, so no concurrent cleanup sees the new file unreferenced.
+        PMC_TRY_ASSIGN(Transaction transaction, m_catalog.begin_write());
+        PMC_TRY_ASSIGN(const StoredStream stored, m_store.put(prepared.encoded->bytes));
+        entry.stream = StreamRef{stored.location, stored.bytes};
+        outcome.unchanged_stream = stored.reused;
+        outcome.stream_bytes = stored.bytes;
+        PMC_TRY_ASSIGN(replaced, m_catalog.upsert(entry));
+        PMC_TRY(transaction.commit());
+    }
+    if (replaced) {
+        // After the commit only: had the commit failed, the old row would still need this file.
+        PMC_TRY_ASSIGN(Transaction transaction, m_catalog.begin_write());
+        PMC_TRY_ASSIGN(const bool still_used, m_catalog.references(*replaced));
+        if (!still_used) {
+            PMC_TRY(m_store.remove(*replaced));
+        }
+        PMC_TRY(transaction.commit());
+    }
+    outcome.status = status_name(EntryStatus::archived);
+    outcome.seconds = prepared.total_seconds + seconds_since(start);
+    return outcome;
+}
+
+Result<bool> Archiver::is_unchanged(const std::filesystem::path& source, const std::string& name) {
+    PMC_TRY_ASSIGN(const std::optional<CatalogEntry> entry, m_catalog.get(name));
+    if (!entry || entry->source_path != absolute_string(source)) {
+        return false;
+    }
+    PMC_TRY_ASSIGN(const FileTimes times, stat_file(source));
+    if (times.size != entry->stamp.size || times.mtime_ns != entry->stamp.mtime_ns) {
+        return false;
+    }
+    PMC_TRY_ASSIGN(const SourceStamp stamp, stamp_file(source));
+    return stamp == entry->stamp;
+}
+
+Result<CleanupReport> Archiver::remove_unreferenced_streams() {
+    PMC_TRY_ASSIGN(Transaction transaction, m_catalog.begin_write());
+    PMC_TRY_ASSIGN(const std::vector<std::string> referenced, m_catalog.referenced_locations());
+    PMC_TRY_ASSIGN(CleanupReport report, m_store.remove_unreferenced(std::set<std::string>(
+                                             referenced.begin(), referenced.end())));
+    PMC_TRY(transaction.commit());
+    return report;
+}
+
+}  // namespace pmc::storage

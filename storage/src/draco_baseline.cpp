@@ -1,0 +1,95 @@
+#include "pmc/storage/draco_baseline.hpp"
+
+#include <draco/compression/decode.h>
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
+
+#include <array>
+#include <chrono>
+#include <memory>
+
+namespace pmc::storage {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Positions only, one Draco point per pmc vertex; polygons become triangle fans around their
+// first vertex (the triangulation is Draco's input format, not part of what is measured).
+std::unique_ptr<draco::Mesh> to_draco(const pmc::Mesh& mesh) {
+    auto out = std::make_unique<draco::Mesh>();
+    const auto points = static_cast<draco::PointIndex::ValueType>(mesh.vertex_count());
+    out->set_num_points(points);
+    draco::GeometryAttribute position;
+    position.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false,
+                  sizeof(float) * 3, 0);
+    const int attribute_id = out->AddAttribute(position, true, points);
+    draco::PointAttribute* attribute = out->attribute(attribute_id);
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        const std::array<float, 3> p = {static_cast<float>(mesh.positions[v][0]),
+                                        static_cast<float>(mesh.positions[v][1]),
+                                        static_cast<float>(mesh.positions[v][2])};
+        attribute->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(v)),
+                                     p.data());
+    }
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        const auto face = mesh.face(f);
+        for (std::size_t k = 1; k + 1 < face.size(); ++k) {
+            out->AddFace({draco::PointIndex(face[0]), draco::PointIndex(face[k]),
+                          draco::PointIndex(face[k + 1])});
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+Result<DracoSize> draco_compressed_size(const pmc::Mesh& mesh, int quantization_bits,
+                                        int compression_level) {
+    if (quantization_bits < 1 || quantization_bits > 30) {
+        return make_error(
+            ErrorCode::invalid_argument,
+            "Draco quantization bits " + std::to_string(quantization_bits) + " outside 1..30");
+    }
+    if (compression_level < 0 || compression_level > 10) {
+        return make_error(
+            ErrorCode::invalid_argument,
+            "Draco compression level " + std::to_string(compression_level) + " outside 0..10");
+    }
+    if (mesh.face_count() == 0) {
+        return make_error(ErrorCode::invalid_argument, "Draco baseline of a mesh without faces");
+    }
+    const std::unique_ptr<draco::Mesh> input = to_draco(mesh);
+    draco::Encoder encoder;
+    encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, quantization_bits);
+    // draco_encoder's mapping of its -cl option: speed = 10 - level.
+    const int speed = 10 - compression_level;
+    encoder.SetSpeedOptions(speed, speed);
+
+    DracoSize size;
+    const auto encode_start = std::chrono::steady_clock::now();
+    draco::EncoderBuffer buffer;
+    const draco::Status encoded = encoder.EncodeMeshToBuffer(*input, &buffer);
+    size.encode_seconds = seconds_since(encode_start);
+    if (!encoded.ok()) {
+        return make_error(ErrorCode::internal,
+                          std::string("Draco cannot encode the mesh: ") + encoded.error_msg());
+    }
+    size.bytes = buffer.size();
+
+    const auto decode_start = std::chrono::steady_clock::now();
+    draco::DecoderBuffer in;
+    in.Init(buffer.data(), buffer.size());
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&in);
+    size.decode_seconds = seconds_since(decode_start);
+    if (!decoded.ok()) {
+        return make_error(ErrorCode::internal, std::string("Draco cannot decode its own stream: ") +
+                                                   decoded.status().error_msg());
+    }
+    return size;
+}
+
+}  // namespace pmc::storage

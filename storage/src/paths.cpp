@@ -1,0 +1,135 @@
+#include "pmc/storage/paths.hpp"
+
+#include "pmc/storage/archiver.hpp"
+
+#include <cstdlib>
+#include <system_error>
+
+namespace pmc::storage {
+
+namespace {
+
+std::filesystem::path environment_path(const char* variable) {
+    const char* value = std::getenv(variable);
+    return value != nullptr ? std::filesystem::path(value) : std::filesystem::path();
+}
+
+std::filesystem::path absolute_or_same(const std::filesystem::path& path) {
+    std::error_code ec;
+    std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+    return ec ? path : absolute.lexically_normal();
+}
+
+bool same_directory(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(a, b, ec)) {
+        return true;
+    }
+    return absolute_or_same(a) == absolute_or_same(b);
+}
+
+Result<std::filesystem::path> choose_store(Catalog& catalog, const ArchiveLocation& location,
+                                           ArchiveAccess access) {
+    const std::optional<std::filesystem::path> asked = explicit_store_dir(location.store);
+    PMC_TRY_ASSIGN(const std::optional<std::filesystem::path> recorded, catalog.recorded_store());
+    if (access == ArchiveAccess::write && asked && recorded && !same_directory(*asked, *recorded)) {
+        return make_error(ErrorCode::invalid_argument,
+                          catalog.path().string() + " keeps its streams in " + recorded->string() +
+                              ", not " + asked->string() + "; pass --store " + recorded->string() +
+                              " (or another --db)");
+    }
+    if (asked) {
+        return absolute_or_same(*asked);
+    }
+    if (recorded) {
+        return *recorded;
+    }
+    // Beside the catalog: <data>/catalog.sqlite and <data>/streams for the defaults.
+    return absolute_or_same(catalog.path()).parent_path() / "streams";
+}
+
+}  // namespace
+
+Result<std::filesystem::path> default_data_dir() {
+    // The XDG spec ignores relative values.
+    const std::filesystem::path xdg = environment_path("XDG_DATA_HOME");
+    if (!xdg.empty() && xdg.is_absolute()) {
+        return xdg / "pmc";
+    }
+    const std::filesystem::path home = environment_path("HOME");
+    if (home.empty()) {
+        return make_error(ErrorCode::invalid_argument,
+                          "neither XDG_DATA_HOME nor HOME is set; pass --db and --store");
+    }
+    return home / ".local" / "share" / "pmc";
+}
+
+Result<std::filesystem::path> resolve_db_path(const std::filesystem::path& flag) {
+    if (!flag.empty()) {
+        return flag;
+    }
+    const std::filesystem::path from_environment = environment_path("PMC_DB");
+    if (!from_environment.empty()) {
+        return from_environment;
+    }
+    PMC_TRY_ASSIGN(const std::filesystem::path data, default_data_dir());
+    return data / "catalog.sqlite";
+}
+
+std::optional<std::filesystem::path> explicit_store_dir(const std::filesystem::path& flag) {
+    if (!flag.empty()) {
+        return flag;
+    }
+    const std::filesystem::path from_environment = environment_path("PMC_STORE");
+    if (!from_environment.empty()) {
+        return from_environment;
+    }
+    return std::nullopt;
+}
+
+Result<Archive> open_archive(const ArchiveLocation& location, ArchiveAccess access,
+                             StreamStoreOptions store_options) {
+    PMC_TRY_ASSIGN(const std::filesystem::path db_path, resolve_db_path(location.db));
+    CatalogOptions options;
+    options.access =
+        access == ArchiveAccess::write ? CatalogAccess::create : CatalogAccess::existing;
+    if (access == ArchiveAccess::write && db_path.has_parent_path()) {
+        std::error_code ec;
+        std::filesystem::create_directories(db_path.parent_path(), ec);
+        if (ec) {
+            return make_error(ErrorCode::io_error,
+                              db_path.parent_path().string() + ": cannot create: " + ec.message());
+        }
+    }
+    PMC_TRY_ASSIGN(Catalog catalog, Catalog::open(db_path, options));
+    PMC_TRY_ASSIGN(const std::filesystem::path store_dir, choose_store(catalog, location, access));
+    PMC_TRY_ASSIGN(StreamStore store, StreamStore::open(store_dir, std::move(store_options)));
+    if (access == ArchiveAccess::write) {
+        PMC_TRY_ASSIGN(const std::optional<std::filesystem::path> recorded,
+                       catalog.recorded_store());
+        if (!recorded) {
+            PMC_TRY(catalog.record_store(store.directory()));
+        }
+    }
+    return Archive{std::move(catalog), std::move(store)};
+}
+
+// Declared in archiver.hpp; defined here, with the other path rules, so that it links without
+// the codec.
+std::string archive_name(const std::filesystem::path& source, const std::filesystem::path& root) {
+    const std::string stem = source.stem().string();
+    if (root.empty()) {
+        return stem;
+    }
+    std::error_code ec;
+    const std::filesystem::path abs_source =
+        std::filesystem::absolute(source, ec).lexically_normal();
+    const std::filesystem::path abs_root = std::filesystem::absolute(root, ec).lexically_normal();
+    const std::filesystem::path relative = abs_source.lexically_relative(abs_root);
+    if (ec || relative.empty() || *relative.begin() == "..") {
+        return stem;
+    }
+    return (relative.parent_path() / relative.stem()).generic_string();
+}
+
+}  // namespace pmc::storage

@@ -1,0 +1,122 @@
+// Archiver::commit and is_unchanged with hand-made prepared archives: the storage half of
+// archiving, independent of the encoder (see archive_end_to_end_test.cpp for the whole path).
+#include "pmc/storage/archiver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "entry_builders.hpp"
+#include "pmc/storage/catalog.hpp"
+#include "pmc/storage/stream_store.hpp"
+#include "temp_dir.hpp"
+
+namespace pmc::storage {
+namespace {
+
+class ArchiverCommit : public pmc::test::TempDirTest {
+  protected:
+    void SetUp() override {
+        auto catalog = Catalog::open(temp_path() / "catalog.sqlite");
+        ASSERT_TRUE(catalog.ok());
+        auto store = StreamStore::open(temp_path() / "streams");
+        ASSERT_TRUE(store.ok());
+        m_catalog.emplace(std::move(catalog).value());
+        m_store.emplace(std::move(store).value());
+        m_archiver.emplace(*m_catalog, *m_store);
+    }
+
+    ArchiveOutcome commit(const PreparedArchive& prepared) {
+        auto outcome = m_archiver->commit(prepared);
+        EXPECT_TRUE(outcome.ok()) << outcome.error().message;
+        return outcome.ok() ? *outcome : ArchiveOutcome{};
+    }
+    CatalogEntry entry(const std::string& name) { return m_catalog->get(name)->value(); }
+
+    std::optional<Catalog> m_catalog;
+    std::optional<StreamStore> m_store;
+    std::optional<Archiver> m_archiver;
+};
+
+TEST_F(ArchiverCommit, StoresTheStreamThenTheRow) {
+    const std::vector<std::uint8_t> bytes = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+    const ArchiveOutcome outcome =
+        commit(test::prepared_stream("lion", temp_path() / "lion.off", bytes, {4, 10}));
+    EXPECT_EQ(outcome.status, "archived");
+    EXPECT_EQ(outcome.stream_bytes, 10u);
+    EXPECT_EQ(outcome.draco_bytes, 99u);
+    const CatalogEntry lion = entry("lion");
+    EXPECT_EQ(lion.status, EntryStatus::archived);
+    EXPECT_EQ(lion.source_path, (temp_path() / "lion.off").string());
+    EXPECT_EQ(lion.degree_histogram, "3:4");
+    EXPECT_EQ(lion.encoder_options, "bits=12 cp=1 curv=1 lift=1 aq=0");
+    ASSERT_EQ(lion.lods.size(), 2u);
+    EXPECT_EQ(lion.lods[0], (LodRow{0, 4, 4, 4}));
+    EXPECT_EQ(*m_store->read_prefix(lion.stream->location, 10), bytes);
+}
+
+TEST_F(ArchiverCommit, ReArchiveReplacesAndRemovesTheOldStream) {
+    commit(test::prepared_stream("lion", temp_path() / "lion.off", {1, 2, 3}, {3}));
+    const std::string old_location = entry("lion").stream->location;
+    commit(test::prepared_stream("lion", temp_path() / "lion.off", {4, 5, 6, 7}, {2, 4}));
+    const CatalogEntry lion = entry("lion");
+    EXPECT_NE(lion.stream->location, old_location);
+    EXPECT_FALSE(m_store->contains(old_location));
+    EXPECT_EQ(*m_store->locations(), std::vector<std::string>{lion.stream->location});
+}
+
+TEST_F(ArchiverCommit, SharedStreamSurvivesItsFirstOwnerMoving) {
+    commit(test::prepared_stream("a", temp_path() / "a.off", {1, 2, 3}, {3}));
+    const ArchiveOutcome b =
+        commit(test::prepared_stream("b", temp_path() / "b.off", {1, 2, 3}, {3}));
+    EXPECT_TRUE(b.unchanged_stream);
+    const std::string shared = entry("a").stream->location;
+    commit(test::prepared_stream("a", temp_path() / "a.off", {9, 9}, {2}));
+    EXPECT_TRUE(m_store->contains(shared));  // b still points at it
+}
+
+TEST_F(ArchiverCommit, FailedReArchiveKeepsTheOldGoodStream) {
+    commit(test::prepared_stream("lion", temp_path() / "lion.off", {1, 2, 3}, {3}));
+    const std::string good = entry("lion").stream->location;
+    const ArchiveOutcome outcome = commit(
+        test::prepared_failure("lion", temp_path() / "lion.off", "lion.off: line 3: bad face"));
+    EXPECT_EQ(outcome.status, "failed");
+    EXPECT_TRUE(outcome.kept_previous_stream);
+    const CatalogEntry lion = entry("lion");
+    EXPECT_EQ(lion.status, EntryStatus::failed);
+    EXPECT_EQ(lion.error, "lion.off: line 3: bad face");
+    EXPECT_EQ(lion.stream->location, good);
+    EXPECT_TRUE(m_store->contains(good));
+}
+
+TEST_F(ArchiverCommit, FailureOfANewSourceIsRecordedWithoutStream) {
+    const ArchiveOutcome outcome =
+        commit(test::prepared_failure("bad", temp_path() / "bad.obj", "bad.obj: not manifold"));
+    EXPECT_FALSE(outcome.kept_previous_stream);
+    EXPECT_EQ(entry("bad").status, EntryStatus::failed);
+    EXPECT_FALSE(entry("bad").has_stream());
+}
+
+TEST_F(ArchiverCommit, UnchangedMeansSameSizeMtimeAndHash) {
+    const auto source = temp_dir().write_file("cube.off", "OFF\n0 0 0\n");
+    PreparedArchive prepared = test::prepared_stream("cube", source, {1, 2}, {2});
+    prepared.stamp = *stamp_file(source);
+    EXPECT_FALSE(*m_archiver->is_unchanged(source, "cube"));
+    commit(prepared);
+    EXPECT_TRUE(*m_archiver->is_unchanged(source, "cube"));
+    EXPECT_FALSE(*m_archiver->is_unchanged(source, "other-name"));
+    // Same size, new bytes and mtime.
+    temp_dir().write_file("cube.off", "OFF\n1 0 0\n");
+    EXPECT_FALSE(*m_archiver->is_unchanged(source, "cube"));
+}
+
+TEST(ArchiveName, IsThePathBelowTheRootWithoutExtension) {
+    EXPECT_EQ(archive_name("/archive/statues/lion.obj", "/archive"), "statues/lion");
+    EXPECT_EQ(archive_name("/archive/statues/lion.obj", "/archive/"), "statues/lion");
+    EXPECT_EQ(archive_name("/archive/lion.ply", "/archive"), "lion");
+    EXPECT_EQ(archive_name("/elsewhere/lion.ply", "/archive"), "lion");
+    EXPECT_EQ(archive_name("/archive/statues/lion.obj", ""), "lion");
+}
+
+}  // namespace
+}  // namespace pmc::storage
