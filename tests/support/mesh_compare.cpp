@@ -172,7 +172,8 @@ std::string point_text(const Vec3d& p) {
             // Half a cell, plus the rounding of min + (cell + 0.5) * step in double: a few ulps
             // of the coordinate's magnitude (it matters at 24 bits, where a cell is ~1e-7).
             const double magnitude = std::max(std::abs(got[axis]), std::abs(want[axis]));
-            const double tolerance = step / 2 + 1e-9 * step + 8 * 2.2204460492503131e-16 * magnitude;
+            const double tolerance =
+                step / 2 + 1e-9 * step + 8 * std::numeric_limits<double>::epsilon() * magnitude;
             if (!(error <= tolerance)) {
                 return ::testing::AssertionFailure()
                        << "decoded vertex " << i << " " << point_text(got) << " is "
