@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -122,6 +123,7 @@ struct Daemon::Impl {
     void handle_completions();
     void dispatch_settled();
     void submit(const fs::path& source);
+    void warn_on_name_clash(const std::string& name, const fs::path& source);
     void reload();
     void apply_watch_dirs(const std::vector<fs::path>& wanted);
     void maybe_rebuild_scheduler();
@@ -144,8 +146,9 @@ struct Daemon::Impl {
     PendingSet pending;
     Scanner scanner;
     std::unique_ptr<Scheduler> scheduler;
-    std::set<fs::path> in_flight;       // sources submitted and not yet committed
-    std::optional<int> threads_wanted;  // a reload asked for another thread count
+    std::set<fs::path> in_flight;                  // sources submitted and not yet committed
+    std::map<std::string, fs::path> name_sources;  // catalog name -> last source submitted
+    std::optional<int> threads_wanted;             // a reload asked for another thread count
     bool stop_requested = false;
 
     std::mutex completed_mutex;  // writer -> main: sources whose commit is done
@@ -262,6 +265,17 @@ bool Daemon::Impl::is_unchanged(const fs::path& source) {
     return *unchanged;
 }
 
+// lion.obj and lion.off in one directory (or one relative path under two roots) share a
+// name; each archive replaces the other's entry. Said once per pair.
+void Daemon::Impl::warn_on_name_clash(const std::string& name, const fs::path& source) {
+    const auto [it, inserted] = name_sources.try_emplace(name, source);
+    if (!inserted && it->second != source) {
+        spdlog::warn("{} and {} both have the name {}: the one archived last wins",
+                     it->second.string(), source.string(), name);
+        it->second = source;
+    }
+}
+
 void Daemon::Impl::submit(const fs::path& source) {
     if (in_flight.count(source) > 0) {
         pending.note_written(source);  // changed while being archived: again once it settles
@@ -274,6 +288,7 @@ void Daemon::Impl::submit(const fs::path& source) {
     storage::ArchiveRequest request;
     request.source = source;
     request.name = storage::archive_name(source, *root);
+    warn_on_name_clash(request.name, source);
     request.options.bits = config.bits;
     request.draco_baseline = config.draco_baseline == DracoBaseline::yes;
     in_flight.insert(source);
