@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "adaptive_quantization.hpp"
 #include "base_mesh.hpp"
 #include "checksum.hpp"
 #include "format.hpp"
@@ -73,6 +74,30 @@ class Decoder {
         return {};
     }
 
+    // An adaptive-quantization LOD: one more bit for every coordinate.
+    Status apply_refinement(std::size_t k, std::span<const std::uint8_t> chunk) {
+        const ChunkEntry& entry = m_header.chunks[k];
+        const ChunkEntry& coarser = m_header.chunks[k - 1];
+        if (entry.vertices != coarser.vertices || entry.faces != coarser.faces) {
+            return corrupt_lod(k, "a refinement LOD changes the mesh counts");
+        }
+        if (m_isolated.empty() && !m_isolated_known) {
+            for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
+                if (m_mesh.vertex_halfedge(v) == k_none)
+                    m_isolated.push_back(v);
+            }
+            m_isolated_known = true;
+        }
+        const std::vector<Index> order =
+            refinement_order(m_mesh, m_departures, m_isolated, m_scratch.conquered,
+                             m_scratch.vertex_done, m_scratch.queue);
+        SymbolReader reader(chunk);
+        if (Status s = code_refinement(reader, m_mesh, order); !s.ok()) {
+            return s.error().with_context("LOD " + std::to_string(k));
+        }
+        return {};
+    }
+
     Mesh output(const Grid& grid) const {
         std::vector<Vec3d> positions(m_mesh.vertex_slots());
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
@@ -88,6 +113,8 @@ class Decoder {
     LodScratch m_scratch;
     std::vector<std::array<std::int64_t, 3>> m_lift_scratch;
     std::vector<Index> m_touched;
+    std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)
+    bool m_isolated_known = false;
 };
 
 }  // namespace
@@ -130,13 +157,28 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     }
     PMC_TRY_ASSIGN(DecodedBaseMesh base, decode_base_mesh(chunk_bytes(0), header.chunks[0].vertices,
                                                           header.chunks[0].faces));
+    // With adaptive quantization the base mesh is on a coarser grid: one bit per refinement
+    // LOD in the whole stream.
+    int refinements = 0;
+    for (const ChunkEntry& c : header.chunks)
+        refinements += (c.flags & k_lod_refinement) ? 1 : 0;
+    if ((header.chunks[0].flags & k_lod_refinement) != 0 || refinements >= header.bits) {
+        return make_error(ErrorCode::corrupt_stream, "impossible refinement LODs");
+    }
+    int precision = header.bits - refinements;
     Decoder decoder(header, std::move(base.mesh), std::move(base.departures));
-    for (std::size_t k = 1; k < reachable; ++k)
-        PMC_TRY(decoder.apply_chunk(k, chunk_bytes(k)));
+    for (std::size_t k = 1; k < reachable; ++k) {
+        if ((header.chunks[k].flags & k_lod_refinement) != 0) {
+            PMC_TRY(decoder.apply_refinement(k, chunk_bytes(k)));
+            ++precision;
+        } else {
+            PMC_TRY(decoder.apply_chunk(k, chunk_bytes(k)));
+        }
+    }
     Grid grid;
     grid.min = {header.min[0], header.min[1], header.min[2]};
-    grid.step = header.step;
-    grid.bits = header.bits;
+    grid.step = header.step * static_cast<double>(1u << (header.bits - precision));
+    grid.bits = precision;
     Decoded out;
     out.mesh = decoder.output(grid);
     out.lod = static_cast<std::uint32_t>(reachable - 1);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <string>
 
+#include "adaptive_quantization.hpp"
 #include "base_mesh.hpp"
 #include "checksum.hpp"
 #include "decimation.hpp"
@@ -29,6 +30,7 @@ struct LodRecord {
 
 struct StepChunk {
     std::vector<std::uint8_t> bytes;
+    bool refinement = false;  // an adaptive-quantization LOD (one more bit of precision)
     std::vector<Index> inserted_vertices;  // encoder vertex ids, in decoder insertion order
     std::uint64_t connectivity_bits = 0, geometry_bits = 0;
 };
@@ -76,8 +78,8 @@ std::vector<Index> choose_departures(const HalfedgeMesh& mesh, Index input_faces
 
 class Encoder {
   public:
-    Encoder(HalfedgeMesh mesh, const EncodeOptions& options, Index input_faces)
-        : m_mesh(std::move(mesh)), m_options(options) {
+    Encoder(HalfedgeMesh mesh, const EncodeOptions& options, Index input_faces, double volume)
+        : m_mesh(std::move(mesh)), m_options(options), m_precision(options.bits), m_volume(volume) {
         m_departures = choose_departures(m_mesh, input_faces);
         fit_state(m_mesh, m_state);
         for (const Index d : m_departures) {
@@ -94,6 +96,11 @@ class Encoder {
         m_lods.push_back(record());
         ConvexOnly phase = ConvexOnly::yes;
         for (;;) {
+            if (should_quantize()) {
+                m_chunks.push_back(quantization_step());
+                m_lods.push_back(record());
+                continue;
+            }
             DecimationResult step = decimation_step(m_mesh, m_departures, m_state, phase);
             if (step.patches.empty()) {
                 if (phase == ConvexOnly::no)
@@ -132,6 +139,8 @@ class Encoder {
             e.vertices = lod.vertices;
             e.faces = lod.faces;
             e.flags = lod.convex ? k_lod_convex : 0;
+            if (k > 0 && m_chunks[m_chunks.size() - k].refinement)
+                e.flags |= k_lod_refinement;
             e.crc = crc32(payloads[k]);
             header.chunks.push_back(e);
         }
@@ -159,6 +168,32 @@ class Encoder {
     }
 
   private:
+    // Lee's quasi-optimal rule (Section 5.2): coarsen the grid while it is finer than the
+    // current LOD deserves.
+    bool should_quantize() {
+        if (!m_options.adaptive_quantization || m_precision <= k_min_adaptive_bits)
+            return false;
+        const double side = static_cast<double>(1u << m_precision);
+        const double area =
+            surface_area_cells(m_mesh, m_departures, m_scratch.conquered, m_scratch.queue) /
+            (side * side);
+        return lee_quasi_optimal_bits(m_volume, area, m_mesh.live_vertices()) < m_precision;
+    }
+
+    StepChunk quantization_step() {
+        const std::vector<Index> order =
+            refinement_order(m_mesh, m_departures, m_isolated, m_scratch.conquered,
+                             m_scratch.vertex_done, m_scratch.queue);
+        SymbolWriter writer;
+        (void)code_refinement(writer, m_mesh, order);
+        StepChunk chunk;
+        chunk.refinement = true;
+        chunk.geometry_bits = static_cast<std::uint64_t>(writer.encoder().cost_bits());
+        chunk.bytes = writer.encoder().finish();
+        --m_precision;
+        return chunk;
+    }
+
     LodRecord record() {
         return {m_mesh.live_vertices(), m_mesh.live_real_faces(),
                 all_faces_convex(m_mesh, m_departures, m_scratch)};
@@ -228,6 +263,8 @@ class Encoder {
     std::vector<LodRecord> m_lods;
     std::vector<StepChunk> m_chunks;
     std::size_t m_first_concave_step = 0;
+    int m_precision;
+    double m_volume;  // bounding-box volume, the box's longest side taken as 1
     std::vector<IVec3> m_residuals;
     std::vector<PatchResidual> m_lift;
     std::vector<std::array<std::int64_t, 3>> m_lift_scratch;
@@ -247,7 +284,20 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
     const Grid grid = make_grid(mesh.positions, options.bits);
     PMC_TRY_ASSIGN(HalfedgeMesh hm, HalfedgeMesh::build(quantize(mesh.positions, grid),
                                                         mesh.face_offsets, mesh.face_indices));
-    Encoder encoder(std::move(hm), options, static_cast<Index>(mesh.face_count()));
+    double volume = 1;
+    if (!mesh.positions.empty()) {
+        Vec3d lo = mesh.positions[0], hi = lo;
+        for (const Vec3d& p : mesh.positions) {
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], p[a]);
+                hi[a] = std::max(hi[a], p[a]);
+            }
+        }
+        const double side = grid.step * static_cast<double>(1u << options.bits);
+        for (int a = 0; a < 3; ++a)
+            volume *= (hi[a] - lo[a]) / side;
+    }
+    Encoder encoder(std::move(hm), options, static_cast<Index>(mesh.face_count()), volume);
     encoder.decimate_all();
     return encoder.assemble(grid);
 }

@@ -145,7 +145,8 @@ StreamInfo stream_info(const Header& header) {
     std::uint64_t end = header.size;
     for (const ChunkEntry& c : header.chunks) {
         end += c.bytes;
-        info.lods.push_back({end, c.vertices, c.faces, (c.flags & k_lod_convex) != 0});
+        info.lods.push_back({end, c.vertices, c.faces, (c.flags & k_lod_convex) != 0,
+                             (c.flags & k_lod_refinement) != 0});
     }
     return info;
 }

@@ -86,6 +86,34 @@ TEST(CodecRoundTrip, DecimatesLargeMeshesDeeply) {
     EXPECT_LT(lods.front().vertices * 10, lods.back().vertices);
 }
 
+TEST(CodecRoundTrip, AdaptiveQuantizationInterleavesRefinementLods) {
+    // At 16 bits Lee's rule wants far fewer bits for the coarse LODs.
+    EncodeOptions options;
+    options.bits = 16;
+    options.adaptive_quantization = true;
+    const Mesh mesh = io::synthetic::bumpy_sphere(3, 11);
+    auto encoded = encode(mesh, options);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    const auto& lods = encoded->info.lods;
+    int refinements = 0;
+    for (std::size_t k = 1; k < lods.size(); ++k) {
+        if (!lods[k].refinement)
+            continue;
+        ++refinements;
+        EXPECT_EQ(lods[k].vertices, lods[k - 1].vertices);
+        EXPECT_EQ(lods[k].faces, lods[k - 1].faces);
+    }
+    EXPECT_GT(refinements, 0);
+    EXPECT_FALSE(lods[0].refinement);
+    expect_round_trip({"bumpy sphere, adaptive quantization", mesh}, options);
+
+    options.adaptive_quantization = false;
+    auto plain = encode(mesh, options);
+    ASSERT_TRUE(plain.ok());
+    for (const LodInfo& lod : plain->info.lods)
+        EXPECT_FALSE(lod.refinement);
+}
+
 TEST(CodecRoundTrip, SameInputGivesSameBytes) {
     const Mesh mesh = io::synthetic::mixed_degree_surface(12);
     auto a = encode(mesh);

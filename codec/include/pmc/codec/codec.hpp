@@ -31,6 +31,7 @@ struct LodInfo {
     std::uint64_t vertices = 0;
     std::uint64_t faces = 0;
     bool all_convex = false;
+    bool refinement = false;  // adaptive quantization: this LOD adds one bit of precision
 };
 
 struct StreamInfo {
