@@ -1,0 +1,141 @@
+// Golden streams pin the format: meshes built here with integer arithmetic only (so every
+// platform builds the same doubles) must encode to exactly the stored bytes, and the stored
+// bytes must decode to those meshes. A format change fails here until the golden files are
+// regenerated on purpose: PMC_UPDATE_GOLDEN=1 pmc_codec_tests --gtest_filter='GoldenStream*'
+// (and the format version bumped if old streams no longer decode).
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "mesh_compare.hpp"
+#include "pmc/codec/codec.hpp"
+
+namespace pmc::codec {
+namespace {
+
+const std::filesystem::path k_golden_dir =
+    std::filesystem::path(PMC_SOURCE_DIR) / "tests/codec/golden";
+
+std::uint32_t hash(std::uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+// An n x n grid of quads over a bumpy height field, half of the cells split into triangles:
+// mixed degrees and a boundary.
+Mesh golden_terrain(int n) {
+    Mesh m;
+    for (int i = 0; i <= n; ++i) {
+        for (int j = 0; j <= n; ++j) {
+            const double h =
+                static_cast<double>(hash(static_cast<std::uint32_t>(i * 977 + j)) % 64) / 16.0;
+            m.positions.push_back({static_cast<double>(i), static_cast<double>(j), h});
+        }
+    }
+    auto id = [n](int i, int j) { return static_cast<std::uint32_t>(i * (n + 1) + j); };
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            if ((i + j) % 3 == 0) {
+                m.add_face({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+                m.add_face({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+            } else {
+                m.add_face({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+            }
+        }
+    }
+    return m;
+}
+
+// A closed box of n x n quads per side with integer coordinates and bumps.
+Mesh golden_box(int n) {
+    Mesh box;
+    // Six faces of a cube: reuse a per-face grid and weld through a coordinate map.
+    std::vector<std::uint32_t> index((n + 1) * (n + 1) * (n + 1), UINT32_MAX);
+    auto vertex = [&](int x, int y, int z) {
+        const std::size_t key = (static_cast<std::size_t>(x) * (n + 1) + y) * (n + 1) + z;
+        if (index[key] == UINT32_MAX) {
+            index[key] = static_cast<std::uint32_t>(box.positions.size());
+            const double bump =
+                static_cast<double>(hash(static_cast<std::uint32_t>(key)) % 8) / 32.0;
+            box.positions.push_back({x + bump, y - bump, z + bump});
+        }
+        return index[key];
+    };
+    for (int a = 0; a < n; ++a) {
+        for (int b = 0; b < n; ++b) {
+            box.add_face({vertex(a, b, 0), vertex(a, b + 1, 0), vertex(a + 1, b + 1, 0),
+                          vertex(a + 1, b, 0)});
+            box.add_face({vertex(a, b, n), vertex(a + 1, b, n), vertex(a + 1, b + 1, n),
+                          vertex(a, b + 1, n)});
+            box.add_face({vertex(a, 0, b), vertex(a + 1, 0, b), vertex(a + 1, 0, b + 1),
+                          vertex(a, 0, b + 1)});
+            box.add_face({vertex(a, n, b), vertex(a, n, b + 1), vertex(a + 1, n, b + 1),
+                          vertex(a + 1, n, b)});
+            box.add_face({vertex(0, a, b), vertex(0, a, b + 1), vertex(0, a + 1, b + 1),
+                          vertex(0, a + 1, b)});
+            box.add_face({vertex(n, a, b), vertex(n, a + 1, b), vertex(n, a + 1, b + 1),
+                          vertex(n, a, b + 1)});
+        }
+    }
+    return box;
+}
+
+struct GoldenCase {
+    const char* file;
+    Mesh mesh;
+    EncodeOptions options;
+};
+
+std::vector<GoldenCase> golden_cases() {
+    EncodeOptions ten;
+    ten.bits = 10;
+    EncodeOptions all;
+    all.adaptive_quantization = false;
+    EncodeOptions plain;
+    plain.connectivity_prediction = plain.curvature_prediction = plain.lifting = false;
+    return {{"terrain-12.pmc", golden_terrain(16), all},
+            {"box-10.pmc", golden_box(6), ten},
+            {"box-plain-12.pmc", golden_box(5), plain}};
+}
+
+std::vector<std::uint8_t> read_file(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(GoldenStream, EncoderReproducesAndDecoderReadsTheGoldenBytes) {
+    const bool update = std::getenv("PMC_UPDATE_GOLDEN") != nullptr;
+    for (const GoldenCase& c : golden_cases()) {
+        SCOPED_TRACE(c.file);
+        auto encoded = encode(c.mesh, c.options);
+        ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+        const auto path = k_golden_dir / c.file;
+        if (update) {
+            std::ofstream out(path, std::ios::binary);
+            out.write(reinterpret_cast<const char*>(encoded->bytes.data()),
+                      static_cast<std::streamsize>(encoded->bytes.size()));
+        }
+        const std::vector<std::uint8_t> golden = read_file(path);
+        ASSERT_FALSE(golden.empty()) << "missing golden file " << path;
+        EXPECT_EQ(encoded->bytes, golden) << "the stream format changed";
+        auto decoded = decode(golden);
+        ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+        EXPECT_TRUE(decoded->complete);
+        EXPECT_TRUE(test::same_mesh_exactly(c.mesh, decoded->mesh, encoded->vertex_order,
+                                            decoded->info.step));
+    }
+}
+
+}  // namespace
+}  // namespace pmc::codec
