@@ -74,23 +74,21 @@ const char* non_finite_word(const Vec3d& p) {
     return "an infinite";
 }
 
-Status check_elements(const Mesh& mesh, const std::string& name) {
-    PMC_TRY(check_offsets(mesh, name));
-    const std::size_t vertex_count = mesh.vertex_count();
-    if (vertex_count > k_none) {
-        return make_error(ErrorCode::invalid_mesh,
-                          prefixed(name, "more vertices than 32-bit indices can name"));
-    }
+struct ElementFindings {
     Tally out_of_range;
     Tally too_small;
     Tally repeats;
     Tally non_finite;
+};
+
+void check_faces(const Mesh& mesh, ElementFindings& findings) {
+    const std::size_t vertex_count = mesh.vertex_count();
     // seen[v] == f + 1 while face f is being checked: a repeat costs O(1) to find.
     std::vector<std::uint32_t> seen(vertex_count, 0);
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         const auto face = mesh.face(f);
         if (face.size() < 3) {
-            too_small.add([&] {
+            findings.too_small.add([&] {
                 return "face " + std::to_string(f) + " has " + std::to_string(face.size()) +
                        " vertices (at least 3 are needed)";
             });
@@ -99,7 +97,7 @@ Status check_elements(const Mesh& mesh, const std::string& name) {
         bool repeated = false;
         for (const std::uint32_t v : face) {
             if (v >= vertex_count) {
-                out_of_range.add([&] {
+                findings.out_of_range.add([&] {
                     return "face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
                            ", out of range (" + std::to_string(vertex_count) + " vertices)";
                 });
@@ -107,7 +105,7 @@ Status check_elements(const Mesh& mesh, const std::string& name) {
             }
             if (seen[v] == stamp && !repeated) {
                 repeated = true;
-                repeats.add([&] {
+                findings.repeats.add([&] {
                     return "face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
                            " twice";
                 });
@@ -115,19 +113,33 @@ Status check_elements(const Mesh& mesh, const std::string& name) {
             seen[v] = stamp;
         }
     }
-    for (std::size_t v = 0; v < vertex_count; ++v) {
+}
+
+void check_coordinates(const Mesh& mesh, ElementFindings& findings) {
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
         const Vec3d& p = mesh.positions[v];
         if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-            non_finite.add([&] {
+            findings.non_finite.add([&] {
                 return "vertex " + std::to_string(v) + " has " + non_finite_word(p) + " coordinate";
             });
         }
     }
+}
+
+Status check_elements(const Mesh& mesh, const std::string& name) {
+    PMC_TRY(check_offsets(mesh, name));
+    if (mesh.vertex_count() > k_none) {
+        return make_error(ErrorCode::invalid_mesh,
+                          prefixed(name, "more vertices than 32-bit indices can name"));
+    }
+    ElementFindings findings;
+    check_faces(mesh, findings);
+    check_coordinates(mesh, findings);
     const std::pair<const Tally*, const char*> kinds[] = {
-        {&out_of_range, "faces with out-of-range vertices"},
-        {&too_small, "faces with fewer than 3 vertices"},
-        {&repeats, "faces that repeat a vertex"},
-        {&non_finite, "vertices with non-finite coordinates"},
+        {&findings.out_of_range, "faces with out-of-range vertices"},
+        {&findings.too_small, "faces with fewer than 3 vertices"},
+        {&findings.repeats, "faces that repeat a vertex"},
+        {&findings.non_finite, "vertices with non-finite coordinates"},
     };
     for (const auto& [tally, kind] : kinds) {
         if (tally->count > 0) {

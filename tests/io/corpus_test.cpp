@@ -156,18 +156,31 @@ TEST(Corpus, IgeaTriangleStripsUnpackToAClosedManifold) {
     EXPECT_EQ(report.components, 1u);
 }
 
-TEST(Corpus, EveryFileRoundTripsThroughEveryWriter) {
+// Each file goes through one writer, the writers taken in turn (OFF, OBJ, PLY in its three
+// encodings), so real data exercises every writer without the suite paying for all of them
+// on every file.
+TEST(Corpus, FilesRoundTripBitForBitThroughTheWriters) {
     PMC_REQUIRE_CORPUS(dir);
+    const std::pair<MeshFormat, PlyEncoding> writers[] = {
+        {MeshFormat::off, PlyEncoding::ascii},
+        {MeshFormat::obj, PlyEncoding::ascii},
+        {MeshFormat::ply, PlyEncoding::ascii},
+        {MeshFormat::ply, PlyEncoding::binary_little_endian},
+        {MeshFormat::ply, PlyEncoding::binary_big_endian},
+    };
+    std::size_t turn = 0;
     for (const ManifestEntry& entry : read_manifest(dir / "MANIFEST.tsv")) {
         const Result<Mesh> mesh = read_mesh_file(dir / entry.file);
         if (!mesh.ok())
             continue;
-        for (const MeshFormat format : {MeshFormat::off, MeshFormat::obj, MeshFormat::ply}) {
-            const Result<Mesh> back = parse_mesh(format_mesh(*mesh, format), format, entry.file);
-            ASSERT_TRUE(back.ok()) << back.error().message;
-            EXPECT_TRUE(test::same_mesh_bits(*mesh, *back))
-                << entry.file << " as " << format_name(format);
-        }
+        const auto [format, encoding] = writers[turn++ % std::size(writers)];
+        WriteOptions options;
+        options.ply_encoding = encoding;
+        const Result<Mesh> back =
+            parse_mesh(format_mesh(*mesh, format, options), format, entry.file);
+        ASSERT_TRUE(back.ok()) << back.error().message;
+        EXPECT_TRUE(test::same_mesh_bits(*mesh, *back))
+            << entry.file << " as " << format_name(format);
     }
 }
 

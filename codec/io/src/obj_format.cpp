@@ -61,8 +61,10 @@ class ObjReader {
   private:
     Status read_statement();
     Status read_vertex();
+    Status read_vertex_extras();
     Status read_face();
     Status read_corner(std::uint32_t& vertex);
+    Status resolve_index(std::int64_t index, std::uint32_t& vertex);
     Status skip_corner_references();
 
     // Element ordinals in messages count from 0 in every format; vertex indices are quoted as
@@ -132,7 +134,11 @@ Status ObjReader::read_vertex() {
     }
     if (m_scanner.at_line_end())
         return {};
-    // Optional: w (one value, must be 1) or a colour (three values, ignored).
+    return read_vertex_extras();
+}
+
+// After x y z: w (one value, must be 1) or a colour (three values, ignored).
+Status ObjReader::read_vertex_extras() {
     std::array<double, 3> extra{};
     int extras = 0;
     while (extras < 3 && !m_scanner.at_line_end()) {
@@ -184,12 +190,19 @@ Status ObjReader::read_corner(std::uint32_t& vertex) {
     if (result == Scan::malformed) {
         return scan_error(result, m_scanner, m_name, face_context(), "a vertex index");
     }
-    const std::uint64_t count = m_mesh.positions.size();
     if (result == Scan::out_of_range) {
-        return face_error(ErrorCode::invalid_mesh, "vertex index " + m_scanner.quote_token() +
-                                                       " is out of range (" +
-                                                       std::to_string(count) + " vertices so far)");
+        return face_error(ErrorCode::invalid_mesh,
+                          "vertex index " + m_scanner.quote_token() + " is out of range");
     }
+    PMC_TRY(resolve_index(index, vertex));
+    if (m_scanner.peek_char() == '/')
+        return skip_corner_references();
+    return {};
+}
+
+// 1-based or (negative) relative index as written -> 0-based vertex.
+Status ObjReader::resolve_index(std::int64_t index, std::uint32_t& vertex) {
+    const std::uint64_t count = m_mesh.positions.size();
     if (index == 0) {
         return face_error(ErrorCode::invalid_mesh,
                           "vertex index 0 is invalid (OBJ indices start at 1)");
@@ -203,25 +216,21 @@ Status ObjReader::read_corner(std::uint32_t& vertex) {
                                   " vertices so far)");
         }
         vertex = static_cast<std::uint32_t>(count - back);
-    } else {
-        const auto zero_based = static_cast<std::uint64_t>(index) - 1;
-        if (zero_based >= count) {
-            if (zero_based >= k_max_vertices) {
-                return face_error(ErrorCode::invalid_mesh,
-                                  "vertex index " + std::to_string(index) + " is out of range");
-            }
-            if (m_final_vertex_count && zero_based >= *m_final_vertex_count) {
-                return face_error(ErrorCode::invalid_mesh,
-                                  "vertex index " + std::to_string(index) + " is out of range (" +
-                                      std::to_string(*m_final_vertex_count) +
-                                      " vertices in the file)");
-            }
-            m_max_forward = std::max(m_max_forward, static_cast<std::uint64_t>(index));
-        }
-        vertex = static_cast<std::uint32_t>(zero_based);
+        return {};
     }
-    if (m_scanner.peek_char() == '/')
-        return skip_corner_references();
+    const auto zero_based = static_cast<std::uint64_t>(index) - 1;
+    if (zero_based >= count) {
+        const std::uint64_t limit = m_final_vertex_count.value_or(k_max_vertices);
+        if (zero_based >= limit) {
+            return face_error(
+                ErrorCode::invalid_mesh,
+                "vertex index " + std::to_string(index) + " is out of range (" +
+                    std::to_string(limit) +
+                    (m_final_vertex_count ? " vertices in the file)" : " vertices at most)"));
+        }
+        m_max_forward = std::max(m_max_forward, static_cast<std::uint64_t>(index));
+    }
+    vertex = static_cast<std::uint32_t>(zero_based);
     return {};
 }
 
