@@ -1,0 +1,155 @@
+#include "bench_measure.hpp"
+
+#include "pmc/codec/codec.hpp"
+#include "pmc/io/mesh_file.hpp"
+#include "pmc/storage/draco_baseline.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pmc::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string describe(const std::string& step, const Error& error) {
+    return step + " (" + error_code_name(error.code) + "): " + error.message;
+}
+
+void record_mesh_shape(const Mesh& mesh, BenchRow& row) {
+    row.read = true;
+    row.vertices = mesh.vertex_count();
+    row.faces = mesh.face_count();
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+        ++row.face_degrees[static_cast<std::uint32_t>(mesh.face_degree(f))];
+    row.added_edges = fan_triangulation_edge_flags(mesh);
+    row.polygon_restore_bytes = added_edge_flag_bytes(row.added_edges);
+}
+
+// Encodes `options.runs` times (the stream is deterministic, so the first is kept), then decodes
+// the stream as often and checks the result is the whole mesh.
+std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& options,
+                                       PmcMeasure& out) {
+    codec::EncodeOptions encode_options;
+    encode_options.bits = options.bits;
+    std::optional<codec::Encoded> encoded;
+    std::vector<double> encode_times, decode_times;
+    for (int run = 0; run < options.runs; ++run) {
+        const auto start = Clock::now();
+        Result<codec::Encoded> result = codec::encode(mesh, encode_options);
+        encode_times.push_back(seconds_since(start));
+        if (!result.ok())
+            return describe("pmc encode", result.error());
+        if (!encoded)
+            encoded = std::move(result).value();
+    }
+    for (int run = 0; run < options.runs; ++run) {
+        const auto start = Clock::now();
+        const Result<codec::Decoded> decoded = codec::decode(encoded->bytes);
+        decode_times.push_back(seconds_since(start));
+        if (!decoded.ok())
+            return describe("pmc decode", decoded.error());
+        if (!decoded->complete || decoded->mesh.vertex_count() != mesh.vertex_count() ||
+            decoded->mesh.face_count() != mesh.face_count()) {
+            return "pmc decode: got " + std::to_string(decoded->mesh.vertex_count()) +
+                   " vertices and " + std::to_string(decoded->mesh.face_count()) +
+                   " faces back, expected " + std::to_string(mesh.vertex_count()) + " and " +
+                   std::to_string(mesh.face_count());
+        }
+    }
+    out.lods = static_cast<std::uint32_t>(encoded->info.lods.size());
+    out.bytes = encoded->bytes.size();
+    out.header_bytes = encoded->stats.header_bytes;
+    out.base_mesh_bytes = encoded->stats.base_mesh_bytes;
+    out.connectivity_bits = encoded->stats.connectivity_bits;
+    out.geometry_bits = encoded->stats.geometry_bits;
+    out.encode_seconds = median(std::move(encode_times));
+    out.decode_seconds = median(std::move(decode_times));
+    return std::nullopt;
+}
+
+std::optional<std::string> measure_draco(const Mesh& mesh, const BenchOptions& options, int level,
+                                         DracoMeasure& out) {
+    out.level = level;
+    std::vector<double> encode_times, decode_times;
+    for (int run = 0; run < options.runs; ++run) {
+        const Result<storage::DracoSize> size =
+            storage::draco_compressed_size(mesh, options.bits, level);
+        if (!size.ok())
+            return describe("draco level " + std::to_string(level), size.error());
+        out.bytes = size->bytes;
+        encode_times.push_back(size->encode_seconds);
+        decode_times.push_back(size->decode_seconds);
+    }
+    out.encode_seconds = median(std::move(encode_times));
+    out.decode_seconds = median(std::move(decode_times));
+    return std::nullopt;
+}
+
+}  // namespace
+
+const DracoMeasure& BenchRow::reference_draco() const {
+    const auto found = std::find_if(draco.begin(), draco.end(), [](const DracoMeasure& d) {
+        return d.level == k_bench_reference_draco_level;
+    });
+    assert(found != draco.end());
+    return *found;
+}
+
+std::uint64_t BenchRow::draco_with_polygons_bytes() const {
+    return reference_draco().bytes + polygon_restore_bytes;
+}
+
+double BenchRow::ratio() const {
+    assert(!error);
+    const std::uint64_t reference = draco_with_polygons_bytes();
+    return reference == 0 ? 0.0 : static_cast<double>(pmc.bytes) / static_cast<double>(reference);
+}
+
+BenchRow measure_mesh(const std::filesystem::path& path, const std::string& label,
+                      const BenchOptions& options) {
+    assert(options.runs >= 1);
+    BenchRow row;
+    row.path = path;
+    row.label = label;
+    Result<Mesh> mesh = io::read_mesh_file(path);
+    if (!mesh.ok()) {
+        row.error = describe("read", mesh.error());
+        return row;
+    }
+    record_mesh_shape(*mesh, row);
+    if ((row.error = measure_pmc(*mesh, options, row.pmc)))
+        return row;
+    for (const int level : k_bench_draco_levels) {
+        DracoMeasure draco;
+        if ((row.error = measure_draco(*mesh, options, level, draco)))
+            return row;
+        row.draco.push_back(draco);
+    }
+    return row;
+}
+
+double median(std::vector<double> values) {
+    if (values.empty())
+        return 0.0;
+    const std::size_t middle = values.size() / 2;
+    std::nth_element(values.begin(), values.begin() + middle, values.end());
+    if (values.size() % 2 == 1)
+        return values[middle];
+    const double upper = values[middle];
+    const double lower = *std::max_element(values.begin(), values.begin() + middle);
+    return (lower + upper) / 2.0;
+}
+
+}  // namespace pmc::cli
