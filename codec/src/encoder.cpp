@@ -224,28 +224,28 @@ class Encoder {
         }
         LodTruth truth{m_state.face_patch, m_state.face_patch_index, m_residuals,
                        m_state.edge_inserted, m_state.step};
-        // With connectivity prediction allowed, the chunk is coded both ways and the smaller
-        // kept (Section 4.1: prediction loses on irregular LODs).
+        // With connectivity prediction allowed, the encoder prices the connectivity symbols
+        // both ways (the residuals cost the same either way) and codes the chunk once with the
+        // cheaper choice (Section 4.1: prediction loses on irregular LODs).
         LodCodingOptions coding;
         coding.curvature_prediction = m_options.curvature_prediction;
         coding.prediction_allowed = m_options.connectivity_prediction;
-        SymbolWriter writer;
         LodContent content;
+        if (coding.prediction_allowed) {
+            LodCodingOptions estimate = coding;
+            estimate.connectivity_only = true;
+            SymbolCounter plain, predicted;
+            (void)code_lod_chunk(plain, m_mesh, m_departures, &truth, estimate, step.patches.size(),
+                                 content, m_scratch);
+            estimate.connectivity_prediction = true;
+            (void)code_lod_chunk(predicted, m_mesh, m_departures, &truth, estimate,
+                                 step.patches.size(), content, m_scratch);
+            coding.connectivity_prediction = predicted.cost_bits() < plain.cost_bits();
+        }
+        SymbolWriter writer;
         (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),
                              content, m_scratch);
         std::vector<std::uint8_t> bytes = writer.encoder().finish();
-        if (coding.prediction_allowed) {
-            coding.connectivity_prediction = true;
-            SymbolWriter predicted;
-            LodContent predicted_content;
-            (void)code_lod_chunk(predicted, m_mesh, m_departures, &truth, coding,
-                                 step.patches.size(), predicted_content, m_scratch);
-            std::vector<std::uint8_t> predicted_bytes = predicted.encoder().finish();
-            if (predicted_bytes.size() < bytes.size()) {
-                bytes = std::move(predicted_bytes);
-                content = std::move(predicted_content);
-            }
-        }
         StepChunk chunk;
         chunk.bytes = std::move(bytes);
         chunk.connectivity_bits = static_cast<std::uint64_t>(content.connectivity_bits);

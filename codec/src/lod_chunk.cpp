@@ -137,6 +137,8 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     content.inserted_edges.clear();
     content.geometry_bits = content.connectivity_bits = 0;
     scratch.face_patch.reset(mesh.face_slots());
+    if (scratch.face_degree.size() < mesh.face_slots())
+        scratch.face_degree.resize(mesh.face_slots());
     bool failed = false;
     const char* failure = "";
     int predict = options.connectivity_prediction ? 1 : 0;
@@ -152,6 +154,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                                  : scratch.face_patch.contains(across)                         ? 1
                                                                                                : 0;
         const std::uint32_t degree = mesh.face_degree(f);
+        scratch.face_degree[f] = degree;
         int predicted = ClassMeans::k_unknown;
         double area = 0;
         if (predict) {
@@ -203,7 +206,8 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         double before = 0;
         if constexpr (!Io::k_decoding)
             before = io.encoder().cost_bits();
-        const bool coded = code_residual(io, models, mesh, gate, options, residual);
+        const bool coded =
+            options.connectivity_only || code_residual(io, models, mesh, gate, options, residual);
         if constexpr (!Io::k_decoding)
             content.geometry_bits += io.encoder().cost_bits() - before;
         if (!coded) {
@@ -228,7 +232,9 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 return;
             int context = 7;
             if (pa != pb) {
-                context = std::min<int>(mesh.face_degree(pa ? fb : fa), 9) - 3;
+                context = static_cast<int>(
+                              std::min<std::uint32_t>(scratch.face_degree[pa ? fb : fa], 9)) -
+                          3;
             }
             int predicted = ClassMeans::k_unknown;
             double length = 0;
@@ -261,6 +267,10 @@ template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const HalfedgeMesh&,
                                              std::span<const Index>, const LodTruth*,
                                              const LodCodingOptions&, std::uint64_t, LodContent&,
                                              LodScratch&);
+template Status code_lod_chunk<SymbolCounter>(SymbolCounter&, const HalfedgeMesh&,
+                                              std::span<const Index>, const LodTruth*,
+                                              const LodCodingOptions&, std::uint64_t, LodContent&,
+                                              LodScratch&);
 template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
                                              std::span<const Index>, const LodTruth*,
                                              const LodCodingOptions&, std::uint64_t, LodContent&,

@@ -27,6 +27,9 @@ struct LodCodingOptions {
     // whether this chunk uses it (Section 4.1's per-LOD switch).
     bool prediction_allowed = false;
     bool connectivity_prediction = false;  // encoder: use it in this chunk
+    // Encoder's estimate pass: code only the connectivity symbols (the residuals cost the same
+    // with or without prediction), to choose the switch before the one real coding pass.
+    bool connectivity_only = false;
 };
 
 // What the encoder knows about the step it is coding (nullptr when decoding).
@@ -50,10 +53,12 @@ struct LodContent {
 struct LodScratch {
     StampSet conquered, edge_done, vertex_done, face_patch;
     std::vector<Index> queue;
+    std::vector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
 };
 
 class SymbolWriter;
 class SymbolReader;
+class SymbolCounter;
 
 // Codes one chunk. When decoding, options.connectivity_prediction is read from the chunk. Decoding:
 // fails with corrupt_stream on impossible symbols or when more than `max_patches` patch faces
@@ -67,6 +72,10 @@ extern template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const Halfedg
                                                     std::span<const Index>, const LodTruth*,
                                                     const LodCodingOptions&, std::uint64_t,
                                                     LodContent&, LodScratch&);
+extern template Status code_lod_chunk<SymbolCounter>(SymbolCounter&, const HalfedgeMesh&,
+                                                     std::span<const Index>, const LodTruth*,
+                                                     const LodCodingOptions&, std::uint64_t,
+                                                     LodContent&, LodScratch&);
 extern template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
                                                     std::span<const Index>, const LodTruth*,
                                                     const LodCodingOptions&, std::uint64_t,

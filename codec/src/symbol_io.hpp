@@ -35,6 +35,26 @@ class SymbolWriter {
     RangeEncoder m_enc;
 };
 
+// Encoder-side dry run: adapts the models exactly like SymbolWriter and adds up the cost of
+// each symbol (-log2 p) without producing bytes. Only binary symbols are supported (the
+// connectivity-only pass codes nothing else).
+class SymbolCounter {
+  public:
+    static constexpr bool k_decoding = false;
+    bool bit(BitModel& m, int& value) {
+        m_enc.encode_bit(m, value);
+        return true;
+    }
+    bool raw_bit(int&) { return true; }
+    bool uint(UnsignedModel&, std::uint32_t&) { return true; }
+    bool sint(SignedModel&, std::int32_t&) { return true; }
+    RangeEncoder& encoder() { return m_enc; }
+    double cost_bits() const { return m_enc.cost_bits(); }
+
+  private:
+    RangeEncoder m_enc;  // its output is discarded; it carries the cost accounting
+};
+
 class SymbolReader {
   public:
     static constexpr bool k_decoding = true;
