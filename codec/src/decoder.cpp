@@ -3,6 +3,7 @@
 // (lod_chunk.hpp); undo the lifting; insert the removed vertices (conquest order); remove the
 // inserted edges (conquest order). Each LOD's counts must match the LOD table.
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -27,7 +28,11 @@ Error corrupt_lod(std::size_t k, const std::string& what) {
 class Decoder {
   public:
     Decoder(const Header& header, HalfedgeMesh mesh, std::vector<Index> departures)
-        : m_header(header), m_mesh(std::move(mesh)), m_departures(std::move(departures)) {}
+        : m_header(header), m_mesh(std::move(mesh)), m_departures(std::move(departures)) {
+        for (const Index d : m_departures)
+            m_departure_edges.push_back(d >> 1);
+        std::sort(m_departure_edges.begin(), m_departure_edges.end());
+    }
 
     Status apply_chunk(std::size_t k, std::span<const std::uint8_t> chunk) {
         const ChunkEntry& entry = m_header.chunks[k];
@@ -64,6 +69,11 @@ class Decoder {
             m_mesh.insert_vertex(p.face, pos);
         }
         for (const Index h : content.inserted_edges) {
+            // Departure edges are original at every LOD; a stream that removes one is forged,
+            // and the conquests of the next LOD would start from a dead halfedge.
+            if (std::binary_search(m_departure_edges.begin(), m_departure_edges.end(), h >> 1)) {
+                return corrupt_lod(k, "a departure edge is marked as inserted");
+            }
             if (!m_mesh.can_remove_edge(h))
                 return corrupt_lod(k, "impossible edge removal");
             m_mesh.remove_edge(h);
@@ -110,6 +120,7 @@ class Decoder {
     const Header& m_header;
     HalfedgeMesh m_mesh;
     std::vector<Index> m_departures;
+    std::vector<Index> m_departure_edges;  // sorted edge ids
     LodScratch m_scratch;
     std::vector<std::array<std::int64_t, 3>> m_lift_scratch;
     std::vector<Index> m_touched;

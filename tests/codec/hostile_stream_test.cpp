@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "checksum.hpp"
@@ -32,6 +34,12 @@ std::vector<std::vector<std::uint8_t>> sample_streams() {
             streams.push_back(e->bytes);
     }
     return streams;
+}
+
+// PMC_FUZZ_TRIALS raises the number of corrupted copies per stream for longer local runs.
+int trials(int default_count) {
+    const char* env = std::getenv("PMC_FUZZ_TRIALS");
+    return env ? std::max(1, std::atoi(env)) : default_count;
 }
 
 std::uint64_t next_random(std::uint64_t& state) {
@@ -81,7 +89,7 @@ TEST(HostileStream, EveryPrefixDecodesToTheLastCompleteLod) {
 TEST(HostileStream, RandomCorruptionIsAnErrorOrAValidMesh) {
     std::uint64_t seed = 2024;
     for (const auto& stream : sample_streams()) {
-        for (int trial = 0; trial < 600; ++trial) {
+        for (int trial = 0; trial < trials(600); ++trial) {
             std::vector<std::uint8_t> bad = stream;
             const int edits = 1 + static_cast<int>(next_random(seed) % 4);
             for (int e = 0; e < edits; ++e) {
@@ -106,7 +114,7 @@ TEST(HostileStream, ForgedChunksWithValidChecksumsAreSafe) {
     for (const auto& stream : sample_streams()) {
         auto header = read_header(stream);
         ASSERT_TRUE(header.ok());
-        for (int trial = 0; trial < 800; ++trial) {
+        for (int trial = 0; trial < trials(800); ++trial) {
             Header h = *header;
             std::vector<std::vector<std::uint8_t>> chunks;
             std::size_t at = h.size;
