@@ -31,12 +31,12 @@ WITH RECURSIVE copy(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM copy WHERE i < $
 INSERT INTO meshes (name, source_path, source_size, source_mtime_ns, content_hash, input_format,
                     vertices, faces, degree_histogram, encoder_options, status, error,
                     stream_location, stream_bytes, draco_bytes, encode_seconds, total_seconds,
-                    updated_at, draco_encode_seconds, draco_decode_seconds)
+                    updated_at, draco_encode_seconds, draco_decode_seconds, stream_source_size)
 SELECT printf('bulk/%05d/%s', copy.i, m.name), m.source_path, m.source_size, m.source_mtime_ns,
        m.content_hash, m.input_format, m.vertices, m.faces, m.degree_histogram,
        m.encoder_options, m.status, m.error, m.stream_location, m.stream_bytes, m.draco_bytes,
        m.encode_seconds, m.total_seconds, m.updated_at, m.draco_encode_seconds,
-       m.draco_decode_seconds
+       m.draco_decode_seconds, m.stream_source_size
 FROM meshes m, copy WHERE m.name NOT LIKE 'bulk/%';
 INSERT INTO lods (mesh_id, lod_index, byte_end, vertices, faces)
 SELECT c.id, l.lod_index, l.byte_end, l.vertices, l.faces

@@ -88,7 +88,7 @@ Result<ArchiveOutcome> Archiver::commit(const PreparedArchive& prepared) {
         // lock, so no concurrent cleanup sees the new file unreferenced.
         PMC_TRY_ASSIGN(Transaction transaction, m_catalog.begin_write());
         PMC_TRY_ASSIGN(const StoredStream stored, m_store.put(prepared.encoded->bytes));
-        entry.stream = StreamRef{stored.location, stored.bytes};
+        entry.stream = StreamRef{stored.location, stored.bytes, prepared.stamp.size};
         outcome.unchanged_stream = stored.reused;
         outcome.stream_bytes = stored.bytes;
         PMC_TRY_ASSIGN(replaced, m_catalog.upsert(entry));

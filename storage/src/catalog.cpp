@@ -18,15 +18,15 @@ constexpr std::string_view k_entry_columns =
     "id, name, source_path, source_size, source_mtime_ns, content_hash, input_format, vertices, "
     "faces, degree_histogram, encoder_options, status, error, stream_location, stream_bytes, "
     "draco_bytes, draco_encode_seconds, draco_decode_seconds, encode_seconds, total_seconds, "
-    "updated_at";
+    "updated_at, stream_source_size";
 
-// The assignable columns (all but id), bound as ?1..?20 by bind_entry().
+// The assignable columns (all but id), bound as ?1..?21 by bind_entry().
 constexpr std::string_view k_assign_columns =
     "name = ?1, source_path = ?2, source_size = ?3, source_mtime_ns = ?4, content_hash = ?5, "
     "input_format = ?6, vertices = ?7, faces = ?8, degree_histogram = ?9, encoder_options = ?10, "
     "status = ?11, error = ?12, stream_location = ?13, stream_bytes = ?14, draco_bytes = ?15, "
     "draco_encode_seconds = ?16, draco_decode_seconds = ?17, encode_seconds = ?18, "
-    "total_seconds = ?19, updated_at = ?20";
+    "total_seconds = ?19, updated_at = ?20, stream_source_size = ?21";
 
 std::int64_t now_seconds() {
     return static_cast<std::int64_t>(std::time(nullptr));
@@ -48,7 +48,9 @@ Result<CatalogEntry> read_entry(const Statement& row) {
     PMC_TRY_ASSIGN(entry.status, status_from_name(row.column_text(11)));
     entry.error = row.column_text(12);
     if (auto location = row.column_optional_text(13)) {
-        entry.stream = StreamRef{std::move(*location), row.column_uint(14)};
+        // Rows from schema version 1 have no stream source size: the stamp's is the best guess.
+        entry.stream = StreamRef{std::move(*location), row.column_uint(14),
+                                 row.column_optional_uint(21).value_or(entry.stamp.size)};
     }
     entry.draco_bytes = row.column_optional_uint(15);
     entry.draco_encode_seconds = row.column_optional_double(16);
@@ -83,6 +85,11 @@ void bind_entry(Statement& statement, const CatalogEntry& entry, std::int64_t up
         .bind(18, entry.encode_seconds)
         .bind(19, entry.total_seconds)
         .bind(20, updated_at);
+    if (entry.stream) {
+        statement.bind(21, entry.stream->source_bytes);
+    } else {
+        statement.bind_null(21);
+    }
 }
 
 // The invariants the catalog promises its readers: an archived entry has a stream and a LOD
@@ -250,16 +257,16 @@ Result<std::optional<std::string>> Catalog::upsert(const CatalogEntry& entry) {
         id = existing->id;
         PMC_TRY_ASSIGN(
             Statement update,
-            m_db.prepare("UPDATE meshes SET " + std::string(k_assign_columns) + " WHERE id = ?21"));
+            m_db.prepare("UPDATE meshes SET " + std::string(k_assign_columns) + " WHERE id = ?22"));
         bind_entry(update, entry, now_seconds());
-        update.bind(21, id);
+        update.bind(22, id);
         PMC_TRY(update.run());
     } else {
         PMC_TRY_ASSIGN(
             Statement insert,
             m_db.prepare("INSERT INTO meshes (" + std::string(k_entry_columns.substr(4)) +
                          ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
-                         "?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)"));
+                         "?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)"));
         bind_entry(insert, entry, now_seconds());
         PMC_TRY(insert.run());
         id = m_db.last_insert_rowid();

@@ -48,11 +48,13 @@ CREATE TABLE lods (
     PRIMARY KEY (mesh_id, lod_index)
 ) WITHOUT ROWID;
 )sql",
-    // 2: Draco timings, the lookup of entries by stream (cleanup, shared streams) and the meta
-    // table, which records the stream store directory the locations are relative to.
+    // 2: Draco timings, the source size the stream was made from (a failed re-archive replaces
+    // the stamp, not the stream), the lookup of entries by stream (cleanup, shared streams) and
+    // the meta table, which records the stream store directory the locations are relative to.
     R"sql(
 ALTER TABLE meshes ADD COLUMN draco_encode_seconds REAL;
 ALTER TABLE meshes ADD COLUMN draco_decode_seconds REAL;
+ALTER TABLE meshes ADD COLUMN stream_source_size INTEGER;
 CREATE INDEX meshes_by_stream ON meshes(stream_location);
 CREATE TABLE meta (
     key   TEXT PRIMARY KEY,

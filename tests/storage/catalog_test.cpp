@@ -105,6 +105,7 @@ TEST_F(CatalogTest, FailedReArchiveKeepsThePreviousStream) {
     EXPECT_EQ(back.stamp, failed.stamp);  // the failed source is not retried until it changes
     ASSERT_TRUE(back.has_stream());
     EXPECT_EQ(back.stream->location, fake_location(1));
+    EXPECT_EQ(back.stream->source_bytes, 1234u);  // of the source the kept stream came from
     EXPECT_EQ(back.lods.size(), 2u);
     EXPECT_EQ(back.vertices, 20u);
     EXPECT_TRUE(*catalog().references(fake_location(1)));

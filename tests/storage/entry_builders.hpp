@@ -22,7 +22,7 @@ inline CatalogEntry archived_entry(const std::string& name,
     entry.degree_histogram = "3:10;4:20";
     entry.encoder_options = "bits=12 cp=1 curv=1 lift=1 aq=0";
     entry.status = EntryStatus::archived;
-    entry.stream = StreamRef{location, byte_ends.back()};
+    entry.stream = StreamRef{location, byte_ends.back(), entry.stamp.size};
     entry.draco_bytes = 777;
     entry.draco_encode_seconds = 0.25;
     entry.draco_decode_seconds = 0.125;

@@ -75,6 +75,7 @@ INSERT INTO lods VALUES (1, 0, 30, 4, 4), (1, 1, 40, 8, 6);
     EXPECT_EQ(lion.stamp.content_hash, 0xffu);
     EXPECT_EQ(lion.draco_bytes, 50u);
     EXPECT_FALSE(lion.draco_encode_seconds.has_value());
+    EXPECT_EQ(lion.stream->source_bytes, 100u);  // from the stamp: v1 did not record it
     ASSERT_EQ(lion.lods.size(), 2u);
     EXPECT_EQ(lion.lods[1], (LodRow{1, 40, 8, 6}));
     EXPECT_EQ(*catalog->database().query_int(

@@ -43,6 +43,9 @@ struct LodRow {
 struct StreamRef {
     std::string location;  // file name inside the stream store (see StreamStore)
     std::uint64_t bytes = 0;
+    // The size of the source file this stream was made from. Equal to the entry's stamp.size
+    // except after a failed re-archive, where the stamp is the failed attempt's.
+    std::uint64_t source_bytes = 0;
 
     bool operator==(const StreamRef&) const = default;
 };

@@ -4,8 +4,9 @@
 // single write transaction, so a crash mid-migration leaves the old version intact.
 //
 // Version 1: meshes (one row per name) and lods (one row per LOD, cascading on delete).
-// Version 2: Draco encode/decode timings on meshes, an index on meshes.stream_location, and the
-//            meta table (key/value; records the stream store directory).
+// Version 2: Draco encode/decode timings and the stream's source size on meshes, an index on
+//            meshes.stream_location, and the meta table (key/value; records the stream store
+//            directory).
 
 #include "pmc/codec/status.hpp"
 
