@@ -185,7 +185,7 @@ struct CornerTable {
 CornerTable build_corner_table(const Mesh& mesh) {
     const std::size_t corner_count = mesh.face_indices.size();
     CornerTable table;
-    table.next.resize(corner_count);
+    table.next.assign(corner_count, 0);
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         const std::uint32_t begin = mesh.face_offsets[f];
         const std::uint32_t end = mesh.face_offsets[f + 1];
@@ -198,7 +198,7 @@ CornerTable build_corner_table(const Mesh& mesh) {
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
         table.out_start[v + 1] += table.out_start[v];
     }
-    table.out.resize(corner_count);
+    table.out.assign(corner_count, OutCorner{});
     std::vector<std::uint32_t> fill(table.out_start.begin(), table.out_start.end() - 1);
     for (std::uint32_t c = 0; c < corner_count; ++c) {
         table.out[fill[mesh.face_indices[c]]++] = {table.target(mesh, c), c};
