@@ -25,7 +25,8 @@ struct ManifoldReport {
 
 // Checks the mesh; on failure the error (invalid_mesh or non_manifold) names the first offending
 // face, edge or vertex and counts the rest of that kind. `name` (a file name, or empty) prefixes
-// the message. On success fills `report` when given.
+// the message. Fills `report` when given: all counts on success; on failure the counts of
+// faults found so far (boundary loops and components only on success).
 Status validate_mesh(const Mesh& mesh, const std::string& name = {},
                      ManifoldReport* report = nullptr);
 

@@ -6,7 +6,10 @@
 // Readers only parse; manifoldness is checked by pmc::validate_mesh (codec/validate.hpp).
 // OBJ texture and normal references (f 1/2/3) are accepted and ignored: positions and faces
 // are what pmc archives. PLY: ascii, binary_little_endian and binary_big_endian; face lists
-// of any integer type; a `tristrips` element (strips separated by -1) is converted to faces.
+// of any integer type; a `tristrips` element (strips separated by -1, or the index type's
+// largest value for unsigned types) is converted to triangles, skipping the degenerate strip
+// triangles that repeat a vertex (that is how strips encode swaps): the one deliberate
+// conversion a reader makes.
 
 #include <cstdint>
 #include <filesystem>
@@ -36,8 +39,8 @@ struct WriteOptions {
     PlyEncoding ply_encoding = PlyEncoding::binary_little_endian;
 };
 
-// Serializes a mesh. Positions are written with enough digits (max_digits10) that reading the
-// file back gives the same doubles bit for bit.
+// Serializes a mesh. Positions are written in the shortest form that reads back to the same
+// doubles bit for bit (binary PLY stores float where every coordinate converts exactly).
 std::string format_mesh(const Mesh& mesh, MeshFormat format, const WriteOptions& options = {});
 
 // Writes atomically: to a temporary file beside `path`, then renamed over it, so a failure
