@@ -1,0 +1,382 @@
+// pmc encode, decode, info and sample: thin commands over the codec and the mesh files.
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <span>
+#include <string>
+#include <system_error>
+#include <variant>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "json_writer.hpp"
+#include "lod_choice.hpp"
+#include "output_file.hpp"
+#include "pmc/codec/codec.hpp"
+#include "pmc/io/mesh_file.hpp"
+#include "pmc/io/synthetic.hpp"
+#include "size_parse.hpp"
+
+namespace pmc::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// --- Shared helpers --------------------------------------------------------------------------
+
+// The error with `path` in front, unless its message names the path already (the mesh readers
+// do).
+Error naming(const Error& error, const fs::path& path) {
+    if (error.message.find(path.string()) != std::string::npos)
+        return error;
+    return error.with_context(path.string());
+}
+
+template <typename T>
+T value_or_fail(Result<T> result, const fs::path& path, int exit_code = k_exit_failure) {
+    if (!result.ok())
+        throw CommandError(naming(result.error(), path), exit_code);
+    return std::move(result).value();
+}
+
+void check_or_fail(const Status& status, const fs::path& path) {
+    if (!status.ok())
+        throw CommandError(naming(status.error(), path));
+}
+
+// At most `limit` leading bytes of a file.
+Result<std::vector<std::uint8_t>> read_leading_bytes(const fs::path& path,
+                                                     std::uint64_t limit = UINT64_MAX) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        return make_error(ErrorCode::io_error, path.string() + ": cannot open for reading: " +
+                                                   std::generic_category().message(errno));
+    }
+    std::vector<std::uint8_t> bytes;
+    constexpr std::size_t k_block = 1 << 16;
+    while (bytes.size() < limit) {
+        const std::size_t want =
+            static_cast<std::size_t>(std::min<std::uint64_t>(k_block, limit - bytes.size()));
+        const std::size_t old_size = bytes.size();
+        bytes.resize(old_size + want);
+        in.read(reinterpret_cast<char*>(bytes.data() + old_size),
+                static_cast<std::streamsize>(want));
+        bytes.resize(old_size + static_cast<std::size_t>(in.gcount()));
+        if (!in)
+            break;
+    }
+    if (in.bad())
+        return make_error(ErrorCode::io_error, path.string() + ": read failed");
+    return bytes;
+}
+
+// The stream's header and LOD table, read from as few leading bytes of the file as it needs.
+Result<codec::StreamInfo> read_stream_info(const fs::path& path) {
+    constexpr std::uint64_t k_first_read = 4096;
+    PMC_TRY_ASSIGN(std::vector<std::uint8_t> prefix, read_leading_bytes(path, k_first_read));
+    PMC_TRY_ASSIGN(const std::uint64_t needed, codec::header_size(prefix));
+    if (needed > prefix.size() && prefix.size() == k_first_read) {
+        PMC_TRY_ASSIGN(prefix, read_leading_bytes(path, needed));
+    }
+    return codec::inspect(prefix);
+}
+
+std::string yes_no(bool flag) {
+    return flag ? "yes" : "no";
+}
+
+// The shortest text that reads back as the same double.
+std::string shortest(double number) {
+    std::array<char, 32> buffer{};
+    const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), number).ptr;
+    return std::string(buffer.data(), end);
+}
+
+// --- encode ----------------------------------------------------------------------------------
+
+struct EncodeArgs {
+    std::string input;
+    std::string output;
+    int bits = codec::k_default_bits;
+    bool no_lifting = false;
+    bool no_curvature_prediction = false;
+    bool no_connectivity_prediction = false;
+    bool adaptive_quantization = false;
+};
+
+void run_encode(const EncodeArgs& args) {
+    const fs::path input = args.input;
+    const fs::path output = args.output;
+    const Mesh mesh = value_or_fail(io::read_mesh_file(input), input);
+    codec::EncodeOptions options;
+    options.bits = args.bits;
+    options.lifting = !args.no_lifting;
+    options.curvature_prediction = !args.no_curvature_prediction;
+    options.connectivity_prediction = !args.no_connectivity_prediction;
+    options.adaptive_quantization = args.adaptive_quantization;
+    const codec::Encoded encoded = value_or_fail(codec::encode(mesh, options), input);
+    check_or_fail(write_file_atomically(output, encoded.bytes), output);
+
+    const double bits_per_vertex =
+        mesh.vertex_count() == 0 ? 0.0 : 8.0 * encoded.bytes.size() / mesh.vertex_count();
+    std::cout << input.string() << " -> " << output.string() << ": " << mesh.vertex_count()
+              << " vertices, " << mesh.face_count() << " faces, " << encoded.info.lods.size()
+              << " LODs, " << encoded.bytes.size() << " bytes (" << std::fixed
+              << std::setprecision(2) << bits_per_vertex << " bits/vertex)\n";
+}
+
+void add_encode(CLI::App& app) {
+    auto args = std::make_shared<EncodeArgs>();
+    CLI::App* command =
+        app.add_subcommand("encode", "Compress a mesh file (OFF, OBJ, PLY) into a .pmc stream");
+    command->add_option("input", args->input, "Mesh file to encode")->required();
+    command->add_option("-o,--output", args->output, "The .pmc file to write")->required();
+    command->add_option("--bits", args->bits, "Quantization bits per axis")
+        ->check(CLI::Range(codec::k_min_bits, codec::k_max_bits))
+        ->capture_default_str();
+    command->add_flag("--no-lifting", args->no_lifting, "Disable the wavelet lifting (5.1)");
+    command->add_flag("--no-curvature-prediction", args->no_curvature_prediction,
+                      "Disable the curvature prediction (4.2)");
+    command->add_flag("--no-connectivity-prediction", args->no_connectivity_prediction,
+                      "Disable the connectivity prediction (4.1)");
+    command->add_flag("--adaptive-quantization", args->adaptive_quantization,
+                      "Enable adaptive quantization (5.2)");
+    command->callback([args] { run_encode(*args); });
+}
+
+// --- decode ----------------------------------------------------------------------------------
+
+struct DecodeArgs {
+    std::string input;
+    std::string output;
+    std::uint32_t lod = 0;
+    std::string max_bytes;
+    CLI::Option* lod_option = nullptr;
+    CLI::Option* max_bytes_option = nullptr;
+};
+
+// Checks the request against the header before any decoding, for a precise message.
+void check_lod_request(std::span<const std::uint8_t> prefix, const LodCriterion& criterion,
+                       const fs::path& input) {
+    Result<codec::StreamInfo> info = codec::inspect(prefix);
+    if (!info.ok() && info.error().code == ErrorCode::truncated_stream &&
+        std::holds_alternative<ByteBudget>(criterion)) {
+        throw CommandError(naming(
+            make_error(ErrorCode::truncated_stream, "the first " + std::to_string(prefix.size()) +
+                                                        " bytes do not hold the whole header (" +
+                                                        info.error().message + ")"),
+            input));
+    }
+    (void)value_or_fail(choose_lod(value_or_fail(std::move(info), input), criterion), input);
+}
+
+void run_decode(const DecodeArgs& args) {
+    const fs::path input = args.input;
+    const fs::path output = args.output;
+    (void)value_or_fail(io::format_from_path(output), output, k_exit_usage);
+
+    codec::DecodeLimits limits;
+    std::vector<std::uint8_t> prefix;
+    if (args.max_bytes_option->count() > 0) {
+        // Progressive decoding: only the leading bytes are read, as a reader that fetched or
+        // received just a prefix of the stream would have them.
+        const std::uint64_t budget =
+            value_or_fail(parse_byte_size(args.max_bytes), input, k_exit_usage);
+        prefix = value_or_fail(read_leading_bytes(input, budget), input);
+        if (prefix.size() == budget)
+            check_lod_request(prefix, ByteBudget{budget}, input);
+    } else {
+        prefix = value_or_fail(read_leading_bytes(input), input);
+        if (args.lod_option->count() > 0) {
+            check_lod_request(prefix, LodIndex{args.lod}, input);
+            limits.max_lod = args.lod;
+        }
+    }
+    const codec::Decoded decoded = value_or_fail(codec::decode(prefix, limits), input);
+    check_or_fail(io::write_mesh_file(decoded.mesh, output), output);
+
+    std::cerr << input.string() << ": decoded LOD " << decoded.lod << " of " << decoded.lod_count
+              << " (0.." << decoded.lod_count - 1 << ") from " << prefix.size()
+              << " bytes: " << decoded.mesh.vertex_count() << " vertices, "
+              << decoded.mesh.face_count() << " faces"
+              << (decoded.complete ? ", full resolution" : "") << '\n';
+}
+
+void add_decode(CLI::App& app) {
+    auto args = std::make_shared<DecodeArgs>();
+    CLI::App* command = app.add_subcommand(
+        "decode", "Decode a .pmc stream (or its first bytes) into a mesh file (OFF, OBJ, PLY)");
+    command->add_option("input", args->input, "The .pmc file to decode")->required();
+    command->add_option("-o,--output", args->output, "Mesh file to write (.off, .obj or .ply)")
+        ->required();
+    args->lod_option = command->add_option("--lod", args->lod, "Decode up to this LOD index");
+    const CLI::Validator byte_size(
+        [](std::string& text) {
+            const auto size = parse_byte_size(text);
+            return size.ok() ? std::string() : size.error().message;
+        },
+        "SIZE");
+    args->max_bytes_option =
+        command
+            ->add_option("--max-bytes", args->max_bytes,
+                         "Read only this many leading bytes (50k = 50,000, 50Ki = 51,200; "
+                         "M, Mi, G, Gi) and decode the finest LOD they hold")
+            ->check(byte_size);
+    args->lod_option->excludes(args->max_bytes_option);
+    command->callback([args] { run_decode(*args); });
+}
+
+// --- info ------------------------------------------------------------------------------------
+
+struct InfoArgs {
+    std::string input;
+    bool json = false;
+};
+
+void write_info_json(const codec::StreamInfo& info, const fs::path& input,
+                     std::uint64_t file_bytes) {
+    JsonWriter json(std::cout);
+    json.begin_object();
+    json.field("file", input.string());
+    json.field("file_bytes", file_bytes);
+    json.field("format_version", info.format_version);
+    json.field("bits", info.options.bits);
+    json.key("options");
+    json.begin_object();
+    json.field("bits", info.options.bits);
+    json.field("lifting", info.options.lifting);
+    json.field("curvature_prediction", info.options.curvature_prediction);
+    json.field("connectivity_prediction", info.options.connectivity_prediction);
+    json.field("adaptive_quantization", info.options.adaptive_quantization);
+    json.end_object();
+    json.key("bbox_min");
+    json.begin_array();
+    for (double coordinate : info.bbox_min)
+        json.value(coordinate);
+    json.end_array();
+    json.field("step", info.step);
+    json.field("vertices", info.vertices);
+    json.field("faces", info.faces);
+    json.field("first_convex_lod", info.first_convex_lod);
+    json.field("total_bytes", info.total_bytes());
+    json.key("lods");
+    json.begin_array();
+    for (std::size_t k = 0; k < info.lods.size(); ++k) {
+        const codec::LodInfo& lod = info.lods[k];
+        json.begin_object();
+        json.field("index", std::uint64_t{k});
+        json.field("bytes", lod.byte_end);
+        json.field("vertices", lod.vertices);
+        json.field("faces", lod.faces);
+        json.field("all_convex", lod.all_convex);
+        json.end_object();
+    }
+    json.end_array();
+    json.end_object();
+}
+
+void write_info_text(const codec::StreamInfo& info, const fs::path& input,
+                     std::uint64_t file_bytes) {
+    std::ostream& out = std::cout;
+    const codec::EncodeOptions& options = info.options;
+    out << input.string() << ": pmc stream, format version " << info.format_version << ", "
+        << file_bytes << " of " << info.total_bytes() << " bytes"
+        << (file_bytes >= info.total_bytes() ? " (complete)" : " (a prefix)") << '\n';
+    out << "  quantization: " << options.bits << " bits, step " << shortest(info.step)
+        << ", origin (" << shortest(info.bbox_min[0]) << ", " << shortest(info.bbox_min[1]) << ", "
+        << shortest(info.bbox_min[2]) << ")\n";
+    out << "  options: lifting " << yes_no(options.lifting) << ", curvature prediction "
+        << yes_no(options.curvature_prediction) << ", connectivity prediction "
+        << yes_no(options.connectivity_prediction) << ", adaptive quantization "
+        << yes_no(options.adaptive_quantization) << '\n';
+    out << "  full resolution: " << info.vertices << " vertices, " << info.faces << " faces\n";
+    out << "  first all-convex LOD: " << info.first_convex_lod << '\n';
+    out << "  " << std::setw(5) << "LOD" << std::setw(14) << "byte end" << std::setw(12)
+        << "vertices" << std::setw(12) << "faces" << std::setw(8) << "convex" << '\n';
+    for (std::size_t k = 0; k < info.lods.size(); ++k) {
+        const codec::LodInfo& lod = info.lods[k];
+        out << "  " << std::setw(5) << k << std::setw(14) << lod.byte_end << std::setw(12)
+            << lod.vertices << std::setw(12) << lod.faces << std::setw(8) << yes_no(lod.all_convex)
+            << '\n';
+    }
+}
+
+void run_info(const InfoArgs& args) {
+    const fs::path input = args.input;
+    const codec::StreamInfo info = value_or_fail(read_stream_info(input), input);
+    std::error_code ignored;
+    const std::uint64_t file_bytes = fs::file_size(input, ignored);
+    if (args.json) {
+        write_info_json(info, input, file_bytes);
+    } else {
+        write_info_text(info, input, file_bytes);
+    }
+}
+
+void add_info(CLI::App& app) {
+    auto args = std::make_shared<InfoArgs>();
+    CLI::App* command = app.add_subcommand("info", "Print a .pmc stream's header and LOD table");
+    command->add_option("input", args->input, "The .pmc file")->required();
+    command->add_flag("--json", args->json, "Print a JSON object instead of text");
+    command->callback([args] { run_info(*args); });
+}
+
+// --- sample ----------------------------------------------------------------------------------
+
+struct SampleArgs {
+    std::string directory;
+};
+
+void run_sample(const SampleArgs& args) {
+    const fs::path directory = args.directory;
+    std::error_code error;
+    fs::create_directories(directory, error);
+    if (error) {
+        throw CommandError(
+            make_error(ErrorCode::io_error,
+                       directory.string() + ": cannot create the directory: " + error.message()));
+    }
+    // The formats take turns, so the samples exercise every reader.
+    constexpr io::MeshFormat k_formats[] = {io::MeshFormat::off, io::MeshFormat::obj,
+                                            io::MeshFormat::ply};
+    const std::vector<io::synthetic::NamedMesh> samples = io::synthetic::sample_meshes();
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+        const io::synthetic::NamedMesh& sample = samples[k];
+        const fs::path path =
+            directory / (sample.name + "." + io::format_name(k_formats[k % std::size(k_formats)]));
+        check_or_fail(io::write_mesh_file(sample.mesh, path), path);
+        std::cout << path.string() << ": " << sample.mesh.vertex_count() << " vertices, "
+                  << sample.mesh.face_count() << " faces\n";
+    }
+}
+
+void add_sample(CLI::App& app) {
+    auto args = std::make_shared<SampleArgs>();
+    CLI::App* command = app.add_subcommand(
+        "sample", "Write the sample meshes (generated, varied polygon meshes) into a directory");
+    command->add_option("directory", args->directory, "Directory to write (created if needed)")
+        ->required();
+    command->callback([args] { run_sample(*args); });
+}
+
+}  // namespace
+
+void register_codec_commands(CLI::App& app) {
+    add_encode(app);
+    add_decode(app);
+    add_info(app);
+    add_sample(app);
+}
+
+}  // namespace pmc::cli

@@ -1,0 +1,398 @@
+// End-to-end tests of `pmc encode`, `decode`, `info` and `sample`: they run the real binary on
+// the sample meshes in a temporary directory.
+
+#include <sys/wait.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "json_reader.hpp"
+#include "mesh_compare.hpp"
+#include "pmc/io/mesh_file.hpp"
+#include "pmc/io/synthetic.hpp"
+#include "temp_dir.hpp"
+
+namespace pmc::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandRun {
+    int exit_code = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string shell_quote(const std::string& text) {
+    std::string quoted = "'";
+    for (char c : text)
+        quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return quoted + "'";
+}
+
+class PmcCommand : public TempDirTest {
+  protected:
+    // Runs `pmc args...`, capturing its output in files of the temporary directory.
+    CommandRun pmc(const std::vector<std::string>& args) {
+        std::string command = shell_quote(PMC_BINARY_DIR "/cli/pmc");
+        for (const std::string& arg : args)
+            command += " " + shell_quote(arg);
+        command += " >" + shell_quote(temp_dir().file("stdout.txt").string()) + " 2>" +
+                   shell_quote(temp_dir().file("stderr.txt").string());
+        const int status = std::system(command.c_str());
+        CommandRun run;
+        run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        run.out = temp_dir().read_file("stdout.txt");
+        run.err = temp_dir().read_file("stderr.txt");
+        return run;
+    }
+
+    std::string path(const std::string& name) { return temp_dir().file(name).string(); }
+
+    // `pmc sample` into samples/, then the path of the sample named `name`, whatever its format.
+    fs::path sample_file(const std::string& name) {
+        const CommandRun run = pmc({"sample", path("samples")});
+        EXPECT_EQ(run.exit_code, 0) << run.err;
+        for (const auto& entry : fs::directory_iterator(temp_dir().file("samples"))) {
+            if (entry.path().stem() == name)
+                return entry.path();
+        }
+        ADD_FAILURE() << "pmc sample wrote no file for " << name;
+        return {};
+    }
+
+    // Encodes `input` to `output` (default options) and returns `pmc info --json` parsed.
+    JsonValue encode_and_inspect(const fs::path& input, const std::string& output) {
+        const CommandRun encoded = pmc({"encode", input.string(), "-o", output});
+        EXPECT_EQ(encoded.exit_code, 0) << encoded.err;
+        const CommandRun info = pmc({"info", output, "--json"});
+        EXPECT_EQ(info.exit_code, 0) << info.err;
+        JsonParse parsed = parse_json(info.out);
+        EXPECT_TRUE(parsed.value) << parsed.error << " in:\n" << info.out;
+        return parsed.value ? std::move(*parsed.value) : JsonValue{};
+    }
+};
+
+std::vector<std::string> sample_names() {
+    std::vector<std::string> names;
+    for (const auto& sample : io::synthetic::sample_meshes())
+        names.push_back(sample.name);
+    return names;
+}
+
+TEST_F(PmcCommand, SampleWritesEveryMeshInMixedFormats) {
+    const CommandRun run = pmc({"sample", path("new/samples")});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const auto samples = io::synthetic::sample_meshes();
+    std::set<std::string> formats;
+    for (const auto& sample : samples) {
+        SCOPED_TRACE(sample.name);
+        fs::path file;
+        for (const auto& entry : fs::directory_iterator(temp_dir().file("new/samples"))) {
+            if (entry.path().stem() == sample.name)
+                file = entry.path();
+        }
+        ASSERT_FALSE(file.empty());
+        formats.insert(file.extension().string());
+        const auto mesh = io::read_mesh_file(file);
+        ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+        EXPECT_EQ(mesh->positions, sample.mesh.positions);
+        EXPECT_EQ(mesh->face_indices, sample.mesh.face_indices);
+        EXPECT_EQ(mesh->face_offsets, sample.mesh.face_offsets);
+        EXPECT_NE(run.out.find(file.string()), std::string::npos) << run.out;
+    }
+    EXPECT_EQ(formats, (std::set<std::string>{".off", ".obj", ".ply"}));
+}
+
+class PmcRoundTrip : public PmcCommand, public ::testing::WithParamInterface<std::string> {};
+
+// encode -> info --json -> decode every LOD, by index and by byte budget.
+TEST_P(PmcRoundTrip, EveryLodDecodesToTheTablesCounts) {
+    const fs::path input = sample_file(GetParam());
+    ASSERT_FALSE(input.empty());
+    const auto original = io::read_mesh_file(input);
+    ASSERT_TRUE(original.ok()) << original.error().message;
+    const std::string stream = path("mesh.pmc");
+    const JsonValue info = encode_and_inspect(input, stream);
+    ASSERT_FALSE(info.is_null());
+
+    EXPECT_EQ(info["bits"].as_uint(), 12u);
+    EXPECT_EQ(info["vertices"].as_uint(), original->vertex_count());
+    EXPECT_EQ(info["faces"].as_uint(), original->face_count());
+    ASSERT_TRUE(info.has("format_version"));
+    ASSERT_TRUE(info["options"].has("lifting"));
+    const auto& lods = info["lods"].as_array();
+    ASSERT_FALSE(lods.empty());
+    EXPECT_EQ(lods.back()["bytes"].as_uint(), fs::file_size(stream));
+    EXPECT_EQ(lods.back()["vertices"].as_uint(), original->vertex_count());
+    EXPECT_EQ(lods.back()["faces"].as_uint(), original->face_count());
+
+    for (std::size_t k = 0; k < lods.size(); ++k) {
+        SCOPED_TRACE("LOD " + std::to_string(k));
+        const JsonValue& lod = lods[k];
+        EXPECT_EQ(lod["index"].as_uint(), k);
+        const std::string bytes = std::to_string(lod["bytes"].as_uint());
+        for (const std::vector<std::string>& how :
+             {std::vector<std::string>{"--lod", std::to_string(k)},
+              std::vector<std::string>{"--max-bytes", bytes}}) {
+            const std::string output = path("lod" + std::to_string(k) + ".off");
+            std::vector<std::string> args = {"decode", stream, "-o", output};
+            args.insert(args.end(), how.begin(), how.end());
+            const CommandRun run = pmc(args);
+            ASSERT_EQ(run.exit_code, 0) << how[0] << ": " << run.err;
+            EXPECT_NE(run.err.find("LOD " + std::to_string(k)), std::string::npos) << run.err;
+            const auto decoded = io::read_mesh_file(output);
+            ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+            EXPECT_TRUE(is_valid_manifold(*decoded));
+            EXPECT_EQ(decoded->vertex_count(), lod["vertices"].as_uint()) << how[0];
+            EXPECT_EQ(decoded->face_count(), lod["faces"].as_uint()) << how[0];
+            if (k + 1 == lods.size()) {
+                EXPECT_TRUE(same_mesh_by_position(*original, *decoded, info["step"].as_double()));
+            }
+            fs::remove(output);
+        }
+    }
+}
+
+// A budget one byte short of a LOD's end decodes the LOD before it.
+TEST_P(PmcRoundTrip, OneByteShortOfALodDecodesTheOneBefore) {
+    const fs::path input = sample_file(GetParam());
+    ASSERT_FALSE(input.empty());
+    const std::string stream = path("mesh.pmc");
+    const JsonValue info = encode_and_inspect(input, stream);
+    ASSERT_FALSE(info.is_null());
+    const auto& lods = info["lods"].as_array();
+    for (std::size_t k = 1; k < lods.size(); ++k) {
+        SCOPED_TRACE("LOD " + std::to_string(k));
+        const std::string output = path("before.ply");
+        const CommandRun run = pmc({"decode", stream, "-o", output, "--max-bytes",
+                                    std::to_string(lods[k]["bytes"].as_uint() - 1)});
+        ASSERT_EQ(run.exit_code, 0) << run.err;
+        EXPECT_NE(run.err.find("LOD " + std::to_string(k - 1)), std::string::npos) << run.err;
+        const auto decoded = io::read_mesh_file(output);
+        ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+        EXPECT_EQ(decoded->vertex_count(), lods[k - 1]["vertices"].as_uint());
+        EXPECT_EQ(decoded->face_count(), lods[k - 1]["faces"].as_uint());
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, PmcRoundTrip, ::testing::ValuesIn(sample_names()),
+                         [](const auto& test) { return test.param; });
+
+TEST_F(PmcCommand, EncodeOptionsAreRecordedInTheStream) {
+    const fs::path input = sample_file("mixed_degrees");
+    ASSERT_FALSE(input.empty());
+    const std::string stream = path("options.pmc");
+    const CommandRun run = pmc({"encode", input.string(), "-o", stream, "--bits", "10",
+                                "--no-lifting", "--no-curvature-prediction",
+                                "--no-connectivity-prediction", "--adaptive-quantization"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const CommandRun info = pmc({"info", stream, "--json"});
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    const JsonParse parsed = parse_json(info.out);
+    ASSERT_TRUE(parsed.value) << parsed.error;
+    const JsonValue& json = *parsed.value;
+    EXPECT_EQ(json["bits"].as_uint(), 10u);
+    EXPECT_FALSE(json["options"]["lifting"].as_bool());
+    EXPECT_FALSE(json["options"]["curvature_prediction"].as_bool());
+    EXPECT_FALSE(json["options"]["connectivity_prediction"].as_bool());
+    EXPECT_TRUE(json["options"]["adaptive_quantization"].as_bool());
+}
+
+TEST_F(PmcCommand, InfoTextShowsTheLodTable) {
+    const fs::path input = sample_file("torus");
+    ASSERT_FALSE(input.empty());
+    const std::string stream = path("torus.pmc");
+    ASSERT_EQ(pmc({"encode", input.string(), "-o", stream}).exit_code, 0);
+    const CommandRun info = pmc({"info", stream});
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_NE(info.out.find("byte end"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("12 bits"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("(complete)"), std::string::npos) << info.out;
+}
+
+TEST_F(PmcCommand, ATruncatedFileDecodesToACoarserLod) {
+    const fs::path input = sample_file("bumpy_sphere");
+    ASSERT_FALSE(input.empty());
+    const std::string stream = path("sphere.pmc");
+    const JsonValue info = encode_and_inspect(input, stream);
+    ASSERT_FALSE(info.is_null());
+    const auto& lods = info["lods"].as_array();
+    ASSERT_GE(lods.size(), 2u);
+    const std::string bytes = temp_dir().read_file("sphere.pmc");
+    temp_dir().write_file("cut.pmc", bytes.substr(0, lods[lods.size() - 1]["bytes"].as_uint() - 1));
+    const CommandRun run = pmc({"decode", path("cut.pmc"), "-o", path("cut.obj")});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.err.find("LOD " + std::to_string(lods.size() - 2)), std::string::npos) << run.err;
+    const CommandRun prefix_info = pmc({"info", path("cut.pmc")});
+    EXPECT_EQ(prefix_info.exit_code, 0) << prefix_info.err;
+    EXPECT_NE(prefix_info.out.find("(a prefix)"), std::string::npos) << prefix_info.out;
+}
+
+// --- Failures: a message on stderr naming the file, a non-zero exit, no output -------------
+
+TEST_F(PmcCommand, MissingInputFailsAndNamesIt) {
+    const std::string missing = path("no-such-mesh.off");
+    const CommandRun encode = pmc({"encode", missing, "-o", path("out.pmc")});
+    EXPECT_EQ(encode.exit_code, 1);
+    EXPECT_NE(encode.err.find(missing), std::string::npos) << encode.err;
+    EXPECT_FALSE(fs::exists(path("out.pmc")));
+
+    const std::string missing_stream = path("no-such-stream.pmc");
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"decode", missing_stream, "-o", path("out.off")},
+          std::vector<std::string>{"info", missing_stream}}) {
+        const CommandRun run = pmc(args);
+        EXPECT_EQ(run.exit_code, 1) << args[0];
+        EXPECT_NE(run.err.find(missing_stream), std::string::npos) << run.err;
+    }
+    EXPECT_FALSE(fs::exists(path("out.off")));
+}
+
+TEST_F(PmcCommand, InvalidMeshFailsAndNamesIt) {
+    // Two triangles sharing an edge in the same direction: not consistently oriented.
+    const fs::path input = temp_dir().write_file(
+        "flipped.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 0 1 3\n");
+    const CommandRun run = pmc({"encode", input.string(), "-o", path("out.pmc")});
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_NE(run.err.find(input.string()), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(path("out.pmc")));
+}
+
+TEST_F(PmcCommand, CorruptStreamFailsWithoutOutput) {
+    const fs::path input = sample_file("torus");
+    ASSERT_FALSE(input.empty());
+    ASSERT_EQ(pmc({"encode", input.string(), "-o", path("good.pmc")}).exit_code, 0);
+    std::string bytes = temp_dir().read_file("good.pmc");
+    std::string bad_magic = bytes;
+    bad_magic[0] = static_cast<char>(bad_magic[0] ^ 0x5a);
+    temp_dir().write_file("bad-magic.pmc", bad_magic);
+    temp_dir().write_file("garbage.pmc", std::string(4000, '\x7f'));
+    temp_dir().write_file("empty.pmc", "");
+    for (const std::string name : {"bad-magic.pmc", "garbage.pmc", "empty.pmc"}) {
+        SCOPED_TRACE(name);
+        const CommandRun decode = pmc({"decode", path(name), "-o", path("out.off")});
+        EXPECT_EQ(decode.exit_code, 1);
+        EXPECT_NE(decode.err.find(path(name)), std::string::npos) << decode.err;
+        EXPECT_FALSE(fs::exists(path("out.off")));
+        const CommandRun info = pmc({"info", path(name)});
+        EXPECT_EQ(info.exit_code, 1);
+        EXPECT_NE(info.err.find(path(name)), std::string::npos) << info.err;
+    }
+}
+
+TEST_F(PmcCommand, BitsOutOfRangeIsAUsageError) {
+    const fs::path input = sample_file("torus");
+    ASSERT_FALSE(input.empty());
+    for (const char* bits : {"3", "25", "twelve"}) {
+        SCOPED_TRACE(bits);
+        const CommandRun run =
+            pmc({"encode", input.string(), "-o", path("out.pmc"), "--bits", bits});
+        EXPECT_EQ(run.exit_code, 2);
+        EXPECT_NE(run.err.find("--bits"), std::string::npos) << run.err;
+        EXPECT_NE(run.err.find("Usage"), std::string::npos) << run.err;
+        EXPECT_FALSE(fs::exists(path("out.pmc")));
+    }
+    for (const char* bits : {"4", "24"}) {
+        SCOPED_TRACE(bits);
+        const CommandRun run =
+            pmc({"encode", input.string(), "-o", path("out.pmc"), "--bits", bits});
+        EXPECT_EQ(run.exit_code, 0) << run.err;
+    }
+}
+
+TEST_F(PmcCommand, FailedCommandKeepsAnExistingOutput) {
+    temp_dir().write_file("out.pmc", "previous");
+    temp_dir().write_file("out.off", "previous");
+    EXPECT_EQ(pmc({"encode", path("missing.off"), "-o", path("out.pmc")}).exit_code, 1);
+    temp_dir().write_file("garbage.pmc", "not a stream");
+    EXPECT_EQ(pmc({"decode", path("garbage.pmc"), "-o", path("out.off")}).exit_code, 1);
+    EXPECT_EQ(temp_dir().read_file("out.pmc"), "previous");
+    EXPECT_EQ(temp_dir().read_file("out.off"), "previous");
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& entry : fs::directory_iterator(temp_path()))
+        ++files;
+    EXPECT_EQ(files, 5u);  // out.pmc, out.off, garbage.pmc, stdout.txt, stderr.txt
+}
+
+TEST_F(PmcCommand, MaxBytesBelowTheBaseMeshNamesTheSizeNeeded) {
+    const fs::path input = sample_file("grid_with_holes");
+    ASSERT_FALSE(input.empty());
+    const std::string stream = path("grid.pmc");
+    const JsonValue info = encode_and_inspect(input, stream);
+    ASSERT_FALSE(info.is_null());
+    const std::uint64_t base_end = info["lods"][0]["bytes"].as_uint();
+    const CommandRun run =
+        pmc({"decode", stream, "-o", path("out.off"), "--max-bytes", std::to_string(base_end - 1)});
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_NE(run.err.find(std::to_string(base_end)), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find(stream), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(path("out.off")));
+    const CommandRun tiny = pmc({"decode", stream, "-o", path("out.off"), "--max-bytes", "1"});
+    EXPECT_EQ(tiny.exit_code, 1);
+    EXPECT_NE(tiny.err.find(stream), std::string::npos) << tiny.err;
+    EXPECT_FALSE(fs::exists(path("out.off")));
+}
+
+TEST_F(PmcCommand, LodPastTheLastFails) {
+    const fs::path input = sample_file("torus");
+    ASSERT_FALSE(input.empty());
+    const std::string stream = path("torus.pmc");
+    const JsonValue info = encode_and_inspect(input, stream);
+    ASSERT_FALSE(info.is_null());
+    const std::size_t count = info["lods"].as_array().size();
+    const CommandRun run =
+        pmc({"decode", stream, "-o", path("out.off"), "--lod", std::to_string(count)});
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_NE(run.err.find(std::to_string(count) + " LODs"), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(path("out.off")));
+}
+
+TEST_F(PmcCommand, UsageErrorsExitWithTwo) {
+    const fs::path input = sample_file("torus");
+    ASSERT_FALSE(input.empty());
+    ASSERT_EQ(pmc({"encode", input.string(), "-o", path("t.pmc")}).exit_code, 0);
+    const std::vector<std::vector<std::string>> cases = {
+        {},
+        {"frobnicate"},
+        {"encode", input.string()},
+        {"encode", "-o", path("x.pmc")},
+        {"decode", path("t.pmc"), "-o", path("out.stl")},
+        {"decode", path("t.pmc"), "-o", path("out.off"), "--max-bytes", "12q"},
+        {"decode", path("t.pmc"), "-o", path("out.off"), "--max-bytes", "-1"},
+        {"decode", path("t.pmc"), "-o", path("out.off"), "--lod", "-1"},
+        {"decode", path("t.pmc"), "-o", path("out.off"), "--lod", "1", "--max-bytes", "1k"},
+        {"info"},
+    };
+    for (const auto& args : cases) {
+        std::string line;
+        for (const auto& arg : args)
+            line += arg + " ";
+        SCOPED_TRACE(line);
+        const CommandRun run = pmc(args);
+        EXPECT_EQ(run.exit_code, 2) << run.err;
+        EXPECT_FALSE(run.err.empty());
+        EXPECT_FALSE(fs::exists(path("out.off")));
+        EXPECT_FALSE(fs::exists(path("out.stl")));
+        EXPECT_FALSE(fs::exists(path("x.pmc")));
+    }
+}
+
+TEST_F(PmcCommand, HelpExitsWithZero) {
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"--help"}, std::vector<std::string>{"decode", "--help"}}) {
+        const CommandRun run = pmc(args);
+        EXPECT_EQ(run.exit_code, 0) << run.err;
+        EXPECT_NE(run.out.find("Usage"), std::string::npos) << run.out;
+    }
+    EXPECT_NE(pmc({"decode", "--help"}).out.find("--max-bytes"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pmc::test
