@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     pmc::cli::register_codec_commands(app);
+    pmc::cli::register_archive_commands(app);
     // Further command groups register here, one line each (archive commands, bench).
 
     try {

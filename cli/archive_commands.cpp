@@ -1,0 +1,343 @@
+// pmc add, list and show: the archive without the daemon. Thin over pmc::storage: naming,
+// archiving and every rule about the catalog live there; here are flags and formatting.
+
+#include <cstdint>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "json_writer.hpp"
+#include "pmc/codec/codec.hpp"
+#include "pmc/storage/archiver.hpp"
+#include "pmc/storage/catalog.hpp"
+#include "pmc/storage/paths.hpp"
+
+namespace pmc::cli {
+
+namespace {
+
+using storage::CatalogEntry;
+
+template <typename T>
+T value_or_fail(Result<T> result) {
+    if (!result.ok()) {
+        throw CommandError(result.error());
+    }
+    return std::move(result).value();
+}
+
+struct LocationArgs {
+    std::string db;
+    std::string store;
+};
+
+void add_location_options(CLI::App* command, LocationArgs& args) {
+    command->add_option("--db", args.db, "Catalog (default: $PMC_DB, else the per-user data dir)");
+    command->add_option("--store", args.store,
+                        "Stream store (default: $PMC_STORE, else the one the catalog records)");
+}
+
+storage::Archive open(const LocationArgs& args, storage::ArchiveAccess access) {
+    return value_or_fail(storage::open_archive({args.db, args.store}, access));
+}
+
+std::string fixed(double value, int digits) {
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(digits) << value;
+    return out.str();
+}
+
+// Source bytes per stream byte; nullopt without a stream.
+std::optional<double> ratio_of(const CatalogEntry& entry) {
+    if (!entry.stream || entry.stream->bytes == 0) {
+        return std::nullopt;
+    }
+    return static_cast<double>(entry.stream->source_bytes) /
+           static_cast<double>(entry.stream->bytes);
+}
+
+// pmc's stream size over Draco's (below 1: pmc is smaller).
+std::optional<double> versus_draco(const CatalogEntry& entry) {
+    if (!entry.stream || !entry.draco_bytes || *entry.draco_bytes == 0) {
+        return std::nullopt;
+    }
+    return static_cast<double>(entry.stream->bytes) / static_cast<double>(*entry.draco_bytes);
+}
+
+// --- add -------------------------------------------------------------------------------------
+
+struct AddArgs {
+    std::vector<std::string> files;
+    LocationArgs location;
+    std::string root;
+    int bits = codec::k_default_bits;
+    bool no_draco_baseline = false;
+    bool force = false;
+};
+
+void print_outcome(const storage::ArchiveOutcome& outcome) {
+    if (outcome.status != "archived") {
+        std::cout << "failed    " << outcome.name << ": " << outcome.error
+                  << (outcome.kept_previous_stream ? " (previous stream kept)" : "") << '\n';
+        return;
+    }
+    std::cout << "archived  " << outcome.name << ": " << outcome.source_bytes << " -> "
+              << outcome.stream_bytes << " bytes";
+    if (outcome.stream_bytes > 0) {
+        std::cout << " ("
+                  << fixed(static_cast<double>(outcome.source_bytes) /
+                               static_cast<double>(outcome.stream_bytes),
+                           2)
+                  << "x)";
+    }
+    if (outcome.draco_bytes) {
+        std::cout << ", Draco " << *outcome.draco_bytes << " bytes";
+    }
+    std::cout << ", " << fixed(outcome.seconds, 2) << " s\n";
+}
+
+void run_add(const AddArgs& args) {
+    storage::Archive archive = open(args.location, storage::ArchiveAccess::write);
+    storage::Archiver archiver(archive.catalog, archive.store);
+    std::size_t failed = 0;
+    for (const std::string& file : args.files) {
+        storage::ArchiveRequest request;
+        request.source = file;
+        request.name = storage::archive_name(file, args.root);
+        request.options.bits = args.bits;
+        request.draco_baseline = !args.no_draco_baseline;
+        if (!args.force && value_or_fail(archiver.is_unchanged(request.source, request.name))) {
+            std::cout << "unchanged " << request.name << '\n';
+            continue;
+        }
+        const storage::PreparedArchive prepared = storage::prepare_archive(request);
+        const storage::ArchiveOutcome outcome = value_or_fail(archiver.commit(prepared));
+        print_outcome(outcome);
+        failed += outcome.status == "archived" ? 0 : 1;
+    }
+    if (failed > 0) {
+        throw CommandError(std::to_string(failed) + " of " + std::to_string(args.files.size()) +
+                               " files failed (recorded in the catalog; see pmc list)",
+                           k_exit_failure);
+    }
+}
+
+void add_add(CLI::App& app) {
+    auto args = std::make_shared<AddArgs>();
+    CLI::App* command = app.add_subcommand(
+        "add", "Archive mesh files into the catalog (the batch path, without the daemon)");
+    command->add_option("files", args->files, "Mesh files (.off, .obj, .ply)")->required();
+    add_location_options(command, args->location);
+    command->add_option("--root", args->root,
+                        "Names are paths relative to this directory, without extension "
+                        "(default: the file's stem)");
+    command->add_option("--bits", args->bits, "Quantization bits per axis")
+        ->check(CLI::Range(codec::k_min_bits, codec::k_max_bits));
+    command->add_flag("--no-draco-baseline", args->no_draco_baseline,
+                      "Do not measure Draco's size for comparison");
+    command->add_flag("--force", args->force, "Archive again even when the source is unchanged");
+    command->callback([args] { run_add(*args); });
+}
+
+// --- list ------------------------------------------------------------------------------------
+
+struct ListArgs {
+    LocationArgs location;
+    bool json = false;
+};
+
+template <typename T>
+void optional_field(JsonWriter& json, std::string_view name, const std::optional<T>& value) {
+    json.key(name);
+    if (value) {
+        json.value(*value);
+    } else {
+        json.null();
+    }
+}
+
+void write_entry_fields(JsonWriter& json, const CatalogEntry& entry) {
+    json.field("name", entry.name);
+    json.field("status", storage::status_name(entry.status));
+    json.field("error", entry.error);
+    json.field("kept_previous_stream",
+               entry.status == storage::EntryStatus::failed && entry.has_stream());
+    json.field("source", entry.source_path);
+    // Of the source the served stream was made from (the failed attempt's is in `pmc show`).
+    json.field("source_bytes", entry.stream ? entry.stream->source_bytes : entry.stamp.size);
+    json.field("input_format", entry.input_format);
+    json.field("vertices", entry.vertices);
+    json.field("faces", entry.faces);
+    optional_field(json, "bytes", entry.stream ? std::optional(entry.stream->bytes) : std::nullopt);
+    optional_field(json, "draco_bytes", entry.draco_bytes);
+    optional_field(json, "ratio", ratio_of(entry));
+    optional_field(json, "vs_draco", versus_draco(entry));
+}
+
+void print_list_text(const std::vector<CatalogEntry>& entries) {
+    std::cout << std::left << std::setw(32) << "NAME" << std::setw(10) << "STATUS" << std::right
+              << std::setw(10) << "VERTICES" << std::setw(10) << "FACES" << std::setw(12)
+              << "SOURCE" << std::setw(10) << "STREAM" << std::setw(8) << "RATIO" << std::setw(10)
+              << "DRACO" << std::setw(9) << "VS-DRACO" << '\n';
+    bool any_failed = false;
+    for (const CatalogEntry& entry : entries) {
+        const bool kept = entry.status == storage::EntryStatus::failed && entry.has_stream();
+        any_failed |= entry.status == storage::EntryStatus::failed;
+        const auto ratio = ratio_of(entry);
+        const auto vs = versus_draco(entry);
+        std::cout << std::left << std::setw(32) << entry.name << std::setw(10)
+                  << (std::string(storage::status_name(entry.status)) + (kept ? "*" : ""))
+                  << std::right << std::setw(10) << entry.vertices << std::setw(10) << entry.faces
+                  << std::setw(12) << (entry.stream ? entry.stream->source_bytes : entry.stamp.size)
+                  << std::setw(10) << (entry.stream ? std::to_string(entry.stream->bytes) : "-")
+                  << std::setw(8) << (ratio ? fixed(*ratio, 2) : "-") << std::setw(10)
+                  << (entry.draco_bytes ? std::to_string(*entry.draco_bytes) : "-") << std::setw(9)
+                  << (vs ? fixed(*vs, 3) : "-") << '\n';
+    }
+    if (any_failed) {
+        std::cout << "\nfailures (* = the previous good stream is kept and still served):\n";
+        for (const CatalogEntry& entry : entries) {
+            if (entry.status == storage::EntryStatus::failed) {
+                std::cout << "  " << entry.name << ": " << entry.error << '\n';
+            }
+        }
+    }
+}
+
+void run_list(const ListArgs& args) {
+    storage::Archive archive = open(args.location, storage::ArchiveAccess::read);
+    const std::vector<CatalogEntry> entries = value_or_fail(archive.catalog.list());
+    if (!args.json) {
+        print_list_text(entries);
+        return;
+    }
+    JsonWriter json(std::cout);
+    json.begin_array();
+    for (const CatalogEntry& entry : entries) {
+        json.begin_object();
+        write_entry_fields(json, entry);
+        json.end_object();
+    }
+    json.end_array();
+    std::cout << '\n';
+}
+
+void add_list(CLI::App& app) {
+    auto args = std::make_shared<ListArgs>();
+    CLI::App* command =
+        app.add_subcommand("list", "List the catalog: sizes, ratio to the source, Draco's size");
+    add_location_options(command, args->location);
+    command->add_flag("--json", args->json, "Print a JSON list of objects instead of a table");
+    command->callback([args] { run_list(*args); });
+}
+
+// --- show ------------------------------------------------------------------------------------
+
+struct ShowArgs {
+    std::string model;
+    LocationArgs location;
+    bool json = false;
+};
+
+void write_show_json(const CatalogEntry& entry) {
+    JsonWriter json(std::cout);
+    json.begin_object();
+    write_entry_fields(json, entry);
+    json.field("content_hash", storage::hash_to_hex(entry.stamp.content_hash));
+    json.field("source_mtime_ns", entry.stamp.mtime_ns);
+    json.field("degree_histogram", entry.degree_histogram);
+    json.field("encoder_options", entry.encoder_options);
+    optional_field(json, "stream",
+                   entry.stream ? std::optional(entry.stream->location) : std::nullopt);
+    json.field("encode_seconds", entry.encode_seconds);
+    json.field("total_seconds", entry.total_seconds);
+    optional_field(json, "draco_encode_seconds", entry.draco_encode_seconds);
+    optional_field(json, "draco_decode_seconds", entry.draco_decode_seconds);
+    json.field("updated_at", entry.updated_at);
+    json.key("lods");
+    json.begin_array();
+    for (const storage::LodRow& lod : entry.lods) {
+        json.begin_object();
+        json.field("index", lod.index);
+        json.field("bytes", lod.byte_end);
+        json.field("vertices", lod.vertices);
+        json.field("faces", lod.faces);
+        json.end_object();
+    }
+    json.end_array();
+    json.end_object();
+    std::cout << '\n';
+}
+
+void print_show_text(const CatalogEntry& entry) {
+    const auto ratio = ratio_of(entry);
+    const auto vs = versus_draco(entry);
+    std::cout << "name:             " << entry.name << '\n'
+              << "status:           " << storage::status_name(entry.status) << '\n';
+    if (!entry.error.empty()) {
+        std::cout << "error:            " << entry.error << '\n';
+    }
+    std::cout << "source:           " << entry.source_path << " (" << entry.input_format << ", "
+              << entry.stamp.size << " bytes, XXH3 "
+              << storage::hash_to_hex(entry.stamp.content_hash) << ")\n"
+              << "mesh:             " << entry.vertices << " vertices, " << entry.faces
+              << " faces, degrees " << entry.degree_histogram << '\n'
+              << "options:          " << entry.encoder_options << '\n'
+              << "stream:           "
+              << (entry.stream
+                      ? entry.stream->location + " (" + std::to_string(entry.stream->bytes) +
+                            " bytes" + (ratio ? ", " + fixed(*ratio, 2) + "x" : "") + ")"
+                      : std::string("none"))
+              << '\n'
+              << "draco:            "
+              << (entry.draco_bytes ? std::to_string(*entry.draco_bytes) + " bytes" +
+                                          (vs ? " (pmc/draco " + fixed(*vs, 3) + ")" : "")
+                                    : std::string("not measured"))
+              << '\n'
+              << "times:            encode " << fixed(entry.encode_seconds, 3) << " s, total "
+              << fixed(entry.total_seconds, 3) << " s\n";
+    if (entry.lods.empty()) {
+        return;
+    }
+    std::cout << "\n  LOD       BYTES   VERTICES      FACES\n";
+    for (const storage::LodRow& lod : entry.lods) {
+        std::cout << std::setw(5) << lod.index << std::setw(12) << lod.byte_end << std::setw(11)
+                  << lod.vertices << std::setw(11) << lod.faces << '\n';
+    }
+}
+
+void run_show(const ShowArgs& args) {
+    storage::Archive archive = open(args.location, storage::ArchiveAccess::read);
+    const CatalogEntry entry = value_or_fail(archive.catalog.find(args.model));
+    if (args.json) {
+        write_show_json(entry);
+    } else {
+        print_show_text(entry);
+    }
+}
+
+void add_show(CLI::App& app) {
+    auto args = std::make_shared<ShowArgs>();
+    CLI::App* command = app.add_subcommand("show", "Show one catalog entry and its LOD table");
+    command->add_option("model", args->model, "Catalog name, or a unique suffix of one")
+        ->required();
+    add_location_options(command, args->location);
+    command->add_flag("--json", args->json, "Print a JSON object (lods shaped like pmc info's)");
+    command->callback([args] { run_show(*args); });
+}
+
+}  // namespace
+
+void register_archive_commands(CLI::App& app) {
+    add_add(app);
+    add_list(app);
+    add_show(app);
+}
+
+}  // namespace pmc::cli

@@ -1,0 +1,162 @@
+// pmc-get: one LOD of an archived model, reading only that LOD's prefix of its stream.
+//   pmc-get MODEL [--max-bytes SIZE | --lod K | --max-vertices N] [-o OUT | -o -] [--db PATH]
+// Finds MODEL (exact name or unique suffix), picks the finest LOD within the budget (the full
+// mesh without one), reads exactly lods[K].byte_end bytes of the stream (see
+// pmc/storage/fetch.hpp), decodes them and writes the mesh; stdout (OFF text) by default or
+// with -o -. Reports the LOD, its counts and the bytes read on stderr. Exit status: 0 done,
+// 1 failed (unknown model, nothing fits, I/O), 2 bad command line.
+
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <iomanip>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "lod_choice.hpp"
+#include "pmc/io/mesh_file.hpp"
+#include "pmc/storage/fetch.hpp"
+#include "pmc/storage/paths.hpp"
+#include "size_parse.hpp"
+
+namespace {
+
+using pmc::cli::CommandError;
+
+struct GetArgs {
+    std::string model;
+    std::string max_bytes;
+    std::uint32_t lod = 0;
+    std::uint64_t max_vertices = 0;
+    std::string output = "-";
+    std::string db;
+    std::string store;
+    CLI::Option* max_bytes_option = nullptr;
+    CLI::Option* lod_option = nullptr;
+    CLI::Option* max_vertices_option = nullptr;
+};
+
+template <typename T>
+T value_or_fail(pmc::Result<T> result) {
+    if (!result.ok()) {
+        throw CommandError(result.error());
+    }
+    return std::move(result).value();
+}
+
+pmc::cli::LodCriterion criterion_of(const GetArgs& args) {
+    if (args.max_bytes_option->count() > 0) {
+        auto bytes = pmc::cli::parse_byte_size(args.max_bytes);
+        if (!bytes.ok()) {
+            throw CommandError(bytes.error(), pmc::cli::k_exit_usage);
+        }
+        return pmc::cli::ByteBudget{*bytes};
+    }
+    if (args.lod_option->count() > 0) {
+        return pmc::cli::LodIndex{args.lod};
+    }
+    if (args.max_vertices_option->count() > 0) {
+        return pmc::cli::VertexBudget{args.max_vertices};
+    }
+    return pmc::cli::FinestLod{};
+}
+
+void write_mesh(const pmc::Mesh& mesh, const std::string& output) {
+    if (output == "-") {
+        const std::string text = pmc::io::format_mesh(mesh, pmc::io::MeshFormat::off);
+        std::cout.write(text.data(), static_cast<std::streamsize>(text.size()));
+        std::cout.flush();
+        if (!std::cout) {
+            throw CommandError("cannot write to standard output", pmc::cli::k_exit_failure);
+        }
+        return;
+    }
+    const pmc::Status written = pmc::io::write_mesh_file(mesh, output);
+    if (!written.ok()) {
+        throw CommandError(written.error());
+    }
+}
+
+void run_get(const GetArgs& args) {
+    const auto start = std::chrono::steady_clock::now();
+    const pmc::cli::LodCriterion criterion = criterion_of(args);
+    if (args.output != "-") {
+        // Refuse an unknown extension before any reading.
+        value_or_fail(pmc::io::format_from_path(args.output));
+    }
+    pmc::storage::Archive archive = value_or_fail(
+        pmc::storage::open_archive({args.db, args.store}, pmc::storage::ArchiveAccess::read));
+    const pmc::storage::LodChooser choose = [&](const pmc::storage::CatalogEntry& entry) {
+        return pmc::cli::choose_lod(pmc::storage::stream_info_of(entry), criterion);
+    };
+    const pmc::storage::FetchedPrefix fetched = value_or_fail(
+        pmc::storage::fetch_prefix(archive.catalog, archive.store, args.model, choose));
+    const pmc::codec::Decoded decoded = value_or_fail(pmc::storage::decode_prefix(fetched));
+    const pmc::storage::CatalogEntry& entry = fetched.entry;
+    if (entry.status == pmc::storage::EntryStatus::failed) {
+        std::cerr << "pmc-get: warning: the last archiving of " << entry.name << " failed ("
+                  << entry.error << "); serving its previous stream\n";
+    }
+    write_mesh(decoded.mesh, args.output);
+    const double milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << "pmc-get: " << entry.name << ": LOD " << fetched.lod << " of " << entry.lods.size()
+              << " (0.." << entry.lods.size() - 1 << "): " << decoded.mesh.vertex_count()
+              << " vertices, " << decoded.mesh.face_count() << " faces; " << fetched.bytes_read
+              << " bytes read of " << entry.stream->bytes << " in " << std::fixed
+              << std::setprecision(2) << milliseconds << " ms\n";
+}
+
+void add_options(CLI::App& app, GetArgs& args) {
+    app.add_option("model", args.model, "Catalog name, or a unique suffix of one")->required();
+    const CLI::Validator byte_size(
+        [](std::string& text) {
+            const auto size = pmc::cli::parse_byte_size(text);
+            return size.ok() ? std::string() : size.error().message;
+        },
+        "SIZE");
+    args.max_bytes_option =
+        app.add_option("--max-bytes", args.max_bytes,
+                       "Read at most this many bytes (50k = 50,000, 50Ki = 51,200; M, Mi, G, "
+                       "Gi): the finest LOD that fits")
+            ->check(byte_size);
+    args.lod_option = app.add_option("--lod", args.lod, "This LOD index (0 = the base mesh)");
+    args.max_vertices_option = app.add_option("--max-vertices", args.max_vertices,
+                                              "The finest LOD with at most this many vertices");
+    args.max_bytes_option->excludes(args.lod_option)->excludes(args.max_vertices_option);
+    args.lod_option->excludes(args.max_vertices_option);
+    app.add_option("-o,--output", args.output,
+                   "Mesh file to write (.off, .obj, .ply), or - for OFF on stdout (default)");
+    app.add_option("--db", args.db, "Catalog (default: $PMC_DB, else the per-user data dir)");
+    app.add_option("--store", args.store,
+                   "Stream store (default: $PMC_STORE, else the one the catalog records)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"pmc-get: fetch one level of detail of an archived mesh, reading only its bytes",
+                 "pmc-get"};
+    GetArgs args;
+    add_options(app, args);
+    try {
+        app.parse(argc, argv);
+        run_get(args);
+    } catch (const CLI::ParseError& error) {
+        if (error.get_exit_code() == 0) {
+            return app.exit(error);
+        }
+        std::cerr << "pmc-get: error: " << error.what() << "\n\n" << app.help();
+        return pmc::cli::k_exit_usage;
+    } catch (const CommandError& error) {
+        std::cerr << "pmc-get: error: " << error.what() << '\n';
+        return error.exit_code();
+    } catch (const std::exception& error) {
+        std::cerr << "pmc-get: internal error: " << error.what() << '\n';
+        return pmc::cli::k_exit_failure;
+    }
+    return pmc::cli::k_exit_ok;
+}
