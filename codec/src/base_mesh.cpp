@@ -35,6 +35,7 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
     SymbolWriter w;
     BaseModels models;
     std::uint64_t face_count = 0;
+    std::vector<Index> predictor;  // per base vertex: the vertex its position is coded against
     face_conquest(mesh, departures, conquered, queue, [&](Index f, Index gate) {
         ++face_count;
         int hole = mesh.is_hole(f) ? 1 : 0;
@@ -42,33 +43,42 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
         std::uint32_t degree_minus_3 = mesh.face_degree(f) - 3;
         w.uint(hole ? models.hole_degree : models.degree, degree_minus_3);
         int corner = 0;
+        Index previous_corner = k_none;  // base id of the face's previous corner
         Index h = gate;
         do {
             const Index v = mesh.from(h);
             int is_new = base_id[v] == k_none ? 1 : 0;
             w.bit(models.is_new[std::min(corner, 2)], is_new);
             if (is_new) {
-                base_id[v] = static_cast<Index>(out.vertex_order.size());
+                const Index id = static_cast<Index>(out.vertex_order.size());
+                base_id[v] = id;
                 out.vertex_order.push_back(v);
+                predictor.push_back(previous_corner != k_none ? previous_corner
+                                    : id > 0                  ? id - 1
+                                                              : k_none);
             } else {
                 std::uint32_t back =
                     static_cast<std::uint32_t>(out.vertex_order.size()) - 1 - base_id[v];
                 w.uint(models.back_reference, back);
             }
+            previous_corner = base_id[v];
             ++corner;
             h = mesh.next(h);
         } while (h != gate);
     });
-    for (const Index v : isolated)
+    for (const Index v : isolated) {
+        const Index id = static_cast<Index>(out.vertex_order.size());
         out.vertex_order.push_back(v);
-    IVec3 previous{0, 0, 0};
-    for (const Index v : out.vertex_order) {
-        const IVec3& p = mesh.position(v);
+        predictor.push_back(id > 0 ? id - 1 : k_none);
+    }
+    for (std::size_t i = 0; i < out.vertex_order.size(); ++i) {
+        const IVec3& p = mesh.position(out.vertex_order[i]);
+        const IVec3 q =
+            predictor[i] == k_none ? IVec3{0, 0, 0} : mesh.position(out.vertex_order[predictor[i]]);
         for (int k = 0; k < 3; ++k) {
-            std::int32_t d = p[k] - previous[k];
+            std::int32_t d = p[k] - q[k];
             w.sint(models.delta[k], d);
         }
-        previous = p;
     }
     ByteWriter head;
     head.varint(out.vertex_order.size());
@@ -95,6 +105,7 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
     std::vector<std::uint32_t> offsets{0}, indices;
     std::vector<std::uint8_t> holes;
     std::vector<Index> departure_faces;
+    std::vector<Index> predictor;
     holes.reserve(face_count);
     offsets.reserve(face_count + 1);
     std::uint64_t next_vertex = 0, real_faces = 0;
@@ -110,6 +121,7 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
             return corrupt("face degree out of range");
         if (indices.size() + degree > (1ull << 31))
             return corrupt("too many corners");
+        std::uint64_t previous_corner = UINT64_MAX;
         for (std::uint32_t c = 0; c < degree; ++c) {
             int is_new;
             if (!r.bit(models.is_new[std::min<std::uint32_t>(c, 2)], is_new)) {
@@ -121,6 +133,10 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                     return corrupt("more vertices than announced");
                 if (c == 0)
                     departure_faces.push_back(static_cast<Index>(f));
+                predictor.push_back(previous_corner != UINT64_MAX
+                                        ? static_cast<Index>(previous_corner)
+                                    : next_vertex > 0 ? static_cast<Index>(next_vertex - 1)
+                                                      : k_none);
                 v = next_vertex++;
             } else {
                 std::uint32_t back;
@@ -131,6 +147,7 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                 v = next_vertex - 1 - back;
             }
             indices.push_back(static_cast<std::uint32_t>(v));
+            previous_corner = v;
         }
         offsets.push_back(static_cast<std::uint32_t>(indices.size()));
         holes.push_back(static_cast<std::uint8_t>(hole));
@@ -139,19 +156,22 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
     }
     if (real_faces != expected_faces)
         return corrupt("face count disagrees with LOD 0");
+    for (std::uint64_t id = next_vertex; id < vertex_count; ++id) {
+        predictor.push_back(id > 0 ? static_cast<Index>(id - 1) : k_none);
+    }
     std::vector<IVec3> positions(vertex_count);
-    IVec3 previous{0, 0, 0};
-    for (IVec3& p : positions) {
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        // Predictors always precede the vertex they predict, so they are decoded already.
+        const IVec3 q = predictor[i] == k_none ? IVec3{0, 0, 0} : positions[predictor[i]];
         for (int k = 0; k < 3; ++k) {
             std::int32_t d;
             if (!r.sint(models.delta[k], d))
                 return corrupt("truncated positions");
-            const std::int64_t c = static_cast<std::int64_t>(previous[k]) + d;
+            const std::int64_t c = static_cast<std::int64_t>(q[k]) + d;
             if (std::abs(c) > k_max_coordinate)
                 return corrupt("position out of range");
-            p[k] = static_cast<std::int32_t>(c);
+            positions[i][k] = static_cast<std::int32_t>(c);
         }
-        previous = p;
     }
     // The base mesh, holes included, must be a closed 2-manifold.
     Mesh check;
