@@ -1,6 +1,7 @@
 # CPack settings for the Debian package (and a plain tarball). The runtime libraries are named
-# explicitly, as Debian 12 (bookworm) spells them; check with `apt-cache show NAME` when moving
-# to another release. include(CPack) reads these variables, so it must come after them; it
+# explicitly, as Debian 12 (bookworm) spells them (what `ldd` shows for pmc, pmc-get and pmcd:
+# Draco's runtime is libdraco7 there; OpenMesh is not needed at run time); check with
+# `apt-cache show NAME` when moving to another release. include(CPack) reads these variables, so it must come after them; it
 # writes BUILD/CPackConfig.cmake, which `cpack --config` uses.
 set(CPACK_PACKAGE_NAME "pmc")
 set(CPACK_PACKAGE_VENDOR "pmc")
@@ -23,7 +24,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION "graphics")
 set(CPACK_DEBIAN_PACKAGE_PRIORITY "optional")
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libc6 (>= 2.36), libstdc++6 (>= 12), libgcc-s1, libtbb12, libsqlite3-0, libspdlog1.10, \
-libfmt9, libdraco7, libxxhash0, libopenmesh1")
+libfmt9, libdraco7, libxxhash0")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd")
 
 include(CPack)

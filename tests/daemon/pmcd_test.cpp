@@ -231,7 +231,7 @@ TEST_F(PmcdTest, SigtermDuringABatchExitsCleanlyWithinSecondsAndARestartFinishes
     expect_consistent_archive(db(), store());
 }
 
-TEST_F(PmcdTest, SighupReloadsTheWatchedDirectories) {
+TEST_F(PmcdTest, SighupReloadsTheWatchedDirectoriesAndThreads) {
     const fs::path second = temp_path() / "second";
     fs::create_directories(root());
     fs::create_directories(second);
@@ -244,12 +244,13 @@ TEST_F(PmcdTest, SighupReloadsTheWatchedDirectories) {
     ASSERT_TRUE(notify.wait_for("READY=1", 30s)) << log_text();
 
     std::ofstream(conf) << "watch = " << root().string() << "\nwatch = " << second.string()
-                        << "\nsettle_ms = 100\n";
+                        << "\nsettle_ms = 100\nthreads = 1\n";
     pmcd.signal(SIGHUP);
     ASSERT_TRUE(notify.wait_for("RELOADING=1", 10s)) << log_text();
     ASSERT_TRUE(notify.wait_for("READY=1", 10s)) << log_text();
     write_mesh(synthetic::tetrahedron(), second / "late.off");
     EXPECT_TRUE(wait_until([&] { return all_archived({"late"}); }, k_batch_timeout)) << log_text();
+    EXPECT_NE(log_text().find("now using 1 thread"), std::string::npos) << log_text();
 
     // A broken file on reload keeps the running configuration.
     std::ofstream(conf) << "watch = " << root().string() << "\nbits = 99\n";
