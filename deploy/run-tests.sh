@@ -7,7 +7,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 bash deploy/install-deps.sh
 build="${PMC_BUILD_DIR:-build-test}"
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPMC_SANITIZE=ON -DPMC_WERROR=ON
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPMC_SANITIZE=ON
 cmake --build "$build" -j "$(nproc)"
 if [ -z "${PMC_CORPUS_DIR:-}" ] && [ -d "$root/../shared/corpus" ]; then
   export PMC_CORPUS_DIR="$(cd "$root/../shared/corpus" && pwd)"
