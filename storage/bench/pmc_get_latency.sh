@@ -46,7 +46,7 @@ COMMIT;
 SQL
 total=$(sqlite3 "$db" "SELECT count(*) FROM meshes")
 lods=$(sqlite3 "$db" "SELECT count(*) FROM lods")
-middle=$(printf 'bulk/%05d/torus' $(( copies / 2 )))
+middle=$(printf 'bulk/%05d/torus' $(( (copies + 1) / 2 )))
 budget=$(sqlite3 "$db" "SELECT byte_end FROM lods JOIN meshes ON id = mesh_id
                          WHERE name = 'torus' ORDER BY lod_index DESC LIMIT 1 OFFSET 1")
 
