@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     pmc::cli::register_codec_commands(app);
     pmc::cli::register_archive_commands(app);
     // Further command groups register here, one line each (archive commands, bench).
+    pmc::cli::register_bench_command(app);
 
     try {
         app.parse(argc, argv);
