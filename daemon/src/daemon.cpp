@@ -146,7 +146,8 @@ struct Daemon::Impl {
     PendingSet pending;
     Scanner scanner;
     std::unique_ptr<Scheduler> scheduler;
-    std::set<fs::path> in_flight;                  // sources submitted and not yet committed
+    std::set<fs::path> in_flight;          // sources submitted and not yet committed
+    std::set<fs::path> changed_in_flight;  // of those, the ones that settled again meanwhile
     std::map<std::string, fs::path> name_sources;  // catalog name -> last source submitted
     std::optional<int> threads_wanted;             // a reload asked for another thread count
     bool stop_requested = false;
@@ -278,7 +279,7 @@ void Daemon::Impl::warn_on_name_clash(const std::string& name, const fs::path& s
 
 void Daemon::Impl::submit(const fs::path& source) {
     if (in_flight.count(source) > 0) {
-        pending.note_written(source);  // changed while being archived: again once it settles
+        changed_in_flight.insert(source);  // settled again while being archived: redo it after
         return;
     }
     const std::optional<fs::path> root = root_of(source);
@@ -324,6 +325,9 @@ void Daemon::Impl::handle_completions() {
     }
     for (const fs::path& source : done) {
         in_flight.erase(source);
+        if (changed_in_flight.erase(source) > 0) {
+            pending.note_closed(source);  // it settled meanwhile: take it at once
+        }
     }
 }
 

@@ -178,6 +178,28 @@ TEST_F(PmcdTest, WatchArchivesFilesDroppedAfterStartIncludingSlowWritesAndNewDir
     expect_consistent_archive(db(), store());
 }
 
+TEST_F(PmcdTest, AFileRewrittenWhileBeingArchivedEndsWithItsLastVersion) {
+    fs::create_directories(root());
+    NotifyListener notify;
+    PmcdProcess pmcd(args({"--settle-ms", "0"}), log(), notify.address());
+    ASSERT_TRUE(notify.wait_for("READY=1", 30s)) << log_text();
+    write_mesh(synthetic::quad_torus(120, 80), root() / "twice.off");
+    std::this_thread::sleep_for(100ms);  // the first version is being encoded now, most likely
+    write_mesh(synthetic::tetrahedron(), root() / "twice.off");
+    const auto last_size = fs::file_size(root() / "twice.off");
+
+    EXPECT_TRUE(wait_until(
+        [&] {
+            const auto entries = catalog_entries(db());
+            return archived(entries, "twice") && entries.at("twice").stamp.size == last_size;
+        },
+        k_batch_timeout))
+        << log_text();
+    pmcd.signal(SIGTERM);
+    EXPECT_EQ(pmcd.wait_exit(10s), 0) << log_text();
+    expect_consistent_archive(db(), store());
+}
+
 TEST_F(PmcdTest, KillNineDuringABatchThenARestartEndsConsistentAndComplete) {
     std::vector<std::string> names;
     for (int i = 0; i < 12; ++i) {
