@@ -2,18 +2,18 @@
 // Exit status: 0 done (or stopped cleanly), 2 (--once) some meshes recorded as failed,
 // 1 the daemon could not work (bad flags or configuration, archive not writable, ...).
 
-#include <cstdlib>
-#include <exception>
-#include <string>
-#include <vector>
+#include "pmc/daemon/config.hpp"
+#include "pmc/daemon/daemon.hpp"
+#include "pmc/daemon/signals.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
-#include "pmc/daemon/config.hpp"
-#include "pmc/daemon/daemon.hpp"
-#include "pmc/daemon/signals.hpp"
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <vector>
 
 namespace {
 

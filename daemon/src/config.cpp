@@ -1,5 +1,8 @@
 #include "pmc/daemon/config.hpp"
 
+#include "pmc/codec/codec.hpp"
+#include "pmc/storage/paths.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -8,9 +11,6 @@
 #include <set>
 #include <sstream>
 #include <thread>
-
-#include "pmc/codec/codec.hpp"
-#include "pmc/storage/paths.hpp"
 
 namespace pmc::daemon {
 namespace fs = std::filesystem;

@@ -1,5 +1,14 @@
 #include "pmc/daemon/daemon.hpp"
 
+#include "pmc/daemon/inotify_watcher.hpp"
+#include "pmc/daemon/notify.hpp"
+#include "pmc/daemon/pending.hpp"
+#include "pmc/daemon/scanner.hpp"
+#include "pmc/daemon/signals.hpp"
+#include "pmc/storage/archiver.hpp"
+#include "pmc/storage/paths.hpp"
+#include "pmc/storage/stream_store.hpp"
+
 #include <poll.h>
 #include <spdlog/spdlog.h>
 #include <sys/eventfd.h>
@@ -17,15 +26,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include "pmc/daemon/inotify_watcher.hpp"
-#include "pmc/daemon/notify.hpp"
-#include "pmc/daemon/pending.hpp"
-#include "pmc/daemon/scanner.hpp"
-#include "pmc/daemon/signals.hpp"
-#include "pmc/storage/archiver.hpp"
-#include "pmc/storage/paths.hpp"
-#include "pmc/storage/stream_store.hpp"
 
 namespace pmc::daemon {
 namespace fs = std::filesystem;

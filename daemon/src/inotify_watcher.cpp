@@ -1,13 +1,12 @@
 #include "pmc/daemon/inotify_watcher.hpp"
 
-#include <cerrno>
-#include <cstring>
-
 #include <spdlog/spdlog.h>
 #include <sys/inotify.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 namespace pmc::daemon {
 namespace fs = std::filesystem;

@@ -1,13 +1,13 @@
 #include "pmc/daemon/signals.hpp"
 
+#include <pthread.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <string>
-
-#include <pthread.h>
-#include <sys/signalfd.h>
-#include <unistd.h>
 
 namespace pmc::daemon {
 

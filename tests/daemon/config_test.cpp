@@ -1,11 +1,11 @@
 // pmcd's configuration: the `key = value` file format, flags over the file, and the checks
 // made at start-up.
+#include "pmc/daemon/config.hpp"
+#include "temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
-
-#include "pmc/daemon/config.hpp"
-#include "temp_dir.hpp"
 
 namespace pmc::daemon {
 namespace {

@@ -1,10 +1,10 @@
 // The pending set: per-path coalescing and the settle rules, on an injected clock and an
 // injected stat().
+#include "pmc/daemon/pending.hpp"
+
 #include <gtest/gtest.h>
 
 #include <map>
-
-#include "pmc/daemon/pending.hpp"
 
 namespace pmc::daemon {
 namespace {

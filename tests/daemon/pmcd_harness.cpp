@@ -1,6 +1,11 @@
 #include "pmcd_harness.hpp"
 
+#include "pmc/codec/codec.hpp"
+#include "pmc/io/mesh_file.hpp"
+#include "pmc/storage/stream_store.hpp"
+
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -8,8 +13,6 @@
 #include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstddef>
@@ -19,10 +22,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-
-#include "pmc/codec/codec.hpp"
-#include "pmc/io/mesh_file.hpp"
-#include "pmc/storage/stream_store.hpp"
 
 extern char** environ;
 

@@ -2,20 +2,19 @@
 // watch mode with files dropped in while it runs, kill -9 in the middle of a batch followed by
 // a restart, SIGTERM, SIGHUP. Every test also checks that nothing under the watched directory
 // changed and that the archive is consistent (every stream decodes, no orphans).
-#include <signal.h>
-#include <unistd.h>
+#include "pmc/io/mesh_file.hpp"
+#include "pmc/io/synthetic.hpp"
+#include "pmcd_harness.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <thread>
-
-#include "pmc/io/mesh_file.hpp"
-#include "pmc/io/synthetic.hpp"
-#include "pmcd_harness.hpp"
-#include "temp_dir.hpp"
 
 namespace pmc::test {
 namespace {

@@ -1,11 +1,11 @@
 // The scanner on a real temporary tree: which files it queues, what it skips, in steps.
+#include "pmc/daemon/scanner.hpp"
+#include "temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <set>
-
-#include "pmc/daemon/scanner.hpp"
-#include "temp_dir.hpp"
 
 namespace pmc::daemon {
 namespace {

@@ -1,5 +1,7 @@
 // The scheduler with stand-in prepare and commit steps: the bounded in-flight count, the
 // thread count, the single writer, and the stop flag.
+#include "pmc/daemon/scheduler.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,8 +10,6 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
-
-#include "pmc/daemon/scheduler.hpp"
 
 namespace pmc::daemon {
 namespace {

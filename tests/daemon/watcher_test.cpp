@@ -1,14 +1,13 @@
 // The inotify watcher on a real temporary tree: file events, directories created or moved in
 // later (watched at once, recursively), directories moved away, unwatching.
-#include <poll.h>
+#include "pmc/daemon/inotify_watcher.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <algorithm>
 #include <fstream>
-
-#include "pmc/daemon/inotify_watcher.hpp"
-#include "temp_dir.hpp"
 
 namespace pmc::daemon {
 namespace {
