@@ -106,14 +106,11 @@ class Encoder {
                 if (phase == ConvexOnly::no)
                     break;
                 phase = ConvexOnly::no;
-                m_first_concave_step = m_chunks.size();
                 continue;
             }
             m_chunks.push_back(code_step(step));
             m_lods.push_back(record());
         }
-        if (phase == ConvexOnly::yes)
-            m_first_concave_step = m_chunks.size();
     }
 
     Encoded assemble(const Grid& grid) {
@@ -144,9 +141,15 @@ class Encoder {
             e.crc = crc32(payloads[k]);
             header.chunks.push_back(e);
         }
-        // Convex-only steps produced LODs lod_count-1 down to (lod_count-1 - first concave
-        // step); the coarsest of them is the first one worth showing.
-        header.first_convex_lod = lod_count - 1 - m_first_concave_step;
+        // The first LOD worth showing (Section 3.1.1): the coarsest whose faces are all convex,
+        // or the full mesh when none is (its own faces may be concave).
+        header.first_convex_lod = lod_count - 1;
+        for (std::size_t k = 0; k < lod_count; ++k) {
+            if (header.chunks[k].flags & k_lod_convex) {
+                header.first_convex_lod = k;
+                break;
+            }
+        }
         Encoded out;
         out.bytes = write_header(header);
         out.stats.header_bytes = out.bytes.size();
@@ -262,7 +265,6 @@ class Encoder {
     DecimationState m_state;
     std::vector<LodRecord> m_lods;
     std::vector<StepChunk> m_chunks;
-    std::size_t m_first_concave_step = 0;
     int m_precision;
     double m_volume;  // bounding-box volume, the box's longest side taken as 1
     std::vector<IVec3> m_residuals;

@@ -22,6 +22,12 @@ void expect_round_trip(const NamedMesh& input, const EncodeOptions& options) {
     EXPECT_EQ(info.lods.back().byte_end, encoded->bytes.size());
     EXPECT_EQ(info.vertices, input.mesh.vertex_count());
     EXPECT_EQ(info.faces, input.mesh.face_count());
+    // The header's first convex LOD agrees with the per-LOD flags.
+    ASSERT_LT(info.first_convex_lod, info.lods.size());
+    EXPECT_TRUE(info.lods[info.first_convex_lod].all_convex ||
+                info.first_convex_lod + 1 == info.lods.size());
+    for (std::size_t k = 0; k < info.first_convex_lod; ++k)
+        EXPECT_FALSE(info.lods[k].all_convex);
 
     auto full = decode(encoded->bytes);
     ASSERT_TRUE(full.ok()) << full.error().message;

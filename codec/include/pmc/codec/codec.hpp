@@ -41,7 +41,7 @@ struct StreamInfo {
     double step = 0;                     // quantization cell size
     std::uint64_t vertices = 0;          // of the full-resolution mesh
     std::uint64_t faces = 0;
-    std::uint32_t first_convex_lod = 0;  // first LOD whose faces are all convex
+    std::uint32_t first_convex_lod = 0;  // coarsest LOD whose faces are all convex (else the last)
     std::vector<LodInfo> lods;           // coarsest (index 0, the base mesh) first
     std::uint64_t total_bytes() const { return lods.empty() ? 0 : lods.back().byte_end; }
 };
