@@ -19,11 +19,11 @@ inline constexpr int k_max_bits = 24;
 inline constexpr int k_default_bits = 12;
 
 struct EncodeOptions {
-    int bits = k_default_bits;               // quantization bits per axis, k_min_bits..k_max_bits
-    bool connectivity_prediction = true;     // Section 4.1 (the encoder still picks per LOD)
-    bool curvature_prediction = true;        // Section 4.2
-    bool lifting = true;                     // Section 5.1.1
-    bool adaptive_quantization = false;      // Section 5.2 (Lee's quasi-optimal rule)
+    int bits = k_default_bits;            // quantization bits per axis, k_min_bits..k_max_bits
+    bool connectivity_prediction = true;  // Section 4.1 (the encoder still picks per LOD)
+    bool curvature_prediction = true;     // Section 4.2
+    bool lifting = true;                  // Section 5.1.1
+    bool adaptive_quantization = false;   // Section 5.2 (Lee's quasi-optimal rule)
 };
 
 struct LodInfo {
@@ -36,10 +36,10 @@ struct LodInfo {
 
 struct StreamInfo {
     std::uint32_t format_version = 0;
-    EncodeOptions options;               // as recorded in the stream
-    Vec3d bbox_min{};                    // quantization grid origin
-    double step = 0;                     // quantization cell size
-    std::uint64_t vertices = 0;          // of the full-resolution mesh
+    EncodeOptions options;       // as recorded in the stream
+    Vec3d bbox_min{};            // quantization grid origin
+    double step = 0;             // quantization cell size
+    std::uint64_t vertices = 0;  // of the full-resolution mesh
     std::uint64_t faces = 0;
     std::uint32_t first_convex_lod = 0;  // coarsest LOD whose faces are all convex (else the last)
     std::vector<LodInfo> lods;           // coarsest (index 0, the base mesh) first
@@ -70,16 +70,16 @@ struct Encoded {
 Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options = {});
 
 struct DecodeLimits {
-    std::uint32_t max_lod = UINT32_MAX;             // stop after this LOD index
-    std::uint64_t max_vertices = 1ull << 31;        // refuse streams that claim more
+    std::uint32_t max_lod = UINT32_MAX;       // stop after this LOD index
+    std::uint64_t max_vertices = 1ull << 31;  // refuse streams that claim more
     std::uint64_t max_faces = 1ull << 31;
 };
 
 struct Decoded {
-    Mesh mesh;                   // positions at cell centres of the quantization grid
-    std::uint32_t lod = 0;       // index of the LOD reached
-    std::uint32_t lod_count = 0; // LODs the header announces
-    bool complete = false;       // true when lod is the last LOD
+    Mesh mesh;                    // positions at cell centres of the quantization grid
+    std::uint32_t lod = 0;        // index of the LOD reached
+    std::uint32_t lod_count = 0;  // LODs the header announces
+    bool complete = false;        // true when lod is the last LOD
     StreamInfo info;
 };
 

@@ -16,10 +16,10 @@ namespace pmc {
 struct ManifoldReport {
     std::uint64_t boundary_edges = 0;
     std::uint64_t boundary_loops = 0;
-    std::uint64_t components = 0;        // connected components of faces
+    std::uint64_t components = 0;  // connected components of faces
     std::uint64_t unused_vertices = 0;
-    std::uint64_t nonmanifold_edges = 0;  // edges in 3+ faces
-    std::uint64_t misoriented_edges = 0;  // interior edges used twice in the same direction
+    std::uint64_t nonmanifold_edges = 0;     // edges in 3+ faces
+    std::uint64_t misoriented_edges = 0;     // interior edges used twice in the same direction
     std::uint64_t nonmanifold_vertices = 0;  // vertices whose faces form 2+ fans
 };
 
