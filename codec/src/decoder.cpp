@@ -144,6 +144,7 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     // The finest LOD that is complete in the prefix and allowed by the limits.
     std::uint64_t end = header.size;
     std::size_t reachable = 0;
+    std::uint64_t end_of_reachable = 0;
     std::vector<std::uint64_t> starts;
     for (std::size_t k = 0; k < header.chunks.size(); ++k) {
         starts.push_back(end);
@@ -151,6 +152,7 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
         if (end > prefix.size() || k > limits.max_lod)
             break;
         reachable = k + 1;
+        end_of_reachable = end;
     }
     if (reachable == 0) {
         return make_error(ErrorCode::truncated_stream,
@@ -177,6 +179,18 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
         return make_error(ErrorCode::corrupt_stream, "impossible refinement LODs");
     }
     int precision = header.bits - refinements;
+    // Room for the finest reachable LOD up front, so the mesh grows without reallocating. The
+    // counts are the header's claim, so the reservation is capped in proportion to the bytes
+    // actually present: a forged header cannot make the decoder allocate more than a small
+    // multiple of its input (beyond the cap the vectors simply grow as usual).
+    {
+        const ChunkEntry& last = header.chunks[reachable - 1];
+        const std::uint64_t cap = 64 * static_cast<std::uint64_t>(end_of_reachable);
+        const std::uint64_t v = std::min<std::uint64_t>(last.vertices, cap);
+        const std::uint64_t f = std::min<std::uint64_t>(last.faces, cap);
+        // Holes and components aside, a closed mesh has V + F - 2 edges.
+        base.mesh.reserve(v, f + f / 8 + 16, 2 * (v + f) + 64);
+    }
     Decoder decoder(header, std::move(base.mesh), std::move(base.departures));
     for (std::size_t k = 1; k < reachable; ++k) {
         if ((header.chunks[k].flags & k_lod_refinement) != 0) {

@@ -35,17 +35,6 @@ struct StepChunk {
     std::uint64_t connectivity_bits = 0, geometry_bits = 0;
 };
 
-// Visits live faces only (through the conquest), so it costs O(current LOD), not O(input).
-bool all_faces_convex(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                      LodScratch& scratch) {
-    bool convex = true;
-    face_conquest(mesh, departures, scratch.conquered, scratch.queue, [&](Index f, Index gate) {
-        if (convex && !mesh.is_hole(f) && !is_convex_face(mesh, gate))
-            convex = false;
-    });
-    return convex;
-}
-
 // One departure halfedge per connected component: the first halfedge of the component's
 // lowest-numbered input face. Components are ordered by that face.
 std::vector<Index> choose_departures(const HalfedgeMesh& mesh, Index input_faces) {
@@ -90,6 +79,9 @@ class Encoder {
             if (m_mesh.vertex_halfedge(v) == k_none)
                 m_isolated.push_back(v);
         }
+        m_original.resize(m_mesh.vertex_slots());
+        for (Index v = 0; v < m_mesh.vertex_slots(); ++v)
+            m_original[v] = v;
     }
 
     void decimate_all() {
@@ -163,6 +155,8 @@ class Encoder {
             out.stats.geometry_bits += c.geometry_bits;
         }
         out.vertex_order = std::move(base.vertex_order);
+        for (Index& v : out.vertex_order)
+            v = m_original[v];
         for (std::size_t i = m_chunks.size(); i-- > 0;) {
             const auto& v = m_chunks[i].inserted_vertices;
             out.vertex_order.insert(out.vertex_order.end(), v.begin(), v.end());
@@ -171,6 +165,29 @@ class Encoder {
     }
 
   private:
+    // Compacts the mesh in the conquest order record() just collected and remaps every id the
+    // encoder keeps across steps.
+    void renumber() {
+        const HalfedgeMesh::Renumbering map = m_mesh.compact(m_face_order, m_isolated);
+        if (map.vertex.empty())
+            return;
+        for (Index& d : m_departures)
+            d = map.halfedge[d];
+        for (Index& v : m_isolated)
+            v = map.vertex[v];
+        m_renumbered_original.assign(m_mesh.vertex_slots(), k_none);
+        m_renumbered_fixed.assign(m_mesh.vertex_slots(), 0);
+        for (Index v = 0; v < map.vertex.size(); ++v) {
+            const Index n = map.vertex[v];
+            if (n == k_none)
+                continue;
+            m_renumbered_original[n] = m_original[v];
+            m_renumbered_fixed[n] = m_state.fixed[v];
+        }
+        std::swap(m_original, m_renumbered_original);
+        std::copy(m_renumbered_fixed.begin(), m_renumbered_fixed.end(), m_state.fixed.begin());
+    }
+
     // Lee's quasi-optimal rule (Section 5.2): coarsen the grid while it is finer than the
     // current LOD deserves.
     bool should_quantize() {
@@ -197,9 +214,19 @@ class Encoder {
         return chunk;
     }
 
+    // The LOD just made; also renumbers the mesh in conquest order, so the next step's passes
+    // walk memory mostly forwards (ids never affect the stream, see halfedge_mesh.hpp).
     LodRecord record() {
-        return {m_mesh.live_vertices(), m_mesh.live_real_faces(),
-                all_faces_convex(m_mesh, m_departures, m_scratch)};
+        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true};
+        m_face_order.clear();
+        face_conquest(m_mesh, m_departures, m_scratch.conquered, m_scratch.queue,
+                      [&](Index f, Index gate) {
+                          m_face_order.push_back(f);
+                          if (r.convex && !m_mesh.is_hole(f) && !is_convex_face(m_mesh, gate))
+                              r.convex = false;
+                      });
+        renumber();
+        return r;
     }
 
     std::uint16_t flags() const {
@@ -237,13 +264,11 @@ class Encoder {
         if (coding.prediction_allowed) {
             LodCodingOptions estimate = coding;
             estimate.connectivity_only = true;
-            SymbolCounter plain, predicted;
-            (void)code_lod_chunk(plain, m_mesh, m_departures, &truth, estimate, step.patches.size(),
-                                 content, m_scratch);
-            estimate.connectivity_prediction = true;
+            SymbolCounter predicted;
             (void)code_lod_chunk(predicted, m_mesh, m_departures, &truth, estimate,
                                  step.patches.size(), content, m_scratch);
-            coding.connectivity_prediction = predicted.cost_bits() < plain.cost_bits();
+            coding.connectivity_prediction =
+                predicted.cost_bits() < content.plain_connectivity_bits;
         }
         SymbolWriter writer;
         (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),
@@ -254,7 +279,7 @@ class Encoder {
         chunk.connectivity_bits = static_cast<std::uint64_t>(content.connectivity_bits);
         chunk.geometry_bits = static_cast<std::uint64_t>(content.geometry_bits);
         for (const Index i : content.patch_truth_index) {
-            chunk.inserted_vertices.push_back(step.patches[i].centre);
+            chunk.inserted_vertices.push_back(m_original[step.patches[i].centre]);
         }
         return chunk;
     }
@@ -267,6 +292,10 @@ class Encoder {
     std::vector<StepChunk> m_chunks;
     int m_precision;
     double m_volume;  // bounding-box volume, the box's longest side taken as 1
+    std::vector<Index> m_face_order;
+    std::vector<Index> m_original;  // input id of every current vertex id (renumber())
+    std::vector<Index> m_renumbered_original;
+    std::vector<std::uint8_t> m_renumbered_fixed;
     std::vector<IVec3> m_residuals;
     std::vector<PatchResidual> m_lift;
     std::vector<std::array<std::int64_t, 3>> m_lift_scratch;

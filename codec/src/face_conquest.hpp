@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "halfedge_mesh.hpp"
@@ -16,8 +17,10 @@
 
 namespace pmc::codec {
 
-// Calls visit(face, gate) once per face reachable from the departures. `conquered` holds the
-// conquered faces (reset here; visit may read it). Work: O(live halfedges).
+// Calls visit(face, gate) -- or visit(face, gate, degree) when Visit takes the face degree,
+// counted on the walk that queues the gates -- once per face reachable from the departures.
+// `conquered` holds the conquered faces (reset here; visit may read it; the gates of a face are
+// queued before it is visited, which changes nothing visit can see). Work: O(live halfedges).
 template <typename Visit>
 void face_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures, StampSet& conquered,
                    std::vector<Index>& queue, Visit&& visit) {
@@ -35,12 +38,18 @@ void face_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures, 
                 continue;
             }
             conquered.insert(f);
-            visit(f, gate);
+            std::uint32_t degree = 1;
             for (Index h = mesh.next(gate); h != gate; h = mesh.next(h)) {
+                ++degree;
                 const Index t = mesh.twin(h);
                 if (!conquered.contains(mesh.face(t))) {
                     queue.push_back(t);
                 }
+            }
+            if constexpr (std::is_invocable_v<Visit&, Index, Index, std::uint32_t>) {
+                visit(f, gate, degree);
+            } else {
+                visit(f, gate);
             }
         }
     }

@@ -41,28 +41,43 @@ DVec3 newell_normal(const HalfedgeMesh& mesh, Index start) {
     return n;
 }
 
-DVec3 average_laplacian(const HalfedgeMesh& mesh, Index start) {
+namespace {
+
+DVec3 vertex_laplacian(const HalfedgeMesh& mesh, Index v) {
+    std::int64_t sum[3] = {0, 0, 0};
+    std::int64_t valence = 0;
+    const Index s0 = mesh.vertex_halfedge(v);
+    Index s = s0;
+    do {
+        const IVec3& q = mesh.position(mesh.to(s));
+        for (int a = 0; a < 3; ++a)
+            sum[a] += q[a];
+        ++valence;
+        s = mesh.rotate(s);
+    } while (s != s0);
+    const IVec3& p = mesh.position(v);
+    DVec3 l;
+    for (int a = 0; a < 3; ++a)
+        l[a] = static_cast<double>(sum[a] - valence * p[a]) / static_cast<double>(valence);
+    return l;
+}
+
+}  // namespace
+
+DVec3 average_laplacian(const HalfedgeMesh& mesh, Index start, LaplacianCache& cache) {
     DVec3 acc{0, 0, 0};
     double corners = 0;
     const Index h0 = start;
     Index h = h0;
     do {
         const Index v = mesh.to(h);
-        std::int64_t sum[3] = {0, 0, 0};
-        std::int64_t valence = 0;
-        const Index s0 = mesh.vertex_halfedge(v);
-        Index s = s0;
-        do {
-            const IVec3& q = mesh.position(mesh.to(s));
-            for (int a = 0; a < 3; ++a)
-                sum[a] += q[a];
-            ++valence;
-            s = mesh.rotate(s);
-        } while (s != s0);
-        const IVec3& p = mesh.position(v);
-        for (int a = 0; a < 3; ++a) {
-            acc[a] += static_cast<double>(sum[a] - valence * p[a]) / static_cast<double>(valence);
+        if (!cache.known.contains(v)) {
+            cache.value[v] = vertex_laplacian(mesh, v);
+            cache.known.insert(v);
         }
+        const DVec3& l = cache.value[v];
+        for (int a = 0; a < 3; ++a)
+            acc[a] += l[a];
         corners += 1;
         h = mesh.next(h);
     } while (h != h0);

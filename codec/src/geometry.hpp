@@ -8,7 +8,10 @@
 #include <array>
 #include <cstdint>
 
+#include <vector>
+
 #include "halfedge_mesh.hpp"
+#include "stamp_set.hpp"
 
 namespace pmc::codec {
 
@@ -36,9 +39,23 @@ IVec3 face_barycentre(const HalfedgeMesh& mesh, Index f);
 // Newell normal of the face of halfedge `start` (not normalised), summed from `start`.
 DVec3 newell_normal(const HalfedgeMesh& mesh, Index start);
 
+// Per-vertex Laplacians of one unchanging mesh, computed once each: neighbouring patches
+// share vertices, and each vertex's one-ring is walked only the first time. A vertex's value
+// does not depend on which patch asked first, so the cache changes no result.
+struct LaplacianCache {
+    StampSet known;
+    std::vector<DVec3> value;
+    // Forgets every value (the mesh changed) and makes room for the mesh's vertex slots.
+    void reset(Index vertex_slots) {
+        known.reset(vertex_slots);
+        if (value.size() < vertex_slots)
+            value.resize(vertex_slots + vertex_slots / 4);
+    }
+};
+
 // Average of the Laplacians of the face's vertices (Section 4.2): for each vertex v,
 // mean(neighbours of v) - p_v (an exact integer sum, one division), averaged from `start`.
-DVec3 average_laplacian(const HalfedgeMesh& mesh, Index start);
+DVec3 average_laplacian(const HalfedgeMesh& mesh, Index start, LaplacianCache& cache);
 
 // Vector area magnitude (half the Newell normal's length).
 double face_area(const HalfedgeMesh& mesh, Index start);

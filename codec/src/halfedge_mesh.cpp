@@ -37,7 +37,7 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     // Halfedge of each corner. A corner u->w pairs with the corner w->u if there is one;
     // otherwise its twin is a boundary halfedge, later linked into a hole face.
     std::vector<Index> corner_he(nc, k_none);
-    m.m_he_to.reserve(2 * nc);
+    m.m_he.reserve(2 * nc);
     for (std::size_t c = 0; c < nc; ++c) {
         if (corner_he[c] != k_none)
             continue;
@@ -54,17 +54,14 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
                                                            std::to_string(w) +
                                                            ") is used by more than two faces");
         }
-        const Index h = static_cast<Index>(m.m_he_to.size());
-        m.m_he_to.push_back(w);
-        m.m_he_to.push_back(u);
+        const Index h = static_cast<Index>(m.m_he.size());
+        m.m_he.push_back({w, k_none, k_none, k_none});
+        m.m_he.push_back({u, k_none, k_none, k_none});
         corner_he[c] = h;
         if (twin_corner != k_none)
             corner_he[twin_corner] = h + 1;
     }
-    const std::size_t nh = m.m_he_to.size();
-    m.m_he_next.assign(nh, k_none);
-    m.m_he_prev.assign(nh, k_none);
-    m.m_he_face.assign(nh, k_none);
+    const std::size_t nh = m.m_he.size();
     m.m_face_he.reserve(nf + 16);
     for (std::size_t f = 0; f < nf; ++f) {
         const bool hole = !hole_faces.empty() && hole_faces[f] != 0;
@@ -73,9 +70,9 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
         for (std::uint32_t c = b; c < e; ++c) {
             const Index h = corner_he[c];
             const Index hn = corner_he[c + 1 < e ? c + 1 : b];
-            m.m_he_next[h] = hn;
-            m.m_he_prev[hn] = h;
-            m.m_he_face[h] = id;
+            m.m_he[h].next = hn;
+            m.m_he[hn].prev = h;
+            m.m_he[h].face = id;
             m.m_vertex_he[face_indices[c]] = h;
         }
         m.m_face_he[id] = corner_he[b];
@@ -83,7 +80,7 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     // Boundary halfedges: link each into a loop and give each loop a hole face.
     std::vector<Index> hole_out(nv, k_none);
     for (Index h = 0; h < nh; ++h) {
-        if (m.m_he_face[h] != k_none)
+        if (m.m_he[h].face != k_none)
             continue;
         const Index u = m.from(h);
         if (hole_out[u] != k_none) {
@@ -93,50 +90,26 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
         hole_out[u] = h;
     }
     for (Index h = 0; h < nh; ++h) {
-        if (m.m_he_face[h] != k_none || m.m_he_next[h] != k_none)
+        if (m.m_he[h].face != k_none || m.m_he[h].next != k_none)
             continue;
         const Index id = m.new_face(true);
         m.m_face_he[id] = h;
         Index g = h;
         do {
             const Index gn = hole_out[m.to(g)];
-            if (gn == k_none || (gn != h && m.m_he_face[gn] != k_none) ||
-                m.m_he_next[g] != k_none) {
+            if (gn == k_none || (gn != h && m.m_he[gn].face != k_none) ||
+                m.m_he[g].next != k_none) {
                 return make_error(ErrorCode::non_manifold,
                                   "inconsistent boundary at vertex " + std::to_string(m.to(g)));
             }
-            m.m_he_next[g] = gn;
-            m.m_he_prev[gn] = g;
-            m.m_he_face[g] = id;
+            m.m_he[g].next = gn;
+            m.m_he[gn].prev = g;
+            m.m_he[g].face = id;
             g = gn;
         } while (g != h);
     }
     m.m_stamp.assign(nv, 0);
     return m;
-}
-
-std::uint32_t HalfedgeMesh::face_degree(Index f) const {
-    std::uint32_t d = 0;
-    const Index h0 = m_face_he[f];
-    Index h = h0;
-    do {
-        ++d;
-        h = m_he_next[h];
-    } while (h != h0);
-    return d;
-}
-
-std::uint32_t HalfedgeMesh::vertex_valence(Index v) const {
-    const Index h0 = m_vertex_he[v];
-    if (h0 == k_none)
-        return 0;
-    std::uint32_t d = 0;
-    Index h = h0;
-    do {
-        ++d;
-        h = rotate(h);
-    } while (h != h0);
-    return d;
 }
 
 bool HalfedgeMesh::is_boundary_vertex(Index v) const {
@@ -145,7 +118,7 @@ bool HalfedgeMesh::is_boundary_vertex(Index v) const {
         return false;
     Index h = h0;
     do {
-        if (is_hole(m_he_face[h]))
+        if (is_hole(m_he[h].face))
             return true;
         h = rotate(h);
     } while (h != h0);
@@ -181,46 +154,42 @@ Index HalfedgeMesh::new_edge() {
         h = m_free_edges.back();
         m_free_edges.pop_back();
     } else {
-        h = static_cast<Index>(m_he_to.size());
-        for (int i = 0; i < 2; ++i) {
-            m_he_to.push_back(k_none);
-            m_he_next.push_back(k_none);
-            m_he_prev.push_back(k_none);
-            m_he_face.push_back(k_none);
-        }
+        h = static_cast<Index>(m_he.size());
+        m_he.push_back({k_none, k_none, k_none, k_none});
+        m_he.push_back({k_none, k_none, k_none, k_none});
     }
     return h;
 }
 
 void HalfedgeMesh::free_edge(Index h) {
     const Index e = h & ~1u;
-    m_he_face[e] = m_he_face[e + 1] = k_none;
+    m_he[e].face = m_he[e + 1].face = k_none;
     m_free_edges.push_back(e);
 }
 
 Index HalfedgeMesh::split_corner(Index h_in) {
-    const Index h_out = m_he_next[h_in];
-    const Index before = m_he_prev[h_in];  // x -> a
-    const Index after = m_he_next[h_out];  // b -> y
+    const Index h_out = m_he[h_in].next;
+    const Index before = m_he[h_in].prev;  // x -> a
+    const Index after = m_he[h_out].next;  // b -> y
     const Index a = from(h_in), b = to(h_out);
-    const Index f = m_he_face[h_in];
+    const Index f = m_he[h_in].face;
     const Index n0 = new_edge(), n1 = n0 + 1;  // n0: b -> a (triangle), n1: a -> b (rest)
-    m_he_to[n0] = a;
-    m_he_to[n1] = b;
+    m_he[n0].to = a;
+    m_he[n1].to = b;
     const Index t = new_face(false);
     // Triangle a -> v -> b -> a.
-    m_he_next[h_out] = n0;
-    m_he_prev[n0] = h_out;
-    m_he_next[n0] = h_in;
-    m_he_prev[h_in] = n0;
-    m_he_face[h_in] = m_he_face[h_out] = m_he_face[n0] = t;
+    m_he[h_out].next = n0;
+    m_he[n0].prev = h_out;
+    m_he[n0].next = h_in;
+    m_he[h_in].prev = n0;
+    m_he[h_in].face = m_he[h_out].face = m_he[n0].face = t;
     m_face_he[t] = h_in;
     // The rest keeps the face id: ... x -> a -> b -> y ...
-    m_he_next[before] = n1;
-    m_he_prev[n1] = before;
-    m_he_next[n1] = after;
-    m_he_prev[after] = n1;
-    m_he_face[n1] = f;
+    m_he[before].next = n1;
+    m_he[n1].prev = before;
+    m_he[n1].next = after;
+    m_he[after].prev = n1;
+    m_he[n1].face = f;
     m_face_he[f] = n1;
     return n0;
 }
@@ -237,25 +206,106 @@ Index HalfedgeMesh::remove_vertex(Index v) {
         h = rotate(h);
     } while (h != h0);
     const std::size_t d = spokes.size();
-    const Index merged = m_he_face[spokes[0]];
+    const Index merged = m_he[spokes[0]].face;
     for (std::size_t i = 1; i < d; ++i)
-        free_face(m_he_face[spokes[i]]);
+        free_face(m_he[spokes[i]].face);
     for (std::size_t i = 0; i < d; ++i) {
-        const Index g = m_he_next[spokes[i]];
-        const Index gn = m_he_next[spokes[(i + 1) % d]];
-        m_he_next[g] = gn;
-        m_he_prev[gn] = g;
-        m_he_face[g] = merged;
-        const Index a = m_he_to[spokes[i]];
+        const Index g = m_he[spokes[i]].next;
+        const Index gn = m_he[spokes[(i + 1) % d]].next;
+        m_he[g].next = gn;
+        m_he[gn].prev = g;
+        m_he[g].face = merged;
+        const Index a = m_he[spokes[i]].to;
         if (m_vertex_he[a] == twin(spokes[i]))
             m_vertex_he[a] = g;
     }
-    m_face_he[merged] = m_he_next[spokes[0]];
+    m_face_he[merged] = m_he[spokes[0]].next;
     for (std::size_t i = 0; i < d; ++i)
         free_edge(spokes[i]);
     m_vertex_he[v] = k_none;
     --m_live_vertices;
     return merged;
+}
+
+HalfedgeMesh::Renumbering HalfedgeMesh::compact(std::span<const Index> faces,
+                                                std::span<const Index> isolated) {
+    if (faces.size() != live_faces())
+        return {};
+    std::vector<Index> face_map(m_face_he.size(), k_none);
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        const Index f = faces[i];
+        if (f >= m_face_he.size() || !face_alive(f) || face_map[f] != k_none)
+            return {};
+        face_map[f] = static_cast<Index>(i);
+    }
+    Renumbering map;
+    map.halfedge.assign(m_he.size(), k_none);
+    map.vertex.assign(m_positions.size(), k_none);
+    Index next_pair = 0, next_vertex = 0;
+    for (const Index f : faces) {
+        const Index h0 = m_face_he[f];
+        Index h = h0;
+        do {
+            if (map.halfedge[h] == k_none) {
+                map.halfedge[h] = next_pair;
+                map.halfedge[h ^ 1u] = next_pair + 1;
+                next_pair += 2;
+            }
+            Index& v = map.vertex[m_he[h].to];
+            if (v == k_none)
+                v = next_vertex++;
+            h = m_he[h].next;
+        } while (h != h0);
+    }
+    for (const Index v : isolated) {
+        if (v >= m_positions.size() || m_vertex_he[v] != k_none || map.vertex[v] != k_none)
+            return {};
+        map.vertex[v] = next_vertex++;
+    }
+    std::vector<Halfedge> he(next_pair);
+    for (Index h = 0; h < m_he.size(); ++h) {
+        const Index n = map.halfedge[h];
+        if (n == k_none)
+            continue;
+        const Halfedge& old = m_he[h];
+        he[n] = {map.vertex[old.to], map.halfedge[old.next], map.halfedge[old.prev],
+                 face_map[old.face]};
+    }
+    std::vector<Index> face_he(faces.size());
+    std::vector<std::uint8_t> face_hole(faces.size());
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        face_he[i] = map.halfedge[m_face_he[faces[i]]];
+        face_hole[i] = m_face_hole[faces[i]];
+    }
+    std::vector<IVec3> positions(next_vertex);
+    std::vector<Index> vertex_he(next_vertex, k_none);
+    for (Index v = 0; v < m_positions.size(); ++v) {
+        const Index n = map.vertex[v];
+        if (n == k_none)
+            continue;
+        positions[n] = m_positions[v];
+        if (m_vertex_he[v] != k_none)
+            vertex_he[n] = map.halfedge[m_vertex_he[v]];
+    }
+    m_he = std::move(he);
+    m_face_he = std::move(face_he);
+    m_face_hole = std::move(face_hole);
+    m_positions = std::move(positions);
+    m_vertex_he = std::move(vertex_he);
+    m_stamp.assign(next_vertex, 0);
+    m_stamp_value = 0;
+    m_free_faces.clear();
+    m_free_edges.clear();
+    return map;
+}
+
+void HalfedgeMesh::reserve(std::size_t vertices, std::size_t faces, std::size_t halfedges) {
+    m_positions.reserve(vertices);
+    m_vertex_he.reserve(vertices);
+    m_stamp.reserve(vertices);
+    m_face_he.reserve(faces);
+    m_face_hole.reserve(faces);
+    m_he.reserve(halfedges);
 }
 
 Index HalfedgeMesh::add_isolated_vertex(const IVec3& p) {
@@ -275,13 +325,13 @@ Index HalfedgeMesh::insert_vertex(Index f, const IVec3& p) {
     Index g = g0;
     do {
         border.push_back(g);
-        g = m_he_next[g];
+        g = m_he[g].next;
     } while (g != g0);
     const std::size_t d = border.size();
     for (std::size_t i = 0; i < d; ++i) {
         const Index s = new_edge();  // s: v -> a_i, s+1: a_i -> v
-        m_he_to[s] = from(border[i]);
-        m_he_to[s + 1] = v;
+        m_he[s].to = from(border[i]);
+        m_he[s + 1].to = v;
         spokes.push_back(s);
     }
     for (std::size_t i = 0; i < d; ++i) {
@@ -290,13 +340,13 @@ Index HalfedgeMesh::insert_vertex(Index f, const IVec3& p) {
         const Index in = spokes[(i + 1) % d] + 1;  // a_i+1 -> v
         const Index out = spokes[i];               // v -> a_i
         const Index t = i == 0 ? f : new_face(false);
-        m_he_next[gi] = in;
-        m_he_prev[in] = gi;
-        m_he_next[in] = out;
-        m_he_prev[out] = in;
-        m_he_next[out] = gi;
-        m_he_prev[gi] = out;
-        m_he_face[gi] = m_he_face[in] = m_he_face[out] = t;
+        m_he[gi].next = in;
+        m_he[in].prev = gi;
+        m_he[in].next = out;
+        m_he[out].prev = in;
+        m_he[out].next = gi;
+        m_he[gi].prev = out;
+        m_he[gi].face = m_he[in].face = m_he[out].face = t;
         m_face_he[t] = gi;
     }
     m_vertex_he[v] = spokes[0];
@@ -305,18 +355,18 @@ Index HalfedgeMesh::insert_vertex(Index f, const IVec3& p) {
 
 bool HalfedgeMesh::can_remove_edge(Index h) {
     const Index t = twin(h);
-    const Index fa = m_he_face[h], fb = m_he_face[t];
+    const Index fa = m_he[h].face, fb = m_he[t].face;
     if (fa == fb || is_hole(fa) || is_hole(fb))
         return false;
     if (++m_stamp_value == 0) {
         std::fill(m_stamp.begin(), m_stamp.end(), 0);
         m_stamp_value = 1;
     }
-    for (Index g = m_he_next[h]; g != h; g = m_he_next[g])
-        m_stamp[m_he_to[g]] = m_stamp_value;
+    for (Index g = m_he[h].next; g != h; g = m_he[g].next)
+        m_stamp[m_he[g].to] = m_stamp_value;
     // Vertices of the other face, except the edge's two endpoints, must be new.
-    for (Index g = m_he_next[t]; m_he_next[g] != t; g = m_he_next[g]) {
-        if (m_stamp[m_he_to[g]] == m_stamp_value)
+    for (Index g = m_he[t].next; m_he[g].next != t; g = m_he[g].next) {
+        if (m_stamp[m_he[g].to] == m_stamp_value)
             return false;
     }
     return true;
@@ -324,15 +374,15 @@ bool HalfedgeMesh::can_remove_edge(Index h) {
 
 void HalfedgeMesh::remove_edge(Index h) {
     const Index t = twin(h);
-    const Index fa = m_he_face[h], fb = m_he_face[t];
-    const Index ph = m_he_prev[h], nh = m_he_next[h], pt = m_he_prev[t], nt = m_he_next[t];
+    const Index fa = m_he[h].face, fb = m_he[t].face;
+    const Index ph = m_he[h].prev, nh = m_he[h].next, pt = m_he[t].prev, nt = m_he[t].next;
     const Index u = from(h), w = to(h);
-    m_he_next[ph] = nt;
-    m_he_prev[nt] = ph;
-    m_he_next[pt] = nh;
-    m_he_prev[nh] = pt;
-    for (Index g = nt;; g = m_he_next[g]) {
-        m_he_face[g] = fa;
+    m_he[ph].next = nt;
+    m_he[nt].prev = ph;
+    m_he[pt].next = nh;
+    m_he[nh].prev = pt;
+    for (Index g = nt;; g = m_he[g].next) {
+        m_he[g].face = fa;
         if (g == pt)
             break;
     }
@@ -349,7 +399,7 @@ Mesh HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions) const {
     Mesh mesh;
     mesh.positions.assign(vertex_positions.begin(), vertex_positions.end());
     mesh.face_offsets.reserve(m_live_real_faces + 1);
-    mesh.face_indices.reserve(m_he_to.size() / 2);
+    mesh.face_indices.reserve(m_he.size() / 2);
     for (Index f = 0; f < face_slots(); ++f) {
         if (!face_alive(f) || is_hole(f))
             continue;
@@ -357,7 +407,7 @@ Mesh HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions) const {
         Index h = h0;
         do {
             mesh.face_indices.push_back(from(h));
-            h = m_he_next[h];
+            h = m_he[h].next;
         } while (h != h0);
         mesh.face_offsets.push_back(static_cast<std::uint32_t>(mesh.face_indices.size()));
     }

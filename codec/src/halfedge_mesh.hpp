@@ -36,12 +36,12 @@ class HalfedgeMesh {
 
     // --- navigation --------------------------------------------------------------------
     Index twin(Index h) const { return h ^ 1u; }
-    Index to(Index h) const { return m_he_to[h]; }
-    Index from(Index h) const { return m_he_to[h ^ 1u]; }
-    Index next(Index h) const { return m_he_next[h]; }
-    Index prev(Index h) const { return m_he_prev[h]; }
-    Index face(Index h) const { return m_he_face[h]; }
-    Index rotate(Index h) const { return twin(m_he_prev[h]); }
+    Index to(Index h) const { return m_he[h].to; }
+    Index from(Index h) const { return m_he[h ^ 1u].to; }
+    Index next(Index h) const { return m_he[h].next; }
+    Index prev(Index h) const { return m_he[h].prev; }
+    Index face(Index h) const { return m_he[h].face; }
+    Index rotate(Index h) const { return twin(m_he[h].prev); }
     Index face_halfedge(Index f) const { return m_face_he[f]; }
     Index vertex_halfedge(Index v) const { return m_vertex_he[v]; }  // k_none: isolated
     bool is_hole(Index f) const { return m_face_hole[f] != 0; }
@@ -51,15 +51,35 @@ class HalfedgeMesh {
 
     Index vertex_slots() const { return static_cast<Index>(m_positions.size()); }
     Index face_slots() const { return static_cast<Index>(m_face_he.size()); }
-    Index halfedge_slots() const { return static_cast<Index>(m_he_to.size()); }
+    Index halfedge_slots() const { return static_cast<Index>(m_he.size()); }
     bool face_alive(Index f) const { return m_face_he[f] != k_none; }
-    bool edge_alive(Index h) const { return m_he_face[h] != k_none; }
+    bool edge_alive(Index h) const { return m_he[h].face != k_none; }
 
     std::uint64_t live_vertices() const { return m_live_vertices; }
     std::uint64_t live_real_faces() const { return m_live_real_faces; }
 
-    std::uint32_t face_degree(Index f) const;
-    std::uint32_t vertex_valence(Index v) const;
+    std::uint32_t face_degree(Index f) const {
+        std::uint32_t d = 0;
+        const Index h0 = m_face_he[f];
+        Index h = h0;
+        do {
+            ++d;
+            h = m_he[h].next;
+        } while (h != h0);
+        return d;
+    }
+    std::uint32_t vertex_valence(Index v) const {  // 0 for an isolated vertex
+        const Index h0 = m_vertex_he[v];
+        if (h0 == k_none)
+            return 0;
+        std::uint32_t d = 0;
+        Index h = h0;
+        do {
+            ++d;
+            h = rotate(h);
+        } while (h != h0);
+        return d;
+    }
     bool is_boundary_vertex(Index v) const;  // incident to a hole face
 
     // --- the codec's operations ----------------------------------------------------------
@@ -85,6 +105,25 @@ class HalfedgeMesh {
 
     Index add_isolated_vertex(const IVec3& p);
 
+    // Renumbers the mesh for locality (encoder, between steps): faces in the order given, which
+    // must list every live face once (the conquest order); edges in the order they are first
+    // met walking those faces from face_halfedge(); vertices in the order they are first met on
+    // the same walk, then `isolated` (live vertices no face uses, kept in that order). Every
+    // other vertex without faces (a removed one) is dropped, as are free slots. Twins stay
+    // paired, and every face_halfedge() / vertex_halfedge() keeps pointing at the same
+    // combinatorial halfedge, so no traversal changes. Returns old -> new ids (k_none for
+    // dropped elements) so the caller can remap what it keeps; returns empty maps, and changes
+    // nothing, when `faces` is not every live face exactly once.
+    struct Renumbering {
+        std::vector<Index> halfedge, vertex;
+    };
+    Renumbering compact(std::span<const Index> faces, std::span<const Index> isolated);
+    std::size_t live_faces() const { return m_face_he.size() - m_free_faces.size(); }
+
+    // Capacity for this many vertex, face and halfedge slots (the decoder, which knows roughly
+    // how large the mesh will grow, avoids repeated reallocation). Changes no element.
+    void reserve(std::size_t vertices, std::size_t faces, std::size_t halfedges);
+
   private:
     Index new_face(bool hole);
     Index new_edge();
@@ -93,7 +132,11 @@ class HalfedgeMesh {
 
     std::vector<IVec3> m_positions;
     std::vector<Index> m_vertex_he;
-    std::vector<Index> m_he_to, m_he_next, m_he_prev, m_he_face;
+    // One record per halfedge, twins adjacent: a traversal step reads one cache line, not four.
+    struct Halfedge {
+        Index to, next, prev, face;
+    };
+    std::vector<Halfedge> m_he;
     std::vector<Index> m_face_he;
     std::vector<std::uint8_t> m_face_hole;
     std::vector<Index> m_free_faces, m_free_edges;

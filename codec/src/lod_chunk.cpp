@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <type_traits>
 
 #include "edge_conquest.hpp"
 #include "face_conquest.hpp"
@@ -86,10 +87,11 @@ Error corrupt(const char* what) {
 // convex region l points inwards while the removed vertex sits outside its patch, so the
 // residual is predicted as -alpha * l (alpha = 1/2). With the opposite sign the prediction
 // made the corpus 1.2 bpv larger at 12 bits; with this one it is 1.1 bpv smaller than none.
-IVec3 curvature_prediction(const HalfedgeMesh& mesh, Index gate, bool enabled) {
+IVec3 curvature_prediction(const HalfedgeMesh& mesh, Index gate, bool enabled,
+                           LaplacianCache& cache) {
     if (!enabled)
         return {0, 0, 0};
-    const DVec3 l = average_laplacian(mesh, gate);
+    const DVec3 l = average_laplacian(mesh, gate, cache);
     return {static_cast<std::int32_t>(round_to_int(-0.5 * l[0])),
             static_cast<std::int32_t>(round_to_int(-0.5 * l[1])),
             static_cast<std::int32_t>(round_to_int(-0.5 * l[2]))};
@@ -97,8 +99,9 @@ IVec3 curvature_prediction(const HalfedgeMesh& mesh, Index gate, bool enabled) {
 
 template <typename Io>
 bool code_residual(Io& io, LodModels& models, const HalfedgeMesh& mesh, Index gate,
-                   const LodCodingOptions& options, IVec3& residual) {
-    const IVec3 pred = curvature_prediction(mesh, gate, options.curvature_prediction);
+                   const LodCodingOptions& options, LaplacianCache& laplacians, IVec3& residual) {
+    const IVec3 pred =
+        curvature_prediction(mesh, gate, options.curvature_prediction, laplacians);
     const IntegerRotation rot = patch_rotation(mesh, gate);
     IVec3 local{};
     if constexpr (!Io::k_decoding) {
@@ -135,25 +138,31 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     content.patches.clear();
     content.patch_truth_index.clear();
     content.inserted_edges.clear();
-    content.geometry_bits = content.connectivity_bits = 0;
+    content.geometry_bits = content.connectivity_bits = content.plain_connectivity_bits = 0;
+    // The estimate pass prices every symbol a second time, in models without prediction.
+    constexpr bool k_estimating = std::is_same_v<Io, SymbolCounter>;
+    LodModels plain_models;
+    SymbolCounter plain_cost;
     scratch.face_patch.reset(mesh.face_slots());
+    if (options.curvature_prediction && !options.connectivity_only)
+        scratch.laplacians.reset(mesh.vertex_slots());
     if (scratch.face_degree.size() < mesh.face_slots())
         scratch.face_degree.resize(mesh.face_slots());
     bool failed = false;
     const char* failure = "";
-    int predict = options.connectivity_prediction ? 1 : 0;
+    int predict = options.connectivity_prediction || k_estimating ? 1 : 0;
     if (options.prediction_allowed && !io.raw_bit(predict))
         return corrupt("empty chunk");
     ClassMeans face_means, edge_means;
 
-    face_conquest(mesh, departures, scratch.conquered, scratch.queue, [&](Index f, Index gate) {
+    face_conquest(mesh, departures, scratch.conquered, scratch.queue,
+                  [&](Index f, Index gate, std::uint32_t degree) {
         if (failed || mesh.is_hole(f))
             return;
         const Index across = mesh.face(mesh.twin(gate));
         const int across_state = (!scratch.conquered.contains(across) || mesh.is_hole(across)) ? 2
                                  : scratch.face_patch.contains(across)                         ? 1
                                                                                                : 0;
-        const std::uint32_t degree = mesh.face_degree(f);
         scratch.face_degree[f] = degree;
         int predicted = ClassMeans::k_unknown;
         double area = 0;
@@ -176,12 +185,16 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                                                   : ClassMeans::k_unknown;
             }
         }
-        BitModel& model = models.face[(degree_context(degree) * k_across_contexts + across_state) *
-                                          k_prediction_contexts +
-                                      predicted];
+        const int context = degree_context(degree) * k_across_contexts + across_state;
+        BitModel& model = models.face[context * k_prediction_contexts + predicted];
         int is_patch = 0;
         if constexpr (!Io::k_decoding)
             is_patch = truth->face_patch[f] == truth->stamp;
+        if constexpr (k_estimating) {
+            plain_cost.price(
+                plain_models.face[context * k_prediction_contexts + ClassMeans::k_unknown],
+                is_patch);
+        }
         if (!io.bit(model, is_patch)) {
             failed = true;
             failure = "face symbols run past the chunk";
@@ -205,11 +218,12 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         }
         double before = 0;
         if constexpr (!Io::k_decoding)
-            before = io.encoder().cost_bits();
+            before = io.cost_bits();
         const bool coded =
-            options.connectivity_only || code_residual(io, models, mesh, gate, options, residual);
+            options.connectivity_only ||
+            code_residual(io, models, mesh, gate, options, scratch.laplacians, residual);
         if constexpr (!Io::k_decoding)
-            content.geometry_bits += io.encoder().cost_bits() - before;
+            content.geometry_bits += io.cost_bits() - before;
         if (!coded) {
             failed = true;
             failure = "residual out of range";
@@ -246,6 +260,11 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             if constexpr (!Io::k_decoding) {
                 inserted = truth->edge_inserted[h >> 1] == truth->stamp;
             }
+            if constexpr (k_estimating) {
+                plain_cost.price(
+                    plain_models.edge[context * k_prediction_contexts + ClassMeans::k_unknown],
+                    inserted);
+            }
             if (!io.bit(models.edge[context * k_prediction_contexts + predicted], inserted)) {
                 failed = true;
                 return;
@@ -258,8 +277,9 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     if (failed)
         return corrupt("edge symbols run past the chunk");
     if constexpr (!Io::k_decoding) {
-        content.connectivity_bits = io.encoder().cost_bits() - content.geometry_bits;
+        content.connectivity_bits = io.cost_bits() - content.geometry_bits;
     }
+    content.plain_connectivity_bits = plain_cost.cost_bits();
     return {};
 }
 

@@ -14,6 +14,7 @@
 #include <span>
 #include <vector>
 
+#include "geometry.hpp"
 #include "halfedge_mesh.hpp"
 #include "lifting.hpp"
 #include "pmc/codec/status.hpp"
@@ -27,8 +28,10 @@ struct LodCodingOptions {
     // whether this chunk uses it (Section 4.1's per-LOD switch).
     bool prediction_allowed = false;
     bool connectivity_prediction = false;  // encoder: use it in this chunk
-    // Encoder's estimate pass: code only the connectivity symbols (the residuals cost the same
-    // with or without prediction), to choose the switch before the one real coding pass.
+    // Encoder's estimate pass (SymbolCounter only): code only the connectivity symbols (the
+    // residuals cost the same with or without prediction), priced with prediction in the
+    // counter and without it in LodContent::plain_connectivity_bits, to choose the switch
+    // before the one real coding pass.
     bool connectivity_only = false;
 };
 
@@ -48,12 +51,14 @@ struct LodContent {
     std::vector<Index> inserted_edges;     // a halfedge of each inserted edge
     double geometry_bits = 0;              // encoder statistics: residuals
     double connectivity_bits = 0;          // face and edge symbols
+    double plain_connectivity_bits = 0;    // estimate pass: the same without prediction
 };
 
 struct LodScratch {
     StampSet conquered, edge_done, vertex_done, face_patch;
     std::vector<Index> queue;
     std::vector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
+    LaplacianCache laplacians;               // curvature prediction, per chunk
 };
 
 class SymbolWriter;

@@ -21,6 +21,10 @@ const std::array<float, k_probability_one + 1>& cost_table() {
 }
 }  // namespace
 
+float bit_cost(const BitModel& model, int bit) {
+    return cost_table()[bit == 0 ? model.p0 : k_probability_one - model.p0];
+}
+
 void RangeEncoder::shift_low() {
     // A byte can be emitted once no carry can reach it: either the top byte of m_low is not
     // 0xFF, or a carry has just happened (bit 32 set).
@@ -39,15 +43,14 @@ void RangeEncoder::shift_low() {
 
 void RangeEncoder::encode_bit(BitModel& model, int bit) {
     const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0;
-    m_cost += cost_table()[bit == 0 ? model.p0 : k_probability_one - model.p0];
+    m_cost += bit_cost(model, bit);
     if (bit == 0) {
         m_range = bound;
-        model.p0 += (k_probability_one - model.p0) >> k_adaptation_shift;
     } else {
         m_low += bound;
         m_range -= bound;
-        model.p0 -= model.p0 >> k_adaptation_shift;
     }
+    model.adapt(bit);
     while (m_range < k_top) {
         m_range <<= 8;
         shift_low();
@@ -87,14 +90,13 @@ int RangeDecoder::decode_bit(BitModel& model) {
     int bit;
     if (m_code < bound) {
         m_range = bound;
-        model.p0 += (k_probability_one - model.p0) >> k_adaptation_shift;
         bit = 0;
     } else {
         m_code -= bound;
         m_range -= bound;
-        model.p0 -= model.p0 >> k_adaptation_shift;
         bit = 1;
     }
+    model.adapt(bit);
     while (m_range < k_top) {
         m_range <<= 8;
         m_code = (m_code << 8) | next_byte();

@@ -20,7 +20,19 @@ inline constexpr int k_adaptation_shift = 4;
 // Probability (in 1/4096) that the next bit is 0; adapts towards the bits it sees.
 struct BitModel {
     std::uint16_t p0 = k_probability_one / 2;
+
+    // The adaptation every coder applies after a bit (encoder, decoder and pricing alike).
+    void adapt(int bit) {
+        if (bit == 0)
+            p0 += (k_probability_one - p0) >> k_adaptation_shift;
+        else
+            p0 -= p0 >> k_adaptation_shift;
+    }
 };
+
+// -log2 of the probability `model` gives `bit`, from a table (the encoder's statistics and its
+// dry-run pricing; never part of the stream).
+float bit_cost(const BitModel& model, int bit);
 
 class RangeEncoder {
   public:

@@ -30,29 +30,34 @@ class SymbolWriter {
         return true;
     }
     RangeEncoder& encoder() { return m_enc; }
+    double cost_bits() const { return m_enc.cost_bits(); }
 
   private:
     RangeEncoder m_enc;
 };
 
 // Encoder-side dry run: adapts the models exactly like SymbolWriter and adds up the cost of
-// each symbol (-log2 p) without producing bytes. Only binary symbols are supported (the
+// each symbol (-log2 p) without range coding anything. Only binary symbols are supported (the
 // connectivity-only pass codes nothing else).
 class SymbolCounter {
   public:
     static constexpr bool k_decoding = false;
     bool bit(BitModel& m, int& value) {
-        m_enc.encode_bit(m, value);
+        price(m, value);
         return true;
     }
     bool raw_bit(int&) { return true; }
     bool uint(UnsignedModel&, std::uint32_t&) { return true; }
     bool sint(SignedModel&, std::int32_t&) { return true; }
-    RangeEncoder& encoder() { return m_enc; }
-    double cost_bits() const { return m_enc.cost_bits(); }
+    // Prices a bit in a model of the caller's (the estimate pass prices two model sets).
+    void price(BitModel& m, int value) {
+        m_cost += bit_cost(m, value);
+        m.adapt(value);
+    }
+    double cost_bits() const { return m_cost; }
 
   private:
-    RangeEncoder m_enc;  // its output is discarded; it carries the cost accounting
+    double m_cost = 0;
 };
 
 class SymbolReader {
