@@ -101,7 +101,7 @@ class Encoder {
                 continue;
             }
             m_chunks.push_back(code_step(step));
-            m_lods.push_back(record());
+            m_lods.push_back(record_coded());
         }
     }
 
@@ -168,8 +168,8 @@ class Encoder {
     // Compacts the mesh in the conquest order record() just collected and remaps every id the
     // encoder keeps across steps.
     void renumber() {
-        const HalfedgeMesh::Renumbering map = m_mesh.compact(m_face_order, m_isolated);
-        if (map.vertex.empty())
+        HalfedgeMesh::Renumbering& map = m_renumbering;
+        if (!m_mesh.compact(m_content.face_order, m_isolated, map))
             return;
         for (Index& d : m_departures)
             d = map.halfedge[d];
@@ -218,13 +218,20 @@ class Encoder {
     // walk memory mostly forwards (ids never affect the stream, see halfedge_mesh.hpp).
     LodRecord record() {
         LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true};
-        m_face_order.clear();
+        m_content.face_order.clear();
         face_conquest(m_mesh, m_departures, m_scratch.conquered, m_scratch.queue,
                       [&](Index f, Index gate) {
-                          m_face_order.push_back(f);
+                          m_content.face_order.push_back(f);
                           if (r.convex && !m_mesh.is_hole(f) && !is_convex_face(m_mesh, gate))
                               r.convex = false;
                       });
+        renumber();
+        return r;
+    }
+
+    // The same after a coded step, whose chunk pass has already walked the mesh.
+    LodRecord record_coded() {
+        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), m_content.all_convex};
         renumber();
         return r;
     }
@@ -254,26 +261,30 @@ class Encoder {
         }
         LodTruth truth{m_state.face_patch, m_state.face_patch_index, m_residuals,
                        m_state.edge_inserted, m_state.step};
-        // With connectivity prediction allowed, the encoder prices the connectivity symbols
-        // both ways (the residuals cost the same either way) and codes the chunk once with the
-        // cheaper choice (Section 4.1: prediction loses on irregular LODs).
+        // With connectivity prediction allowed, the chunk is coded both ways in one pass and
+        // the shorter kept (Section 4.1: prediction loses on irregular LODs).
         LodCodingOptions coding;
         coding.curvature_prediction = m_options.curvature_prediction;
         coding.prediction_allowed = m_options.connectivity_prediction;
-        LodContent content;
+        LodContent& content = m_content;
+        std::vector<std::uint8_t> bytes;
         if (coding.prediction_allowed) {
-            LodCodingOptions estimate = coding;
-            estimate.connectivity_only = true;
-            SymbolCounter predicted;
-            (void)code_lod_chunk(predicted, m_mesh, m_departures, &truth, estimate,
+            DualWriter dual;
+            (void)code_lod_chunk(dual, m_mesh, m_departures, &truth, coding, step.patches.size(),
+                                 content, m_scratch);
+            const double plain_bits = dual.lane(0).cost_bits() - content.geometry_bits;
+            std::vector<std::uint8_t> plain = dual.lane(0).encoder().finish();
+            bytes = dual.lane(1).encoder().finish();
+            if (plain.size() <= bytes.size()) {
+                bytes = std::move(plain);
+                content.connectivity_bits = plain_bits;
+            }
+        } else {
+            SymbolWriter writer;
+            (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding,
                                  step.patches.size(), content, m_scratch);
-            coding.connectivity_prediction =
-                predicted.cost_bits() < content.plain_connectivity_bits;
+            bytes = writer.encoder().finish();
         }
-        SymbolWriter writer;
-        (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),
-                             content, m_scratch);
-        std::vector<std::uint8_t> bytes = writer.encoder().finish();
         StepChunk chunk;
         chunk.bytes = std::move(bytes);
         chunk.connectivity_bits = static_cast<std::uint64_t>(content.connectivity_bits);
@@ -292,9 +303,10 @@ class Encoder {
     std::vector<StepChunk> m_chunks;
     int m_precision;
     double m_volume;  // bounding-box volume, the box's longest side taken as 1
-    std::vector<Index> m_face_order;
+    LodContent m_content;  // the last coded chunk's (its buffers are reused)
     std::vector<Index> m_original;  // input id of every current vertex id (renumber())
     std::vector<Index> m_renumbered_original;
+    HalfedgeMesh::Renumbering m_renumbering;
     std::vector<std::uint8_t> m_renumbered_fixed;
     std::vector<IVec3> m_residuals;
     std::vector<PatchResidual> m_lift;

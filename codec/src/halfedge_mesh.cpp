@@ -227,18 +227,17 @@ Index HalfedgeMesh::remove_vertex(Index v) {
     return merged;
 }
 
-HalfedgeMesh::Renumbering HalfedgeMesh::compact(std::span<const Index> faces,
-                                                std::span<const Index> isolated) {
+bool HalfedgeMesh::compact(std::span<const Index> faces, std::span<const Index> isolated,
+                           Renumbering& map) {
     if (faces.size() != live_faces())
-        return {};
-    std::vector<Index> face_map(m_face_he.size(), k_none);
+        return false;
+    map.face.assign(m_face_he.size(), k_none);
     for (std::size_t i = 0; i < faces.size(); ++i) {
         const Index f = faces[i];
-        if (f >= m_face_he.size() || !face_alive(f) || face_map[f] != k_none)
-            return {};
-        face_map[f] = static_cast<Index>(i);
+        if (f >= m_face_he.size() || !face_alive(f) || map.face[f] != k_none)
+            return false;
+        map.face[f] = static_cast<Index>(i);
     }
-    Renumbering map;
     map.halfedge.assign(m_he.size(), k_none);
     map.vertex.assign(m_positions.size(), k_none);
     Index next_pair = 0, next_vertex = 0;
@@ -259,44 +258,44 @@ HalfedgeMesh::Renumbering HalfedgeMesh::compact(std::span<const Index> faces,
     }
     for (const Index v : isolated) {
         if (v >= m_positions.size() || m_vertex_he[v] != k_none || map.vertex[v] != k_none)
-            return {};
+            return false;
         map.vertex[v] = next_vertex++;
     }
-    std::vector<Halfedge> he(next_pair);
+    m_spare_he.resize(next_pair);
     for (Index h = 0; h < m_he.size(); ++h) {
         const Index n = map.halfedge[h];
         if (n == k_none)
             continue;
         const Halfedge& old = m_he[h];
-        he[n] = {map.vertex[old.to], map.halfedge[old.next], map.halfedge[old.prev],
-                 face_map[old.face]};
+        m_spare_he[n] = {map.vertex[old.to], map.halfedge[old.next], map.halfedge[old.prev],
+                         map.face[old.face]};
     }
-    std::vector<Index> face_he(faces.size());
-    std::vector<std::uint8_t> face_hole(faces.size());
+    m_spare_face_he.resize(faces.size());
+    m_spare_face_hole.resize(faces.size());
     for (std::size_t i = 0; i < faces.size(); ++i) {
-        face_he[i] = map.halfedge[m_face_he[faces[i]]];
-        face_hole[i] = m_face_hole[faces[i]];
+        m_spare_face_he[i] = map.halfedge[m_face_he[faces[i]]];
+        m_spare_face_hole[i] = m_face_hole[faces[i]];
     }
-    std::vector<IVec3> positions(next_vertex);
-    std::vector<Index> vertex_he(next_vertex, k_none);
+    m_spare_positions.resize(next_vertex);
+    m_spare_vertex_he.resize(next_vertex);
     for (Index v = 0; v < m_positions.size(); ++v) {
         const Index n = map.vertex[v];
         if (n == k_none)
             continue;
-        positions[n] = m_positions[v];
-        if (m_vertex_he[v] != k_none)
-            vertex_he[n] = map.halfedge[m_vertex_he[v]];
+        m_spare_positions[n] = m_positions[v];
+        m_spare_vertex_he[n] = m_vertex_he[v] == k_none ? k_none : map.halfedge[m_vertex_he[v]];
     }
-    m_he = std::move(he);
-    m_face_he = std::move(face_he);
-    m_face_hole = std::move(face_hole);
-    m_positions = std::move(positions);
-    m_vertex_he = std::move(vertex_he);
-    m_stamp.assign(next_vertex, 0);
+    m_he.swap(m_spare_he);
+    m_face_he.swap(m_spare_face_he);
+    m_face_hole.swap(m_spare_face_hole);
+    m_positions.swap(m_spare_positions);
+    m_vertex_he.swap(m_spare_vertex_he);
+    m_stamp.resize(next_vertex);
+    std::fill(m_stamp.begin(), m_stamp.end(), 0);
     m_stamp_value = 0;
     m_free_faces.clear();
     m_free_edges.clear();
-    return map;
+    return true;
 }
 
 void HalfedgeMesh::reserve(std::size_t vertices, std::size_t faces, std::size_t halfedges) {

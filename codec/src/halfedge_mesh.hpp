@@ -111,13 +111,14 @@ class HalfedgeMesh {
     // the same walk, then `isolated` (live vertices no face uses, kept in that order). Every
     // other vertex without faces (a removed one) is dropped, as are free slots. Twins stay
     // paired, and every face_halfedge() / vertex_halfedge() keeps pointing at the same
-    // combinatorial halfedge, so no traversal changes. Returns old -> new ids (k_none for
-    // dropped elements) so the caller can remap what it keeps; returns empty maps, and changes
-    // nothing, when `faces` is not every live face exactly once.
+    // combinatorial halfedge, so no traversal changes. Gives old -> new ids (k_none for
+    // dropped elements) so the caller can remap what it keeps; changes
+    // nothing, when `faces` is not every live face exactly once (then it returns false).
+    // `map` is filled (its capacity is reused across calls; so are the mesh's own buffers).
     struct Renumbering {
-        std::vector<Index> halfedge, vertex;
+        std::vector<Index> halfedge, vertex, face;
     };
-    Renumbering compact(std::span<const Index> faces, std::span<const Index> isolated);
+    bool compact(std::span<const Index> faces, std::span<const Index> isolated, Renumbering& map);
     std::size_t live_faces() const { return m_face_he.size() - m_free_faces.size(); }
 
     // Capacity for this many vertex, face and halfedge slots (the decoder, which knows roughly
@@ -137,6 +138,12 @@ class HalfedgeMesh {
         Index to, next, prev, face;
     };
     std::vector<Halfedge> m_he;
+    // compact() builds the renumbered arrays here and swaps them in, so the memory of one
+    // LOD is reused by the next instead of being freed and faulted in again.
+    std::vector<Halfedge> m_spare_he;
+    std::vector<IVec3> m_spare_positions;
+    std::vector<Index> m_spare_vertex_he, m_spare_face_he;
+    std::vector<std::uint8_t> m_spare_face_hole;
     std::vector<Index> m_face_he;
     std::vector<std::uint8_t> m_face_hole;
     std::vector<Index> m_free_faces, m_free_edges;

@@ -98,8 +98,17 @@ IVec3 curvature_prediction(const HalfedgeMesh& mesh, Index gate, bool enabled,
 }
 
 template <typename Io>
-bool code_residual(Io& io, LodModels& models, const HalfedgeMesh& mesh, Index gate,
-                   const LodCodingOptions& options, LaplacianCache& laplacians, IVec3& residual) {
+bool code_local(Io& io, LodModels& models, IVec3& local) {
+    return io.sint(models.tangential, local[0]) && io.sint(models.tangential, local[1]) &&
+           io.sint(models.normal, local[2]);
+}
+
+// The residual in the patch's frame, minus the curvature prediction. With DualWriter the same
+// values go to both lanes, each with its own models (lane 1's are `models`).
+template <typename Io>
+bool code_residual(Io& io, LodModels& models, LodModels& plain_models, const HalfedgeMesh& mesh,
+                   Index gate, const LodCodingOptions& options, LaplacianCache& laplacians,
+                   IVec3& residual) {
     const IVec3 pred =
         curvature_prediction(mesh, gate, options.curvature_prediction, laplacians);
     const IntegerRotation rot = patch_rotation(mesh, gate);
@@ -108,9 +117,13 @@ bool code_residual(Io& io, LodModels& models, const HalfedgeMesh& mesh, Index ga
         local = rotate_to_local(
             rot, {residual[0] - pred[0], residual[1] - pred[1], residual[2] - pred[2]});
     }
-    if (!io.sint(models.tangential, local[0]) || !io.sint(models.tangential, local[1]) ||
-        !io.sint(models.normal, local[2])) {
-        return false;
+    if constexpr (std::is_same_v<Io, DualWriter>) {
+        IVec3 copy = local;
+        return code_local(io.lane(0), plain_models, copy) && code_local(io.lane(1), models, local);
+    } else {
+        (void)plain_models;
+        if (!code_local(io, models, local))
+            return false;
     }
     if constexpr (Io::k_decoding) {
         for (std::int32_t c : local) {
@@ -128,6 +141,19 @@ bool code_residual(Io& io, LodModels& models, const HalfedgeMesh& mesh, Index ga
     return true;
 }
 
+// One connectivity symbol: in `predicted_model`, or with DualWriter in both lanes (lane 0 in
+// the model of the same context without prediction).
+template <typename Io>
+bool code_symbol(Io& io, BitModel& predicted_model, BitModel& plain_model, int& value) {
+    if constexpr (std::is_same_v<Io, DualWriter>) {
+        io.lane(0).bit(plain_model, value);
+        return io.lane(1).bit(predicted_model, value);
+    } else {
+        (void)plain_model;
+        return io.bit(predicted_model, value);
+    }
+}
+
 }  // namespace
 
 template <typename Io>
@@ -138,25 +164,37 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     content.patches.clear();
     content.patch_truth_index.clear();
     content.inserted_edges.clear();
-    content.geometry_bits = content.connectivity_bits = content.plain_connectivity_bits = 0;
-    // The estimate pass prices every symbol a second time, in models without prediction.
-    constexpr bool k_estimating = std::is_same_v<Io, SymbolCounter>;
+    content.face_order.clear();
+    content.all_convex = true;
+    content.geometry_bits = content.connectivity_bits = 0;
+    // DualWriter codes the chunk both ways at once: lane 0 without connectivity prediction
+    // (in plain_models), lane 1 with it (in models).
+    constexpr bool k_dual = std::is_same_v<Io, DualWriter>;
     LodModels plain_models;
-    SymbolCounter plain_cost;
     scratch.face_patch.reset(mesh.face_slots());
-    if (options.curvature_prediction && !options.connectivity_only)
+    if (options.curvature_prediction)
         scratch.laplacians.reset(mesh.vertex_slots());
     if (scratch.face_degree.size() < mesh.face_slots())
         scratch.face_degree.resize(mesh.face_slots());
     bool failed = false;
     const char* failure = "";
-    int predict = options.connectivity_prediction || k_estimating ? 1 : 0;
-    if (options.prediction_allowed && !io.raw_bit(predict))
+    int predict = options.connectivity_prediction || k_dual ? 1 : 0;
+    if constexpr (k_dual) {
+        int off = 0, on = 1;
+        io.lane(0).raw_bit(off);
+        io.lane(1).raw_bit(on);
+    } else if (options.prediction_allowed && !io.raw_bit(predict)) {
         return corrupt("empty chunk");
+    }
     ClassMeans face_means, edge_means;
 
     face_conquest(mesh, departures, scratch.conquered, scratch.queue,
                   [&](Index f, Index gate, std::uint32_t degree) {
+        if constexpr (!Io::k_decoding) {
+            content.face_order.push_back(f);
+            if (content.all_convex && degree > 3 && !mesh.is_hole(f) && !is_convex_face(mesh, gate))
+                content.all_convex = false;
+        }
         if (failed || mesh.is_hole(f))
             return;
         const Index across = mesh.face(mesh.twin(gate));
@@ -186,16 +224,12 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             }
         }
         const int context = degree_context(degree) * k_across_contexts + across_state;
-        BitModel& model = models.face[context * k_prediction_contexts + predicted];
         int is_patch = 0;
         if constexpr (!Io::k_decoding)
             is_patch = truth->face_patch[f] == truth->stamp;
-        if constexpr (k_estimating) {
-            plain_cost.price(
-                plain_models.face[context * k_prediction_contexts + ClassMeans::k_unknown],
-                is_patch);
-        }
-        if (!io.bit(model, is_patch)) {
+        if (!code_symbol(io, models.face[context * k_prediction_contexts + predicted],
+                         plain_models.face[context * k_prediction_contexts + ClassMeans::k_unknown],
+                         is_patch)) {
             failed = true;
             failure = "face symbols run past the chunk";
             return;
@@ -219,9 +253,8 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         double before = 0;
         if constexpr (!Io::k_decoding)
             before = io.cost_bits();
-        const bool coded =
-            options.connectivity_only ||
-            code_residual(io, models, mesh, gate, options, scratch.laplacians, residual);
+        const bool coded = code_residual(io, models, plain_models, mesh, gate, options,
+                                         scratch.laplacians, residual);
         if constexpr (!Io::k_decoding)
             content.geometry_bits += io.cost_bits() - before;
         if (!coded) {
@@ -260,12 +293,10 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             if constexpr (!Io::k_decoding) {
                 inserted = truth->edge_inserted[h >> 1] == truth->stamp;
             }
-            if constexpr (k_estimating) {
-                plain_cost.price(
+            if (!code_symbol(
+                    io, models.edge[context * k_prediction_contexts + predicted],
                     plain_models.edge[context * k_prediction_contexts + ClassMeans::k_unknown],
-                    inserted);
-            }
-            if (!io.bit(models.edge[context * k_prediction_contexts + predicted], inserted)) {
+                    inserted)) {
                 failed = true;
                 return;
             }
@@ -279,7 +310,6 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     if constexpr (!Io::k_decoding) {
         content.connectivity_bits = io.cost_bits() - content.geometry_bits;
     }
-    content.plain_connectivity_bits = plain_cost.cost_bits();
     return {};
 }
 
@@ -287,7 +317,7 @@ template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const HalfedgeMesh&,
                                              std::span<const Index>, const LodTruth*,
                                              const LodCodingOptions&, std::uint64_t, LodContent&,
                                              LodScratch&);
-template Status code_lod_chunk<SymbolCounter>(SymbolCounter&, const HalfedgeMesh&,
+template Status code_lod_chunk<DualWriter>(DualWriter&, const HalfedgeMesh&,
                                               std::span<const Index>, const LodTruth*,
                                               const LodCodingOptions&, std::uint64_t, LodContent&,
                                               LodScratch&);

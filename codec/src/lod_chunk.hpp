@@ -28,11 +28,6 @@ struct LodCodingOptions {
     // whether this chunk uses it (Section 4.1's per-LOD switch).
     bool prediction_allowed = false;
     bool connectivity_prediction = false;  // encoder: use it in this chunk
-    // Encoder's estimate pass (SymbolCounter only): code only the connectivity symbols (the
-    // residuals cost the same with or without prediction), priced with prediction in the
-    // counter and without it in LodContent::plain_connectivity_bits, to choose the switch
-    // before the one real coding pass.
-    bool connectivity_only = false;
 };
 
 // What the encoder knows about the step it is coding (nullptr when decoding).
@@ -50,8 +45,11 @@ struct LodContent {
     std::vector<Index> patch_truth_index;  // encoder: index into LodTruth::residuals
     std::vector<Index> inserted_edges;     // a halfedge of each inserted edge
     double geometry_bits = 0;              // encoder statistics: residuals
-    double connectivity_bits = 0;          // face and edge symbols
-    double plain_connectivity_bits = 0;    // estimate pass: the same without prediction
+    double connectivity_bits = 0;          // face and edge symbols (lane 1 with DualWriter)
+    // Encoder only: every face the conquest visited (holes too), in order, and whether all
+    // real faces are convex; the encoder records the LOD and renumbers the mesh from them.
+    std::vector<Index> face_order;
+    bool all_convex = true;
 };
 
 struct LodScratch {
@@ -63,9 +61,11 @@ struct LodScratch {
 
 class SymbolWriter;
 class SymbolReader;
-class SymbolCounter;
+class DualWriter;
 
-// Codes one chunk. When decoding, options.connectivity_prediction is read from the chunk. Decoding:
+// Codes one chunk. When decoding, options.connectivity_prediction is read from the chunk. With
+// DualWriter (encoder, prediction allowed) the chunk is coded twice in one pass, lane 0
+// without connectivity prediction and lane 1 with it; the encoder keeps the shorter. Decoding:
 // fails with corrupt_stream on impossible symbols or when more than `max_patches` patch faces
 // appear. Work: O(faces + edges + patch sizes * valences).
 template <typename Io>
@@ -77,7 +77,7 @@ extern template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const Halfedg
                                                     std::span<const Index>, const LodTruth*,
                                                     const LodCodingOptions&, std::uint64_t,
                                                     LodContent&, LodScratch&);
-extern template Status code_lod_chunk<SymbolCounter>(SymbolCounter&, const HalfedgeMesh&,
+extern template Status code_lod_chunk<DualWriter>(DualWriter&, const HalfedgeMesh&,
                                                      std::span<const Index>, const LodTruth*,
                                                      const LodCodingOptions&, std::uint64_t,
                                                      LodContent&, LodScratch&);

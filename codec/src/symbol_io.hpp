@@ -36,28 +36,17 @@ class SymbolWriter {
     RangeEncoder m_enc;
 };
 
-// Encoder-side dry run: adapts the models exactly like SymbolWriter and adds up the cost of
-// each symbol (-log2 p) without range coding anything. Only binary symbols are supported (the
-// connectivity-only pass codes nothing else).
-class SymbolCounter {
+// The encoder's two-way coder: two complete SymbolWriters fed in one pass, so a chunk can be
+// coded with and without connectivity prediction and the shorter kept (Section 4.1's per-LOD
+// switch) without a second conquest. lod_chunk.cpp addresses each lane explicitly.
+class DualWriter {
   public:
     static constexpr bool k_decoding = false;
-    bool bit(BitModel& m, int& value) {
-        price(m, value);
-        return true;
-    }
-    bool raw_bit(int&) { return true; }
-    bool uint(UnsignedModel&, std::uint32_t&) { return true; }
-    bool sint(SignedModel&, std::int32_t&) { return true; }
-    // Prices a bit in a model of the caller's (the estimate pass prices two model sets).
-    void price(BitModel& m, int value) {
-        m_cost += bit_cost(m, value);
-        m.adapt(value);
-    }
-    double cost_bits() const { return m_cost; }
+    SymbolWriter& lane(int i) { return m_lanes[i]; }
+    double cost_bits() const { return m_lanes[1].cost_bits(); }
 
   private:
-    double m_cost = 0;
+    SymbolWriter m_lanes[2];
 };
 
 class SymbolReader {
