@@ -336,6 +336,7 @@ void add_info(CLI::App& app) {
 
 struct SampleArgs {
     std::string directory;
+    bool large = false;
 };
 
 void run_sample(const SampleArgs& args) {
@@ -350,7 +351,8 @@ void run_sample(const SampleArgs& args) {
     // The formats take turns, so the samples exercise every reader.
     constexpr io::MeshFormat k_formats[] = {io::MeshFormat::off, io::MeshFormat::obj,
                                             io::MeshFormat::ply};
-    const std::vector<io::synthetic::NamedMesh> samples = io::synthetic::sample_meshes();
+    const std::vector<io::synthetic::NamedMesh> samples =
+        args.large ? io::synthetic::large_meshes() : io::synthetic::sample_meshes();
     for (std::size_t k = 0; k < samples.size(); ++k) {
         const io::synthetic::NamedMesh& sample = samples[k];
         const fs::path path =
@@ -367,6 +369,8 @@ void add_sample(CLI::App& app) {
         "sample", "Write the sample meshes (generated, varied polygon meshes) into a directory");
     command->add_option("directory", args->directory, "Directory to write (created if needed)")
         ->required();
+    command->add_flag("--large", args->large,
+                      "Write instead meshes of over a million faces, for pmc bench");
     command->callback([args] { run_sample(*args); });
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "halfedge_mesh.hpp"
+#include "large_array.hpp"
 
 namespace pmc::codec {
 
@@ -32,12 +33,12 @@ enum class ConvexOnly { yes, no };
 // State kept across steps; marks are stamped with the step number, so nothing is cleared.
 struct DecimationState {
     std::uint32_t step = 0;
-    std::vector<std::uint8_t> fixed;           // departure vertices: never removed
-    std::vector<std::uint32_t> vertex_mark;    // == step: visited or locked in this step
-    std::vector<std::uint32_t> face_patch;     // == step: a patch face of this step
-    std::vector<Index> face_patch_index;       // its index in DecimationResult::patches
-    std::vector<std::uint32_t> edge_inserted;  // == step: inserted by re-edging in this step
-    std::vector<std::uint32_t> tag;            // scratch for the manifold test
+    LargeVector<std::uint8_t> fixed;           // departure vertices: never removed
+    LargeVector<std::uint32_t> vertex_mark;    // == step: visited or locked in this step
+    LargeVector<std::uint32_t> face_patch;     // == step: a patch face of this step
+    LargeVector<Index> face_patch_index;       // its index in DecimationResult::patches
+    LargeVector<std::uint32_t> edge_inserted;  // == step: inserted by re-edging in this step
+    LargeVector<std::uint32_t> tag;            // scratch for the manifold test
     std::uint32_t tag_value = 0;
     std::vector<Index> queue;
 };

@@ -122,7 +122,7 @@ class Decoder {
     std::vector<Index> m_departures;
     std::vector<Index> m_departure_edges;  // sorted edge ids
     LodScratch m_scratch;
-    std::vector<std::array<std::int64_t, 3>> m_lift_scratch;
+    LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
     std::vector<Index> m_touched;
     std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)
     bool m_isolated_known = false;

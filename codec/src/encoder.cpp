@@ -23,6 +23,8 @@
 namespace pmc::codec {
 namespace {
 
+constexpr std::uint64_t k_convex_phase_divisor = 8;
+
 struct LodRecord {
     std::uint64_t vertices = 0, faces = 0;
     bool convex = false;
@@ -93,6 +95,7 @@ class Encoder {
                 m_lods.push_back(record());
                 continue;
             }
+            const std::uint64_t live = m_mesh.live_vertices();
             DecimationResult step = decimation_step(m_mesh, m_departures, m_state, phase);
             if (step.patches.empty()) {
                 if (phase == ConvexOnly::no)
@@ -100,6 +103,13 @@ class Encoder {
                 phase = ConvexOnly::no;
                 continue;
             }
+            // A convex-only step that removes under 1/8 of the vertices ends that phase: on
+            // noisy or irregular meshes the convex rule otherwise yields a long tail of tiny
+            // LODs, each costing a pass over the whole mesh and a chunk's overhead (measured on
+            // the corpus: never larger, 967 -> 806 LODs in all; 1.31M-face bumpy sphere:
+            // 39 -> 22 LODs, 3.4% smaller, encode 2.5x faster).
+            if (phase == ConvexOnly::yes && step.patches.size() * k_convex_phase_divisor < live)
+                phase = ConvexOnly::no;
             m_chunks.push_back(code_step(step));
             m_lods.push_back(record_coded());
         }
@@ -310,7 +320,7 @@ class Encoder {
     std::vector<std::uint8_t> m_renumbered_fixed;
     std::vector<IVec3> m_residuals;
     std::vector<PatchResidual> m_lift;
-    std::vector<std::array<std::int64_t, 3>> m_lift_scratch;
+    LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
     std::vector<Index> m_touched;
     LodScratch m_scratch;
 };

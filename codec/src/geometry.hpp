@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "halfedge_mesh.hpp"
+#include "large_array.hpp"
 #include "stamp_set.hpp"
 
 namespace pmc::codec {
@@ -44,7 +45,7 @@ DVec3 newell_normal(const HalfedgeMesh& mesh, Index start);
 // does not depend on which patch asked first, so the cache changes no result.
 struct LaplacianCache {
     StampSet known;
-    std::vector<DVec3> value;
+    LargeVector<DVec3> value;
     // Forgets every value (the mesh changed) and makes room for the mesh's vertex slots.
     void reset(Index vertex_slots) {
         known.reset(vertex_slots);

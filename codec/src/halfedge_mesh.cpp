@@ -13,7 +13,7 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     const std::size_t nv = positions.size();
     const std::size_t nf = face_offsets.empty() ? 0 : face_offsets.size() - 1;
     const std::size_t nc = face_indices.size();
-    m.m_positions = std::move(positions);
+    m.m_positions.assign(positions.begin(), positions.end());
     m.m_vertex_he.assign(nv, k_none);
     m.m_live_vertices = nv;
 

@@ -16,6 +16,7 @@
 
 #include "pmc/codec/mesh.hpp"
 #include "pmc/codec/status.hpp"
+#include "large_array.hpp"
 
 namespace pmc::codec {
 
@@ -116,7 +117,7 @@ class HalfedgeMesh {
     // nothing, when `faces` is not every live face exactly once (then it returns false).
     // `map` is filled (its capacity is reused across calls; so are the mesh's own buffers).
     struct Renumbering {
-        std::vector<Index> halfedge, vertex, face;
+        LargeVector<Index> halfedge, vertex, face;
     };
     bool compact(std::span<const Index> faces, std::span<const Index> isolated, Renumbering& map);
     std::size_t live_faces() const { return m_face_he.size() - m_free_faces.size(); }
@@ -131,23 +132,23 @@ class HalfedgeMesh {
     void free_face(Index f);
     void free_edge(Index h);
 
-    std::vector<IVec3> m_positions;
-    std::vector<Index> m_vertex_he;
+    LargeVector<IVec3> m_positions;
+    LargeVector<Index> m_vertex_he;
     // One record per halfedge, twins adjacent: a traversal step reads one cache line, not four.
     struct Halfedge {
         Index to, next, prev, face;
     };
-    std::vector<Halfedge> m_he;
+    LargeVector<Halfedge> m_he;
     // compact() builds the renumbered arrays here and swaps them in, so the memory of one
     // LOD is reused by the next instead of being freed and faulted in again.
-    std::vector<Halfedge> m_spare_he;
-    std::vector<IVec3> m_spare_positions;
-    std::vector<Index> m_spare_vertex_he, m_spare_face_he;
-    std::vector<std::uint8_t> m_spare_face_hole;
-    std::vector<Index> m_face_he;
-    std::vector<std::uint8_t> m_face_hole;
+    LargeVector<Halfedge> m_spare_he;
+    LargeVector<IVec3> m_spare_positions;
+    LargeVector<Index> m_spare_vertex_he, m_spare_face_he;
+    LargeVector<std::uint8_t> m_spare_face_hole;
+    LargeVector<Index> m_face_he;
+    LargeVector<std::uint8_t> m_face_hole;
     std::vector<Index> m_free_faces, m_free_edges;
-    std::vector<std::uint32_t> m_stamp;  // per-vertex scratch for can_remove_edge
+    LargeVector<std::uint32_t> m_stamp;  // per-vertex scratch for can_remove_edge
     std::uint32_t m_stamp_value = 0;
     std::uint64_t m_live_vertices = 0;
     std::uint64_t m_live_real_faces = 0;

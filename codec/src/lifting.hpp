@@ -21,6 +21,6 @@ enum class LiftDirection { forward, inverse };
 
 // `scratch` is per-vertex memory reused across calls. Work: O(sum of patch degrees + valences).
 void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches, LiftDirection dir,
-                   std::vector<std::array<std::int64_t, 3>>& scratch, std::vector<Index>& touched);
+                   LargeVector<std::array<std::int64_t, 3>>& scratch, std::vector<Index>& touched);
 
 }  // namespace pmc::codec

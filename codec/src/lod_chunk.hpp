@@ -55,7 +55,7 @@ struct LodContent {
 struct LodScratch {
     StampSet conquered, edge_done, vertex_done, face_patch;
     std::vector<Index> queue;
-    std::vector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
+    LargeVector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
     LaplacianCache laplacians;               // curvature prediction, per chunk
 };
 

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "large_array.hpp"
+
 namespace pmc::codec {
 
 class StampSet {
@@ -30,7 +32,7 @@ class StampSet {
     void insert(std::size_t i) { m_marks[i] = m_epoch; }
 
   private:
-    std::vector<std::uint32_t> m_marks;
+    LargeVector<std::uint32_t> m_marks;
     std::uint32_t m_epoch = 0;
 };
 

@@ -168,5 +168,23 @@ TEST(HostileStream, ForgedHeadersAreRejectedBeforeAllocating) {
     EXPECT_EQ(n.error().code, ErrorCode::corrupt_stream);
 }
 
+// Counts inside the decoder's limits but far beyond what the stream's bytes could carry: the
+// decoder sizes its mesh from the LOD table, capped in proportion to the bytes present, so the
+// claim costs no large allocation (under ASan an uncapped 2^30-vertex reservation would abort)
+// and the mismatch is reported when the chunk is decoded.
+TEST(HostileStream, ClaimedCountsBeyondTheBytesCostNoAllocation) {
+    const auto stream = sample_streams()[1];
+    auto header = read_header(stream);
+    ASSERT_TRUE(header.ok());
+    Header h = *header;
+    h.chunks.back().vertices = h.vertices = 1ull << 30;
+    h.chunks.back().faces = h.faces = 1ull << 30;
+    std::vector<std::uint8_t> bytes = write_header(h);
+    bytes.insert(bytes.end(), stream.begin() + header->size, stream.end());
+    auto d = decode(bytes);
+    ASSERT_FALSE(d.ok());
+    EXPECT_EQ(d.error().code, ErrorCode::corrupt_stream) << d.error().message;
+}
+
 }  // namespace
 }  // namespace pmc::codec

@@ -124,6 +124,19 @@ TEST(SyntheticFamilies, TestFamiliesAreSmallAndUniquelyNamed) {
     EXPECT_GE(names.size(), 13u);
 }
 
+// `pmc sample --large` exists to measure the speed target on meshes of a million faces or more.
+TEST(SyntheticFamilies, LargeMeshesHaveAMillionFacesAndAreValid) {
+    const std::vector<NamedMesh> large = large_meshes();
+    ASSERT_EQ(large.size(), 2u);
+    for (const NamedMesh& m : large) {
+        SCOPED_TRACE(m.name);
+        EXPECT_GE(m.mesh.face_count(), 1000000u);
+        EXPECT_TRUE(pmc::test::is_valid_manifold(m.mesh));
+    }
+    EXPECT_EQ(large[0].mesh.face_count(), 1310720u);  // 20 * 4^8 triangles
+    EXPECT_EQ(large[1].mesh.face_count(), 1048576u);  // 1024 x 1024 quads
+}
+
 TEST(SyntheticFamilies, ClosedMeshesFaceOutward) {
     for (const NamedMesh& family : test_families()) {
         SCOPED_TRACE(family.name);

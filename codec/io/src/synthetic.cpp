@@ -684,6 +684,13 @@ std::vector<NamedMesh> sample_meshes() {
     return samples;
 }
 
+std::vector<NamedMesh> large_meshes() {
+    std::vector<NamedMesh> meshes;
+    meshes.push_back({"bumpy_sphere_1m", bumpy_sphere(8, 2012)});
+    meshes.push_back({"quad_torus_1m", quad_torus(1024, 1024)});
+    return meshes;
+}
+
 std::vector<NamedMesh> test_families() {
     std::vector<NamedMesh> families;
     auto add = [&](std::string name, Mesh mesh) {

@@ -34,6 +34,10 @@ struct NamedMesh {
 // degrees, one with holes, several components).
 std::vector<NamedMesh> sample_meshes();
 
+// Meshes of a million faces and more (`pmc sample --large`), for measuring speed with
+// `pmc bench`: a noisy triangle sphere (1,310,720 faces) and a quad torus (1,048,576 faces).
+std::vector<NamedMesh> large_meshes();
+
 // Every family at small sizes, for round-trip tests.
 std::vector<NamedMesh> test_families();
 
