@@ -29,9 +29,12 @@ class Decoder {
   public:
     Decoder(const Header& header, HalfedgeMesh mesh, std::vector<Index> departures)
         : m_header(header), m_mesh(std::move(mesh)), m_departures(std::move(departures)) {
-        for (const Index d : m_departures)
-            m_departure_edges.push_back(d >> 1);
-        std::sort(m_departure_edges.begin(), m_departure_edges.end());
+        sort_departure_edges();
+        for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
+            m_creation.push_back(v);
+            if (m_mesh.vertex_halfedge(v) == k_none)
+                m_isolated.push_back(v);
+        }
     }
 
     Status apply_chunk(std::size_t k, std::span<const std::uint8_t> chunk) {
@@ -53,6 +56,7 @@ class Decoder {
                                       " new vertices, the LOD table says " +
                                       std::to_string(new_vertices));
         }
+        renumber(content);
         if ((m_header.flags & k_flag_lifting) != 0) {
             apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_scratch,
                           m_touched);
@@ -67,6 +71,7 @@ class Decoder {
                 pos[a] = static_cast<std::int32_t>(c);
             }
             m_mesh.insert_vertex(p.face, pos);
+            m_creation.push_back(static_cast<Index>(m_creation.size()));
         }
         for (const Index h : content.inserted_edges) {
             // Departure edges are original at every LOD; a stream that removes one is forged,
@@ -91,13 +96,6 @@ class Decoder {
         if (entry.vertices != coarser.vertices || entry.faces != coarser.faces) {
             return corrupt_lod(k, "a refinement LOD changes the mesh counts");
         }
-        if (m_isolated.empty() && !m_isolated_known) {
-            for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
-                if (m_mesh.vertex_halfedge(v) == k_none)
-                    m_isolated.push_back(v);
-            }
-            m_isolated_known = true;
-        }
         const std::vector<Index> order =
             refinement_order(m_mesh, m_departures, m_isolated, m_scratch.conquered,
                              m_scratch.vertex_done, m_scratch.queue);
@@ -108,15 +106,48 @@ class Decoder {
         return {};
     }
 
+    // Vertices in creation order (format.hpp), whatever renumber() did to their ids.
     Mesh output(const Grid& grid) const {
         std::vector<Vec3d> positions(m_mesh.vertex_slots());
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
-            positions[v] = grid.cell_centre(m_mesh.position(v));
+            positions[m_creation[v]] = grid.cell_centre(m_mesh.position(v));
         }
-        return m_mesh.to_mesh(positions);
+        return m_mesh.to_mesh(positions, m_creation);
     }
 
   private:
+    void sort_departure_edges() {
+        m_departure_edges.clear();
+        for (const Index d : m_departures)
+            m_departure_edges.push_back(d >> 1);
+        std::sort(m_departure_edges.begin(), m_departure_edges.end());
+    }
+
+    // Renumbers the coarse mesh in the conquest order the chunk just walked (as the encoder
+    // does), so lifting, insertion and edge removal, and the next chunk's conquests, walk
+    // memory mostly forwards; then remaps every id the decoder holds. Ids never affect what
+    // is decoded; vertices keep their creation index for the output.
+    void renumber(LodContent& content) {
+        HalfedgeMesh::Renumbering& map = m_renumbering;
+        if (!m_mesh.compact(content.face_order, m_isolated, map))
+            return;
+        for (PatchResidual& p : content.patches)
+            p.face = map.face[p.face];
+        for (Index& h : content.inserted_edges)
+            h = map.halfedge[h];
+        for (Index& d : m_departures)
+            d = map.halfedge[d];
+        sort_departure_edges();
+        for (Index& v : m_isolated)
+            v = map.vertex[v];
+        m_renumbered_creation.assign(m_mesh.vertex_slots(), 0);
+        for (Index v = 0; v < map.vertex.size(); ++v) {
+            if (map.vertex[v] != k_none)  // the decoder never drops a vertex: all are kept
+                m_renumbered_creation[map.vertex[v]] = m_creation[v];
+        }
+        std::swap(m_creation, m_renumbered_creation);
+    }
+
     const Header& m_header;
     HalfedgeMesh m_mesh;
     std::vector<Index> m_departures;
@@ -125,7 +156,9 @@ class Decoder {
     LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
     std::vector<Index> m_touched;
     std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)
-    bool m_isolated_known = false;
+    LargeVector<Index> m_creation;  // creation index (output number) of every vertex id
+    LargeVector<Index> m_renumbered_creation;
+    HalfedgeMesh::Renumbering m_renumbering;
 };
 
 }  // namespace

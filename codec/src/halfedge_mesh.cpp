@@ -261,6 +261,8 @@ bool HalfedgeMesh::compact(std::span<const Index> faces, std::span<const Index> 
             return false;
         map.vertex[v] = next_vertex++;
     }
+    // The spares keep the current capacity: the decoder grows its mesh after compacting.
+    m_spare_he.reserve(m_he.capacity());
     m_spare_he.resize(next_pair);
     for (Index h = 0; h < m_he.size(); ++h) {
         const Index n = map.halfedge[h];
@@ -270,12 +272,16 @@ bool HalfedgeMesh::compact(std::span<const Index> faces, std::span<const Index> 
         m_spare_he[n] = {map.vertex[old.to], map.halfedge[old.next], map.halfedge[old.prev],
                          map.face[old.face]};
     }
+    m_spare_face_he.reserve(m_face_he.capacity());
+    m_spare_face_hole.reserve(m_face_hole.capacity());
     m_spare_face_he.resize(faces.size());
     m_spare_face_hole.resize(faces.size());
     for (std::size_t i = 0; i < faces.size(); ++i) {
         m_spare_face_he[i] = map.halfedge[m_face_he[faces[i]]];
         m_spare_face_hole[i] = m_face_hole[faces[i]];
     }
+    m_spare_positions.reserve(m_positions.capacity());
+    m_spare_vertex_he.reserve(m_vertex_he.capacity());
     m_spare_positions.resize(next_vertex);
     m_spare_vertex_he.resize(next_vertex);
     for (Index v = 0; v < m_positions.size(); ++v) {
@@ -394,7 +400,8 @@ void HalfedgeMesh::remove_edge(Index h) {
     free_edge(h);
 }
 
-Mesh HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions) const {
+Mesh HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions,
+                           std::span<const Index> rename) const {
     Mesh mesh;
     mesh.positions.assign(vertex_positions.begin(), vertex_positions.end());
     mesh.face_offsets.reserve(m_live_real_faces + 1);
@@ -405,7 +412,7 @@ Mesh HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions) const {
         const Index h0 = m_face_he[f];
         Index h = h0;
         do {
-            mesh.face_indices.push_back(from(h));
+            mesh.face_indices.push_back(rename.empty() ? from(h) : rename[from(h)]);
             h = m_he[h].next;
         } while (h != h0);
         mesh.face_offsets.push_back(static_cast<std::uint32_t>(mesh.face_indices.size()));

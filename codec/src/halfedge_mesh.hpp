@@ -101,8 +101,10 @@ class HalfedgeMesh {
     // no vertex. O(degree of both faces).
     bool can_remove_edge(Index h);
 
-    // Real (non-hole) faces in id order, vertices as slot ids.
-    Mesh to_mesh(std::span<const Vec3d> vertex_positions) const;
+    // Real (non-hole) faces in id order, vertex v written as rename[v] (or v when rename is
+    // empty); vertex_positions must already be in that numbering.
+    Mesh to_mesh(std::span<const Vec3d> vertex_positions,
+                 std::span<const Index> rename = {}) const;
 
     Index add_isolated_vertex(const IVec3& p);
 

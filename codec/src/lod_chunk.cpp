@@ -190,8 +190,8 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
 
     face_conquest(mesh, departures, scratch.conquered, scratch.queue,
                   [&](Index f, Index gate, std::uint32_t degree) {
+        content.face_order.push_back(f);
         if constexpr (!Io::k_decoding) {
-            content.face_order.push_back(f);
             if (content.all_convex && degree > 3 && !mesh.is_hole(f) && !is_convex_face(mesh, gate))
                 content.all_convex = false;
         }

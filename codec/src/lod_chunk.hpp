@@ -46,8 +46,8 @@ struct LodContent {
     std::vector<Index> inserted_edges;     // a halfedge of each inserted edge
     double geometry_bits = 0;              // encoder statistics: residuals
     double connectivity_bits = 0;          // face and edge symbols (lane 1 with DualWriter)
-    // Encoder only: every face the conquest visited (holes too), in order, and whether all
-    // real faces are convex; the encoder records the LOD and renumbers the mesh from them.
+    // Every face the conquest visited (holes too), in order, which both sides renumber their
+    // mesh by; and (encoder only) whether all real faces are convex, for the LOD record.
     std::vector<Index> face_order;
     bool all_convex = true;
 };
