@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <string>
 
+#include "pmc/codec/mesh.hpp"
+
 namespace pmc::io::detail {
 
 inline void append_double(std::string& out, double value) {
@@ -19,6 +21,31 @@ inline void append_uint(std::string& out, std::uint64_t value) {
     char buffer[24];
     const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
     out.append(buffer, result.ptr);
+}
+
+// "x y z\n", the vertex line of every text format (OBJ puts "v " before it).
+inline void append_point_line(std::string& out, const Vec3d& p) {
+    append_double(out, p[0]);
+    out += ' ';
+    append_double(out, p[1]);
+    out += ' ';
+    append_double(out, p[2]);
+    out += '\n';
+}
+
+// The body OFF and ASCII PLY share: one "x y z" line per vertex, then one
+// "degree i0 i1 ..." line per face.
+inline void append_ascii_body(std::string& out, const Mesh& mesh) {
+    for (const Vec3d& p : mesh.positions)
+        append_point_line(out, p);
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        append_uint(out, mesh.face_degree(f));
+        for (const std::uint32_t v : mesh.face(f)) {
+            out += ' ';
+            append_uint(out, v);
+        }
+        out += '\n';
+    }
 }
 
 }  // namespace pmc::io::detail

@@ -276,12 +276,7 @@ std::string format_obj(const Mesh& mesh) {
     std::string out = "# pmc\n";
     for (const Vec3d& p : mesh.positions) {
         out += "v ";
-        append_double(out, p[0]);
-        out += ' ';
-        append_double(out, p[1]);
-        out += ' ';
-        append_double(out, p[2]);
-        out += '\n';
+        append_point_line(out, p);
     }
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         out += 'f';

@@ -337,22 +337,7 @@ std::string format_off(const Mesh& mesh) {
     out += ' ';
     append_uint(out, mesh.face_count());
     out += " 0\n";
-    for (const Vec3d& p : mesh.positions) {
-        append_double(out, p[0]);
-        out += ' ';
-        append_double(out, p[1]);
-        out += ' ';
-        append_double(out, p[2]);
-        out += '\n';
-    }
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        append_uint(out, mesh.face_degree(f));
-        for (const std::uint32_t v : mesh.face(f)) {
-            out += ' ';
-            append_uint(out, v);
-        }
-        out += '\n';
-    }
+    append_ascii_body(out, mesh);
     return out;
 }
 

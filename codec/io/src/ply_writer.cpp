@@ -98,25 +98,6 @@ void append_header(std::string& out, const Mesh& mesh, PlyEncoding encoding,
     out += " vertex_indices\nend_header\n";
 }
 
-void append_ascii_body(std::string& out, const Mesh& mesh) {
-    for (const Vec3d& p : mesh.positions) {
-        append_double(out, p[0]);
-        out += ' ';
-        append_double(out, p[1]);
-        out += ' ';
-        append_double(out, p[2]);
-        out += '\n';
-    }
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        append_uint(out, mesh.face_degree(f));
-        for (const std::uint32_t v : mesh.face(f)) {
-            out += ' ';
-            append_uint(out, v);
-        }
-        out += '\n';
-    }
-}
-
 class BinaryWriter {
   public:
     BinaryWriter(std::string& out, bool big_endian)
