@@ -37,7 +37,7 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     // Halfedge of each corner. A corner u->w pairs with the corner w->u if there is one;
     // otherwise its twin is a boundary halfedge, later linked into a hole face.
     std::vector<Index> corner_he(nc, k_none);
-    m.m_he.reserve(2 * nc);
+    m.m_he.reserve(nc + nc / 8 + 16);  // one per corner, plus the boundary halfedges
     for (std::size_t c = 0; c < nc; ++c) {
         if (corner_he[c] != k_none)
             continue;
