@@ -291,8 +291,8 @@ class Encoder {
             }
         } else {
             SymbolWriter writer;
-            (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding,
-                                 step.patches.size(), content, m_scratch);
+            (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),
+                                 content, m_scratch);
             bytes = writer.encoder().finish();
         }
         StepChunk chunk;
@@ -312,8 +312,8 @@ class Encoder {
     std::vector<LodRecord> m_lods;
     std::vector<StepChunk> m_chunks;
     int m_precision;
-    double m_volume;  // bounding-box volume, the box's longest side taken as 1
-    LodContent m_content;  // the last coded chunk's (its buffers are reused)
+    double m_volume;                // bounding-box volume, the box's longest side taken as 1
+    LodContent m_content;           // the last coded chunk's (its buffers are reused)
     std::vector<Index> m_original;  // input id of every current vertex id (renumber())
     std::vector<Index> m_renumbered_original;
     HalfedgeMesh::Renumbering m_renumbering;

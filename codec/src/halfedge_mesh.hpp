@@ -14,9 +14,9 @@
 #include <span>
 #include <vector>
 
+#include "large_array.hpp"
 #include "pmc/codec/mesh.hpp"
 #include "pmc/codec/status.hpp"
-#include "large_array.hpp"
 
 namespace pmc::codec {
 
@@ -103,8 +103,7 @@ class HalfedgeMesh {
 
     // Real (non-hole) faces in id order, vertex v written as rename[v] (or v when rename is
     // empty); vertex_positions must already be in that numbering.
-    Mesh to_mesh(std::span<const Vec3d> vertex_positions,
-                 std::span<const Index> rename = {}) const;
+    Mesh to_mesh(std::span<const Vec3d> vertex_positions, std::span<const Index> rename = {}) const;
 
     Index add_isolated_vertex(const IVec3& p);
 

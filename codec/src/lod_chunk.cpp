@@ -109,8 +109,7 @@ template <typename Io>
 bool code_residual(Io& io, LodModels& models, LodModels& plain_models, const HalfedgeMesh& mesh,
                    Index gate, const LodCodingOptions& options, LaplacianCache& laplacians,
                    IVec3& residual) {
-    const IVec3 pred =
-        curvature_prediction(mesh, gate, options.curvature_prediction, laplacians);
+    const IVec3 pred = curvature_prediction(mesh, gate, options.curvature_prediction, laplacians);
     const IntegerRotation rot = patch_rotation(mesh, gate);
     IVec3 local{};
     if constexpr (!Io::k_decoding) {
@@ -188,82 +187,86 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     }
     ClassMeans face_means, edge_means;
 
-    face_conquest(mesh, departures, scratch.conquered, scratch.queue,
-                  [&](Index f, Index gate, std::uint32_t degree) {
-        content.face_order.push_back(f);
-        if constexpr (!Io::k_decoding) {
-            if (content.all_convex && degree > 3 && !mesh.is_hole(f) && !is_convex_face(mesh, gate))
-                content.all_convex = false;
-        }
-        if (failed || mesh.is_hole(f))
-            return;
-        const Index across = mesh.face(mesh.twin(gate));
-        const int across_state = (!scratch.conquered.contains(across) || mesh.is_hole(across)) ? 2
-                                 : scratch.face_patch.contains(across)                         ? 1
-                                                                                               : 0;
-        scratch.face_degree[f] = degree;
-        int predicted = ClassMeans::k_unknown;
-        double area = 0;
-        if (predict) {
-            area = face_area(mesh, gate);
-            predicted = face_means.predict(area);
-            if (face_means.ambiguous()) {
-                // Regular meshes can give both classes the same mean area: predict the opposite
-                // of the type most of the conquered neighbours have.
-                int count[2] = {0, 0};
-                Index h = gate;
-                do {
-                    const Index t = mesh.face(mesh.twin(h));
-                    if (scratch.conquered.contains(t) && !mesh.is_hole(t))
-                        ++count[scratch.face_patch.contains(t) ? 1 : 0];
-                    h = mesh.next(h);
-                } while (h != gate);
-                predicted = count[1] > count[0]   ? 0
-                            : count[0] > count[1] ? 1
-                                                  : ClassMeans::k_unknown;
+    face_conquest(
+        mesh, departures, scratch.conquered, scratch.queue,
+        [&](Index f, Index gate, std::uint32_t degree) {
+            content.face_order.push_back(f);
+            if constexpr (!Io::k_decoding) {
+                if (content.all_convex && degree > 3 && !mesh.is_hole(f) &&
+                    !is_convex_face(mesh, gate))
+                    content.all_convex = false;
             }
-        }
-        const int context = degree_context(degree) * k_across_contexts + across_state;
-        int is_patch = 0;
-        if constexpr (!Io::k_decoding)
-            is_patch = truth->face_patch[f] == truth->stamp;
-        if (!code_symbol(io, models.face[context * k_prediction_contexts + predicted],
-                         plain_models.face[context * k_prediction_contexts + ClassMeans::k_unknown],
-                         is_patch)) {
-            failed = true;
-            failure = "face symbols run past the chunk";
-            return;
-        }
-        if (predict)
-            face_means.add(is_patch, area);
-        if (!is_patch)
-            return;
-        if (content.patches.size() >= max_patches) {
-            failed = true;
-            failure = "more patch faces than the LOD table allows";
-            return;
-        }
-        scratch.face_patch.insert(f);
-        IVec3 residual{};
-        if constexpr (!Io::k_decoding) {
-            const Index i = truth->face_patch_index[f];
-            residual = truth->residuals[i];
-            content.patch_truth_index.push_back(i);
-        }
-        double before = 0;
-        if constexpr (!Io::k_decoding)
-            before = io.cost_bits();
-        const bool coded = code_residual(io, models, plain_models, mesh, gate, options,
-                                         scratch.laplacians, residual);
-        if constexpr (!Io::k_decoding)
-            content.geometry_bits += io.cost_bits() - before;
-        if (!coded) {
-            failed = true;
-            failure = "residual out of range";
-            return;
-        }
-        content.patches.push_back({f, residual});
-    });
+            if (failed || mesh.is_hole(f))
+                return;
+            const Index across = mesh.face(mesh.twin(gate));
+            const int across_state = (!scratch.conquered.contains(across) || mesh.is_hole(across))
+                                         ? 2
+                                     : scratch.face_patch.contains(across) ? 1
+                                                                           : 0;
+            scratch.face_degree[f] = degree;
+            int predicted = ClassMeans::k_unknown;
+            double area = 0;
+            if (predict) {
+                area = face_area(mesh, gate);
+                predicted = face_means.predict(area);
+                if (face_means.ambiguous()) {
+                    // Regular meshes can give both classes the same mean area: predict the opposite
+                    // of the type most of the conquered neighbours have.
+                    int count[2] = {0, 0};
+                    Index h = gate;
+                    do {
+                        const Index t = mesh.face(mesh.twin(h));
+                        if (scratch.conquered.contains(t) && !mesh.is_hole(t))
+                            ++count[scratch.face_patch.contains(t) ? 1 : 0];
+                        h = mesh.next(h);
+                    } while (h != gate);
+                    predicted = count[1] > count[0]   ? 0
+                                : count[0] > count[1] ? 1
+                                                      : ClassMeans::k_unknown;
+                }
+            }
+            const int context = degree_context(degree) * k_across_contexts + across_state;
+            int is_patch = 0;
+            if constexpr (!Io::k_decoding)
+                is_patch = truth->face_patch[f] == truth->stamp;
+            if (!code_symbol(
+                    io, models.face[context * k_prediction_contexts + predicted],
+                    plain_models.face[context * k_prediction_contexts + ClassMeans::k_unknown],
+                    is_patch)) {
+                failed = true;
+                failure = "face symbols run past the chunk";
+                return;
+            }
+            if (predict)
+                face_means.add(is_patch, area);
+            if (!is_patch)
+                return;
+            if (content.patches.size() >= max_patches) {
+                failed = true;
+                failure = "more patch faces than the LOD table allows";
+                return;
+            }
+            scratch.face_patch.insert(f);
+            IVec3 residual{};
+            if constexpr (!Io::k_decoding) {
+                const Index i = truth->face_patch_index[f];
+                residual = truth->residuals[i];
+                content.patch_truth_index.push_back(i);
+            }
+            double before = 0;
+            if constexpr (!Io::k_decoding)
+                before = io.cost_bits();
+            const bool coded = code_residual(io, models, plain_models, mesh, gate, options,
+                                             scratch.laplacians, residual);
+            if constexpr (!Io::k_decoding)
+                content.geometry_bits += io.cost_bits() - before;
+            if (!coded) {
+                failed = true;
+                failure = "residual out of range";
+                return;
+            }
+            content.patches.push_back({f, residual});
+        });
     if (failed)
         return corrupt(failure);
 
@@ -317,10 +320,9 @@ template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const HalfedgeMesh&,
                                              std::span<const Index>, const LodTruth*,
                                              const LodCodingOptions&, std::uint64_t, LodContent&,
                                              LodScratch&);
-template Status code_lod_chunk<DualWriter>(DualWriter&, const HalfedgeMesh&,
-                                              std::span<const Index>, const LodTruth*,
-                                              const LodCodingOptions&, std::uint64_t, LodContent&,
-                                              LodScratch&);
+template Status code_lod_chunk<DualWriter>(DualWriter&, const HalfedgeMesh&, std::span<const Index>,
+                                           const LodTruth*, const LodCodingOptions&, std::uint64_t,
+                                           LodContent&, LodScratch&);
 template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
                                              std::span<const Index>, const LodTruth*,
                                              const LodCodingOptions&, std::uint64_t, LodContent&,

@@ -78,9 +78,9 @@ extern template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const Halfedg
                                                     const LodCodingOptions&, std::uint64_t,
                                                     LodContent&, LodScratch&);
 extern template Status code_lod_chunk<DualWriter>(DualWriter&, const HalfedgeMesh&,
-                                                     std::span<const Index>, const LodTruth*,
-                                                     const LodCodingOptions&, std::uint64_t,
-                                                     LodContent&, LodScratch&);
+                                                  std::span<const Index>, const LodTruth*,
+                                                  const LodCodingOptions&, std::uint64_t,
+                                                  LodContent&, LodScratch&);
 extern template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
                                                     std::span<const Index>, const LodTruth*,
                                                     const LodCodingOptions&, std::uint64_t,

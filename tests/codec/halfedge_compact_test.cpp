@@ -48,7 +48,7 @@ std::vector<std::vector<Index>> cycles(const HalfedgeMesh& mesh, const std::vect
 }
 
 std::vector<std::vector<Index>> cycles_after_rename(std::vector<std::vector<Index>> cs,
-                                                   const LargeVector<Index>& rename) {
+                                                    const LargeVector<Index>& rename) {
     for (auto& c : cs) {
         for (Index& v : c)
             v = rename[v];
@@ -68,8 +68,8 @@ std::vector<Index> conquest_order(const HalfedgeMesh& mesh, Index departure) {
 
 TEST(HalfedgeCompact, RenumbersIdsAndNothingElse) {
     // Holes (hole faces), several degrees, and a mesh whose ids are first scrambled by edits.
-    for (const Mesh& input : {io::synthetic::grid_with_holes(9, 2),
-                              io::synthetic::mixed_degree_surface(5)}) {
+    for (const Mesh& input :
+         {io::synthetic::grid_with_holes(9, 2), io::synthetic::mixed_degree_surface(5)}) {
         HalfedgeMesh mesh = build_from(input);
         // Re-edge a few corners so free lists and appended slots exist before compacting.
         for (Index f = 0; f < 6 && f < mesh.face_slots(); ++f) {
