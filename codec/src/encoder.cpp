@@ -175,8 +175,9 @@ class Encoder {
     }
 
   private:
-    // Compacts the mesh in the conquest order record() just collected and remaps every id the
-    // encoder keeps across steps.
+    // Compacts the mesh in the conquest order the last pass over it collected
+    // (m_content.face_order, from record() or the chunk pass) and remaps every id the encoder
+    // keeps across steps.
     void renumber() {
         HalfedgeMesh::Renumbering& map = m_renumbering;
         if (!m_mesh.compact(m_content.face_order, m_isolated, map))
