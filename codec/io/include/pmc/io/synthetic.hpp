@@ -11,18 +11,18 @@
 
 namespace pmc::io::synthetic {
 
-Mesh quad_grid(int nx, int ny);                       // open planar grid of quads
-Mesh quad_torus(int nu, int nv);                      // closed torus of quads
-Mesh triangle_sphere(int subdivisions);               // subdivided icosahedron
-Mesh hexagon_patch(int rings);                        // open surface of hexagons (+ border)
-Mesh mixed_degree_surface(int n);                     // closed surface, degrees 3..8 mixed
-Mesh high_valence_fan(int valence);                   // a cone with one vertex of given valence
-Mesh large_polygon_prism(int sides);                  // prism: two sides-gons + quads (20+)
-Mesh grid_with_holes(int n, int holes);               // quad grid with square holes cut out
-Mesh several_components();                            // a few disjoint closed components
-Mesh with_unused_vertices(Mesh mesh, int extra);      // appends vertices no face uses
+Mesh quad_grid(int nx, int ny);                   // open planar grid of quads
+Mesh quad_torus(int nu, int nv);                  // closed torus of quads
+Mesh triangle_sphere(int subdivisions);           // subdivided icosahedron
+Mesh hexagon_patch(int rings);                    // open surface of hexagons (+ border)
+Mesh mixed_degree_surface(int n);                 // closed surface, degrees 3..8 mixed
+Mesh high_valence_fan(int valence);               // a cone with one vertex of given valence
+Mesh large_polygon_prism(int sides);              // prism: two sides-gons + quads (20+)
+Mesh grid_with_holes(int n, int holes);           // quad grid with square holes cut out
+Mesh several_components();                        // a few disjoint closed components
+Mesh with_unused_vertices(Mesh mesh, int extra);  // appends vertices no face uses
 Mesh tetrahedron();
-Mesh single_polygon(int sides);                       // one open face
+Mesh single_polygon(int sides);                           // one open face
 Mesh bumpy_sphere(int subdivisions, std::uint32_t seed);  // sphere with deterministic noise
 
 struct NamedMesh {
