@@ -106,8 +106,9 @@ class Encoder {
             // A convex-only step that removes under 1/8 of the vertices ends that phase: on
             // noisy or irregular meshes the convex rule otherwise yields a long tail of tiny
             // LODs, each costing a pass over the whole mesh and a chunk's overhead (measured on
-            // the corpus: never larger, 967 -> 806 LODs in all; 1.31M-face bumpy sphere:
-            // 39 -> 22 LODs, 3.4% smaller, encode 2.5x faster).
+            // the corpus at 12 bits: 967 -> 806 LODs in all, mean 23.74 -> 23.41 bpv, two meshes
+            // 0.01 bpv larger; 1.31M-face bumpy sphere: 39 -> 22 LODs, 3.4% smaller, encode
+            // 2.5x faster).
             if (phase == ConvexOnly::yes && step.patches.size() * k_convex_phase_divisor < live)
                 phase = ConvexOnly::no;
             m_chunks.push_back(code_step(step));
