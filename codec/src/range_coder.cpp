@@ -71,8 +71,15 @@ void RangeEncoder::encode_raw_bits(std::uint32_t value, int count) {
 }
 
 std::vector<std::uint8_t> RangeEncoder::finish() {
+    // Any value in [low, low + range) ends the session. range >= 2^24 after normalization, so
+    // the interval holds a multiple of 2^24: its last three bytes are zero, and zero is what
+    // the decoder reads past the end of a chunk, so they need not be written. Saves three
+    // bytes per chunk (the decoder then reads three bytes past the end, within the four its
+    // overrun check allows).
+    m_low = (m_low + 0xFFFFFFu) & ~std::uint64_t{0xFFFFFFu};
     for (int i = 0; i < 5; ++i)
         shift_low();
+    m_out.resize(m_out.size() - 3);
     // The first byte out is always the initial zero cache; the decoder skips it implicitly
     // by reading five bytes into a 32-bit code, so drop it to save a byte.
     if (!m_out.empty())
