@@ -19,11 +19,13 @@ const std::array<float, k_probability_one + 1>& cost_table() {
     }();
     return table;
 }
-}  // namespace
 
+// -log2 of the probability `model` gives `bit` (the encoder's statistics; never in the stream).
 float bit_cost(const BitModel& model, int bit) {
     return cost_table()[bit == 0 ? model.p0 : k_probability_one - model.p0];
 }
+
+}  // namespace
 
 void RangeEncoder::shift_low() {
     // A byte can be emitted once no carry can reach it: either the top byte of m_low is not

@@ -30,7 +30,7 @@ struct BitModel {
     std::uint16_t p0 = k_probability_one / 2;
     std::uint16_t seen = 0;  // symbols seen, saturating once the step size is final
 
-    // The adaptation every coder applies after a bit (encoder, decoder and pricing alike).
+    // The adaptation both coders apply after a bit, so encoder and decoder stay in step.
     void adapt(int bit) {
         const int width = std::bit_width(static_cast<unsigned>(seen) + 1u);
         const int shift = width < k_adaptation_shift ? width : k_adaptation_shift;
@@ -42,10 +42,6 @@ struct BitModel {
             p0 -= p0 >> shift;
     }
 };
-
-// -log2 of the probability `model` gives `bit`, from a table (the encoder's statistics and its
-// dry-run pricing; never part of the stream).
-float bit_cost(const BitModel& model, int bit);
 
 class RangeEncoder {
   public:
