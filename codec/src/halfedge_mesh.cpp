@@ -18,14 +18,14 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     m.m_live_vertices = nv;
 
     // Corners grouped by their start vertex (counting sort), to find each corner's twin.
-    std::vector<Index> start(nv + 1, 0);
+    LargeVector<Index> start(nv + 1, 0);
     for (std::uint32_t v : face_indices)
         ++start[v + 1];
     for (std::size_t v = 0; v < nv; ++v)
         start[v + 1] += start[v];
-    std::vector<Index> corner_to(nc), by_start(nc);
+    LargeVector<Index> corner_to(nc), by_start(nc);
     {
-        std::vector<Index> fill(start.begin(), start.end() - 1);
+        LargeVector<Index> fill(start.begin(), start.end() - 1);
         for (std::size_t f = 0; f < nf; ++f) {
             const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
             for (std::uint32_t c = b; c < e; ++c) {
@@ -36,7 +36,7 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     }
     // Halfedge of each corner. A corner u->w pairs with the corner w->u if there is one;
     // otherwise its twin is a boundary halfedge, later linked into a hole face.
-    std::vector<Index> corner_he(nc, k_none);
+    LargeVector<Index> corner_he(nc, k_none);
     m.m_he.reserve(nc + nc / 8 + 16);  // one per corner, plus the boundary halfedges
     for (std::size_t c = 0; c < nc; ++c) {
         if (corner_he[c] != k_none)
@@ -78,7 +78,7 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
         m.m_face_he[id] = corner_he[b];
     }
     // Boundary halfedges: link each into a loop and give each loop a hole face.
-    std::vector<Index> hole_out(nv, k_none);
+    LargeVector<Index> hole_out(nv, k_none);
     for (Index h = 0; h < nh; ++h) {
         if (m.m_he[h].face != k_none)
             continue;

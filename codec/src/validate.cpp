@@ -18,11 +18,18 @@
 #include <string>
 #include <vector>
 
+#include "large_array.hpp"
+
 namespace pmc {
 
 namespace {
 
 constexpr std::uint32_t k_none = std::numeric_limits<std::uint32_t>::max();
+
+// Per-corner and per-vertex arrays: tens of megabytes on meshes of millions of faces, so they
+// come from huge pages (large_array.hpp), as the codec's own arrays do.
+template <typename T>
+using Array = codec::LargeVector<T>;
 
 std::string prefixed(const std::string& name, const std::string& message) {
     return name.empty() ? message : name + ": " + message;
@@ -84,7 +91,7 @@ struct ElementFindings {
 void check_faces(const Mesh& mesh, ElementFindings& findings) {
     const std::size_t vertex_count = mesh.vertex_count();
     // seen[v] == f + 1 while face f is being checked: a repeat costs O(1) to find.
-    std::vector<std::uint32_t> seen(vertex_count, 0);
+    Array<std::uint32_t> seen(vertex_count, 0);
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         const auto face = mesh.face(f);
         if (face.size() < 3) {
@@ -159,10 +166,10 @@ struct OutCorner {
 // The mesh's corners seen from their origin vertex. Corner c runs from face_indices[c] to
 // face_indices[next[c]]; out[out_start[v] .. out_start[v + 1]) are v's corners by target.
 struct CornerTable {
-    std::vector<std::uint32_t> next;
-    std::vector<std::uint32_t> out_start;
-    std::vector<OutCorner> out;
-    std::vector<std::uint32_t> twin;  // the one opposite corner of a manifold edge, or k_none
+    Array<std::uint32_t> next;
+    Array<std::uint32_t> out_start;
+    Array<OutCorner> out;
+    Array<std::uint32_t> twin;  // the one opposite corner of a manifold edge, or k_none
 
     std::uint32_t origin(const Mesh& mesh, std::uint32_t c) const { return mesh.face_indices[c]; }
     std::uint32_t target(const Mesh& mesh, std::uint32_t c) const {
@@ -199,7 +206,7 @@ CornerTable build_corner_table(const Mesh& mesh) {
         table.out_start[v + 1] += table.out_start[v];
     }
     table.out.assign(corner_count, OutCorner{});
-    std::vector<std::uint32_t> fill(table.out_start.begin(), table.out_start.end() - 1);
+    Array<std::uint32_t> fill(table.out_start.begin(), table.out_start.end() - 1);
     for (std::uint32_t c = 0; c < corner_count; ++c) {
         table.out[fill[mesh.face_indices[c]]++] = {table.target(mesh, c), c};
     }
@@ -314,7 +321,7 @@ FanFindings count_fans(const Mesh& mesh, const CornerTable& table) {
     const std::size_t corner_count = mesh.face_indices.size();
     constexpr std::uint8_t k_has_predecessor = 1;
     constexpr std::uint8_t k_visited = 2;
-    std::vector<std::uint8_t> flags(corner_count, 0);
+    Array<std::uint8_t> flags(corner_count, 0);
     auto successor = [&](std::uint32_t c) {
         const std::uint32_t t = table.twin[c];
         return t == k_none ? k_none : table.next[t];
@@ -362,7 +369,7 @@ FanFindings count_fans(const Mesh& mesh, const CornerTable& table) {
 // "origin -> target of the boundary corner" is a permutation of the boundary vertices whose
 // cycles are the boundary loops.
 std::uint64_t count_boundary_loops(const Mesh& mesh, const CornerTable& table) {
-    std::vector<std::uint32_t> boundary_next(mesh.vertex_count(), k_none);
+    Array<std::uint32_t> boundary_next(mesh.vertex_count(), k_none);
     for (std::uint32_t c = 0; c < mesh.face_indices.size(); ++c) {
         // Only called on manifold meshes, where a corner without a twin is a boundary edge.
         if (table.twin[c] == k_none)
@@ -382,7 +389,7 @@ std::uint64_t count_boundary_loops(const Mesh& mesh, const CornerTable& table) {
     return loops;
 }
 
-std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
+std::uint32_t find_root(Array<std::uint32_t>& parent, std::uint32_t x) {
     while (parent[x] != x) {
         parent[x] = parent[parent[x]];  // path halving
         x = parent[x];
@@ -392,7 +399,7 @@ std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
 
 // Components of faces; on a manifold mesh, faces sharing a vertex are joined through edges.
 std::uint64_t count_components(const Mesh& mesh, const CornerTable& table) {
-    std::vector<std::uint32_t> parent(mesh.vertex_count());
+    Array<std::uint32_t> parent(mesh.vertex_count());
     for (std::uint32_t v = 0; v < parent.size(); ++v)
         parent[v] = v;
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
@@ -455,10 +462,12 @@ Status validate_mesh(const Mesh& mesh, const std::string& name, ManifoldReport* 
         return make_error(ErrorCode::non_manifold,
                           prefixed(name, fans.nonmanifold.message("non-manifold vertices")));
     }
-    counts.boundary_loops = count_boundary_loops(mesh, table);
-    counts.components = count_components(mesh, table);
-    if (report != nullptr)
+    // The statistics only matter to a caller that asked for them (the encoder does not).
+    if (report != nullptr) {
+        counts.boundary_loops = count_boundary_loops(mesh, table);
+        counts.components = count_components(mesh, table);
         *report = counts;
+    }
     return {};
 }
 
