@@ -47,7 +47,7 @@ class Decoder {
         coding.prediction_allowed = (m_header.flags & k_flag_connectivity_prediction) != 0;
         LodContent content;
         if (Status s = code_lod_chunk(reader, m_mesh, m_departures, nullptr, coding, new_vertices,
-                                      content, m_scratch);
+                                      m_models, content, m_scratch);
             !s.ok()) {
             return s.error().with_context("LOD " + std::to_string(k));
         }
@@ -153,6 +153,7 @@ class Decoder {
     std::vector<Index> m_departures;
     std::vector<Index> m_departure_edges;  // sorted edge ids
     LodScratch m_scratch;
+    LodModels m_models;  // carried from chunk to chunk (lod_models.hpp)
     LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
     std::vector<Index> m_touched;
     std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)

@@ -1,6 +1,7 @@
 // The encoder driver (Section 3.1): validate, quantize, then repeat decimation step -> lifting
-// -> chunk coding until nothing can be removed; code the base mesh; lay out the stream
-// coarsest first (format.hpp).
+// -> chunk pass (logged, decision_log.hpp) until nothing can be removed; code the base mesh;
+// range-code the logged chunks coarsest first, the models carrying over from chunk to chunk;
+// lay out the stream coarsest first (format.hpp).
 
 #include <algorithm>
 #include <string>
@@ -9,6 +10,7 @@
 #include "base_mesh.hpp"
 #include "checksum.hpp"
 #include "decimation.hpp"
+#include "decision_log.hpp"
 #include "face_conquest.hpp"
 #include "format.hpp"
 #include "geometry.hpp"
@@ -31,9 +33,11 @@ struct LodRecord {
 };
 
 struct StepChunk {
-    std::vector<std::uint8_t> bytes;
-    bool refinement = false;  // an adaptive-quantization LOD (one more bit of precision)
-    std::vector<Index> inserted_vertices;  // encoder vertex ids, in decoder insertion order
+    explicit StepChunk(const LodModels& layout) : log(layout) {}
+    std::vector<std::uint8_t> bytes;  // refinement chunks at once, the others by code_logs()
+    bool refinement = false;          // an adaptive-quantization LOD (one more bit of precision)
+    DecisionLog log;                  // a decimation chunk until it is coded
+    std::vector<Index> inserted_vertices;  // input vertex ids, in decoder insertion order
     std::uint64_t connectivity_bits = 0, geometry_bits = 0;
 };
 
@@ -113,6 +117,26 @@ class Encoder {
                 phase = ConvexOnly::no;
             m_chunks.push_back(code_step(step));
             m_lods.push_back(record_coded());
+        }
+    }
+
+    // Codes the logged chunks coarsest first, as the decoder will meet them, so each starts
+    // from the model state the previous one left (lod_models.hpp). With connectivity
+    // prediction allowed, each chunk is coded in the lane that measures fewer bits, ties going
+    // to lane 0 (Section 4.1: prediction loses on irregular LODs).
+    void code_logs() {
+        LodModels models;
+        const bool switchable = m_options.connectivity_prediction;
+        for (std::size_t i = m_chunks.size(); i-- > 0;) {
+            StepChunk& chunk = m_chunks[i];
+            if (chunk.refinement)
+                continue;
+            const int lane = switchable ? chunk.log.cheaper_lane(models) : 0;
+            DecisionLog::Coded coded = chunk.log.code(lane, switchable, models);
+            chunk.log.release();
+            chunk.bytes = std::move(coded.bytes);
+            chunk.connectivity_bits = static_cast<std::uint64_t>(coded.connectivity_bits);
+            chunk.geometry_bits = static_cast<std::uint64_t>(coded.geometry_bits);
         }
     }
 
@@ -218,7 +242,7 @@ class Encoder {
                              m_scratch.vertex_done, m_scratch.queue);
         SymbolWriter writer;
         (void)code_refinement(writer, m_mesh, order);
-        StepChunk chunk;
+        StepChunk chunk(m_layout);
         chunk.refinement = true;
         chunk.geometry_bits = static_cast<std::uint64_t>(writer.encoder().cost_bits());
         chunk.bytes = writer.encoder().finish();
@@ -273,34 +297,17 @@ class Encoder {
         }
         LodTruth truth{m_state.face_patch, m_state.face_patch_index, m_residuals,
                        m_state.edge_inserted, m_state.step};
-        // With connectivity prediction allowed, the chunk is coded both ways in one pass and
-        // the shorter kept (Section 4.1: prediction loses on irregular LODs).
         LodCodingOptions coding;
         coding.curvature_prediction = m_options.curvature_prediction;
         coding.prediction_allowed = m_options.connectivity_prediction;
+        StepChunk chunk(m_layout);
+        // About one entry per face and per patch edge and 20-odd per residual: reserving
+        // spares the log's regrowth copies on large meshes.
+        chunk.log.reserve(m_mesh.live_real_faces() + 32 * step.patches.size());
+        LogWriter writer(chunk.log);
         LodContent& content = m_content;
-        std::vector<std::uint8_t> bytes;
-        if (coding.prediction_allowed) {
-            DualWriter dual;
-            (void)code_lod_chunk(dual, m_mesh, m_departures, &truth, coding, step.patches.size(),
-                                 content, m_scratch);
-            const double plain_bits = dual.lane(0).cost_bits() - content.geometry_bits;
-            std::vector<std::uint8_t> plain = dual.lane(0).encoder().finish();
-            bytes = dual.lane(1).encoder().finish();
-            if (plain.size() <= bytes.size()) {
-                bytes = std::move(plain);
-                content.connectivity_bits = plain_bits;
-            }
-        } else {
-            SymbolWriter writer;
-            (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),
-                                 content, m_scratch);
-            bytes = writer.encoder().finish();
-        }
-        StepChunk chunk;
-        chunk.bytes = std::move(bytes);
-        chunk.connectivity_bits = static_cast<std::uint64_t>(content.connectivity_bits);
-        chunk.geometry_bits = static_cast<std::uint64_t>(content.geometry_bits);
+        (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),
+                             m_layout, content, m_scratch);
         for (const Index i : content.patch_truth_index) {
             chunk.inserted_vertices.push_back(m_original[step.patches[i].centre]);
         }
@@ -316,6 +323,7 @@ class Encoder {
     int m_precision;
     double m_volume;                // bounding-box volume, the box's longest side taken as 1
     LodContent m_content;           // the last coded chunk's (its buffers are reused)
+    LodModels m_layout;             // names models in the logs; never adapted
     std::vector<Index> m_original;  // input id of every current vertex id (renumber())
     std::vector<Index> m_renumbered_original;
     HalfedgeMesh::Renumbering m_renumbering;
@@ -354,6 +362,7 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
     }
     Encoder encoder(std::move(hm), options, static_cast<Index>(mesh.face_count()), volume);
     encoder.decimate_all();
+    encoder.code_logs();
     return encoder.assemble(grid);
 }
 

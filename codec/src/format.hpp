@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 2. All integers little-endian; varint = LEB128 (7 bits a byte).
+// The pmc stream, version 3. All integers little-endian; varint = LEB128 (7 bits a byte).
 //
 //   stream      := header base_chunk lod_chunk*            (lod_count - 1 LOD chunks)
 //   header      := magic:"PMC\x1a" version:u16 flags:u16 bits:u8
@@ -15,8 +15,10 @@
 //                  bit 2: lifting, bit 3: adaptive quantization
 //
 // LOD 0's chunk is the base mesh (base_mesh.hpp); chunk k > 0 turns LOD k-1 into LOD k
-// (lod_chunk.hpp). Every chunk is one complete range-coder session, so a chunk decodes on its
-// own given the LODs before it. byte_end(k) = header size + chunk_bytes(0..k): a prefix of
+// (lod_chunk.hpp). Every chunk is one complete range-coder session. The decimation chunks
+// share one set of adaptive models: each starts from the state the previous decimation chunk
+// left (lod_models.hpp; refinement chunks have their own), so a chunk decodes given the LODs
+// before it, which a decoder always has. byte_end(k) = header size + chunk_bytes(0..k): a prefix of
 // exactly byte_end(k) bytes decodes to LOD k. Each chunk's CRC-32 is checked before it is
 // decoded, so corruption is an error, never a wrong mesh.
 //
@@ -33,9 +35,11 @@
 namespace pmc::codec {
 
 inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
-// 2: models adapt with a shrinking step (range_coder.hpp) and chunks end with a short flush;
-// a version-1 stream would decode to different symbols, so it is refused.
-inline constexpr std::uint16_t k_format_version = 2;
+// 2: models adapt with a shrinking step (range_coder.hpp) and chunks end with a short flush.
+// 3: two-speed models, unary magnitude classes (models.hpp), chunk models carried over
+// (lod_models.hpp) and edge contexts by patch degree. An older stream would decode to
+// different symbols, so it is refused.
+inline constexpr std::uint16_t k_format_version = 3;
 
 inline constexpr std::uint16_t k_flag_connectivity_prediction = 1u << 0;
 inline constexpr std::uint16_t k_flag_curvature_prediction = 1u << 1;

@@ -16,21 +16,21 @@
 namespace pmc::codec {
 namespace {
 
-constexpr int k_degree_contexts = 6;      // degree 3, 4, 5, 6, 7, 8+
-constexpr int k_across_contexts = 3;      // face across the gate: plain, patch, hole/none
-constexpr int k_prediction_contexts = 3;  // predicted symbol 0, 1, or no prediction
-
-struct LodModels {
-    std::array<BitModel, k_degree_contexts * k_across_contexts * k_prediction_contexts> face{};
-    std::array<BitModel, 8 * k_prediction_contexts> edge{};
-    // One model for both tangential components, one for the normal (Section 3.1.4). Measured
-    // on the corpus: separate t1/t2 models or per-degree contexts dilute the statistics and
-    // cost 0.1-0.6 bpv.
-    SignedModel tangential, normal;
-};
-
 int degree_context(std::uint32_t degree) {
     return static_cast<int>(std::min<std::uint32_t>(degree, 8) - 3);
+}
+
+// An edge symbol's context: the degree of the face that is not a patch (3 .. 9+), or "both
+// faces are patches"; times the degree of the patch face (3-4, 5-6, 7+). Measured on the
+// corpus at 10 bits, the patch degree made the mean 16.98 -> 16.94 bpv and the median
+// pmc/Draco on triangle meshes 1.098 -> 1.095.
+int edge_context(std::span<const std::uint32_t> face_degree, Index fa, Index fb, bool pa, bool pb) {
+    int other = k_edge_contexts - 1;
+    if (pa != pb)
+        other = static_cast<int>(std::min<std::uint32_t>(face_degree[pa ? fb : fa], 9)) - 3;
+    const std::uint32_t patch_degree = face_degree[pa ? fa : fb];
+    const int patch = patch_degree <= 4 ? 0 : patch_degree <= 6 ? 1 : 2;
+    return patch * k_edge_contexts + other;
 }
 
 // Connectivity prediction from geometry (Section 4.1): running means of a measure (face area,
@@ -103,12 +103,10 @@ bool code_local(Io& io, LodModels& models, IVec3& local) {
            io.sint(models.normal, local[2]);
 }
 
-// The residual in the patch's frame, minus the curvature prediction. With DualWriter the same
-// values go to both lanes, each with its own models (lane 1's are `models`).
+// The residual in the patch's frame, minus the curvature prediction.
 template <typename Io>
-bool code_residual(Io& io, LodModels& models, LodModels& plain_models, const HalfedgeMesh& mesh,
-                   Index gate, const LodCodingOptions& options, LaplacianCache& laplacians,
-                   IVec3& residual) {
+bool code_residual(Io& io, LodModels& models, const HalfedgeMesh& mesh, Index gate,
+                   const LodCodingOptions& options, LaplacianCache& laplacians, IVec3& residual) {
     const IVec3 pred = curvature_prediction(mesh, gate, options.curvature_prediction, laplacians);
     const IntegerRotation rot = patch_rotation(mesh, gate);
     IVec3 local{};
@@ -116,14 +114,8 @@ bool code_residual(Io& io, LodModels& models, LodModels& plain_models, const Hal
         local = rotate_to_local(
             rot, {residual[0] - pred[0], residual[1] - pred[1], residual[2] - pred[2]});
     }
-    if constexpr (std::is_same_v<Io, DualWriter>) {
-        IVec3 copy = local;
-        return code_local(io.lane(0), plain_models, copy) && code_local(io.lane(1), models, local);
-    } else {
-        (void)plain_models;
-        if (!code_local(io, models, local))
-            return false;
-    }
+    if (!code_local(io, models, local))
+        return false;
     if constexpr (Io::k_decoding) {
         for (std::int32_t c : local) {
             if (std::abs(static_cast<std::int64_t>(c)) > k_max_coordinate)
@@ -140,13 +132,12 @@ bool code_residual(Io& io, LodModels& models, LodModels& plain_models, const Hal
     return true;
 }
 
-// One connectivity symbol: in `predicted_model`, or with DualWriter in both lanes (lane 0 in
-// the model of the same context without prediction).
+// One connectivity symbol: in `predicted_model`, or when logging in both lanes (lane 0 in the
+// model of the same context without prediction).
 template <typename Io>
 bool code_symbol(Io& io, BitModel& predicted_model, BitModel& plain_model, int& value) {
-    if constexpr (std::is_same_v<Io, DualWriter>) {
-        io.lane(0).bit(plain_model, value);
-        return io.lane(1).bit(predicted_model, value);
+    if constexpr (std::is_same_v<Io, LogWriter>) {
+        return io.lane_bit(plain_model, predicted_model, value);
     } else {
         (void)plain_model;
         return io.bit(predicted_model, value);
@@ -158,18 +149,13 @@ bool code_symbol(Io& io, BitModel& predicted_model, BitModel& plain_model, int& 
 template <typename Io>
 Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> departures,
                       const LodTruth* truth, const LodCodingOptions& options,
-                      std::uint64_t max_patches, LodContent& content, LodScratch& scratch) {
-    LodModels models;
+                      std::uint64_t max_patches, LodModels& models, LodContent& content,
+                      LodScratch& scratch) {
     content.patches.clear();
     content.patch_truth_index.clear();
     content.inserted_edges.clear();
     content.face_order.clear();
     content.all_convex = true;
-    content.geometry_bits = content.connectivity_bits = 0;
-    // DualWriter codes the chunk both ways at once: lane 0 without connectivity prediction
-    // (in plain_models), lane 1 with it (in models).
-    constexpr bool k_dual = std::is_same_v<Io, DualWriter>;
-    LodModels plain_models;
     scratch.face_patch.reset(mesh.face_slots());
     if (options.curvature_prediction)
         scratch.laplacians.reset(mesh.vertex_slots());
@@ -177,13 +163,11 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         scratch.face_degree.resize(mesh.face_slots());
     bool failed = false;
     const char* failure = "";
-    int predict = options.connectivity_prediction || k_dual ? 1 : 0;
-    if constexpr (k_dual) {
-        int off = 0, on = 1;
-        io.lane(0).raw_bit(off);
-        io.lane(1).raw_bit(on);
-    } else if (options.prediction_allowed && !io.raw_bit(predict)) {
-        return corrupt("empty chunk");
+    // The encoder logs both lanes, so it works out the predictions whenever they are allowed.
+    int predict = options.prediction_allowed ? 1 : 0;
+    if constexpr (Io::k_decoding) {
+        if (options.prediction_allowed && !io.raw_bit(predict))
+            return corrupt("empty chunk");
     }
     ClassMeans face_means, edge_means;
 
@@ -229,10 +213,9 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             int is_patch = 0;
             if constexpr (!Io::k_decoding)
                 is_patch = truth->face_patch[f] == truth->stamp;
-            if (!code_symbol(
-                    io, models.face[context * k_prediction_contexts + predicted],
-                    plain_models.face[context * k_prediction_contexts + ClassMeans::k_unknown],
-                    is_patch)) {
+            if (!code_symbol(io, models.face[context * k_prediction_contexts + predicted],
+                             models.face[context * k_prediction_contexts + ClassMeans::k_unknown],
+                             is_patch)) {
                 failed = true;
                 failure = "face symbols run past the chunk";
                 return;
@@ -253,14 +236,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 residual = truth->residuals[i];
                 content.patch_truth_index.push_back(i);
             }
-            double before = 0;
-            if constexpr (!Io::k_decoding)
-                before = io.cost_bits();
-            const bool coded = code_residual(io, models, plain_models, mesh, gate, options,
-                                             scratch.laplacians, residual);
-            if constexpr (!Io::k_decoding)
-                content.geometry_bits += io.cost_bits() - before;
-            if (!coded) {
+            if (!code_residual(io, models, mesh, gate, options, scratch.laplacians, residual)) {
                 failed = true;
                 failure = "residual out of range";
                 return;
@@ -280,12 +256,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             const bool pa = scratch.face_patch.contains(fa), pb = scratch.face_patch.contains(fb);
             if (!pa && !pb)
                 return;
-            int context = 7;
-            if (pa != pb) {
-                context = static_cast<int>(
-                              std::min<std::uint32_t>(scratch.face_degree[pa ? fb : fa], 9)) -
-                          3;
-            }
+            const int context = edge_context(scratch.face_degree, fa, fb, pa, pb);
             int predicted = ClassMeans::k_unknown;
             double length = 0;
             if (predict) {
@@ -296,10 +267,9 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             if constexpr (!Io::k_decoding) {
                 inserted = truth->edge_inserted[h >> 1] == truth->stamp;
             }
-            if (!code_symbol(
-                    io, models.edge[context * k_prediction_contexts + predicted],
-                    plain_models.edge[context * k_prediction_contexts + ClassMeans::k_unknown],
-                    inserted)) {
+            if (!code_symbol(io, models.edge[context * k_prediction_contexts + predicted],
+                             models.edge[context * k_prediction_contexts + ClassMeans::k_unknown],
+                             inserted)) {
                 failed = true;
                 return;
             }
@@ -310,22 +280,15 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         });
     if (failed)
         return corrupt("edge symbols run past the chunk");
-    if constexpr (!Io::k_decoding) {
-        content.connectivity_bits = io.cost_bits() - content.geometry_bits;
-    }
     return {};
 }
 
-template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const HalfedgeMesh&,
-                                             std::span<const Index>, const LodTruth*,
-                                             const LodCodingOptions&, std::uint64_t, LodContent&,
-                                             LodScratch&);
-template Status code_lod_chunk<DualWriter>(DualWriter&, const HalfedgeMesh&, std::span<const Index>,
-                                           const LodTruth*, const LodCodingOptions&, std::uint64_t,
-                                           LodContent&, LodScratch&);
+template Status code_lod_chunk<LogWriter>(LogWriter&, const HalfedgeMesh&, std::span<const Index>,
+                                          const LodTruth*, const LodCodingOptions&, std::uint64_t,
+                                          LodModels&, LodContent&, LodScratch&);
 template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
                                              std::span<const Index>, const LodTruth*,
-                                             const LodCodingOptions&, std::uint64_t, LodContent&,
-                                             LodScratch&);
+                                             const LodCodingOptions&, std::uint64_t, LodModels&,
+                                             LodContent&, LodScratch&);
 
 }  // namespace pmc::codec

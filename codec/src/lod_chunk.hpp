@@ -17,6 +17,7 @@
 #include "geometry.hpp"
 #include "halfedge_mesh.hpp"
 #include "lifting.hpp"
+#include "lod_models.hpp"
 #include "pmc/codec/status.hpp"
 #include "stamp_set.hpp"
 
@@ -25,9 +26,9 @@ namespace pmc::codec {
 struct LodCodingOptions {
     bool curvature_prediction = true;
     // The stream allows connectivity prediction: the chunk starts with one raw bit saying
-    // whether this chunk uses it (Section 4.1's per-LOD switch).
+    // whether this chunk uses it (Section 4.1's per-LOD switch). The encoder logs both choices
+    // and writes the bit when it codes the log (decision_log.hpp).
     bool prediction_allowed = false;
-    bool connectivity_prediction = false;  // encoder: use it in this chunk
 };
 
 // What the encoder knows about the step it is coding (nullptr when decoding).
@@ -44,8 +45,6 @@ struct LodContent {
     std::vector<PatchResidual> patches;    // face + world residual r_f
     std::vector<Index> patch_truth_index;  // encoder: index into LodTruth::residuals
     std::vector<Index> inserted_edges;     // a halfedge of each inserted edge
-    double geometry_bits = 0;              // encoder statistics: residuals
-    double connectivity_bits = 0;          // face and edge symbols (lane 1 with DualWriter)
     // Every face the conquest visited (holes too), in order, which both sides renumber their
     // mesh by; and (encoder only) whether all real faces are convex, for the LOD record.
     std::vector<Index> face_order;
@@ -59,32 +58,29 @@ struct LodScratch {
     LaplacianCache laplacians;               // curvature prediction, per chunk
 };
 
-class SymbolWriter;
+class LogWriter;
 class SymbolReader;
-class DualWriter;
 
-// Codes one chunk. When decoding, options.connectivity_prediction is read from the chunk. With
-// DualWriter (encoder, prediction allowed) the chunk is coded twice in one pass, lane 0
-// without connectivity prediction and lane 1 with it; the encoder keeps the shorter. Decoding:
-// fails with corrupt_stream on impossible symbols or when more than `max_patches` patch faces
-// appear. Work: O(faces + edges + patch sizes * valences).
+// Codes one chunk in `models` (lod_models.hpp). Encoding (LogWriter) logs the decisions of
+// both lanes, lane 0 without connectivity prediction and lane 1 with it; `models` only names
+// the models then, it is not adapted. Decoding reads the prediction switch from the chunk and
+// adapts `models`, which carry over to the next chunk. Decoding fails with corrupt_stream on
+// impossible symbols or when more than `max_patches` patch faces appear. Work: O(faces + edges
+// + patch sizes * valences).
 template <typename Io>
 Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> departures,
                       const LodTruth* truth, const LodCodingOptions& options,
-                      std::uint64_t max_patches, LodContent& content, LodScratch& scratch);
+                      std::uint64_t max_patches, LodModels& models, LodContent& content,
+                      LodScratch& scratch);
 
-extern template Status code_lod_chunk<SymbolWriter>(SymbolWriter&, const HalfedgeMesh&,
-                                                    std::span<const Index>, const LodTruth*,
-                                                    const LodCodingOptions&, std::uint64_t,
-                                                    LodContent&, LodScratch&);
-extern template Status code_lod_chunk<DualWriter>(DualWriter&, const HalfedgeMesh&,
-                                                  std::span<const Index>, const LodTruth*,
-                                                  const LodCodingOptions&, std::uint64_t,
-                                                  LodContent&, LodScratch&);
+extern template Status code_lod_chunk<LogWriter>(LogWriter&, const HalfedgeMesh&,
+                                                 std::span<const Index>, const LodTruth*,
+                                                 const LodCodingOptions&, std::uint64_t, LodModels&,
+                                                 LodContent&, LodScratch&);
 extern template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
                                                     std::span<const Index>, const LodTruth*,
                                                     const LodCodingOptions&, std::uint64_t,
-                                                    LodContent&, LodScratch&);
+                                                    LodModels&, LodContent&, LodScratch&);
 
 // Largest residual or position magnitude a valid stream can hold; larger ones are corrupt.
 inline constexpr std::int64_t k_max_coordinate = 1ll << 28;

@@ -1,8 +1,7 @@
 #pragma once
-// Adaptive models over the binary range coder: bit trees for small alphabets and an
-// Elias-gamma-like integer model (magnitude class, then sign, then mantissa bits, the leading
-// mantissa bits modelled per class). Encoder and decoder use the same model objects, so their
-// adaptation stays in lock step. All models start from the same state in every chunk.
+// Adaptive models over the binary range coder: an Elias-gamma-like integer model (magnitude
+// class, then sign, then mantissa bits, the leading mantissa bits modelled per class). Encoder
+// and decoder use the same model objects, so their adaptation stays in lock step.
 
 #include <array>
 #include <bit>
@@ -13,47 +12,38 @@
 
 namespace pmc::codec {
 
-// Codes values 0 .. 2^Bits - 1, most significant bit first, each bit in the context of the
-// bits above it.
-template <int Bits>
-struct BitTreeModel {
-    std::array<BitModel, (1u << Bits)> nodes{};
-
-    void encode(RangeEncoder& enc, std::uint32_t value) {
-        std::uint32_t node = 1;
-        for (int i = Bits - 1; i >= 0; --i) {
-            const int bit = (value >> i) & 1;
-            enc.encode_bit(nodes[node], bit);
-            node = (node << 1) | bit;
-        }
-    }
-    std::uint32_t decode(RangeDecoder& dec) {
-        std::uint32_t node = 1;
-        for (int i = 0; i < Bits; ++i)
-            node = (node << 1) | dec.decode_bit(nodes[node]);
-        return node - (1u << Bits);
-    }
-};
-
-// Unsigned integers up to 2^32 - 1. Class k = bit width (0 for value 0); the k-1 bits below
-// the leading one follow, the top k_modelled of them adaptive, the rest raw.
+// Unsigned integers up to 2^32 - 1. Class k = bit width (0 for value 0), coded in unary ("is
+// the class above i?" for i = 0, 1, ... with one model each); the k-1 bits below the leading
+// one follow, the top k_modelled of them adaptive, the rest raw. Unary rather than a 6-level
+// bit tree: residual classes are small, so most values take fewer decisions, and each decision
+// has a model of its own that learns quickly (measured on the corpus: mean 17.29 -> 17.16 bpv
+// at 10 bits, and faster coding).
+//
+// The encode functions take any coder with encode_bit(BitModel&, int) and
+// encode_raw_bits(value, count): the range encoder, or the encoder's decision log.
 class UnsignedModel {
   public:
     static constexpr int k_classes = 33;
     static constexpr int k_modelled = 2;
 
-    void encode(RangeEncoder& enc, std::uint32_t value) {
+    template <typename Encoder>
+    void encode(Encoder& enc, std::uint32_t value) {
         const int k = std::bit_width(value);
-        m_class.encode(enc, static_cast<std::uint32_t>(k));
+        for (int i = 0; i < k_classes - 1; ++i) {
+            enc.encode_bit(m_class[i], i < k ? 1 : 0);
+            if (i >= k)
+                break;
+        }
         if (k <= 1)
             return;
         encode_mantissa(enc, value, k);
     }
-    // Returns false for a class that cannot occur (a corrupt stream).
+    // Every unary code names a class, so this cannot fail; callers still check, as they do
+    // for every model (the decoder's overrun check is what catches a corrupt chunk).
     bool decode(RangeDecoder& dec, std::uint32_t& value) {
-        const std::uint32_t k = m_class.decode(dec);
-        if (k >= k_classes)
-            return false;
+        std::uint32_t k = 0;
+        while (k < k_classes - 1 && dec.decode_bit(m_class[k]))
+            ++k;
         if (k <= 1) {
             value = k;
             return true;
@@ -63,7 +53,8 @@ class UnsignedModel {
     }
 
   private:
-    void encode_mantissa(RangeEncoder& enc, std::uint32_t value, int k) {
+    template <typename Encoder>
+    void encode_mantissa(Encoder& enc, std::uint32_t value, int k) {
         int remaining = k - 1;
         std::uint32_t node = 1;
         for (int i = 0; i < k_modelled && remaining > 0; ++i) {
@@ -90,14 +81,15 @@ class UnsignedModel {
         return value;
     }
 
-    BitTreeModel<6> m_class;  // 64 leaves; classes above 32 are corrupt
+    std::array<BitModel, k_classes - 1> m_class{};  // unary: "class > i"
     std::array<std::array<BitModel, 1u << k_modelled>, k_classes> m_mantissa{};
 };
 
 // Signed integers with |value| < 2^31: magnitude with UnsignedModel, then an adaptive sign.
 class SignedModel {
   public:
-    void encode(RangeEncoder& enc, std::int32_t value) {
+    template <typename Encoder>
+    void encode(Encoder& enc, std::int32_t value) {
         const std::uint32_t magnitude = static_cast<std::uint32_t>(std::abs(value));
         m_magnitude.encode(enc, magnitude);
         if (magnitude != 0)

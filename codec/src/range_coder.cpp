@@ -22,10 +22,16 @@ const std::array<float, k_probability_one + 1>& cost_table() {
 
 // -log2 of the probability `model` gives `bit` (the encoder's statistics; never in the stream).
 float bit_cost(const BitModel& model, int bit) {
-    return cost_table()[bit == 0 ? model.p0 : k_probability_one - model.p0];
+    return cost_table()[bit == 0 ? model.p0() : k_probability_one - model.p0()];
 }
 
 }  // namespace
+
+float measure_bit(BitModel& model, int bit) {
+    const float cost = bit_cost(model, bit);
+    model.adapt(bit);
+    return cost;
+}
 
 void RangeEncoder::shift_low() {
     // A byte can be emitted once no carry can reach it: either the top byte of m_low is not
@@ -44,7 +50,7 @@ void RangeEncoder::shift_low() {
 }
 
 void RangeEncoder::encode_bit(BitModel& model, int bit) {
-    const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0;
+    const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0();
     m_cost += bit_cost(model, bit);
     if (bit == 0) {
         m_range = bound;
@@ -95,7 +101,7 @@ RangeDecoder::RangeDecoder(std::span<const std::uint8_t> bytes) : m_bytes(bytes)
 }
 
 int RangeDecoder::decode_bit(BitModel& model) {
-    const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0;
+    const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0();
     int bit;
     if (m_code < bound) {
         m_range = bound;

@@ -16,30 +16,47 @@ namespace pmc::codec {
 
 inline constexpr int k_probability_bits = 12;
 inline constexpr std::uint16_t k_probability_one = 1u << k_probability_bits;
-inline constexpr int k_adaptation_shift = 5;
-
-// Probability (in 1/4096) that the next bit is 0; adapts towards the bits it sees.
+// Probability that the next bit is 0, as the mean of two adaptive estimates: a fast one that
+// follows local changes and a slow one that settles on the long-run rate. Both learn fast at
+// first: the step size starts at 1/2 and shrinks with the symbols seen (shift = bit width of
+// seen + 1) until it reaches each estimate's own floor, 1/16 and 1/128. The estimates are kept
+// in 1/65536 so the slow one can still move near 0 and 1; the coder reads the mean in 1/4096.
 //
-// Every chunk starts its models afresh, so how fast a model learns matters as much as where it
-// settles: the step size starts at 1/2 and shrinks with the symbols seen (shift = bit width of
-// seen + 1: 1, 2, 2, 3, 3, 3, 3, 4 x 8, then 5), which roughly follows a count-based estimate
-// at first and ends as an exponential window of 32 symbols. Measured on the corpus against
-// a fixed shift of 4: mean 23.41 -> 22.92 bpv at 12 bits; median pmc/Draco on triangle meshes
-// 1.139 -> 1.122 at 10 bits and 1.053 -> 1.040 at 12.
+// Measured on the 41 manifold corpus meshes, against one estimate whose step floor is 1/32:
+// mean 17.42 -> 17.29 bpv at 10 bits and 22.61 -> 22.48 at 12; median pmc/Draco on triangle
+// meshes 1.118 -> 1.107 at 10 bits. Floors 1/32 + 1/128 and 1/16 + 1/64 or 1/256 gave the same
+// within 0.3%; 1/8 + 1/64 was worse on triangle meshes.
 struct BitModel {
-    std::uint16_t p0 = k_probability_one / 2;
-    std::uint16_t seen = 0;  // symbols seen, saturating once the step size is final
+    static constexpr int k_fast_shift = 4;
+    static constexpr int k_slow_shift = 7;
+    static constexpr std::uint32_t k_one = 1u << 16;
 
-    // The adaptation both coders apply after a bit, so encoder and decoder stay in step.
+    std::uint16_t fast = k_one / 2;
+    std::uint16_t slow = k_one / 2;
+    std::uint16_t seen = 0;  // symbols seen, saturating once both step sizes are final
+
+    // In 1/4096, within [1, 4095] so that both symbols stay codable.
+    std::uint32_t p0() const {
+        const std::uint32_t p =
+            (static_cast<std::uint32_t>(fast) + slow) >> (17 - k_probability_bits);
+        return p < 1 ? 1 : p > k_probability_one - 1u ? k_probability_one - 1u : p;
+    }
+
+    // The adaptation both coders apply after a bit, so encoder and decoder stay in step. The
+    // estimates stay within [1, 65535]: a step never reaches the bound it moves towards.
     void adapt(int bit) {
         const int width = std::bit_width(static_cast<unsigned>(seen) + 1u);
-        const int shift = width < k_adaptation_shift ? width : k_adaptation_shift;
-        if (width < k_adaptation_shift)
+        const int fast_shift = width < k_fast_shift ? width : k_fast_shift;
+        const int slow_shift = width < k_slow_shift ? width : k_slow_shift;
+        if (width < k_slow_shift)
             ++seen;
-        if (bit == 0)
-            p0 += (k_probability_one - p0) >> shift;
-        else
-            p0 -= p0 >> shift;
+        if (bit == 0) {
+            fast = static_cast<std::uint16_t>(fast + ((k_one - fast) >> fast_shift));
+            slow = static_cast<std::uint16_t>(slow + ((k_one - slow) >> slow_shift));
+        } else {
+            fast = static_cast<std::uint16_t>(fast - (fast >> fast_shift));
+            slow = static_cast<std::uint16_t>(slow - (slow >> slow_shift));
+        }
     }
 };
 
@@ -62,6 +79,10 @@ class RangeEncoder {
     std::uint64_t m_pending = 1;  // bytes held back for carry propagation (cache included)
     double m_cost = 0;
 };
+
+// Information content in bits (-log2 p) of `bit` in `model`, then the model adapts as a coder's
+// would: what coding the bit would cost, without coding it (encoder decisions only).
+float measure_bit(BitModel& model, int bit);
 
 class RangeDecoder {
   public:

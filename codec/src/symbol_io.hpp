@@ -1,10 +1,12 @@
 #pragma once
-// One code path for both directions: the chunk coders are templates over SymbolWriter (the
-// encoder: values in, bits out) and SymbolReader (the decoder: bits in, values out). Writing
-// each conquest once is what keeps the encoder and decoder from drifting apart.
+// One code path for both directions: the chunk coders are templates over a writer (the
+// encoder: values in, bits out; SymbolWriter codes at once, LogWriter logs for later) and
+// SymbolReader (the decoder: bits in, values out). Writing each conquest once is what keeps
+// the encoder and decoder from drifting apart.
 
 #include <cstdint>
 
+#include "decision_log.hpp"
 #include "models.hpp"
 #include "range_coder.hpp"
 
@@ -36,17 +38,28 @@ class SymbolWriter {
     RangeEncoder m_enc;
 };
 
-// The encoder's two-way coder: two complete SymbolWriters fed in one pass, so a chunk can be
-// coded with and without connectivity prediction and the shorter kept (Section 4.1's per-LOD
-// switch) without a second conquest. lod_chunk.cpp addresses each lane explicitly.
-class DualWriter {
+// The encoder's chunk pass: decisions go to a DecisionLog, to be range-coded once the
+// chunk's starting model state is known (decision_log.hpp). lane_bit() logs a connectivity
+// symbol in its models for both lanes.
+class LogWriter {
   public:
     static constexpr bool k_decoding = false;
-    SymbolWriter& lane(int i) { return m_lanes[i]; }
-    double cost_bits() const { return m_lanes[1].cost_bits(); }
+    explicit LogWriter(DecisionLog& log) : m_log(log) {}
+    bool bit(BitModel& m, int& value) {
+        m_log.encode_bit(m, value);
+        return true;
+    }
+    bool lane_bit(BitModel& plain, BitModel& predicted, int& value) {
+        m_log.encode_lane_bit(plain, predicted, value);
+        return true;
+    }
+    bool sint(SignedModel& m, std::int32_t& value) {
+        m.encode(m_log, value);
+        return true;
+    }
 
   private:
-    SymbolWriter m_lanes[2];
+    DecisionLog& m_log;
 };
 
 class SymbolReader {

@@ -1,0 +1,40 @@
+#pragma once
+// The adaptive models of the LOD chunks (lod_chunk.hpp). One set lives through the whole
+// stream: it starts fresh before the coarsest chunk and every chunk continues from the state
+// the previous (coarser) chunk left it in, so what the models learnt on one LOD is not paid
+// for again on the next. Refinement chunks (adaptive_quantization.hpp) have models of their
+// own and leave these untouched.
+//
+// The encoder makes chunks finest first but codes them coarsest first, from a log of each
+// chunk's decisions (decision_log.hpp), which names models by their position in this struct.
+// Hence the struct is nothing but BitModels.
+
+#include <array>
+#include <cstddef>
+#include <type_traits>
+
+#include "models.hpp"
+
+namespace pmc::codec {
+
+inline constexpr int k_degree_contexts = 6;      // degree 3, 4, 5, 6, 7, 8+
+inline constexpr int k_across_contexts = 3;      // face across the gate: plain, patch, hole/none
+inline constexpr int k_prediction_contexts = 3;  // predicted symbol 0, 1, or no prediction
+inline constexpr int k_edge_contexts = 8;        // other face's degree 3..9+, or both patches
+inline constexpr int k_edge_patch_contexts = 3;  // the patch face's degree: 3-4, 5-6, 7+
+
+struct LodModels {
+    std::array<BitModel, k_degree_contexts * k_across_contexts * k_prediction_contexts> face{};
+    std::array<BitModel, k_edge_patch_contexts * k_edge_contexts * k_prediction_contexts> edge{};
+    // One model for both tangential components, one for the normal (Section 3.1.4). Measured
+    // on the corpus: separate t1/t2 models or per-degree contexts dilute the statistics and
+    // cost 0.1-0.6 bpv.
+    SignedModel tangential, normal;
+};
+
+static_assert(std::is_trivially_copyable_v<LodModels> && std::is_standard_layout_v<LodModels>);
+static_assert(sizeof(LodModels) % sizeof(BitModel) == 0 && alignof(LodModels) == alignof(BitModel),
+              "LodModels must be an array of BitModels in all but name");
+inline constexpr std::size_t k_lod_model_count = sizeof(LodModels) / sizeof(BitModel);
+
+}  // namespace pmc::codec
