@@ -301,9 +301,10 @@ class Encoder {
         coding.curvature_prediction = m_options.curvature_prediction;
         coding.prediction_allowed = m_options.connectivity_prediction;
         StepChunk chunk(m_layout);
-        // About one entry per face and per patch edge and 20-odd per residual: reserving
-        // spares the log's regrowth copies on large meshes.
-        chunk.log.reserve(m_mesh.live_real_faces() + 32 * step.patches.size());
+        // One entry per face and per patch edge, and 20 to 40 per residual (more at higher
+        // precision): reserving generously spares the log's regrowth copies on large meshes;
+        // pages reserved but never written are never faulted in.
+        chunk.log.reserve(m_mesh.live_real_faces() + 64 * step.patches.size());
         LogWriter writer(chunk.log);
         LodContent& content = m_content;
         (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),

@@ -1,8 +1,10 @@
 #pragma once
-// A set of element ids that empties in O(1): each element remembers the epoch it was added in.
-// The conquests run once per LOD over a mesh whose id range stays as large as the input while
-// the live mesh shrinks; clearing per-element arrays each time would cost O(input) per LOD, so
-// they use this instead and every pass costs only what it visits.
+// A set of element ids below a bound, as one bit per id. The conquests test and mark every
+// element they meet once per LOD, and both sides renumber their mesh after every LOD
+// (HalfedgeMesh::compact), so ids stay dense and the bound stays close to the live mesh size:
+// emptying the set costs size / 64 word writes, nothing next to the pass that uses it. One
+// bit per id keeps the set of a million-face mesh within the caches (a 32-bit stamp per id,
+// as before, measured as the largest source of cache misses in the face conquest).
 
 #include <algorithm>
 #include <cstdint>
@@ -16,24 +18,20 @@ class StampSet {
   public:
     // Empties the set and makes room for ids below `size`.
     void reset(std::size_t size) {
-        if (m_marks.size() < size)
-            m_marks.resize(size + size / 4, 0);
-        if (++m_epoch == 0) {
-            std::fill(m_marks.begin(), m_marks.end(), 0);
-            m_epoch = 1;
-        }
+        std::fill(m_words.begin(), m_words.end(), 0);
+        grow(size);
     }
     // Grows without emptying (the decoder adds elements while a set is live).
     void grow(std::size_t size) {
-        if (m_marks.size() < size)
-            m_marks.resize(size + size / 4, 0);
+        const std::size_t words = (size + 63) / 64;
+        if (m_words.size() < words)
+            m_words.resize(words + words / 4, 0);
     }
-    bool contains(std::size_t i) const { return m_marks[i] == m_epoch; }
-    void insert(std::size_t i) { m_marks[i] = m_epoch; }
+    bool contains(std::size_t i) const { return (m_words[i >> 6] >> (i & 63)) & 1u; }
+    void insert(std::size_t i) { m_words[i >> 6] |= std::uint64_t{1} << (i & 63); }
 
   private:
-    LargeVector<std::uint32_t> m_marks;
-    std::uint32_t m_epoch = 0;
+    LargeVector<std::uint64_t> m_words;
 };
 
 }  // namespace pmc::codec

@@ -88,8 +88,9 @@ TEST(HalfedgeCompact, RenumbersIdsAndNothingElse) {
         EXPECT_EQ(mesh.live_faces(), mesh.face_slots());  // no free slots are left
         EXPECT_EQ(cycles(mesh, {}), cycles_after_rename(before, map.vertex));
         for (Index h = 0; h < map.halfedge.size(); h += 2) {
-            if (map.halfedge[h] != k_none)
+            if (map.halfedge[h] != k_none) {
                 EXPECT_EQ(map.halfedge[h] ^ 1u, map.halfedge[h + 1]);
+            }
         }
         for (Index v = 0; v < old_vertex_he.size(); ++v) {
             ASSERT_NE(map.vertex[v], k_none);
