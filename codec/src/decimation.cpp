@@ -7,8 +7,11 @@ namespace {
 
 class StepRunner {
   public:
-    StepRunner(HalfedgeMesh& mesh, DecimationState& state, ConvexOnly convex_only)
-        : m_mesh(mesh), m_state(state), m_convex_only(convex_only == ConvexOnly::yes) {}
+    StepRunner(HalfedgeMesh& mesh, DecimationState& state, ConvexOnly convex_only, bool dry_run)
+        : m_mesh(mesh),
+          m_state(state),
+          m_convex_only(convex_only == ConvexOnly::yes),
+          m_dry_run(dry_run) {}
 
     void run(std::span<const Index> departures) {
         const std::uint32_t step = m_state.step;
@@ -35,6 +38,7 @@ class StepRunner {
     }
 
     DecimationResult take_result() { return std::move(m_result); }
+    std::uint64_t dry_run_centres() const { return m_dry_run_centres; }
 
   private:
     void queue_neighbours(Index v) {
@@ -133,6 +137,14 @@ class StepRunner {
     }
 
     void remove_centre(Index v) {
+        if (m_dry_run) {  // lock and queue as a removal would, change nothing
+            ++m_dry_run_centres;
+            for (const Index a : m_border)
+                m_state.vertex_mark[a] = m_state.step;
+            for (const Index a : m_border)
+                queue_neighbours(a);
+            return;
+        }
         const std::size_t d = m_border.size();
         // Residual against the barycentre of the future patch face (Equation 1).
         std::int64_t sum[3] = {0, 0, 0};
@@ -167,6 +179,8 @@ class StepRunner {
     HalfedgeMesh& m_mesh;
     DecimationState& m_state;
     bool m_convex_only;
+    bool m_dry_run;
+    std::uint64_t m_dry_run_centres = 0;
     DecimationResult m_result;
     std::vector<Index> m_spokes, m_border;
     std::vector<bool> m_triangle;
@@ -195,9 +209,18 @@ DecimationResult decimation_step(HalfedgeMesh& mesh, std::span<const Index> depa
                                  DecimationState& state, ConvexOnly convex_only) {
     ++state.step;
     fit_state(mesh, state);
-    StepRunner runner(mesh, state, convex_only);
+    StepRunner runner(mesh, state, convex_only, false);
     runner.run(departures);
     return runner.take_result();
+}
+
+std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departures,
+                            DecimationState& state, ConvexOnly convex_only) {
+    ++state.step;
+    fit_state(mesh, state);
+    StepRunner runner(mesh, state, convex_only, true);
+    runner.run(departures);
+    return runner.dry_run_centres();
 }
 
 }  // namespace pmc::codec

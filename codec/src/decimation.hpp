@@ -52,6 +52,13 @@ struct DecimationResult {
 DecimationResult decimation_step(HalfedgeMesh& mesh, std::span<const Index> departures,
                                  DecimationState& state, ConvexOnly convex_only);
 
+// How many centres decimation_step would remove, without changing the mesh: the same FIFO and
+// the same locks, every test made on the mesh as it is. Exact on a mesh of triangles (a
+// removal there changes no face an unlocked vertex has); on polygons, where re-edging cuts
+// faces beyond the patch, an estimate. Same work as a step, less the removals.
+std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departures,
+                            DecimationState& state, ConvexOnly convex_only);
+
 // Sizes the per-element arrays of `state` for the mesh's current slot counts.
 void fit_state(const HalfedgeMesh& mesh, DecimationState& state);
 

@@ -99,7 +99,20 @@ class Encoder {
                 m_lods.push_back(record());
                 continue;
             }
-            const std::uint64_t live = m_mesh.live_vertices();
+            // A convex-only step is made only when it would remove at least 1/8 of the live
+            // vertices (counted by a dry run); the first that would not ends the phase. On
+            // noisy or irregular meshes the convex rule removes little per step, and each step
+            // costs a pass over the whole mesh and a chunk's symbols for every face. Measured
+            // on the corpus at 12 bits, against ending the phase after such a step had been
+            // made: 806 -> 779 LODs in all, mean 22.18 -> 22.15 bpv (16.94 -> 16.91 at 10
+            // bits; at 12 bits 10 meshes grew by up to 0.21 bpv, 19 shrank). 1.31M-face bumpy
+            // sphere, whose first convex step removed 6% of the vertices: 2,092,682 -> 1,895,308
+            // bytes.
+            if (phase == ConvexOnly::yes &&
+                count_centres(m_mesh, m_departures, m_state, ConvexOnly::yes) *
+                        k_convex_phase_divisor <
+                    m_mesh.live_vertices())
+                phase = ConvexOnly::no;
             DecimationResult step = decimation_step(m_mesh, m_departures, m_state, phase);
             if (step.patches.empty()) {
                 if (phase == ConvexOnly::no)
@@ -107,14 +120,6 @@ class Encoder {
                 phase = ConvexOnly::no;
                 continue;
             }
-            // A convex-only step that removes under 1/8 of the vertices ends that phase: on
-            // noisy or irregular meshes the convex rule otherwise yields a long tail of tiny
-            // LODs, each costing a pass over the whole mesh and a chunk's overhead (measured on
-            // the corpus at 12 bits: 967 -> 806 LODs in all, mean 23.74 -> 23.41 bpv, two meshes
-            // 0.01 bpv larger; 1.31M-face bumpy sphere: 39 -> 22 LODs, 3.4% smaller, encode
-            // 2.5x faster).
-            if (phase == ConvexOnly::yes && step.patches.size() * k_convex_phase_divisor < live)
-                phase = ConvexOnly::no;
             m_chunks.push_back(code_step(step));
             m_lods.push_back(record_coded());
         }

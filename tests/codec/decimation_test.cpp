@@ -1,0 +1,69 @@
+// The decimation dry run the encoder uses to decide whether a convex-only step pays: on a
+// mesh of triangles it must count exactly the centres the real step then removes, and it must
+// never change the mesh.
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "decimation.hpp"
+#include "halfedge_mesh.hpp"
+#include "pmc/io/synthetic.hpp"
+
+namespace pmc::codec {
+namespace {
+
+HalfedgeMesh build_from(const Mesh& m) {
+    std::vector<IVec3> positions;
+    for (const Vec3d& p : m.positions) {
+        positions.push_back({static_cast<std::int32_t>(p[0] * 4096),
+                             static_cast<std::int32_t>(p[1] * 4096),
+                             static_cast<std::int32_t>(p[2] * 4096)});
+    }
+    auto hm = HalfedgeMesh::build(std::move(positions), m.face_offsets, m.face_indices);
+    EXPECT_TRUE(hm.ok());
+    return std::move(*hm);
+}
+
+// Every halfedge record and position, to compare a mesh before and after.
+struct Snapshot {
+    std::vector<Index> links;
+    std::vector<IVec3> positions;
+    bool operator==(const Snapshot&) const = default;
+};
+
+Snapshot snapshot(const HalfedgeMesh& mesh) {
+    Snapshot s;
+    for (Index h = 0; h < mesh.halfedge_slots(); ++h) {
+        s.links.insert(s.links.end(), {mesh.to(h), mesh.next(h), mesh.face(h)});
+    }
+    for (Index v = 0; v < mesh.vertex_slots(); ++v) {
+        s.links.push_back(mesh.vertex_halfedge(v));
+        s.positions.push_back(mesh.position(v));
+    }
+    return s;
+}
+
+TEST(Decimation, DryRunCountsExactlyTheCentresOfATriangleMeshStep) {
+    // A smooth sphere (convex rule passes often) and a noisy one (it fails often).
+    for (const Mesh& input :
+         {io::synthetic::triangle_sphere(3), io::synthetic::bumpy_sphere(3, 7)}) {
+        for (const ConvexOnly convex : {ConvexOnly::yes, ConvexOnly::no}) {
+            HalfedgeMesh mesh = build_from(input);
+            const std::vector<Index> departures = {mesh.face_halfedge(0)};
+            DecimationState state;
+            fit_state(mesh, state);
+            state.fixed[mesh.from(departures[0])] = 1;
+            state.fixed[mesh.to(departures[0])] = 1;
+            const Snapshot before = snapshot(mesh);
+            const std::uint64_t counted = count_centres(mesh, departures, state, convex);
+            EXPECT_TRUE(snapshot(mesh) == before) << "the dry run changed the mesh";
+            const DecimationResult step = decimation_step(mesh, departures, state, convex);
+            EXPECT_GT(counted, 0u);
+            EXPECT_EQ(counted, step.patches.size());
+        }
+    }
+}
+
+}  // namespace
+}  // namespace pmc::codec
