@@ -41,41 +41,11 @@ struct StepChunk {
     std::uint64_t connectivity_bits = 0, geometry_bits = 0;
 };
 
-// One departure halfedge per connected component: the first halfedge of the component's
-// lowest-numbered input face. Components are ordered by that face.
-std::vector<Index> choose_departures(const HalfedgeMesh& mesh, Index input_faces) {
-    std::vector<Index> departures;
-    std::vector<std::uint8_t> seen(mesh.face_slots(), 0);
-    std::vector<Index> stack;
-    for (Index f = 0; f < input_faces; ++f) {
-        if (seen[f])
-            continue;
-        departures.push_back(mesh.face_halfedge(f));
-        seen[f] = 1;
-        stack.assign(1, f);
-        while (!stack.empty()) {
-            const Index g = stack.back();
-            stack.pop_back();
-            const Index h0 = mesh.face_halfedge(g);
-            Index h = h0;
-            do {
-                const Index n = mesh.face(mesh.twin(h));
-                if (!seen[n]) {
-                    seen[n] = 1;
-                    stack.push_back(n);
-                }
-                h = mesh.next(h);
-            } while (h != h0);
-        }
-    }
-    return departures;
-}
-
 class Encoder {
   public:
     Encoder(HalfedgeMesh mesh, const EncodeOptions& options, Index input_faces, double volume)
         : m_mesh(std::move(mesh)), m_options(options), m_precision(options.bits), m_volume(volume) {
-        m_departures = choose_departures(m_mesh, input_faces);
+        m_input = conquer_input(input_faces);
         fit_state(m_mesh, m_state);
         for (const Index d : m_departures) {
             m_state.fixed[m_mesh.from(d)] = 1;
@@ -91,7 +61,8 @@ class Encoder {
     }
 
     void decimate_all() {
-        m_lods.push_back(record());
+        m_lods.push_back(m_input);
+        renumber();
         ConvexOnly phase = ConvexOnly::yes;
         for (;;) {
             if (should_quantize()) {
@@ -229,6 +200,30 @@ class Encoder {
         std::copy(m_renumbered_fixed.begin(), m_renumbered_fixed.end(), m_state.fixed.begin());
     }
 
+    // One departure halfedge per connected component: the first halfedge of the component's
+    // lowest-numbered input face, components ordered by that face. Found while conquering the
+    // input (conquering from each face not yet reached visits exactly its component, in the
+    // order face_conquest gives from that departure), so this pass also yields the input's
+    // conquest order for renumber() and its LOD record.
+    LodRecord conquer_input(Index input_faces) {
+        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true};
+        m_content.face_order.clear();
+        m_scratch.conquered.reset(m_mesh.face_slots());
+        for (Index f = 0; f < input_faces; ++f) {
+            if (m_scratch.conquered.contains(f))
+                continue;
+            m_departures.push_back(m_mesh.face_halfedge(f));
+            conquer_component(
+                m_mesh, m_departures.back(), m_scratch.conquered, m_scratch.queue,
+                [&](Index g, Index gate) {
+                    m_content.face_order.push_back(g);
+                    if (r.convex && !m_mesh.is_hole(g) && !is_convex_face(m_mesh, gate))
+                        r.convex = false;
+                });
+        }
+        return r;
+    }
+
     // Lee's quasi-optimal rule (Section 5.2): coarsen the grid while it is finer than the
     // current LOD deserves.
     bool should_quantize() {
@@ -329,6 +324,7 @@ class Encoder {
     int m_precision;
     double m_volume;                // bounding-box volume, the box's longest side taken as 1
     LodContent m_content;           // the last coded chunk's (its buffers are reused)
+    LodRecord m_input;              // the input LOD, from conquer_input()
     LodModels m_layout;             // names models in the logs; never adapted
     std::vector<Index> m_original;  // input id of every current vertex id (renumber())
     std::vector<Index> m_renumbered_original;

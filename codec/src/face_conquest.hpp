@@ -17,41 +17,48 @@
 
 namespace pmc::codec {
 
-// Calls visit(face, gate) -- or visit(face, gate, degree) when Visit takes the face degree,
-// counted on the walk that queues the gates -- once per face reachable from the departures.
-// `conquered` holds the conquered faces (reset here; visit may read it; the gates of a face are
-// queued before it is visited, which changes nothing visit can see). Work: O(live halfedges).
+// Conquers the component of `departure`: calls visit(face, gate) -- or visit(face, gate,
+// degree) when Visit takes the face degree, counted on the walk that queues the gates -- once
+// per face reachable from it that `conquered` does not hold yet, and adds those faces to
+// `conquered` (visit may read it; the gates of a face are queued before it is visited, which
+// changes nothing visit can see). Work: O(halfedges of the component).
+template <typename Visit>
+void conquer_component(const HalfedgeMesh& mesh, Index departure, StampSet& conquered,
+                       std::vector<Index>& queue, Visit&& visit) {
+    queue.clear();
+    queue.push_back(departure);
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+        const Index gate = queue[head];
+        const Index f = mesh.face(gate);
+        if (conquered.contains(f)) {
+            continue;
+        }
+        conquered.insert(f);
+        std::uint32_t degree = 1;
+        for (Index h = mesh.next(gate); h != gate; h = mesh.next(h)) {
+            ++degree;
+            const Index t = mesh.twin(h);
+            if (!conquered.contains(mesh.face(t))) {
+                queue.push_back(t);
+            }
+        }
+        if constexpr (std::is_invocable_v<Visit&, Index, Index, std::uint32_t>) {
+            visit(f, gate, degree);
+        } else {
+            visit(f, gate);
+        }
+    }
+}
+
+// The whole conquest: every component from its departure, in order (`conquered` is reset
+// here). Work: O(live halfedges).
 template <typename Visit>
 void face_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures, StampSet& conquered,
                    std::vector<Index>& queue, Visit&& visit) {
     conquered.reset(mesh.face_slots());
     for (const Index departure : departures) {
-        if (conquered.contains(mesh.face(departure))) {
-            continue;
-        }
-        queue.clear();
-        queue.push_back(departure);
-        for (std::size_t head = 0; head < queue.size(); ++head) {
-            const Index gate = queue[head];
-            const Index f = mesh.face(gate);
-            if (conquered.contains(f)) {
-                continue;
-            }
-            conquered.insert(f);
-            std::uint32_t degree = 1;
-            for (Index h = mesh.next(gate); h != gate; h = mesh.next(h)) {
-                ++degree;
-                const Index t = mesh.twin(h);
-                if (!conquered.contains(mesh.face(t))) {
-                    queue.push_back(t);
-                }
-            }
-            if constexpr (std::is_invocable_v<Visit&, Index, Index, std::uint32_t>) {
-                visit(f, gate, degree);
-            } else {
-                visit(f, gate);
-            }
-        }
+        if (!conquered.contains(mesh.face(departure)))
+            conquer_component(mesh, departure, conquered, queue, visit);
     }
 }
 
