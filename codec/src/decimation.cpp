@@ -7,11 +7,14 @@ namespace {
 
 class StepRunner {
   public:
-    StepRunner(HalfedgeMesh& mesh, DecimationState& state, ConvexOnly convex_only, bool dry_run)
+    // With dry_run, nothing changes and the run stops once `limit` centres are found.
+    StepRunner(HalfedgeMesh& mesh, DecimationState& state, ConvexOnly convex_only, bool dry_run,
+               std::uint64_t limit)
         : m_mesh(mesh),
           m_state(state),
           m_convex_only(convex_only == ConvexOnly::yes),
-          m_dry_run(dry_run) {}
+          m_dry_run(dry_run),
+          m_limit(limit) {}
 
     void run(std::span<const Index> departures) {
         const std::uint32_t step = m_state.step;
@@ -26,6 +29,8 @@ class StepRunner {
             m_state.vertex_mark[v] = step;
             if (can_be_centre(v)) {
                 remove_centre(v);
+                if (m_dry_run && m_dry_run_centres >= m_limit)
+                    return;
             } else {
                 queue_neighbours(v);
             }
@@ -180,6 +185,7 @@ class StepRunner {
     DecimationState& m_state;
     bool m_convex_only;
     bool m_dry_run;
+    std::uint64_t m_limit;
     std::uint64_t m_dry_run_centres = 0;
     DecimationResult m_result;
     std::vector<Index> m_spokes, m_border;
@@ -209,16 +215,16 @@ DecimationResult decimation_step(HalfedgeMesh& mesh, std::span<const Index> depa
                                  DecimationState& state, ConvexOnly convex_only) {
     ++state.step;
     fit_state(mesh, state);
-    StepRunner runner(mesh, state, convex_only, false);
+    StepRunner runner(mesh, state, convex_only, false, 0);
     runner.run(departures);
     return runner.take_result();
 }
 
 std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departures,
-                            DecimationState& state, ConvexOnly convex_only) {
+                            DecimationState& state, ConvexOnly convex_only, std::uint64_t limit) {
     ++state.step;
     fit_state(mesh, state);
-    StepRunner runner(mesh, state, convex_only, true);
+    StepRunner runner(mesh, state, convex_only, true, limit);
     runner.run(departures);
     return runner.dry_run_centres();
 }

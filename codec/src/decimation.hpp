@@ -55,9 +55,10 @@ DecimationResult decimation_step(HalfedgeMesh& mesh, std::span<const Index> depa
 // How many centres decimation_step would remove, without changing the mesh: the same FIFO and
 // the same locks, every test made on the mesh as it is. Exact on a mesh of triangles (a
 // removal there changes no face an unlocked vertex has); on polygons, where re-edging cuts
-// faces beyond the patch, an estimate. Same work as a step, less the removals.
+// faces beyond the patch, an estimate. Stops once `limit` are found, so it returns
+// min(count, limit). Work: that of a step up to where it stops, less the removals.
 std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departures,
-                            DecimationState& state, ConvexOnly convex_only);
+                            DecimationState& state, ConvexOnly convex_only, std::uint64_t limit);
 
 // Sizes the per-element arrays of `state` for the mesh's current slot counts.
 void fit_state(const HalfedgeMesh& mesh, DecimationState& state);

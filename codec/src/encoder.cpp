@@ -79,11 +79,13 @@ class Encoder {
             // bits; at 12 bits 10 meshes grew by up to 0.21 bpv, 19 shrank). 1.31M-face bumpy
             // sphere, whose first convex step removed 6% of the vertices: 2,092,682 -> 1,895,308
             // bytes.
-            if (phase == ConvexOnly::yes &&
-                count_centres(m_mesh, m_departures, m_state, ConvexOnly::yes) *
-                        k_convex_phase_divisor <
-                    m_mesh.live_vertices())
-                phase = ConvexOnly::no;
+            if (phase == ConvexOnly::yes) {
+                // count < live / 8 <=> count < ceil(live / 8); the dry run stops there.
+                const std::uint64_t enough =
+                    (m_mesh.live_vertices() + k_convex_phase_divisor - 1) / k_convex_phase_divisor;
+                if (count_centres(m_mesh, m_departures, m_state, ConvexOnly::yes, enough) < enough)
+                    phase = ConvexOnly::no;
+            }
             DecimationResult step = decimation_step(m_mesh, m_departures, m_state, phase);
             if (step.patches.empty()) {
                 if (phase == ConvexOnly::no)

@@ -1,6 +1,6 @@
 // The decimation dry run the encoder uses to decide whether a convex-only step pays: on a
-// mesh of triangles it must count exactly the centres the real step then removes, and it must
-// never change the mesh.
+// mesh of triangles it must count exactly the centres the real step then removes, stop at its
+// limit, and never change the mesh.
 
 #include <gtest/gtest.h>
 
@@ -56,8 +56,12 @@ TEST(Decimation, DryRunCountsExactlyTheCentresOfATriangleMeshStep) {
             state.fixed[mesh.from(departures[0])] = 1;
             state.fixed[mesh.to(departures[0])] = 1;
             const Snapshot before = snapshot(mesh);
-            const std::uint64_t counted = count_centres(mesh, departures, state, convex);
+            const std::uint64_t counted =
+                count_centres(mesh, departures, state, convex, ~std::uint64_t{0});
             EXPECT_TRUE(snapshot(mesh) == before) << "the dry run changed the mesh";
+            // With a limit below the count it stops there, and still changes nothing.
+            EXPECT_EQ(count_centres(mesh, departures, state, convex, counted / 2), counted / 2);
+            EXPECT_TRUE(snapshot(mesh) == before);
             const DecimationResult step = decimation_step(mesh, departures, state, convex);
             EXPECT_GT(counted, 0u);
             EXPECT_EQ(counted, step.patches.size());
