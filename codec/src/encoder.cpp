@@ -9,6 +9,7 @@
 #include "adaptive_quantization.hpp"
 #include "base_mesh.hpp"
 #include "checksum.hpp"
+#include "corner_twins.hpp"
 #include "decimation.hpp"
 #include "decision_log.hpp"
 #include "face_conquest.hpp"
@@ -18,7 +19,6 @@
 #include "lifting.hpp"
 #include "lod_chunk.hpp"
 #include "pmc/codec/codec.hpp"
-#include "pmc/codec/validate.hpp"
 #include "quantize.hpp"
 #include "symbol_io.hpp"
 
@@ -347,10 +347,13 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
                           "quantization bits must be in " + std::to_string(k_min_bits) + ".." +
                               std::to_string(k_max_bits) + ", got " + std::to_string(options.bits));
     }
-    PMC_TRY(validate_mesh(mesh));
+    LargeVector<Index> twins;
+    PMC_TRY(validate_mesh_with_twins(mesh, twins));
     const Grid grid = make_grid(mesh.positions, options.bits);
-    PMC_TRY_ASSIGN(HalfedgeMesh hm, HalfedgeMesh::build(quantize(mesh.positions, grid),
-                                                        mesh.face_offsets, mesh.face_indices));
+    PMC_TRY_ASSIGN(HalfedgeMesh hm,
+                   HalfedgeMesh::build(quantize(mesh.positions, grid), mesh.face_offsets,
+                                       mesh.face_indices, {}, twins));
+    LargeVector<Index>().swap(twins);  // the mesh holds its twins now
     double volume = 1;
     if (!mesh.positions.empty()) {
         Vec3d lo = mesh.positions[0], hi = lo;

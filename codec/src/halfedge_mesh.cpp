@@ -8,7 +8,8 @@ namespace pmc::codec {
 Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
                                          std::span<const std::uint32_t> face_offsets,
                                          std::span<const std::uint32_t> face_indices,
-                                         std::span<const std::uint8_t> hole_faces) {
+                                         std::span<const std::uint8_t> hole_faces,
+                                         std::span<const Index> corner_twins) {
     HalfedgeMesh m;
     const std::size_t nv = positions.size();
     const std::size_t nf = face_offsets.empty() ? 0 : face_offsets.size() - 1;
@@ -17,49 +18,66 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     m.m_vertex_he.assign(nv, k_none);
     m.m_live_vertices = nv;
 
-    // Corners grouped by their start vertex (counting sort), to find each corner's twin.
-    LargeVector<Index> start(nv + 1, 0);
-    for (std::uint32_t v : face_indices)
-        ++start[v + 1];
-    for (std::size_t v = 0; v < nv; ++v)
-        start[v + 1] += start[v];
-    LargeVector<Index> corner_to(nc), by_start(nc);
-    {
-        LargeVector<Index> fill(start.begin(), start.end() - 1);
-        for (std::size_t f = 0; f < nf; ++f) {
-            const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
-            for (std::uint32_t c = b; c < e; ++c) {
-                corner_to[c] = face_indices[c + 1 < e ? c + 1 : b];
-                by_start[fill[face_indices[c]]++] = c;
-            }
-        }
-    }
     // Halfedge of each corner. A corner u->w pairs with the corner w->u if there is one;
     // otherwise its twin is a boundary halfedge, later linked into a hole face.
     LargeVector<Index> corner_he(nc, k_none);
     m.m_he.reserve(nc + nc / 8 + 16);  // one per corner, plus the boundary halfedges
-    for (std::size_t c = 0; c < nc; ++c) {
-        if (corner_he[c] != k_none)
-            continue;
-        const Index u = face_indices[c], w = corner_to[c];
-        Index twin_corner = k_none;
-        for (Index k = start[w]; k < start[w + 1]; ++k) {
-            if (corner_to[by_start[k]] == u) {
-                twin_corner = by_start[k];
-                break;
-            }
-        }
-        if (twin_corner != k_none && corner_he[twin_corner] != k_none) {
-            return make_error(ErrorCode::non_manifold, "edge (" + std::to_string(u) + ", " +
-                                                           std::to_string(w) +
-                                                           ") is used by more than two faces");
-        }
+    auto pair_corner = [&](std::size_t c, Index twin_corner, Index w, Index u) {
         const Index h = static_cast<Index>(m.m_he.size());
         m.m_he.push_back({w, k_none, k_none, k_none});
         m.m_he.push_back({u, k_none, k_none, k_none});
         corner_he[c] = h;
         if (twin_corner != k_none)
             corner_he[twin_corner] = h + 1;
+    };
+    auto corner_target = [&](std::size_t c, std::size_t f_begin, std::size_t f_end) {
+        return face_indices[c + 1 < f_end ? c + 1 : f_begin];
+    };
+    if (!corner_twins.empty()) {
+        // The validator's pairing (corner_twins.hpp).
+        for (std::size_t f = 0; f < nf; ++f) {
+            const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
+            for (std::uint32_t c = b; c < e; ++c) {
+                if (corner_he[c] == k_none)
+                    pair_corner(c, corner_twins[c], corner_target(c, b, e), face_indices[c]);
+            }
+        }
+    } else {
+        // Corners grouped by their start vertex (counting sort), to find each corner's twin.
+        LargeVector<Index> start(nv + 1, 0);
+        for (std::uint32_t v : face_indices)
+            ++start[v + 1];
+        for (std::size_t v = 0; v < nv; ++v)
+            start[v + 1] += start[v];
+        LargeVector<Index> corner_to(nc), by_start(nc);
+        {
+            LargeVector<Index> fill(start.begin(), start.end() - 1);
+            for (std::size_t f = 0; f < nf; ++f) {
+                const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
+                for (std::uint32_t c = b; c < e; ++c) {
+                    corner_to[c] = corner_target(c, b, e);
+                    by_start[fill[face_indices[c]]++] = c;
+                }
+            }
+        }
+        for (std::size_t c = 0; c < nc; ++c) {
+            if (corner_he[c] != k_none)
+                continue;
+            const Index u = face_indices[c], w = corner_to[c];
+            Index twin_corner = k_none;
+            for (Index k = start[w]; k < start[w + 1]; ++k) {
+                if (corner_to[by_start[k]] == u) {
+                    twin_corner = by_start[k];
+                    break;
+                }
+            }
+            if (twin_corner != k_none && corner_he[twin_corner] != k_none) {
+                return make_error(ErrorCode::non_manifold, "edge (" + std::to_string(u) + ", " +
+                                                               std::to_string(w) +
+                                                               ") is used by more than two faces");
+            }
+            pair_corner(c, twin_corner, w, u);
+        }
     }
     const std::size_t nh = m.m_he.size();
     m.m_face_he.reserve(nf + 16);

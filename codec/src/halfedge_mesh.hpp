@@ -29,11 +29,14 @@ class HalfedgeMesh {
     // Builds from polygon faces (indices < positions.size()) that form a valid 2-manifold
     // (check with validate_mesh first). Boundary loops become hole faces, created in the
     // order of their first boundary halfedge. `hole_faces`, if not empty, flags input faces
-    // that are holes already (the decoder's base mesh).
+    // that are holes already (the decoder's base mesh). `corner_twins`, if not empty, is the
+    // pairing validate_mesh_with_twins() found (corner_twins.hpp), used instead of pairing the
+    // corners again.
     static Result<HalfedgeMesh> build(std::vector<IVec3> positions,
                                       std::span<const std::uint32_t> face_offsets,
                                       std::span<const std::uint32_t> face_indices,
-                                      std::span<const std::uint8_t> hole_faces = {});
+                                      std::span<const std::uint8_t> hole_faces = {},
+                                      std::span<const Index> corner_twins = {});
 
     // --- navigation --------------------------------------------------------------------
     Index twin(Index h) const { return h ^ 1u; }

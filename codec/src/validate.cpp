@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "corner_twins.hpp"
 #include "large_array.hpp"
 
 namespace pmc {
@@ -433,9 +434,13 @@ std::string also_found(const EdgeFindings& edges, const FanFindings& fans, bool 
 
 }  // namespace
 
-Status validate_mesh(const Mesh& mesh, const std::string& name, ManifoldReport* report) {
+namespace {
+
+// validate_mesh, keeping the corner table for a caller that wants the twins.
+Status validate(const Mesh& mesh, const std::string& name, ManifoldReport* report,
+                CornerTable& table) {
     PMC_TRY(check_elements(mesh, name));
-    CornerTable table = build_corner_table(mesh);
+    table = build_corner_table(mesh);
     const EdgeFindings edges = classify_edges(mesh, table);
     const FanFindings fans = count_fans(mesh, table);
 
@@ -468,6 +473,21 @@ Status validate_mesh(const Mesh& mesh, const std::string& name, ManifoldReport* 
         counts.components = count_components(mesh, table);
         *report = counts;
     }
+    return {};
+}
+
+}  // namespace
+
+Status validate_mesh(const Mesh& mesh, const std::string& name, ManifoldReport* report) {
+    CornerTable table;
+    return validate(mesh, name, report, table);
+}
+
+Status validate_mesh_with_twins(const Mesh& mesh, codec::LargeVector<std::uint32_t>& twins) {
+    CornerTable table;
+    PMC_TRY(validate(mesh, {}, nullptr, table));
+    static_assert(k_no_twin == k_none);
+    twins = std::move(table.twin);
     return {};
 }
 
