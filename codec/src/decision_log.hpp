@@ -7,7 +7,7 @@
 // base mesh is reached the logs are range-coded coarsest first, each from the state the
 // previous one left. A connectivity symbol is logged with two models, one per lane: lane 0
 // codes the chunk without connectivity prediction, lane 1 with it (Section 4.1's per-LOD
-// switch); the encoder codes both and keeps the shorter.
+// switch); the encoder measures both (cheaper_lane) and codes the cheaper one.
 //
 // Memory: one 32-bit entry per decision, about 20 per removed vertex plus one or two per face
 // and edge of each LOD.
@@ -23,7 +23,8 @@ namespace pmc::codec {
 
 class DecisionLog {
   public:
-    // Models are named by their position in `layout`; replay() takes any LodModels.
+    // Models are named by their position in `layout`; code() and cheaper_lane() take any
+    // LodModels.
     explicit DecisionLog(const LodModels& layout)
         : m_layout(reinterpret_cast<const unsigned char*>(&layout)) {}
 

@@ -17,7 +17,7 @@ namespace pmc::codec {
 // one follow, the top k_modelled of them adaptive, the rest raw. Unary rather than a 6-level
 // bit tree: residual classes are small, so most values take fewer decisions, and each decision
 // has a model of its own that learns quickly (measured on the corpus: mean 17.29 -> 17.16 bpv
-// at 10 bits, and faster coding).
+// at 10 bits).
 //
 // The encode functions take any coder with encode_bit(BitModel&, int) and
 // encode_raw_bits(value, count): the range encoder, or the encoder's decision log.
