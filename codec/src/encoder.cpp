@@ -45,7 +45,7 @@ class Encoder {
   public:
     Encoder(HalfedgeMesh mesh, const EncodeOptions& options, Index input_faces, double volume)
         : m_mesh(std::move(mesh)), m_options(options), m_precision(options.bits), m_volume(volume) {
-        m_input = conquer_input(input_faces);
+        m_lods.push_back(conquer_input(input_faces));
         fit_state(m_mesh, m_state);
         for (const Index d : m_departures) {
             m_state.fixed[m_mesh.from(d)] = 1;
@@ -58,11 +58,10 @@ class Encoder {
         m_original.resize(m_mesh.vertex_slots());
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v)
             m_original[v] = v;
+        renumber();  // in the input's conquest order, which conquer_input() left in m_content
     }
 
     void decimate_all() {
-        m_lods.push_back(m_input);
-        renumber();
         ConvexOnly phase = ConvexOnly::yes;
         for (;;) {
             if (should_quantize()) {
@@ -326,7 +325,6 @@ class Encoder {
     int m_precision;
     double m_volume;                // bounding-box volume, the box's longest side taken as 1
     LodContent m_content;           // the last coded chunk's (its buffers are reused)
-    LodRecord m_input;              // the input LOD, from conquer_input()
     LodModels m_layout;             // names models in the logs; never adapted
     std::vector<Index> m_original;  // input id of every current vertex id (renumber())
     std::vector<Index> m_renumbered_original;

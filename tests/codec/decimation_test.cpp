@@ -7,23 +7,14 @@
 #include <vector>
 
 #include "decimation.hpp"
+#include "halfedge_fixture.hpp"
 #include "halfedge_mesh.hpp"
 #include "pmc/io/synthetic.hpp"
 
 namespace pmc::codec {
 namespace {
 
-HalfedgeMesh build_from(const Mesh& m) {
-    std::vector<IVec3> positions;
-    for (const Vec3d& p : m.positions) {
-        positions.push_back({static_cast<std::int32_t>(p[0] * 4096),
-                             static_cast<std::int32_t>(p[1] * 4096),
-                             static_cast<std::int32_t>(p[2] * 4096)});
-    }
-    auto hm = HalfedgeMesh::build(std::move(positions), m.face_offsets, m.face_indices);
-    EXPECT_TRUE(hm.ok());
-    return std::move(*hm);
-}
+using test::build_from;
 
 // Every halfedge record and position, to compare a mesh before and after.
 struct Snapshot {

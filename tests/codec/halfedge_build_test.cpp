@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "corner_twins.hpp"
+#include "halfedge_fixture.hpp"
 #include "halfedge_mesh.hpp"
 #include "pmc/codec/validate.hpp"
 #include "pmc/io/synthetic.hpp"
@@ -15,15 +16,7 @@
 namespace pmc::codec {
 namespace {
 
-std::vector<IVec3> integer_positions(const Mesh& m) {
-    std::vector<IVec3> positions;
-    for (const Vec3d& p : m.positions) {
-        positions.push_back({static_cast<std::int32_t>(p[0] * 1000),
-                             static_cast<std::int32_t>(p[1] * 1000),
-                             static_cast<std::int32_t>(p[2] * 1000)});
-    }
-    return positions;
-}
+using test::integer_positions;
 
 // Every link of every halfedge, face and vertex.
 std::vector<Index> links(const HalfedgeMesh& mesh) {

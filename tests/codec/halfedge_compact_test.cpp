@@ -9,23 +9,14 @@
 #include <vector>
 
 #include "face_conquest.hpp"
+#include "halfedge_fixture.hpp"
 #include "halfedge_mesh.hpp"
 #include "pmc/io/synthetic.hpp"
 
 namespace pmc::codec {
 namespace {
 
-HalfedgeMesh build_from(const Mesh& m) {
-    std::vector<IVec3> positions;
-    for (const Vec3d& p : m.positions) {
-        positions.push_back({static_cast<std::int32_t>(p[0] * 1000),
-                             static_cast<std::int32_t>(p[1] * 1000),
-                             static_cast<std::int32_t>(p[2] * 1000)});
-    }
-    auto hm = HalfedgeMesh::build(std::move(positions), m.face_offsets, m.face_indices);
-    EXPECT_TRUE(hm.ok());
-    return std::move(*hm);
-}
+using test::build_from;
 
 // Each real face as its vertex cycle, rotated to start at its smallest id, after `rename`.
 std::vector<std::vector<Index>> cycles(const HalfedgeMesh& mesh, const std::vector<Index>& rename) {
