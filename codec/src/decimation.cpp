@@ -42,7 +42,6 @@ class StepRunner {
         }
     }
 
-    DecimationResult take_result() { return std::move(m_result); }
     std::uint64_t dry_run_centres() const { return m_dry_run_centres; }
 
   private:
@@ -102,16 +101,27 @@ class StepRunner {
         const std::size_t d = m_border.size();
         for (std::size_t i = 0; i < d; ++i) {
             const Index a = m_border[i];
-            const int expected = (m_triangle[i] ? 1 : 0) + (m_triangle[(i + d - 1) % d] ? 1 : 0);
+            const bool after = m_triangle[i], before = m_triangle[i == 0 ? d - 1 : i - 1];
+            const Index o = m_mesh.twin(m_spokes[i]);  // a -> v
+            if (after && before) {
+                // Both faces at the spoke are triangles, so the two outgoing edges next to
+                // a -> v in a's ring lead to the patch neighbours a(i+1) and a(i-1): they are
+                // the expected two, and any other border vertex in the ring fails the test.
+                // Skipping the three known edges halves the walk on triangle meshes.
+                for (Index s = m_mesh.rotate(m_mesh.rotate(o)); m_mesh.rotate(s) != o;
+                     s = m_mesh.rotate(s)) {
+                    const Index w = m_mesh.to(s);
+                    if (w != v && m_state.tag[w] == tag)
+                        return false;
+                }
+                continue;
+            }
+            const int expected = (after ? 1 : 0) + (before ? 1 : 0);
             int found = 0;
-            const Index s0 = m_mesh.vertex_halfedge(a);
-            Index s = s0;
-            do {
-                const Index w = m_mesh.to(s);
-                if (w != v && m_state.tag[w] == tag && ++found > expected)
+            for (Index s = m_mesh.rotate(o); s != o; s = m_mesh.rotate(s)) {
+                if (m_state.tag[m_mesh.to(s)] == tag && ++found > expected)
                     return false;
-                s = m_mesh.rotate(s);
-            } while (s != s0);
+            }
         }
         return true;
     }
@@ -164,17 +174,21 @@ class StepRunner {
                 m_mesh.position(v)[k] - div_round(sum[k], static_cast<std::int64_t>(d)));
         }
         // Re-edging: cut the triangle (a_i+1, v, a_i) off every larger face around v.
+        m_inserted.clear();
         for (std::size_t i = 0; i < d; ++i) {
-            if (m_triangle[i])
-                continue;
-            const Index inserted = m_mesh.split_corner(m_mesh.prev(m_spokes[i]));
+            if (!m_triangle[i])
+                m_inserted.push_back(m_mesh.split_corner(m_mesh.prev(m_spokes[i])));
+        }
+        if (!m_inserted.empty()) {
             fit_state(m_mesh, m_state);
-            m_state.edge_inserted[inserted >> 1] = m_state.step;
+            for (const Index inserted : m_inserted)
+                m_state.edge_inserted[inserted >> 1] = m_state.step;
         }
         patch.face = m_mesh.remove_vertex(v);
+        auto& patches = m_state.result.patches;
         m_state.face_patch[patch.face] = m_state.step;
-        m_state.face_patch_index[patch.face] = static_cast<Index>(m_result.patches.size());
-        m_result.patches.push_back(patch);
+        m_state.face_patch_index[patch.face] = static_cast<Index>(patches.size());
+        patches.push_back(patch);
         for (const Index a : m_border)
             m_state.vertex_mark[a] = m_state.step;
         for (const Index a : m_border)
@@ -187,9 +201,8 @@ class StepRunner {
     bool m_dry_run;
     std::uint64_t m_limit;
     std::uint64_t m_dry_run_centres = 0;
-    DecimationResult m_result;
-    std::vector<Index> m_spokes, m_border;
-    std::vector<bool> m_triangle;
+    std::vector<Index> m_spokes, m_border, m_inserted;
+    std::vector<std::uint8_t> m_triangle;
 };
 
 }  // namespace
@@ -211,13 +224,14 @@ void fit_state(const HalfedgeMesh& mesh, DecimationState& state) {
     }
 }
 
-DecimationResult decimation_step(HalfedgeMesh& mesh, std::span<const Index> departures,
-                                 DecimationState& state, ConvexOnly convex_only) {
+const DecimationResult& decimation_step(HalfedgeMesh& mesh, std::span<const Index> departures,
+                                        DecimationState& state, ConvexOnly convex_only) {
     ++state.step;
     fit_state(mesh, state);
+    state.result.patches.clear();
     StepRunner runner(mesh, state, convex_only, false, 0);
     runner.run(departures);
-    return runner.take_result();
+    return state.result;
 }
 
 std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departures,

@@ -30,6 +30,10 @@ struct Patch {
 
 enum class ConvexOnly { yes, no };
 
+struct DecimationResult {
+    LargeVector<Patch> patches;
+};
+
 // State kept across steps; marks are stamped with the step number, so nothing is cleared.
 struct DecimationState {
     std::uint32_t step = 0;
@@ -41,16 +45,14 @@ struct DecimationState {
     LargeVector<std::uint32_t> tag;            // scratch for the manifold test
     std::uint32_t tag_value = 0;
     std::vector<Index> queue;
+    DecimationResult result;  // the last step's; kept so its buffer is reused step after step
 };
 
-struct DecimationResult {
-    std::vector<Patch> patches;
-};
-
-// Runs one decimation step. Positions are read (convexity, residuals), not changed.
+// Runs one decimation step. Positions are read (convexity, residuals), not changed. The result
+// is state.result, valid until the next step.
 // Work: O(sum of vertex valences) plus O(patch size * border valence) per patch.
-DecimationResult decimation_step(HalfedgeMesh& mesh, std::span<const Index> departures,
-                                 DecimationState& state, ConvexOnly convex_only);
+const DecimationResult& decimation_step(HalfedgeMesh& mesh, std::span<const Index> departures,
+                                        DecimationState& state, ConvexOnly convex_only);
 
 // How many centres decimation_step would remove, without changing the mesh: the same FIFO and
 // the same locks, every test made on the mesh as it is. Exact on a mesh of triangles (a

@@ -17,9 +17,13 @@ int DecisionLog::cheaper_lane(const LodModels& models) const {
     BitModel* model[2] = {reinterpret_cast<BitModel*>(&lanes[0]),
                           reinterpret_cast<BitModel*>(&lanes[1])};
     double bits[2] = {0, 0};
-    for (const std::uint32_t e : m_entries) {
-        if ((e & k_kind_mask) != k_lane)
+    for (std::size_t i = 0; i < m_entries.size(); ++i) {
+        const std::uint32_t e = m_entries[i];
+        if ((e & k_kind_mask) != k_lane) {
+            if ((e & k_kind_mask) == k_signed)
+                ++i;  // skip the value
             continue;
+        }
         const int bit = (e & k_one_bit) ? 1 : 0;
         bits[0] += measure_bit(model[0][e & k_id_mask], bit);
         bits[1] += measure_bit(model[1][(e >> k_id_bits) & k_id_mask], bit);
@@ -31,12 +35,14 @@ DecisionLog::Coded DecisionLog::code(int lane, bool flag, LodModels& models) con
     // The models as an array, in the order id() numbers them (lod_models.hpp asserts the
     // struct is BitModels only).
     BitModel* model = reinterpret_cast<BitModel*>(&models);
+    unsigned char* base = reinterpret_cast<unsigned char*>(&models);
     const int lane_shift = lane == 0 ? 0 : k_id_bits;
     RangeEncoder enc;
     if (flag)
         enc.encode_raw_bits(static_cast<std::uint32_t>(lane), 1);
     double connectivity = 0;
-    for (const std::uint32_t e : m_entries) {
+    for (std::size_t i = 0; i < m_entries.size(); ++i) {
+        const std::uint32_t e = m_entries[i];
         const int bit = (e & k_one_bit) ? 1 : 0;
         switch (e & k_kind_mask) {
             case k_lane: {
@@ -48,6 +54,13 @@ DecisionLog::Coded DecisionLog::code(int lane, bool flag, LodModels& models) con
             case k_raw:
                 enc.encode_raw_bits(e & 0xFFFFu, static_cast<int>((e >> 16) & 0xFu) + 1);
                 break;
+            case k_signed: {
+                // The entry names the SignedModel member of `models` by its first BitModel.
+                auto* signed_model =
+                    reinterpret_cast<SignedModel*>(base + (e & k_id_mask) * sizeof(BitModel));
+                signed_model->encode(enc, static_cast<std::int32_t>(m_entries[++i]));
+                break;
+            }
             default:
                 enc.encode_bit(model[e & k_id_mask], bit);
                 break;

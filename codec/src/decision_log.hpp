@@ -9,14 +9,17 @@
 // codes the chunk without connectivity prediction, lane 1 with it (Section 4.1's per-LOD
 // switch); the encoder measures both (cheaper_lane) and codes the cheaper one.
 //
-// Memory: one 32-bit entry per decision, about 20 per removed vertex plus one or two per face
-// and edge of each LOD.
+// Memory: one 32-bit entry per connectivity symbol (one per face and per patch edge of each
+// LOD) and two per residual component, which code() expands into its 5 to 15 decisions. Logging
+// residuals as values rather than as decisions made the 1.31M-face sphere's logs about 40%
+// of their former size and its encode faster (see the note on issue #4).
 
 #include <cstdint>
 #include <vector>
 
 #include "large_array.hpp"
 #include "lod_models.hpp"
+#include "models.hpp"
 #include "range_coder.hpp"
 
 namespace pmc::codec {
@@ -33,6 +36,11 @@ class DecisionLog {
         m_entries.push_back(k_shared | (bit ? k_one_bit : 0u) | id(model));
     }
     void encode_raw_bits(std::uint32_t value, int count);
+    // A whole value in a SignedModel: code() makes the model's decisions.
+    void encode_signed(const SignedModel& model, std::int32_t value) {
+        m_entries.push_back(k_signed | id(model));
+        m_entries.push_back(static_cast<std::uint32_t>(value));
+    }
     // A connectivity symbol: lane 0 codes it in `plain`, lane 1 in `predicted`.
     void encode_lane_bit(const BitModel& plain, const BitModel& predicted, int bit) {
         m_entries.push_back(k_lane | (bit ? k_one_bit : 0u) | id(plain) |
@@ -63,11 +71,14 @@ class DecisionLog {
     static constexpr std::uint32_t k_kind_mask = 3u << 30;
     static constexpr std::uint32_t k_shared = 0u << 30;
     static constexpr std::uint32_t k_lane = 1u << 30;
-    static constexpr std::uint32_t k_raw = 2u << 30;  // value in bits 0-15, count - 1 in 16-19
+    static constexpr std::uint32_t k_raw = 2u << 30;     // value in bits 0-15, count - 1 in 16-19
+    static constexpr std::uint32_t k_signed = 3u << 30;  // the next entry is the value
     static constexpr int k_raw_chunk = 16;
     static_assert(k_lod_model_count <= k_id_mask, "model ids must fit in an entry");
 
-    std::uint32_t id(const BitModel& model) const {
+    // A model's position in the layout, in BitModels (a SignedModel by its first BitModel).
+    template <typename Model>
+    std::uint32_t id(const Model& model) const {
         return static_cast<std::uint32_t>(
             (reinterpret_cast<const unsigned char*>(&model) - m_layout) / sizeof(BitModel));
     }

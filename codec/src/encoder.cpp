@@ -85,7 +85,7 @@ class Encoder {
                 if (count_centres(m_mesh, m_departures, m_state, ConvexOnly::yes, enough) < enough)
                     phase = ConvexOnly::no;
             }
-            DecimationResult step = decimation_step(m_mesh, m_departures, m_state, phase);
+            const DecimationResult& step = decimation_step(m_mesh, m_departures, m_state, phase);
             if (step.patches.empty()) {
                 if (phase == ConvexOnly::no)
                     break;
@@ -302,10 +302,10 @@ class Encoder {
         coding.curvature_prediction = m_options.curvature_prediction;
         coding.prediction_allowed = m_options.connectivity_prediction;
         StepChunk chunk(m_layout);
-        // One entry per face and per patch edge, and 20 to 40 per residual (more at higher
-        // precision): reserving generously spares the log's regrowth copies on large meshes;
-        // pages reserved but never written are never faulted in.
-        chunk.log.reserve(m_mesh.live_real_faces() + 64 * step.patches.size());
+        // One entry per face and per patch edge (about 6 per patch on triangle meshes), and 6
+        // per patch for its residual: reserving generously spares the log's regrowth copies on
+        // large meshes; pages reserved but never written are never faulted in.
+        chunk.log.reserve(m_mesh.live_real_faces() + 16 * step.patches.size());
         LogWriter writer(chunk.log);
         LodContent& content = m_content;
         (void)code_lod_chunk(writer, m_mesh, m_departures, &truth, coding, step.patches.size(),

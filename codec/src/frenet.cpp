@@ -88,10 +88,10 @@ IntegerRotation frame_rotation(const DVec3& edge, const DVec3& normal) {
     return r;
 }
 
-IntegerRotation patch_rotation(const HalfedgeMesh& mesh, Index gate) {
+IntegerRotation patch_rotation(const HalfedgeMesh& mesh, Index gate, const DVec3& newell) {
     const DVec3 a = to_double(mesh.position(mesh.from(gate)));
     const DVec3 b = to_double(mesh.position(mesh.to(gate)));
-    return frame_rotation({b[0] - a[0], b[1] - a[1], b[2] - a[2]}, newell_normal(mesh, gate));
+    return frame_rotation({b[0] - a[0], b[1] - a[1], b[2] - a[2]}, newell);
 }
 
 IVec3 rotate_to_local(const IntegerRotation& r, const IVec3& world) {

@@ -28,8 +28,9 @@ struct IntegerRotation {
 // along the normal) gives the identity.
 IntegerRotation frame_rotation(const DVec3& edge, const DVec3& normal);
 
-// Rotation for the face entered through `gate` (a halfedge of that face).
-IntegerRotation patch_rotation(const HalfedgeMesh& mesh, Index gate);
+// Rotation for the face entered through `gate` (a halfedge of that face), given the face's
+// newell_normal(mesh, gate).
+IntegerRotation patch_rotation(const HalfedgeMesh& mesh, Index gate, const DVec3& newell);
 
 // world -> local (t1, t2, n components) and its exact inverse.
 IVec3 rotate_to_local(const IntegerRotation& r, const IVec3& world);

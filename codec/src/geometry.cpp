@@ -86,16 +86,24 @@ DVec3 average_laplacian(const HalfedgeMesh& mesh, Index start, LaplacianCache& c
     return acc;
 }
 
-double face_area(const HalfedgeMesh& mesh, Index start) {
-    const DVec3 n = newell_normal(mesh, start);
+double face_area(const DVec3& n) {
     return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
+double face_area(const HalfedgeMesh& mesh, Index start) {
+    return face_area(newell_normal(mesh, start));
+}
+
 bool is_convex_face(const HalfedgeMesh& mesh, Index start) {
+    if (mesh.next(mesh.next(mesh.next(start))) == start)
+        return true;
+    return is_convex_face(mesh, start, newell_normal(mesh, start));
+}
+
+bool is_convex_face(const HalfedgeMesh& mesh, Index start, const DVec3& n) {
     const Index h0 = start;
     if (mesh.next(mesh.next(mesh.next(h0))) == h0)
         return true;
-    const DVec3 n = newell_normal(mesh, h0);
     Index h = h0;
     do {
         const DVec3 a = to_double(mesh.position(mesh.from(h)));

@@ -60,10 +60,14 @@ DVec3 average_laplacian(const HalfedgeMesh& mesh, Index start, LaplacianCache& c
 
 // Vector area magnitude (half the Newell normal's length).
 double face_area(const HalfedgeMesh& mesh, Index start);
+// The same from the face's Newell normal summed from the same halfedge (bit for bit).
+double face_area(const DVec3& newell);
 
 // Convex when every corner turns the same way as the Newell normal (Section 3.1.1).
 // Triangles are convex by definition.
 bool is_convex_face(const HalfedgeMesh& mesh, Index start);
+// The same given newell_normal(mesh, start), for passes that need the normal anyway.
+bool is_convex_face(const HalfedgeMesh& mesh, Index start, const DVec3& newell);
 
 inline DVec3 to_double(const IVec3& p) {
     return {static_cast<double>(p[0]), static_cast<double>(p[1]), static_cast<double>(p[2])};

@@ -151,7 +151,7 @@ class HalfedgeMesh {
     LargeVector<std::uint8_t> m_spare_face_hole;
     LargeVector<Index> m_face_he;
     LargeVector<std::uint8_t> m_face_hole;
-    std::vector<Index> m_free_faces, m_free_edges;
+    LargeVector<Index> m_free_faces, m_free_edges;
     LargeVector<std::uint32_t> m_stamp;  // per-vertex scratch for can_remove_edge
     std::uint32_t m_stamp_value = 0;
     std::uint64_t m_live_vertices = 0;

@@ -106,9 +106,10 @@ bool code_local(Io& io, LodModels& models, IVec3& local) {
 // The residual in the patch's frame, minus the curvature prediction.
 template <typename Io>
 bool code_residual(Io& io, LodModels& models, const HalfedgeMesh& mesh, Index gate,
-                   const LodCodingOptions& options, LaplacianCache& laplacians, IVec3& residual) {
+                   const DVec3& normal, const LodCodingOptions& options, LaplacianCache& laplacians,
+                   IVec3& residual) {
     const IVec3 pred = curvature_prediction(mesh, gate, options.curvature_prediction, laplacians);
-    const IntegerRotation rot = patch_rotation(mesh, gate);
+    const IntegerRotation rot = patch_rotation(mesh, gate, normal);
     IVec3 local{};
     if constexpr (!Io::k_decoding) {
         local = rotate_to_local(
@@ -175,9 +176,20 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         mesh, departures, scratch.conquered, scratch.queue,
         [&](Index f, Index gate, std::uint32_t degree) {
             content.face_order.push_back(f);
+            // The face's Newell normal from the gate, computed at most once: the convexity
+            // test, the area prediction and the patch frame all need it.
+            DVec3 normal{};
+            bool have_normal = false;
+            auto face_normal = [&]() -> const DVec3& {
+                if (!have_normal) {
+                    normal = newell_normal(mesh, gate);
+                    have_normal = true;
+                }
+                return normal;
+            };
             if constexpr (!Io::k_decoding) {
                 if (content.all_convex && degree > 3 && !mesh.is_hole(f) &&
-                    !is_convex_face(mesh, gate))
+                    !is_convex_face(mesh, gate, face_normal()))
                     content.all_convex = false;
             }
             if (failed || mesh.is_hole(f))
@@ -191,7 +203,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             int predicted = ClassMeans::k_unknown;
             double area = 0;
             if (predict) {
-                area = face_area(mesh, gate);
+                area = face_area(face_normal());
                 predicted = face_means.predict(area);
                 if (face_means.ambiguous()) {
                     // Regular meshes can give both classes the same mean area: predict the opposite
@@ -236,7 +248,8 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 residual = truth->residuals[i];
                 content.patch_truth_index.push_back(i);
             }
-            if (!code_residual(io, models, mesh, gate, options, scratch.laplacians, residual)) {
+            if (!code_residual(io, models, mesh, gate, face_normal(), options, scratch.laplacians,
+                               residual)) {
                 failed = true;
                 failure = "residual out of range";
                 return;

@@ -36,5 +36,8 @@ static_assert(std::is_trivially_copyable_v<LodModels> && std::is_standard_layout
 static_assert(sizeof(LodModels) % sizeof(BitModel) == 0 && alignof(LodModels) == alignof(BitModel),
               "LodModels must be an array of BitModels in all but name");
 inline constexpr std::size_t k_lod_model_count = sizeof(LodModels) / sizeof(BitModel);
+// The decision log names a SignedModel by the position of its first BitModel.
+static_assert(offsetof(LodModels, tangential) % sizeof(BitModel) == 0 &&
+              offsetof(LodModels, normal) % sizeof(BitModel) == 0);
 
 }  // namespace pmc::codec

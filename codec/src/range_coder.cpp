@@ -4,34 +4,14 @@
 #include <cmath>
 
 namespace pmc::codec {
-namespace {
-constexpr std::uint32_t k_top = 1u << 24;
 
-// -log2(p / 4096) for p = 0..4096, for the encoder's statistics only.
-const std::array<float, k_probability_one + 1>& cost_table() {
-    static const auto table = [] {
-        std::array<float, k_probability_one + 1> t{};
-        t[0] = 32;
-        for (std::uint32_t p = 1; p <= k_probability_one; ++p) {
-            t[p] = static_cast<float>(-std::log2(static_cast<double>(p) / k_probability_one));
-        }
-        return t;
-    }();
-    return table;
-}
-
-// -log2 of the probability `model` gives `bit` (the encoder's statistics; never in the stream).
-float bit_cost(const BitModel& model, int bit) {
-    return cost_table()[bit == 0 ? model.p0() : k_probability_one - model.p0()];
-}
-
-}  // namespace
-
-float measure_bit(BitModel& model, int bit) {
-    const float cost = bit_cost(model, bit);
-    model.adapt(bit);
-    return cost;
-}
+const std::array<float, k_probability_one + 1> k_bit_cost = [] {
+    std::array<float, k_probability_one + 1> t{};
+    t[0] = 32;
+    for (std::uint32_t p = 1; p <= k_probability_one; ++p)
+        t[p] = static_cast<float>(-std::log2(static_cast<double>(p) / k_probability_one));
+    return t;
+}();
 
 void RangeEncoder::shift_low() {
     // A byte can be emitted once no carry can reach it: either the top byte of m_low is not
@@ -49,29 +29,13 @@ void RangeEncoder::shift_low() {
     m_low = (m_low & 0x00FFFFFFu) << 8;
 }
 
-void RangeEncoder::encode_bit(BitModel& model, int bit) {
-    const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0();
-    m_cost += bit_cost(model, bit);
-    if (bit == 0) {
-        m_range = bound;
-    } else {
-        m_low += bound;
-        m_range -= bound;
-    }
-    model.adapt(bit);
-    while (m_range < k_top) {
-        m_range <<= 8;
-        shift_low();
-    }
-}
-
 void RangeEncoder::encode_raw_bits(std::uint32_t value, int count) {
     m_cost += count;
     for (int i = count - 1; i >= 0; --i) {
         m_range >>= 1;
         if ((value >> i) & 1u)
             m_low += m_range;
-        while (m_range < k_top) {
+        while (m_range < k_range_top) {
             m_range <<= 8;
             shift_low();
         }
@@ -100,25 +64,6 @@ RangeDecoder::RangeDecoder(std::span<const std::uint8_t> bytes) : m_bytes(bytes)
         m_code = (m_code << 8) | next_byte();
 }
 
-int RangeDecoder::decode_bit(BitModel& model) {
-    const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0();
-    int bit;
-    if (m_code < bound) {
-        m_range = bound;
-        bit = 0;
-    } else {
-        m_code -= bound;
-        m_range -= bound;
-        bit = 1;
-    }
-    model.adapt(bit);
-    while (m_range < k_top) {
-        m_range <<= 8;
-        m_code = (m_code << 8) | next_byte();
-    }
-    return bit;
-}
-
 std::uint32_t RangeDecoder::decode_raw_bits(int count) {
     std::uint32_t value = 0;
     for (int i = 0; i < count; ++i) {
@@ -129,7 +74,7 @@ std::uint32_t RangeDecoder::decode_raw_bits(int count) {
             bit = 1;
         }
         value = (value << 1) | bit;
-        while (m_range < k_top) {
+        while (m_range < k_range_top) {
             m_range <<= 8;
             m_code = (m_code << 8) | next_byte();
         }

@@ -7,6 +7,7 @@
 // records the overrun (overran()), which the caller treats as corruption. Decoding always
 // terminates because callers bound the number of symbols they read.
 
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <span>
@@ -60,9 +61,35 @@ struct BitModel {
     }
 };
 
+// -log2(p / 4096) for p = 0..4096: the encoder's statistics and lane measurement, never the
+// stream. Filled during static initialization (range_coder.cpp); nothing codes before main.
+extern const std::array<float, k_probability_one + 1> k_bit_cost;
+
+inline float bit_cost(const BitModel& model, int bit) {
+    return k_bit_cost[bit == 0 ? model.p0() : k_probability_one - model.p0()];
+}
+
+inline constexpr std::uint32_t k_range_top = 1u << 24;
+
+// encode_bit and decode_bit are defined here so the loops that code millions of decisions
+// (DecisionLog::code, the decoder's chunk pass) inline them.
 class RangeEncoder {
   public:
-    void encode_bit(BitModel& model, int bit);
+    void encode_bit(BitModel& model, int bit) {
+        const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0();
+        m_cost += bit_cost(model, bit);
+        if (bit == 0) {
+            m_range = bound;
+        } else {
+            m_low += bound;
+            m_range -= bound;
+        }
+        model.adapt(bit);
+        while (m_range < k_range_top) {
+            m_range <<= 8;
+            shift_low();
+        }
+    }
     void encode_raw_bits(std::uint32_t value, int count);  // equiprobable, msb first
     std::vector<std::uint8_t> finish();                    // flush; the encoder is spent
 
@@ -82,12 +109,33 @@ class RangeEncoder {
 
 // Information content in bits (-log2 p) of `bit` in `model`, then the model adapts as a coder's
 // would: what coding the bit would cost, without coding it (encoder decisions only).
-float measure_bit(BitModel& model, int bit);
+inline float measure_bit(BitModel& model, int bit) {
+    const float cost = bit_cost(model, bit);
+    model.adapt(bit);
+    return cost;
+}
 
 class RangeDecoder {
   public:
     explicit RangeDecoder(std::span<const std::uint8_t> bytes);
-    int decode_bit(BitModel& model);
+    int decode_bit(BitModel& model) {
+        const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0();
+        int bit;
+        if (m_code < bound) {
+            m_range = bound;
+            bit = 0;
+        } else {
+            m_code -= bound;
+            m_range -= bound;
+            bit = 1;
+        }
+        model.adapt(bit);
+        while (m_range < k_range_top) {
+            m_range <<= 8;
+            m_code = (m_code << 8) | next_byte();
+        }
+        return bit;
+    }
     std::uint32_t decode_raw_bits(int count);
     // True once the decoder needed bytes beyond its span (a corrupt or cut chunk).
     bool overran() const { return m_overrun > 4; }

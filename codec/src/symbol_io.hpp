@@ -54,7 +54,7 @@ class LogWriter {
         return true;
     }
     bool sint(SignedModel& m, std::int32_t& value) {
-        m.encode(m_log, value);
+        m_log.encode_signed(m, value);
         return true;
     }
 

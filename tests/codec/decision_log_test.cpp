@@ -21,11 +21,13 @@ std::uint32_t next_random(std::uint64_t& state) {
 }
 
 // A mixed log: connectivity symbols (lane 0 in face[0], lane 1 in face[1 + predicted]),
-// residuals in the signed models, raw runs of up to 31 bits. `lane1_knows` makes lane 1's
+// residuals in the signed models (as decisions in `tangential`, as whole values in `normal`,
+// the way the chunk pass logs them), raw runs of up to 31 bits. `lane1_knows` makes lane 1's
 // contexts predict the symbol, so lane 1 should code it in fewer bits.
 struct Script {
     std::vector<int> symbols;
     std::vector<std::int32_t> residuals;
+    std::vector<std::int32_t> values;
     std::vector<std::uint32_t> raws;
     std::vector<int> raw_counts;
 };
@@ -35,6 +37,12 @@ Script make_script(std::uint64_t seed, int n) {
     for (int i = 0; i < n; ++i) {
         s.symbols.push_back(static_cast<int>(next_random(seed) % 3 == 0));
         s.residuals.push_back(static_cast<std::int32_t>(next_random(seed) % 61) - 30);
+        // Whole values up to 2^20 in magnitude, so they reach the raw mantissa bits.
+        const int width = static_cast<int>(next_random(seed) % 21);
+        const std::uint32_t draw = next_random(seed);
+        const std::int32_t magnitude =
+            width == 0 ? 0 : static_cast<std::int32_t>(draw >> (32 - width));
+        s.values.push_back(next_random(seed) % 2 ? -magnitude : magnitude);
         const int count = 1 + static_cast<int>(next_random(seed) % 31);
         s.raw_counts.push_back(count);
         s.raws.push_back(next_random(seed) & ((1u << count) - 1u));
@@ -49,6 +57,7 @@ DecisionLog log_script(const Script& s, LodModels& names, bool lane1_knows) {
         const int predicted = lane1_knows ? s.symbols[i] : 0;
         log.encode_lane_bit(names.face[0], names.face[1 + predicted], s.symbols[i]);
         names.tangential.encode(log, s.residuals[i]);
+        log.encode_signed(names.normal, s.values[i]);
         log.encode_raw_bits(s.raws[i], s.raw_counts[i]);
     }
     return log;
@@ -67,6 +76,8 @@ bool decode_script(const std::vector<std::uint8_t>& bytes, const Script& s, int 
             return false;
         std::int32_t r = 0;
         if (!models.tangential.decode(dec, r) || r != s.residuals[i])
+            return false;
+        if (!models.normal.decode(dec, r) || r != s.values[i])
             return false;
         if (dec.decode_raw_bits(s.raw_counts[i]) != s.raws[i])
             return false;
