@@ -20,8 +20,12 @@ class StepRunner {
         const std::uint32_t step = m_state.step;
         auto& queue = m_state.queue;
         queue.clear();
+        // A vertex is queued at most once: a later copy could only be met after the first had
+        // marked it, and would be skipped, so the order of visits is that of queueing every
+        // copy. This keeps the queue to one entry per vertex instead of one per edge.
+        m_state.queued.reset(m_mesh.vertex_slots());
         for (const Index d : departures)
-            queue.push_back(m_mesh.from(d));
+            enqueue(m_mesh.from(d));
         for (std::size_t head = 0; head < queue.size(); ++head) {
             const Index v = queue[head];
             if (m_state.vertex_mark[v] == step)
@@ -45,15 +49,20 @@ class StepRunner {
     std::uint64_t dry_run_centres() const { return m_dry_run_centres; }
 
   private:
+    void enqueue(Index w) {
+        if (m_state.vertex_mark[w] != m_state.step && !m_state.queued.contains(w)) {
+            m_state.queued.insert(w);
+            m_state.queue.push_back(w);
+        }
+    }
+
     void queue_neighbours(Index v) {
         const Index h0 = m_mesh.vertex_halfedge(v);
         if (h0 == k_none)
             return;
         Index h = h0;
         do {
-            const Index w = m_mesh.to(h);
-            if (m_state.vertex_mark[w] != m_state.step)
-                m_state.queue.push_back(w);
+            enqueue(m_mesh.to(h));
             h = m_mesh.rotate(h);
         } while (h != h0);
     }
@@ -126,20 +135,24 @@ class StepRunner {
         return true;
     }
 
-    bool border_is_convex() const {
+    bool border_is_convex() {
         const std::size_t d = m_border.size();
+        // The border's positions, read once (d is small: a vertex's valence).
+        m_points.resize(d);
+        for (std::size_t i = 0; i < d; ++i)
+            m_points[i] = to_double(m_mesh.position(m_border[i]));
         DVec3 n{0, 0, 0};
         for (std::size_t i = 0; i < d; ++i) {
-            const DVec3 p = to_double(m_mesh.position(m_border[i]));
-            const DVec3 q = to_double(m_mesh.position(m_border[(i + 1) % d]));
+            const DVec3& p = m_points[i];
+            const DVec3& q = m_points[i + 1 == d ? 0 : i + 1];
             n[0] += (p[1] - q[1]) * (p[2] + q[2]);
             n[1] += (p[2] - q[2]) * (p[0] + q[0]);
             n[2] += (p[0] - q[0]) * (p[1] + q[1]);
         }
         for (std::size_t i = 0; i < d; ++i) {
-            const DVec3 a = to_double(m_mesh.position(m_border[i]));
-            const DVec3 b = to_double(m_mesh.position(m_border[(i + 1) % d]));
-            const DVec3 c = to_double(m_mesh.position(m_border[(i + 2) % d]));
+            const DVec3& a = m_points[i];
+            const DVec3& b = m_points[(i + 1) % d];
+            const DVec3& c = m_points[(i + 2) % d];
             const DVec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
             const DVec3 w{c[0] - b[0], c[1] - b[1], c[2] - b[2]};
             const double turn = (u[1] * w[2] - u[2] * w[1]) * n[0] +
@@ -202,6 +215,7 @@ class StepRunner {
     std::uint64_t m_limit;
     std::uint64_t m_dry_run_centres = 0;
     std::vector<Index> m_spokes, m_border, m_inserted;
+    std::vector<DVec3> m_points;
     std::vector<std::uint8_t> m_triangle;
 };
 

@@ -19,6 +19,7 @@
 
 #include "halfedge_mesh.hpp"
 #include "large_array.hpp"
+#include "stamp_set.hpp"
 
 namespace pmc::codec {
 
@@ -45,6 +46,7 @@ struct DecimationState {
     LargeVector<std::uint32_t> tag;            // scratch for the manifold test
     std::uint32_t tag_value = 0;
     std::vector<Index> queue;
+    StampSet queued;          // in the queue this step: a vertex is queued once (see run())
     DecimationResult result;  // the last step's; kept so its buffer is reused step after step
 };
 

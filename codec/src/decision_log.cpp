@@ -46,9 +46,9 @@ DecisionLog::Coded DecisionLog::code(int lane, bool flag, LodModels& models) con
         const int bit = (e & k_one_bit) ? 1 : 0;
         switch (e & k_kind_mask) {
             case k_lane: {
-                const double before = enc.cost_bits();
-                enc.encode_bit(model[(e >> lane_shift) & k_id_mask], bit);
-                connectivity += enc.cost_bits() - before;
+                BitModel& m = model[(e >> lane_shift) & k_id_mask];
+                connectivity += bit_cost(m, bit);
+                enc.encode_bit(m, bit);
                 break;
             }
             case k_raw:
@@ -68,8 +68,10 @@ DecisionLog::Coded DecisionLog::code(int lane, bool flag, LodModels& models) con
     }
     Coded out;
     out.connectivity_bits = connectivity;
-    out.geometry_bits = enc.cost_bits() - connectivity - (flag ? 1 : 0);
     out.bytes = enc.finish();
+    // The rest of the coded size (the coder stores no per-symbol costs).
+    const double total = 8.0 * static_cast<double>(out.bytes.size()) - (flag ? 1 : 0);
+    out.geometry_bits = total > connectivity ? total - connectivity : 0;
     return out;
 }
 

@@ -50,7 +50,7 @@ class DecisionLog {
     struct Coded {
         std::vector<std::uint8_t> bytes;  // a complete range-coder session
         double connectivity_bits = 0;     // information content of the lane symbols
-        double geometry_bits = 0;         // of everything else
+        double geometry_bits = 0;         // the rest of the coded size
     };
     // Which lane codes the log in fewer bits from `models` (ties go to lane 0). Only the
     // connectivity symbols differ between the lanes, and the rest adapts the same models the

@@ -78,14 +78,21 @@ class Encoder {
             // bits; at 12 bits 10 meshes grew by up to 0.21 bpv, 19 shrank). 1.31M-face bumpy
             // sphere, whose first convex step removed 6% of the vertices: 2,092,682 -> 1,895,308
             // bytes.
-            if (phase == ConvexOnly::yes) {
+            const std::uint64_t live = m_mesh.live_vertices();
+            if (phase == ConvexOnly::yes && !m_last_convex_step_large) {
                 // count < live / 8 <=> count < ceil(live / 8); the dry run stops there.
                 const std::uint64_t enough =
-                    (m_mesh.live_vertices() + k_convex_phase_divisor - 1) / k_convex_phase_divisor;
+                    (live + k_convex_phase_divisor - 1) / k_convex_phase_divisor;
                 if (count_centres(m_mesh, m_departures, m_state, ConvexOnly::yes, enough) < enough)
                     phase = ConvexOnly::no;
             }
             const DecimationResult& step = decimation_step(m_mesh, m_departures, m_state, phase);
+            // After a convex step that removed at least twice the threshold, the next one is
+            // made without a dry run: on regular meshes the convex rule keeps removing about
+            // as much per step (half the vertices of a quad mesh), and the dry run would cost
+            // a quarter of a step each time to say so.
+            m_last_convex_step_large = phase == ConvexOnly::yes &&
+                                       step.patches.size() * k_convex_phase_divisor >= 2 * live;
             if (step.patches.empty()) {
                 if (phase == ConvexOnly::no)
                     break;
@@ -245,8 +252,8 @@ class Encoder {
         (void)code_refinement(writer, m_mesh, order);
         StepChunk chunk(m_layout);
         chunk.refinement = true;
-        chunk.geometry_bits = static_cast<std::uint64_t>(writer.encoder().cost_bits());
         chunk.bytes = writer.encoder().finish();
+        chunk.geometry_bits = 8 * chunk.bytes.size();
         --m_precision;
         return chunk;
     }
@@ -318,6 +325,7 @@ class Encoder {
 
     HalfedgeMesh m_mesh;
     EncodeOptions m_options;
+    bool m_last_convex_step_large = false;  // see decimate_all()
     std::vector<Index> m_departures, m_isolated;
     DecimationState m_state;
     std::vector<LodRecord> m_lods;

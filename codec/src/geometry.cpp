@@ -30,12 +30,14 @@ DVec3 newell_normal(const HalfedgeMesh& mesh, Index start) {
     DVec3 n{0, 0, 0};
     const Index h0 = start;
     Index h = h0;
+    // Each edge's head is the next edge's tail, so every position is read once.
+    DVec3 p = to_double(mesh.position(mesh.from(h0)));
     do {
-        const DVec3 p = to_double(mesh.position(mesh.from(h)));
         const DVec3 q = to_double(mesh.position(mesh.to(h)));
         n[0] += (p[1] - q[1]) * (p[2] + q[2]);
         n[1] += (p[2] - q[2]) * (p[0] + q[0]);
         n[2] += (p[0] - q[0]) * (p[1] + q[1]);
+        p = q;
         h = mesh.next(h);
     } while (h != h0);
     return n;
@@ -105,17 +107,21 @@ bool is_convex_face(const HalfedgeMesh& mesh, Index start, const DVec3& n) {
     if (mesh.next(mesh.next(mesh.next(h0))) == h0)
         return true;
     Index h = h0;
+    // Corner (a, b, c) at b; the next corner's first edge is this one's second, so each
+    // position is read and each edge vector formed once (the same values, so the same result).
+    DVec3 b = to_double(mesh.position(mesh.to(h0)));
+    const DVec3 a = to_double(mesh.position(mesh.from(h0)));
+    DVec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     do {
-        const DVec3 a = to_double(mesh.position(mesh.from(h)));
-        const DVec3 b = to_double(mesh.position(mesh.to(h)));
-        const DVec3 c = to_double(mesh.position(mesh.to(mesh.next(h))));
-        const DVec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        h = mesh.next(h);
+        const DVec3 c = to_double(mesh.position(mesh.to(h)));
         const DVec3 w{c[0] - b[0], c[1] - b[1], c[2] - b[2]};
         const DVec3 x{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
                       u[0] * w[1] - u[1] * w[0]};
         if (x[0] * n[0] + x[1] * n[1] + x[2] * n[2] < 0)
             return false;
-        h = mesh.next(h);
+        b = c;
+        u = w;
     } while (h != h0);
     return true;
 }

@@ -30,7 +30,6 @@ void RangeEncoder::shift_low() {
 }
 
 void RangeEncoder::encode_raw_bits(std::uint32_t value, int count) {
-    m_cost += count;
     for (int i = count - 1; i >= 0; --i) {
         m_range >>= 1;
         if ((value >> i) & 1u)

@@ -17,6 +17,19 @@ namespace pmc::codec {
 
 inline constexpr int k_probability_bits = 12;
 inline constexpr std::uint16_t k_probability_one = 1u << k_probability_bits;
+
+namespace detail {
+// min(bit width of seen + 1, floor) for seen = 0..63 (BitModel::adapt).
+constexpr std::array<std::uint8_t, 64> adaptation_shifts(int floor) {
+    std::array<std::uint8_t, 64> t{};
+    for (unsigned s = 0; s < 64; ++s) {
+        const int width = std::bit_width(s + 1u);
+        t[s] = static_cast<std::uint8_t>(width < floor ? width : floor);
+    }
+    return t;
+}
+}  // namespace detail
+
 // Probability that the next bit is 0, as the mean of two adaptive estimates: a fast one that
 // follows local changes and a slow one that settles on the long-run rate. Both learn fast at
 // first: the step size starts at 1/2 and shrinks with the symbols seen (shift = bit width of
@@ -30,27 +43,35 @@ inline constexpr std::uint16_t k_probability_one = 1u << k_probability_bits;
 struct BitModel {
     static constexpr int k_fast_shift = 4;
     static constexpr int k_slow_shift = 7;
+    // seen stops here: bit width 7 = both floors reached.
+    static constexpr std::uint16_t k_last_seen = (1u << (k_slow_shift - 1)) - 1;
+    static constexpr std::array<std::uint8_t, 64> k_fast_shifts =
+        detail::adaptation_shifts(k_fast_shift);
+    static constexpr std::array<std::uint8_t, 64> k_slow_shifts =
+        detail::adaptation_shifts(k_slow_shift);
+    static_assert(k_last_seen == 63);
     static constexpr std::uint32_t k_one = 1u << 16;
 
     std::uint16_t fast = k_one / 2;
     std::uint16_t slow = k_one / 2;
     std::uint16_t seen = 0;  // symbols seen, saturating once both step sizes are final
 
-    // In 1/4096, within [1, 4095] so that both symbols stay codable.
+    // In 1/4096, within [1, 4095] so that both symbols stay codable: fast + slow lies in
+    // [2, 131070], so only the lower bound can be reached.
     std::uint32_t p0() const {
         const std::uint32_t p =
             (static_cast<std::uint32_t>(fast) + slow) >> (17 - k_probability_bits);
-        return p < 1 ? 1 : p > k_probability_one - 1u ? k_probability_one - 1u : p;
+        return p < 1 ? 1 : p;
     }
 
     // The adaptation both coders apply after a bit, so encoder and decoder stay in step. The
     // estimates stay within [1, 65535]: a step never reaches the bound it moves towards.
+    // Each shift is min(bit width of seen + 1, floor); seen stops at 63, where both floors
+    // are reached, so the shifts come from tables of 64.
     void adapt(int bit) {
-        const int width = std::bit_width(static_cast<unsigned>(seen) + 1u);
-        const int fast_shift = width < k_fast_shift ? width : k_fast_shift;
-        const int slow_shift = width < k_slow_shift ? width : k_slow_shift;
-        if (width < k_slow_shift)
-            ++seen;
+        const int fast_shift = k_fast_shifts[seen];
+        const int slow_shift = k_slow_shifts[seen];
+        seen = static_cast<std::uint16_t>(seen + (seen < k_last_seen ? 1 : 0));
         if (bit == 0) {
             fast = static_cast<std::uint16_t>(fast + ((k_one - fast) >> fast_shift));
             slow = static_cast<std::uint16_t>(slow + ((k_one - slow) >> slow_shift));
@@ -77,7 +98,6 @@ class RangeEncoder {
   public:
     void encode_bit(BitModel& model, int bit) {
         const std::uint32_t bound = (m_range >> k_probability_bits) * model.p0();
-        m_cost += bit_cost(model, bit);
         if (bit == 0) {
             m_range = bound;
         } else {
@@ -93,10 +113,6 @@ class RangeEncoder {
     void encode_raw_bits(std::uint32_t value, int count);  // equiprobable, msb first
     std::vector<std::uint8_t> finish();                    // flush; the encoder is spent
 
-    // Information content of everything coded so far, in bits (sum of -log2 p). Used for
-    // the connectivity / geometry split in statistics; never affects the stream.
-    double cost_bits() const { return m_cost; }
-
   private:
     void shift_low();
     std::vector<std::uint8_t> m_out;
@@ -104,7 +120,6 @@ class RangeEncoder {
     std::uint32_t m_range = 0xFFFFFFFFu;
     std::uint8_t m_cache = 0;
     std::uint64_t m_pending = 1;  // bytes held back for carry propagation (cache included)
-    double m_cost = 0;
 };
 
 // Information content in bits (-log2 p) of `bit` in `model`, then the model adapts as a coder's

@@ -32,7 +32,6 @@ class SymbolWriter {
         return true;
     }
     RangeEncoder& encoder() { return m_enc; }
-    double cost_bits() const { return m_enc.cost_bits(); }
 
   private:
     RangeEncoder m_enc;
