@@ -21,7 +21,7 @@ int lee_quasi_optimal_bits(double volume, double area, std::uint64_t vertices) {
 }
 
 double surface_area_cells(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                          StampSet& conquered, std::vector<Index>& queue) {
+                          StampSet& conquered, LargeVector<Index>& queue) {
     double area = 0;
     face_conquest(mesh, departures, conquered, queue, [&](Index f, Index gate) {
         if (!mesh.is_hole(f))
@@ -32,7 +32,7 @@ double surface_area_cells(const HalfedgeMesh& mesh, std::span<const Index> depar
 
 std::vector<Index> refinement_order(const HalfedgeMesh& mesh, std::span<const Index> departures,
                                     std::span<const Index> isolated, StampSet& conquered,
-                                    StampSet& seen, std::vector<Index>& queue) {
+                                    StampSet& seen, LargeVector<Index>& queue) {
     std::vector<Index> order;
     order.reserve(mesh.live_vertices());
     seen.reset(mesh.vertex_slots());

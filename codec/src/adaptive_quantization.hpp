@@ -25,12 +25,12 @@ int lee_quasi_optimal_bits(double volume, double area, std::uint64_t vertices);
 
 // Total face area (real faces) in grid cells squared, O(live faces).
 double surface_area_cells(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                          StampSet& conquered, std::vector<Index>& queue);
+                          StampSet& conquered, LargeVector<Index>& queue);
 
 // Vertex order of a refinement chunk.
 std::vector<Index> refinement_order(const HalfedgeMesh& mesh, std::span<const Index> departures,
                                     std::span<const Index> isolated, StampSet& conquered,
-                                    StampSet& seen, std::vector<Index>& queue);
+                                    StampSet& seen, LargeVector<Index>& queue);
 
 class SymbolWriter;
 class SymbolReader;

@@ -31,7 +31,7 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
     EncodedBaseMesh out;
     std::vector<Index> base_id(mesh.vertex_slots(), k_none);
     StampSet conquered;
-    std::vector<Index> queue;
+    LargeVector<Index> queue;
     SymbolWriter w;
     BaseModels models;
     std::uint64_t face_count = 0;

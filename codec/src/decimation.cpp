@@ -109,7 +109,6 @@ class StepRunner {
             m_state.tag[a] = tag;
         const std::size_t d = m_border.size();
         for (std::size_t i = 0; i < d; ++i) {
-            const Index a = m_border[i];
             const bool after = m_triangle[i], before = m_triangle[i == 0 ? d - 1 : i - 1];
             const Index o = m_mesh.twin(m_spokes[i]);  // a -> v
             if (after && before) {

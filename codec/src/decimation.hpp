@@ -45,7 +45,7 @@ struct DecimationState {
     LargeVector<std::uint32_t> edge_inserted;  // == step: inserted by re-edging in this step
     LargeVector<std::uint32_t> tag;            // scratch for the manifold test
     std::uint32_t tag_value = 0;
-    std::vector<Index> queue;
+    LargeVector<Index> queue;
     StampSet queued;          // in the queue this step: a vertex is queued once (see run())
     DecimationResult result;  // the last step's; kept so its buffer is reused step after step
 };

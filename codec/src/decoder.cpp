@@ -155,7 +155,7 @@ class Decoder {
     LodScratch m_scratch;
     LodModels m_models;  // carried from chunk to chunk (lod_models.hpp)
     LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
-    std::vector<Index> m_touched;
+    LargeVector<Index> m_touched;
     std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)
     LargeVector<Index> m_creation;  // creation index (output number) of every vertex id
     LargeVector<Index> m_renumbered_creation;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "halfedge_mesh.hpp"
+#include "large_array.hpp"
 #include "stamp_set.hpp"
 
 namespace pmc::codec {
@@ -18,7 +19,7 @@ namespace pmc::codec {
 // reached by). The scratch sets are reset here. Work: O(live halfedges).
 template <typename Visit>
 void edge_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures, StampSet& edge_done,
-                   StampSet& vertex_done, std::vector<Index>& queue, Visit&& visit) {
+                   StampSet& vertex_done, LargeVector<Index>& queue, Visit&& visit) {
     edge_done.reset(mesh.halfedge_slots() / 2);
     vertex_done.reset(mesh.vertex_slots());
     auto expand = [&](Index out) {  // `out` leaves the vertex to expand

@@ -37,7 +37,7 @@ struct StepChunk {
     std::vector<std::uint8_t> bytes;  // refinement chunks at once, the others by code_logs()
     bool refinement = false;          // an adaptive-quantization LOD (one more bit of precision)
     DecisionLog log;                  // a decimation chunk until it is coded
-    std::vector<Index> inserted_vertices;  // input vertex ids, in decoder insertion order
+    LargeVector<Index> inserted_vertices;  // input vertex ids, in decoder insertion order
     std::uint64_t connectivity_bits = 0, geometry_bits = 0;
 };
 
@@ -334,14 +334,14 @@ class Encoder {
     double m_volume;                // bounding-box volume, the box's longest side taken as 1
     LodContent m_content;           // the last coded chunk's (its buffers are reused)
     LodModels m_layout;             // names models in the logs; never adapted
-    std::vector<Index> m_original;  // input id of every current vertex id (renumber())
-    std::vector<Index> m_renumbered_original;
+    LargeVector<Index> m_original;  // input id of every current vertex id (renumber())
+    LargeVector<Index> m_renumbered_original;
     HalfedgeMesh::Renumbering m_renumbering;
-    std::vector<std::uint8_t> m_renumbered_fixed;
-    std::vector<IVec3> m_residuals;
-    std::vector<PatchResidual> m_lift;
+    LargeVector<std::uint8_t> m_renumbered_fixed;
+    LargeVector<IVec3> m_residuals;
+    LargeVector<PatchResidual> m_lift;
     LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
-    std::vector<Index> m_touched;
+    LargeVector<Index> m_touched;
     LodScratch m_scratch;
 };
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "halfedge_mesh.hpp"
+#include "large_array.hpp"
 #include "stamp_set.hpp"
 
 namespace pmc::codec {
@@ -24,7 +25,7 @@ namespace pmc::codec {
 // changes nothing visit can see). Work: O(halfedges of the component).
 template <typename Visit>
 void conquer_component(const HalfedgeMesh& mesh, Index departure, StampSet& conquered,
-                       std::vector<Index>& queue, Visit&& visit) {
+                       LargeVector<Index>& queue, Visit&& visit) {
     queue.clear();
     queue.push_back(departure);
     for (std::size_t head = 0; head < queue.size(); ++head) {
@@ -54,7 +55,7 @@ void conquer_component(const HalfedgeMesh& mesh, Index departure, StampSet& conq
 // here). Work: O(live halfedges).
 template <typename Visit>
 void face_conquest(const HalfedgeMesh& mesh, std::span<const Index> departures, StampSet& conquered,
-                   std::vector<Index>& queue, Visit&& visit) {
+                   LargeVector<Index>& queue, Visit&& visit) {
     conquered.reset(mesh.face_slots());
     for (const Index departure : departures) {
         if (!conquered.contains(mesh.face(departure)))

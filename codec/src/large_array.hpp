@@ -5,6 +5,8 @@
 // faulting in 4 KiB pages one by one, which measured as a fifth of encode time on a
 // 1M-face mesh (see the note on issue #4). Small blocks use the ordinary allocator. Contents
 // and behaviour are exactly those of std::vector; only where the memory comes from differs.
+// Sanitizer builds take every block from the ordinary allocator, so that AddressSanitizer
+// keeps guarding the arrays a hostile stream could make the decoder overrun.
 
 #include <cstddef>
 #include <cstdlib>
@@ -12,13 +14,26 @@
 #include <new>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 namespace pmc::codec {
 
 inline constexpr std::size_t k_huge_page = std::size_t{2} << 20;
+// Blocks below this come from the ordinary allocator.
+inline constexpr std::size_t k_small_limit = std::size_t{1} << 20;
+// Freed large blocks, up to this many bytes in all, are kept (resident) for the next large
+// allocations in the process, so an encode does not fault in afresh what the previous pass,
+// or the previous mesh, just released. Measured on the 1M-face meshes of pmc bench: see the
+// note on issue #4.
+inline constexpr std::size_t k_large_block_cache_bytes = std::size_t{512} << 20;
+
+// A 2 MiB-aligned block of `bytes` (a multiple of 2 MiB) marked for huge pages, reused from
+// the cache when one is free; release_large_block() takes it back (large_array.cpp).
+// Thread-safe. Throws std::bad_alloc.
+void* allocate_large_block(std::size_t bytes);
+void release_large_block(void* p, std::size_t bytes) noexcept;
+
+inline std::size_t large_block_bytes(std::size_t bytes) {
+    return (bytes + k_huge_page - 1) / k_huge_page * k_huge_page;
+}
 
 template <typename T>
 struct LargeArrayAllocator {
@@ -32,23 +47,16 @@ struct LargeArrayAllocator {
         if (n > SIZE_MAX / sizeof(T))
             throw std::bad_array_new_length();
         const std::size_t bytes = n * sizeof(T);
-        if (bytes < 2 * k_huge_page)
+        if (bytes < k_small_limit)
             return std::allocator<T>().allocate(n);
-        const std::size_t rounded = (bytes + k_huge_page - 1) / k_huge_page * k_huge_page;
-        void* p = std::aligned_alloc(k_huge_page, rounded);
-        if (p == nullptr)
-            throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-        (void)madvise(p, rounded, MADV_HUGEPAGE);  // a hint: failure just means 4 KiB pages
-#endif
-        return static_cast<T*>(p);
+        return static_cast<T*>(allocate_large_block(large_block_bytes(bytes)));
     }
     void deallocate(T* p, std::size_t n) noexcept {
-        if (n * sizeof(T) < 2 * k_huge_page) {
+        if (n * sizeof(T) < k_small_limit) {
             std::allocator<T>().deallocate(p, n);
             return;
         }
-        std::free(p);
+        release_large_block(p, large_block_bytes(n * sizeof(T)));
     }
 
     template <typename U>

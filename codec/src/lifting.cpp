@@ -5,7 +5,7 @@
 namespace pmc::codec {
 
 void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches, LiftDirection dir,
-                   LargeVector<std::array<std::int64_t, 3>>& scratch, std::vector<Index>& touched) {
+                   LargeVector<std::array<std::int64_t, 3>>& scratch, LargeVector<Index>& touched) {
     if (scratch.size() < mesh.vertex_slots())
         scratch.resize(mesh.vertex_slots(), {0, 0, 0});
     touched.clear();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "halfedge_mesh.hpp"
+#include "large_array.hpp"
 
 namespace pmc::codec {
 
@@ -21,6 +22,6 @@ enum class LiftDirection { forward, inverse };
 
 // `scratch` is per-vertex memory reused across calls. Work: O(sum of patch degrees + valences).
 void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches, LiftDirection dir,
-                   LargeVector<std::array<std::int64_t, 3>>& scratch, std::vector<Index>& touched);
+                   LargeVector<std::array<std::int64_t, 3>>& scratch, LargeVector<Index>& touched);
 
 }  // namespace pmc::codec

@@ -16,6 +16,7 @@
 
 #include "geometry.hpp"
 #include "halfedge_mesh.hpp"
+#include "large_array.hpp"
 #include "lifting.hpp"
 #include "lod_models.hpp"
 #include "pmc/codec/status.hpp"
@@ -42,18 +43,18 @@ struct LodTruth {
 
 // The chunk's content in conquest order (filled in both directions).
 struct LodContent {
-    std::vector<PatchResidual> patches;    // face + world residual r_f
-    std::vector<Index> patch_truth_index;  // encoder: index into LodTruth::residuals
-    std::vector<Index> inserted_edges;     // a halfedge of each inserted edge
+    LargeVector<PatchResidual> patches;    // face + world residual r_f
+    LargeVector<Index> patch_truth_index;  // encoder: index into LodTruth::residuals
+    LargeVector<Index> inserted_edges;     // a halfedge of each inserted edge
     // Every face the conquest visited (holes too), in order, which both sides renumber their
     // mesh by; and (encoder only) whether all real faces are convex, for the LOD record.
-    std::vector<Index> face_order;
+    LargeVector<Index> face_order;
     bool all_convex = true;
 };
 
 struct LodScratch {
     StampSet conquered, edge_done, vertex_done, face_patch;
-    std::vector<Index> queue;
+    LargeVector<Index> queue;
     LargeVector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
     LaplacianCache laplacians;               // curvature prediction, per chunk
 };

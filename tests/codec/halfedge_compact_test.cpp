@@ -51,7 +51,8 @@ std::vector<std::vector<Index>> cycles_after_rename(std::vector<std::vector<Inde
 
 std::vector<Index> conquest_order(const HalfedgeMesh& mesh, Index departure) {
     StampSet conquered;
-    std::vector<Index> queue, order;
+    LargeVector<Index> queue;
+    std::vector<Index> order;
     const Index departures[] = {departure};
     face_conquest(mesh, departures, conquered, queue, [&](Index f, Index) { order.push_back(f); });
     return order;
