@@ -196,7 +196,7 @@ class StepRunner {
             for (const Index inserted : m_inserted)
                 m_state.edge_inserted[inserted >> 1] = m_state.step;
         }
-        patch.face = m_mesh.remove_vertex(v);
+        patch.face = m_mesh.remove_vertex(v, m_spokes);
         auto& patches = m_state.result.patches;
         m_state.face_patch[patch.face] = m_state.step;
         m_state.face_patch_index[patch.face] = static_cast<Index>(patches.size());

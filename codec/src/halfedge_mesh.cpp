@@ -223,13 +223,17 @@ Index HalfedgeMesh::remove_vertex(Index v) {
         spokes.push_back(h);
         h = rotate(h);
     } while (h != h0);
+    return remove_vertex(v, spokes);
+}
+
+Index HalfedgeMesh::remove_vertex(Index v, std::span<const Index> spokes) {
     const std::size_t d = spokes.size();
     const Index merged = m_he[spokes[0]].face;
     for (std::size_t i = 1; i < d; ++i)
         free_face(m_he[spokes[i]].face);
     for (std::size_t i = 0; i < d; ++i) {
         const Index g = m_he[spokes[i]].next;
-        const Index gn = m_he[spokes[(i + 1) % d]].next;
+        const Index gn = m_he[spokes[i + 1 == d ? 0 : i + 1]].next;
         m_he[g].next = gn;
         m_he[gn].prev = g;
         m_he[g].face = merged;

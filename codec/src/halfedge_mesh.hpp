@@ -94,6 +94,9 @@ class HalfedgeMesh {
     // Vertex removal (encoder): every face around v must be a triangle. Merges them into one
     // polygon over v's neighbours and returns it. v becomes isolated (removed).
     Index remove_vertex(Index v);
+    // The same given v's outgoing halfedges in rotate() order from vertex_halfedge(v), which
+    // the caller has already walked (re-edging does not change them).
+    Index remove_vertex(Index v, std::span<const Index> spokes);
     // Vertex insertion (decoder): adds a vertex at `p` inside face f, joined to all of f's
     // vertices (a fan of triangles). Returns the new vertex.
     Index insert_vertex(Index f, const IVec3& p);
