@@ -138,6 +138,9 @@ void* allocate_large_block(std::size_t bytes) {
     void* p = std::aligned_alloc(k_huge_page, bytes);
     if (p == nullptr)
         throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    (void)madvise(p, bytes, MADV_HUGEPAGE);  // a hint: failure just means 4 KiB pages
+#endif
     return p;
 }
 
