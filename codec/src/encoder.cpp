@@ -301,7 +301,7 @@ class Encoder {
             m_lift.push_back({p.face, p.residual});
         }
         if (m_options.lifting) {
-            apply_lifting(m_mesh, m_lift, LiftDirection::forward, m_lift_scratch, m_touched);
+            apply_lifting(m_mesh, m_lift, LiftDirection::forward, m_lift_scratch);
         }
         LodTruth truth{m_state.face_patch, m_state.face_patch_index, m_residuals,
                        m_state.edge_inserted, m_state.step};
@@ -341,7 +341,6 @@ class Encoder {
     LargeVector<IVec3> m_residuals;
     LargeVector<PatchResidual> m_lift;
     LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
-    LargeVector<Index> m_touched;
     LodScratch m_scratch;
 };
 

@@ -5,27 +5,25 @@
 namespace pmc::codec {
 
 void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches, LiftDirection dir,
-                   LargeVector<std::array<std::int64_t, 3>>& scratch, LargeVector<Index>& touched) {
-    if (scratch.size() < mesh.vertex_slots())
-        scratch.resize(mesh.vertex_slots(), {0, 0, 0});
-    touched.clear();
+                   LargeVector<std::array<std::int64_t, 3>>& scratch) {
+    const Index slots = mesh.vertex_slots();
+    if (scratch.size() < slots)
+        scratch.resize(slots, {0, 0, 0});
     for (const PatchResidual& p : patches) {
         const Index h0 = mesh.face_halfedge(p.face);
         Index h = h0;
         do {
-            const Index v = mesh.to(h);
-            auto& acc = scratch[v];
-            if (acc[0] == 0 && acc[1] == 0 && acc[2] == 0)
-                touched.push_back(v);
+            auto& acc = scratch[mesh.to(h)];
             for (int k = 0; k < 3; ++k)
                 acc[k] += p.residual[k];
             h = mesh.next(h);
         } while (h != h0);
     }
-    // A vertex whose sum passed through zero is listed twice: the first visit applies the
-    // update and clears the accumulator, the second sees zero and skips. A zero sum moves
-    // nothing, so skipping it is exact.
-    for (const Index v : touched) {
+    // Each vertex's update depends only on its own sum and valence, so the order of updates
+    // does not matter: they are applied in id order, which walks the vertex rings (for the
+    // valence) mostly forwards in memory -- in the order the patches listed them, the ring
+    // walks were the largest cost of this function. A zero sum moves nothing and is skipped.
+    for (Index v = 0; v < slots; ++v) {
         auto& acc = scratch[v];
         if (acc[0] == 0 && acc[1] == 0 && acc[2] == 0)
             continue;

@@ -20,8 +20,9 @@ struct PatchResidual {
 
 enum class LiftDirection { forward, inverse };
 
-// `scratch` is per-vertex memory reused across calls. Work: O(sum of patch degrees + valences).
+// `scratch` is per-vertex memory reused across calls (all zero between calls).
+// Work: O(vertex slots + sum of patch degrees + valences of the patch vertices).
 void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches, LiftDirection dir,
-                   LargeVector<std::array<std::int64_t, 3>>& scratch, LargeVector<Index>& touched);
+                   LargeVector<std::array<std::int64_t, 3>>& scratch);
 
 }  // namespace pmc::codec
