@@ -133,10 +133,10 @@ std::string ratio_line(const char* name, const RatioMedian& median) {
 }
 
 void write_text_legend(std::ostream& out) {
-    out << "bpv: bits per vertex. conn, geom: entropy-coded connectivity symbols and geometry "
-           "residuals over all LOD chunks;\n"
-           "base: stream header, LOD table and base mesh; bpv = 8 * bytes / V (the rest is the "
-           "range coder's flush per chunk).\n"
+    out << "bpv: bits per vertex. conn: information content of the connectivity symbols over "
+           "all LOD chunks; geom: the rest of the chunks' coded size (residuals, each chunk's "
+           "coder flush);\n"
+           "base: stream header, LOD table and base mesh; bpv = 8 * bytes / V.\n"
            "draco+polygons: Draco level "
         << k_bench_reference_draco_level
         << " plus the Shannon entropy (rounded up to bytes) of the fan triangulation's "

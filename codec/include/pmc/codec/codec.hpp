@@ -49,8 +49,11 @@ struct StreamInfo {
 struct EncodeStats {
     std::uint64_t header_bytes = 0;
     std::uint64_t base_mesh_bytes = 0;
-    std::uint64_t connectivity_bits = 0;  // face + edge symbols, over all LOD chunks
-    std::uint64_t geometry_bits = 0;      // residuals (and refinement bits)
+    // Over all LOD chunks: the information content (sum of -log2 p) of the face and edge
+    // symbols, and the rest of the chunks' coded size (residuals, refinement bits, each
+    // chunk's coder flush).
+    std::uint64_t connectivity_bits = 0;
+    std::uint64_t geometry_bits = 0;
 };
 
 struct Encoded {
