@@ -41,8 +41,16 @@ class BlockCache {
                 (best == k_slots || m_blocks[i].bytes < m_blocks[best].bytes))
                 best = i;
         }
-        if (best == k_slots)
+        if (best == k_slots) {
+            // A miss: the blocks kept are all smaller than what is asked now. When a workload
+            // grows (the decoder refining LOD after LOD), they would only be kept resident
+            // without ever being reused, so they go back to the kernel.
+            for (std::size_t i = 0; i < m_count; ++i)
+                munmap(m_blocks[i].start, m_blocks[i].bytes);
+            m_count = 0;
+            m_cached = 0;
             return nullptr;
+        }
         Block& b = m_blocks[best];
         void* p = b.start;
         m_cached -= bytes;
