@@ -66,7 +66,7 @@ class BlockCache {
     void give(void* p, std::size_t bytes) {
         std::lock_guard<std::mutex> lock(m_mutex);
         // Over the cap (or out of slots), the largest blocks go back to the kernel first:
-        // they are the cheapest to fault in again per byte.
+        // that frees the most memory for the fewest blocks lost to reuse.
         while (m_count > 0 && (m_count == k_slots || m_cached + bytes > k_cap)) {
             std::size_t largest = 0;
             for (std::size_t i = 1; i < m_count; ++i) {
