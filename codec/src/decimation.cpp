@@ -89,7 +89,7 @@ class StepRunner {
         const std::size_t d = m_spokes.size();
         if (d < 3)
             return false;
-        if (!border_stays_simple(v))
+        if (!border_stays_simple())
             return false;
         if (m_convex_only && d > 3 && !border_is_convex())
             return false;
@@ -99,7 +99,7 @@ class StepRunner {
     // face(spoke i) lies between border vertices i and i+1. Border vertex i keeps exactly its two
     // patch neighbours: the existing edges it has to other border vertices must be exactly
     // those of its triangle faces around v (the others are inserted by re-edging).
-    bool border_stays_simple(Index v) {
+    bool border_stays_simple() {
         if (++m_state.tag_value == 0) {
             std::fill(m_state.tag.begin(), m_state.tag.end(), 0);
             m_state.tag_value = 1;
@@ -118,8 +118,7 @@ class StepRunner {
                 // Skipping the three known edges halves the walk on triangle meshes.
                 for (Index s = m_mesh.rotate(m_mesh.rotate(o)); m_mesh.rotate(s) != o;
                      s = m_mesh.rotate(s)) {
-                    const Index w = m_mesh.to(s);
-                    if (w != v && m_state.tag[w] == tag)
+                    if (m_state.tag[m_mesh.to(s)] == tag)  // the centre is never tagged
                         return false;
                 }
                 continue;

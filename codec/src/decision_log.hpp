@@ -10,9 +10,8 @@
 // switch); the encoder measures both (cheaper_lane) and codes the cheaper one.
 //
 // Memory: one 32-bit entry per connectivity symbol (one per face and per patch edge of each
-// LOD) and two per residual component, which code() expands into its 5 to 15 decisions. Logging
-// residuals as values rather than as decisions made the 1.31M-face sphere's logs about 40%
-// of their former size and its encode faster (see the note on issue #4).
+// LOD) and two per residual component, which code() expands into the component's decisions
+// (its unary class, mantissa and sign bits) -- before, every decision had an entry of its own.
 
 #include <cstdint>
 #include <vector>
