@@ -28,8 +28,14 @@ inline constexpr std::size_t k_large_block_cache_bytes = std::size_t{512} << 20;
 // A 2 MiB-aligned block of `bytes` (a multiple of 2 MiB) marked for huge pages, reused from
 // the cache when one is free; release_large_block() takes it back (large_array.cpp).
 // Thread-safe. Throws std::bad_alloc.
+// A request larger than every kept block gets a fresh mapping whose head is made of the kept
+// blocks' pages, moved there by the kernel, so resident memory is reused rather than faulted
+// in again.
 void* allocate_large_block(std::size_t bytes);
 void release_large_block(void* p, std::size_t bytes) noexcept;
+// release_cached_memory() (codec.hpp) hands every kept block back to the kernel.
+// Whether this build keeps freed blocks at all (not under sanitizers, Linux only).
+bool large_block_cache_enabled() noexcept;
 
 inline std::size_t large_block_bytes(std::size_t bytes) {
     return (bytes + k_huge_page - 1) / k_huge_page * k_huge_page;

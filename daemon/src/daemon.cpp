@@ -1,5 +1,6 @@
 #include "pmc/daemon/daemon.hpp"
 
+#include "pmc/codec/codec.hpp"
 #include "pmc/daemon/inotify_watcher.hpp"
 #include "pmc/daemon/notify.hpp"
 #include "pmc/daemon/pending.hpp"
@@ -328,6 +329,11 @@ void Daemon::Impl::handle_completions() {
         if (changed_in_flight.erase(source) > 0) {
             pending.note_closed(source);  // it settled meanwhile: take it at once
         }
+    }
+    if (!done.empty() && in_flight.empty()) {
+        // No encode is running: give back the arrays the codec keeps for the next one, so an
+        // idle daemon does not hold hundreds of megabytes it is not using.
+        codec::release_cached_memory();
     }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The codec's facade: encode a mesh into a progressive stream, decode any prefix of a stream,
-// inspect a stream's header and LOD table. Pure functions: no files, threads or logging.
+// inspect a stream's header and LOD table. Pure functions: no files, threads or logging
+// (beyond the memory they keep for reuse; see release_cached_memory()).
 // Thread-safety: every function may be called concurrently on different data.
 // Safety: decode() and inspect() treat their input as hostile. Any byte string yields either
 // an error or a valid mesh; counts are validated before allocation (see DecodeLimits).
@@ -98,5 +99,10 @@ Result<StreamInfo> inspect(std::span<const std::uint8_t> prefix);
 // How many leading bytes of a stream hold its header (and so its LOD table); inspect() needs
 // at least this many. Returns truncated_stream when `prefix` is too short to tell.
 Result<std::uint64_t> header_size(std::span<const std::uint8_t> prefix);
+
+// encode() and decode() keep the large arrays they free (up to 512 MiB, process-wide) for the
+// next call, which then need not fault that memory in again. A process about to sit idle
+// calls this to hand it back to the system. Safe to call at any time, from any thread.
+void release_cached_memory() noexcept;
 
 }  // namespace pmc::codec
