@@ -7,13 +7,15 @@ namespace {
 
 class StepRunner {
   public:
-    // With dry_run, nothing changes and the run stops once `limit` centres are found.
+    // With dry_run, nothing changes and the run stops once `limit` centres are found; with
+    // give_up as well, also once it is unlikely to find them (see convex_step_pays()).
     StepRunner(HalfedgeMesh& mesh, DecimationState& state, ConvexOnly convex_only, bool dry_run,
-               std::uint64_t limit)
+               std::uint64_t limit, bool give_up = false)
         : m_mesh(mesh),
           m_state(state),
           m_convex_only(convex_only == ConvexOnly::yes),
           m_dry_run(dry_run),
+          m_give_up(give_up),
           m_limit(limit) {}
 
     void run(std::span<const Index> departures) {
@@ -31,12 +33,17 @@ class StepRunner {
             if (m_state.vertex_mark[v] == step)
                 continue;
             m_state.vertex_mark[v] = step;
+            ++m_marked;
             if (can_be_centre(v)) {
                 remove_centre(v);
                 if (m_dry_run && m_dry_run_centres >= m_limit)
                     return;
             } else {
                 queue_neighbours(v);
+            }
+            if (m_give_up && behind_pace()) {
+                m_gave_up = true;
+                return;
             }
             // Long queues are compacted so memory stays O(vertices).
             if (head > (1u << 16) && head * 2 > queue.size()) {
@@ -47,8 +54,18 @@ class StepRunner {
     }
 
     std::uint64_t dry_run_centres() const { return m_dry_run_centres; }
+    bool gave_up() const { return m_gave_up; }
 
   private:
+    // A quarter of the live vertices are marked (visited or locked), and the centres found
+    // among them, extrapolated to all of them, fall short of 3/4 of the limit.
+    bool behind_pace() const {
+        __extension__ typedef unsigned __int128 Wide;  // the products need up to 66 bits
+        const std::uint64_t live = m_mesh.live_vertices();
+        return m_marked * 4 >= live &&
+               Wide{m_dry_run_centres} * live * 4 < Wide{m_limit} * m_marked * 3;
+    }
+
     void enqueue(Index w) {
         if (m_state.vertex_mark[w] != m_state.step && !m_state.queued.contains(w)) {
             m_state.queued.insert(w);
@@ -165,8 +182,10 @@ class StepRunner {
     void remove_centre(Index v) {
         if (m_dry_run) {  // lock and queue as a removal would, change nothing
             ++m_dry_run_centres;
-            for (const Index a : m_border)
+            for (const Index a : m_border) {
+                m_marked += m_state.vertex_mark[a] != m_state.step;
                 m_state.vertex_mark[a] = m_state.step;
+            }
             for (const Index a : m_border)
                 queue_neighbours(a);
             return;
@@ -210,8 +229,11 @@ class StepRunner {
     DecimationState& m_state;
     bool m_convex_only;
     bool m_dry_run;
+    bool m_give_up;
+    bool m_gave_up = false;
     std::uint64_t m_limit;
     std::uint64_t m_dry_run_centres = 0;
+    std::uint64_t m_marked = 0;  // vertices marked this step (dry runs count the locks)
     std::vector<Index> m_spokes, m_border, m_inserted;
     std::vector<DVec3> m_points;
     std::vector<std::uint8_t> m_triangle;
@@ -253,6 +275,15 @@ std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departure
     StepRunner runner(mesh, state, convex_only, true, limit);
     runner.run(departures);
     return runner.dry_run_centres();
+}
+
+bool convex_step_pays(HalfedgeMesh& mesh, std::span<const Index> departures, DecimationState& state,
+                      std::uint64_t needed) {
+    ++state.step;
+    fit_state(mesh, state);
+    StepRunner runner(mesh, state, ConvexOnly::yes, true, needed, true);
+    runner.run(departures);
+    return !runner.gave_up() && runner.dry_run_centres() >= needed;
 }
 
 }  // namespace pmc::codec

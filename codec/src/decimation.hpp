@@ -64,6 +64,16 @@ const DecimationResult& decimation_step(HalfedgeMesh& mesh, std::span<const Inde
 std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departures,
                             DecimationState& state, ConvexOnly convex_only, std::uint64_t limit);
 
+// Whether a convex-only step would remove at least `needed` centres, by the dry run of
+// count_centres(), which also gives up (false) once a quarter of the live vertices are visited
+// or locked and the centres found among them, extrapolated to the whole mesh, fall short of
+// 3/4 of `needed`. The conquest grows from the departures over the whole surface, so on a
+// mesh of even character the first quarter foretells the rest; where it does not, the answer
+// only changes which kind of step is made, and both decode. Changes nothing. Work: at most
+// that of count_centres().
+bool convex_step_pays(HalfedgeMesh& mesh, std::span<const Index> departures, DecimationState& state,
+                      std::uint64_t needed);
+
 // Sizes the per-element arrays of `state` for the mesh's current slot counts.
 void fit_state(const HalfedgeMesh& mesh, DecimationState& state);
 

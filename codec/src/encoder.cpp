@@ -77,13 +77,15 @@ class Encoder {
             // made: 806 -> 779 LODs in all, mean 22.18 -> 22.15 bpv (16.94 -> 16.91 at 10
             // bits; at 12 bits 10 meshes grew by up to 0.21 bpv, 19 shrank). 1.31M-face bumpy
             // sphere, whose first convex step removed 6% of the vertices: 2,092,682 -> 1,895,308
-            // bytes.
+            // bytes. The dry run gives up after a quarter of the mesh when it is well behind
+            // the pace it needs (convex_step_pays()): that sphere's dry run was 6% of its
+            // encode, and the corpus's total size changed by -0.005% at 10 bits, -0.003% at 12.
             const std::uint64_t live = m_mesh.live_vertices();
             if (phase == ConvexOnly::yes && !m_last_convex_step_large) {
                 // count < live / 8 <=> count < ceil(live / 8); the dry run stops there.
                 const std::uint64_t enough =
                     (live + k_convex_phase_divisor - 1) / k_convex_phase_divisor;
-                if (count_centres(m_mesh, m_departures, m_state, ConvexOnly::yes, enough) < enough)
+                if (!convex_step_pays(m_mesh, m_departures, m_state, enough))
                     phase = ConvexOnly::no;
             }
             const DecimationResult& step = decimation_step(m_mesh, m_departures, m_state, phase);

@@ -60,5 +60,27 @@ TEST(Decimation, DryRunCountsExactlyTheCentresOfATriangleMeshStep) {
     }
 }
 
+TEST(Decimation, ConvexStepPaysAnswersFromTheDryRunAndChangesNothing) {
+    for (const Mesh& input :
+         {io::synthetic::triangle_sphere(3), io::synthetic::bumpy_sphere(3, 7)}) {
+        HalfedgeMesh mesh = build_from(input);
+        const std::vector<Index> departures = {mesh.face_halfedge(0)};
+        DecimationState state;
+        fit_state(mesh, state);
+        state.fixed[mesh.from(departures[0])] = 1;
+        state.fixed[mesh.to(departures[0])] = 1;
+        const Snapshot before = snapshot(mesh);
+        const std::uint64_t counted =
+            count_centres(mesh, departures, state, ConvexOnly::yes, ~std::uint64_t{0});
+        ASSERT_GT(counted, 1u);
+        // Well within what the step removes: yes. Twice as many: no, whether the dry run
+        // gives up early or counts to the end.
+        EXPECT_TRUE(convex_step_pays(mesh, departures, state, counted / 2));
+        EXPECT_TRUE(convex_step_pays(mesh, departures, state, counted));
+        EXPECT_FALSE(convex_step_pays(mesh, departures, state, 2 * counted));
+        EXPECT_TRUE(snapshot(mesh) == before) << "the dry run changed the mesh";
+    }
+}
+
 }  // namespace
 }  // namespace pmc::codec
