@@ -167,6 +167,8 @@ struct OutCorner {
 // The mesh's corners seen from their origin vertex. Corner c runs from face_indices[c] to
 // face_indices[next[c]]; out[out_start[v] .. out_start[v + 1]) are v's corners by target.
 struct CornerTable {
+    static constexpr std::ptrdiff_t k_scan_bucket = 16;  // buckets up to this size are scanned
+
     Array<std::uint32_t> next;
     Array<std::uint32_t> out_start;
     Array<OutCorner> out;
@@ -176,12 +178,19 @@ struct CornerTable {
     std::uint32_t target(const Mesh& mesh, std::uint32_t c) const {
         return mesh.face_indices[next[c]];
     }
-    // The run of v's corners that end at w.
+    // The run of v's corners that end at w. A bucket holds a vertex's valence or so: a
+    // forward scan there beats a binary search, whose branches the data decide.
     std::pair<std::uint32_t, std::uint32_t> run(std::uint32_t v, std::uint32_t w) const {
         const auto begin = out.begin() + out_start[v];
         const auto end = out.begin() + out_start[v + 1];
-        const auto lo = std::lower_bound(
-            begin, end, w, [](const OutCorner& o, std::uint32_t t) { return o.target < t; });
+        auto lo = begin;
+        if (end - begin <= k_scan_bucket) {
+            while (lo != end && lo->target < w)
+                ++lo;
+        } else {
+            lo = std::lower_bound(begin, end, w,
+                                  [](const OutCorner& o, std::uint32_t t) { return o.target < t; });
+        }
         auto hi = lo;
         while (hi != end && hi->target == w)
             ++hi;
@@ -211,12 +220,25 @@ CornerTable build_corner_table(const Mesh& mesh) {
     for (std::uint32_t c = 0; c < corner_count; ++c) {
         table.out[fill[mesh.face_indices[c]]++] = {table.target(mesh, c), c};
     }
+    const auto before = [](const OutCorner& a, const OutCorner& b) {
+        return a.target != b.target ? a.target < b.target : a.corner < b.corner;
+    };
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-        std::sort(table.out.begin() + table.out_start[v],
-                  table.out.begin() + table.out_start[v + 1],
-                  [](const OutCorner& a, const OutCorner& b) {
-                      return a.target != b.target ? a.target < b.target : a.corner < b.corner;
-                  });
+        const auto begin = table.out.begin() + table.out_start[v];
+        const auto end = table.out.begin() + table.out_start[v + 1];
+        if (end - begin > CornerTable::k_scan_bucket) {
+            std::sort(begin, end, before);
+            continue;
+        }
+        // Insertion sort: a bucket holds a vertex's valence or so, where std::sort's set-up
+        // costs more than the sorting.
+        for (auto i = begin + (begin != end); i < end; ++i) {
+            const OutCorner x = *i;
+            auto j = i;
+            for (; j != begin && before(x, *(j - 1)); --j)
+                *j = *(j - 1);
+            *j = x;
+        }
     }
     table.twin.assign(corner_count, k_none);
     return table;
@@ -327,9 +349,15 @@ FanFindings count_fans(const Mesh& mesh, const CornerTable& table) {
         const std::uint32_t t = table.twin[c];
         return t == k_none ? k_none : table.next[t];
     };
-    for (std::uint32_t c = 0; c < corner_count; ++c) {
-        if (const std::uint32_t s = successor(c); s != k_none)
-            flags[s] |= k_has_predecessor;
+    // s (v -> x) is the successor of some corner exactly when the corner before it in its
+    // face (w -> v) has a twin (v -> w, whose successor is then s): one pass in memory order.
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        const std::uint32_t begin = mesh.face_offsets[f];
+        const std::uint32_t end = mesh.face_offsets[f + 1];
+        for (std::uint32_t s = begin, before = end - 1; s < end; before = s++) {
+            if (table.twin[before] != k_none)
+                flags[s] |= k_has_predecessor;
+        }
     }
     for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
         const std::uint32_t begin = table.out_start[v];
