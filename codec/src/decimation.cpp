@@ -67,7 +67,9 @@ class StepRunner {
     }
 
     void enqueue(Index w) {
-        if (m_state.vertex_mark[w] != m_state.step && !m_state.queued.contains(w)) {
+        // The bit set first: it stays in cache, and most vertices offered are queued already
+        // (each is offered by every neighbour), which spares their vertex_mark read.
+        if (!m_state.queued.contains(w) && m_state.vertex_mark[w] != m_state.step) {
             m_state.queued.insert(w);
             m_state.queue.push_back(w);
         }
