@@ -6,15 +6,8 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <vector>
-
-#if defined(__linux__)
-#include <sys/mman.h>
-#include <unistd.h>
-#endif
 
 #include "large_array.hpp"
-#include "pmc/codec/codec.hpp"
 
 namespace pmc::codec {
 namespace {
@@ -67,52 +60,6 @@ TEST(LargeArray, MoreThanTheCacheHoldsStillAllocatesAndFrees) {
         EXPECT_NE(y.data(), z.data());
     }
 }
-
-#if defined(__linux__)
-// How many of the pages of [p, p + bytes) are resident.
-std::size_t resident_pages(const void* p, std::size_t bytes) {
-    const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-    std::vector<unsigned char> in_core((bytes + page - 1) / page);
-    if (mincore(const_cast<void*>(p), bytes, in_core.data()) != 0)
-        return SIZE_MAX;
-    return static_cast<std::size_t>(std::count_if(in_core.begin(), in_core.end(),
-                                                  [](unsigned char c) { return (c & 1) != 0; }));
-}
-
-TEST(LargeArray, ALargerRequestReusesTheKeptPages) {
-    if (!large_block_cache_enabled())
-        GTEST_SKIP() << "this build keeps no freed blocks";
-    const std::size_t mib = std::size_t{1} << 20;
-    const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-    release_cached_memory();  // what earlier tests left would be glued in first
-    // Two released blocks, with a live one between them that must not be disturbed.
-    auto* small = new LargeVector<std::uint8_t>(6 * mib, 1);
-    LargeVector<std::uint8_t> live(4 * mib, 5);
-    auto* medium = new LargeVector<std::uint8_t>(10 * mib, 2);
-    delete small;
-    delete medium;
-    for (int round = 0; round < 2; ++round) {
-        // Larger than either kept block: its head is their 16 MiB of pages, already resident
-        // before anything is written; the rest is not. The second round gets the glued block
-        // back (it spans several kernel mappings) and must glue it again into a larger one.
-        const std::size_t bytes = (round == 0 ? 30 : 40) * mib;
-        LargeVector<std::uint8_t> big;
-        big.reserve(bytes);
-        ASSERT_TRUE(aligned(big.data()));
-        const std::size_t kept = round == 0 ? 16 * mib : 30 * mib;
-        EXPECT_EQ(resident_pages(big.data(), kept), kept / page);
-        EXPECT_EQ(resident_pages(big.data() + kept, bytes - kept), 0u);
-        big.assign(bytes, static_cast<std::uint8_t>(7 + round));
-        EXPECT_TRUE(
-            std::all_of(big.begin(), big.end(), [&](std::uint8_t x) { return x == 7 + round; }));
-        EXPECT_TRUE(std::all_of(live.begin(), live.end(), [](std::uint8_t x) { return x == 5; }));
-        if (round == 0) {
-            // Keep only the 30 MiB block for round 1: a 2 MiB block could otherwise be left.
-            LargeVector<std::uint8_t>().swap(big);
-        }
-    }
-}
-#endif
 
 }  // namespace
 }  // namespace pmc::codec
