@@ -25,15 +25,13 @@ inline constexpr std::size_t k_small_limit = std::size_t{1} << 20;
 // note on issue #4.
 inline constexpr std::size_t k_large_block_cache_bytes = std::size_t{512} << 20;
 
-// A 2 MiB-aligned block of `bytes` (a multiple of 2 MiB) marked for huge pages, reused from
-// the cache when one is free; release_large_block() takes it back (large_array.cpp).
-// Thread-safe. Throws std::bad_alloc.
-// A request larger than every kept block gets a fresh mapping whose head is made of the kept
-// blocks' pages, moved there by the kernel, so resident memory is reused rather than faulted
-// in again.
+// A 2 MiB-aligned block of `bytes` (a multiple of 2 MiB) marked for huge pages, taken from the
+// process-wide cache (block_cache.hpp) when a kept block is large enough; otherwise a fresh
+// mapping whose head is made of the kept blocks' pages, moved there by the kernel.
+// release_large_block() gives it back to the cache; release_cached_memory() (codec.hpp)
+// empties the cache. Thread-safe. Throws std::bad_alloc.
 void* allocate_large_block(std::size_t bytes);
 void release_large_block(void* p, std::size_t bytes) noexcept;
-// release_cached_memory() (codec.hpp) hands every kept block back to the kernel.
 // Whether this build keeps freed blocks at all (not under sanitizers, Linux only).
 bool large_block_cache_enabled() noexcept;
 

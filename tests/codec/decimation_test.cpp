@@ -35,17 +35,27 @@ Snapshot snapshot(const HalfedgeMesh& mesh) {
     return s;
 }
 
+// A mesh ready for a decimation step, as the encoder prepares it: one departure, whose two
+// vertices are fixed.
+struct StepSetup {
+    explicit StepSetup(const Mesh& input)
+        : mesh(build_from(input)), departures{mesh.face_halfedge(0)} {
+        fit_state(mesh, state);
+        state.fixed[mesh.from(departures[0])] = 1;
+        state.fixed[mesh.to(departures[0])] = 1;
+    }
+    HalfedgeMesh mesh;
+    std::vector<Index> departures;
+    DecimationState state;
+};
+
 TEST(Decimation, DryRunCountsExactlyTheCentresOfATriangleMeshStep) {
     // A smooth sphere (convex rule passes often) and a noisy one (it fails often).
     for (const Mesh& input :
          {io::synthetic::triangle_sphere(3), io::synthetic::bumpy_sphere(3, 7)}) {
         for (const ConvexOnly convex : {ConvexOnly::yes, ConvexOnly::no}) {
-            HalfedgeMesh mesh = build_from(input);
-            const std::vector<Index> departures = {mesh.face_halfedge(0)};
-            DecimationState state;
-            fit_state(mesh, state);
-            state.fixed[mesh.from(departures[0])] = 1;
-            state.fixed[mesh.to(departures[0])] = 1;
+            StepSetup setup(input);
+            auto& [mesh, departures, state] = setup;
             const Snapshot before = snapshot(mesh);
             const std::uint64_t counted =
                 count_centres(mesh, departures, state, convex, ~std::uint64_t{0});
@@ -63,12 +73,8 @@ TEST(Decimation, DryRunCountsExactlyTheCentresOfATriangleMeshStep) {
 TEST(Decimation, ConvexStepPaysAnswersFromTheDryRunAndChangesNothing) {
     for (const Mesh& input :
          {io::synthetic::triangle_sphere(3), io::synthetic::bumpy_sphere(3, 7)}) {
-        HalfedgeMesh mesh = build_from(input);
-        const std::vector<Index> departures = {mesh.face_halfedge(0)};
-        DecimationState state;
-        fit_state(mesh, state);
-        state.fixed[mesh.from(departures[0])] = 1;
-        state.fixed[mesh.to(departures[0])] = 1;
+        StepSetup setup(input);
+        auto& [mesh, departures, state] = setup;
         const Snapshot before = snapshot(mesh);
         const std::uint64_t counted =
             count_centres(mesh, departures, state, ConvexOnly::yes, ~std::uint64_t{0});
