@@ -172,6 +172,18 @@ TEST(LargeArray, ALargerRequestReusesTheKeptPages) {
     }
 }
 
+TEST(LargeArray, ReleaseCachedMemoryHandsTheKeptBlocksBack) {
+    if (!large_block_cache_enabled())
+        GTEST_SKIP() << "this build keeps no freed blocks";
+    release_cached_memory();
+    { LargeVector<std::uint8_t> used(8 * k_mib, 1); }  // kept, resident
+    release_cached_memory();
+    // Nothing is kept any more: the same request gets fresh pages, none of them resident.
+    LargeVector<std::uint8_t> fresh;
+    fresh.reserve(8 * k_mib);
+    EXPECT_EQ(resident_pages(reinterpret_cast<const char*>(fresh.data()), 8 * k_mib), 0u);
+}
+
 }  // namespace
 }  // namespace pmc::codec::detail
 
