@@ -60,7 +60,8 @@ const DecimationResult& decimation_step(HalfedgeMesh& mesh, std::span<const Inde
 // the same locks, every test made on the mesh as it is. Exact on a mesh of triangles (a
 // removal there changes no face an unlocked vertex has); on polygons, where re-edging cuts
 // faces beyond the patch, an estimate. Stops once `limit` are found, so it returns
-// min(count, limit). Work: that of a step up to where it stops, less the removals.
+// min(count, limit). Work: that of a step up to where it stops, less the removals. The encoder
+// asks convex_step_pays() instead; this exact count is what the tests check the dry run by.
 std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departures,
                             DecimationState& state, ConvexOnly convex_only, std::uint64_t limit);
 

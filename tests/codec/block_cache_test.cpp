@@ -23,11 +23,16 @@ namespace {
 
 constexpr std::size_t k_mib = std::size_t{1} << 20;
 
-// A mapped block written with `fill` throughout (so it is resident).
-char* written_block(std::size_t bytes, char fill) {
+// A mapped block written with `fill` throughout (so it is resident), given to `cache`. Returns
+// where it starts (nullptr, with a test failure, when the kernel refused the mapping).
+char* kept_block(BlockCache& cache, std::size_t bytes, char fill) {
     auto* p = static_cast<char*>(map_block(bytes));
-    if (p != nullptr)
-        std::memset(p, fill, bytes);
+    if (p == nullptr) {
+        ADD_FAILURE() << "mmap of " << bytes << " bytes failed";
+        return nullptr;
+    }
+    std::memset(p, fill, bytes);
+    cache.give(p, bytes);
     return p;
 }
 
@@ -50,11 +55,9 @@ bool all_equal(const char* p, std::size_t bytes, char value) {
 
 TEST(BlockCache, BestFitSplitsTheBlockAndKeepsTheRest) {
     BlockCache cache(64 * k_mib);
-    char* small = written_block(4 * k_mib, 1);
-    char* large = written_block(8 * k_mib, 2);
+    char* small = kept_block(cache, 4 * k_mib, 1);
+    char* large = kept_block(cache, 8 * k_mib, 2);
     ASSERT_TRUE(small != nullptr && large != nullptr);
-    cache.give(small, 4 * k_mib);
-    cache.give(large, 8 * k_mib);
     EXPECT_EQ(cache.kept_bytes(), 12 * k_mib);
     // 6 MiB fits only the 8 MiB block: its head is handed out, its last 2 MiB kept.
     auto* six = static_cast<char*>(cache.take(6 * k_mib));
@@ -72,15 +75,13 @@ TEST(BlockCache, BestFitSplitsTheBlockAndKeepsTheRest) {
 
 TEST(BlockCache, OverTheCapTheLargestBlocksGoBackFirst) {
     BlockCache cache(8 * k_mib);
-    char* six = written_block(6 * k_mib, 1);
-    char* four = written_block(4 * k_mib, 2);
-    char* ten = written_block(10 * k_mib, 3);
-    ASSERT_TRUE(six != nullptr && four != nullptr && ten != nullptr);
-    cache.give(six, 6 * k_mib);
-    cache.give(four, 4 * k_mib);  // 10 MiB would exceed the cap: the 6 MiB block is unmapped
+    ASSERT_NE(kept_block(cache, 6 * k_mib, 1), nullptr);
+    // 10 MiB would exceed the cap: the 6 MiB block is unmapped.
+    ASSERT_NE(kept_block(cache, 4 * k_mib, 2), nullptr);
     EXPECT_EQ(cache.kept_bytes(), 4 * k_mib);
     EXPECT_EQ(cache.take(6 * k_mib), nullptr);
-    cache.give(ten, 10 * k_mib);  // larger than the cap on its own: unmapped at once
+    // Larger than the cap on its own: unmapped at once.
+    ASSERT_NE(kept_block(cache, 10 * k_mib, 3), nullptr);
     EXPECT_EQ(cache.kept_bytes(), 4 * k_mib);
     cache.clear();
     EXPECT_EQ(cache.kept_bytes(), 0u);
@@ -89,11 +90,8 @@ TEST(BlockCache, OverTheCapTheLargestBlocksGoBackFirst) {
 
 TEST(BlockCache, AMissGluesTheKeptPagesIntoTheNewBlock) {
     BlockCache cache(256 * k_mib);
-    char* six = written_block(6 * k_mib, 1);
-    char* ten = written_block(10 * k_mib, 2);
-    ASSERT_TRUE(six != nullptr && ten != nullptr);
-    cache.give(six, 6 * k_mib);
-    cache.give(ten, 10 * k_mib);
+    ASSERT_NE(kept_block(cache, 6 * k_mib, 1), nullptr);
+    ASSERT_NE(kept_block(cache, 10 * k_mib, 2), nullptr);
     ASSERT_EQ(cache.take(30 * k_mib), nullptr);
     auto* glued = static_cast<char*>(map_block(30 * k_mib));
     ASSERT_NE(glued, nullptr);
@@ -122,9 +120,8 @@ TEST(BlockCache, AMissGluesTheKeptPagesIntoTheNewBlock) {
 
 TEST(BlockCache, AFillLargerThanWhatIsKeptTakesPartOfABlock) {
     BlockCache cache(64 * k_mib);
-    char* twelve = written_block(12 * k_mib, 3);
+    char* twelve = kept_block(cache, 12 * k_mib, 3);
     ASSERT_NE(twelve, nullptr);
-    cache.give(twelve, 12 * k_mib);
     auto* eight = static_cast<char*>(map_block(8 * k_mib));
     ASSERT_NE(eight, nullptr);
     // fill() is only called after a miss, but must also cope with a kept block larger than
