@@ -1,8 +1,13 @@
 // The manifold validator (validate.hpp). It never builds a map per edge: corners (a face's
 // directed edges, identified by their position in face_indices) are bucketed by their origin
-// vertex with a counting sort and each bucket is sorted by target, so finding the twin of
-// u -> w is a binary search in w's bucket. Everything is O(corners log valence) time and
-// O(corners) memory, deterministic, and independent of the order vertices are numbered in.
+// vertex with a counting sort, each bucket sorted by target. Every entry also records the
+// corner before it in its face (the one that ends at the bucket's vertex) and that corner's
+// origin, so a vertex's bucket alone tells which corners run into it and from where: the edge
+// checks, the twins and the fan count are then worked out one bucket at a time, reading no
+// other vertex's corners (random reads into the corner arrays were most of the validator's
+// time on meshes whose vertex numbering follows no face order). Everything is O(corners log
+// valence) time and O(corners) memory, deterministic, and independent of the order vertices
+// are numbered in.
 //
 // Order of checks: element rules first (invalid_mesh: offsets, indices, degree, repeated
 // vertices, coordinates), then edges (non_manifold: three or more faces on an edge, then two
@@ -15,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -159,56 +165,39 @@ Status check_elements(const Mesh& mesh, const std::string& name) {
 
 // --- corners and their twins ------------------------------------------------------------------
 
+// Corner `corner` runs from the bucket's vertex v to `target`; `in_corner` is the corner before
+// it in its face, which runs from `source` to v.
 struct OutCorner {
     std::uint32_t target;
+    std::uint32_t source;
     std::uint32_t corner;  // position in face_indices; its origin is face_indices[corner]
+    std::uint32_t in_corner;
 };
 
-// The mesh's corners seen from their origin vertex. Corner c runs from face_indices[c] to
-// face_indices[next[c]]; out[out_start[v] .. out_start[v + 1]) are v's corners by target.
+// out[out_start[v] .. out_start[v + 1]) are v's corners, by target, then by corner.
 struct CornerTable {
-    static constexpr std::ptrdiff_t k_scan_bucket = 16;  // buckets up to this size are scanned
+    static constexpr std::size_t k_small_bucket = 16;  // buckets up to this size are scanned
 
-    Array<std::uint32_t> next;
     Array<std::uint32_t> out_start;
     Array<OutCorner> out;
     Array<std::uint32_t> twin;  // the one opposite corner of a manifold edge, or k_none
-
-    std::uint32_t origin(const Mesh& mesh, std::uint32_t c) const { return mesh.face_indices[c]; }
-    std::uint32_t target(const Mesh& mesh, std::uint32_t c) const {
-        return mesh.face_indices[next[c]];
-    }
-    // The run of v's corners that end at w. A bucket holds a vertex's valence or so: a
-    // forward scan there beats a binary search, whose branches the data decide.
-    std::pair<std::uint32_t, std::uint32_t> run(std::uint32_t v, std::uint32_t w) const {
-        const auto begin = out.begin() + out_start[v];
-        const auto end = out.begin() + out_start[v + 1];
-        auto lo = begin;
-        if (end - begin <= k_scan_bucket) {
-            while (lo != end && lo->target < w)
-                ++lo;
-        } else {
-            lo = std::lower_bound(begin, end, w,
-                                  [](const OutCorner& o, std::uint32_t t) { return o.target < t; });
-        }
-        auto hi = lo;
-        while (hi != end && hi->target == w)
-            ++hi;
-        return {static_cast<std::uint32_t>(lo - out.begin()),
-                static_cast<std::uint32_t>(hi - out.begin())};
-    }
 };
+
+std::uint32_t face_of(const Mesh& mesh, std::uint32_t corner) {
+    const auto it = std::upper_bound(mesh.face_offsets.begin(), mesh.face_offsets.end(), corner);
+    return static_cast<std::uint32_t>(it - mesh.face_offsets.begin() - 1);
+}
+
+// Where corner c ends (for messages: finds c's face by a binary search).
+std::uint32_t corner_target(const Mesh& mesh, std::uint32_t c) {
+    const std::uint32_t f = face_of(mesh, c);
+    const std::uint32_t next = c + 1 == mesh.face_offsets[f + 1] ? mesh.face_offsets[f] : c + 1;
+    return mesh.face_indices[next];
+}
 
 CornerTable build_corner_table(const Mesh& mesh) {
     const std::size_t corner_count = mesh.face_indices.size();
     CornerTable table;
-    table.next.assign(corner_count, 0);
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        const std::uint32_t begin = mesh.face_offsets[f];
-        const std::uint32_t end = mesh.face_offsets[f + 1];
-        for (std::uint32_t c = begin; c < end; ++c)
-            table.next[c] = c + 1 == end ? begin : c + 1;
-    }
     table.out_start.assign(mesh.vertex_count() + 1, 0);
     for (const std::uint32_t v : mesh.face_indices)
         ++table.out_start[v + 1];
@@ -217,36 +206,39 @@ CornerTable build_corner_table(const Mesh& mesh) {
     }
     table.out.assign(corner_count, OutCorner{});
     Array<std::uint32_t> fill(table.out_start.begin(), table.out_start.end() - 1);
-    for (std::uint32_t c = 0; c < corner_count; ++c) {
-        table.out[fill[mesh.face_indices[c]]++] = {table.target(mesh, c), c};
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        const std::uint32_t begin = mesh.face_offsets[f];
+        const std::uint32_t end = mesh.face_offsets[f + 1];
+        for (std::uint32_t c = begin, before = end - 1; c < end; before = c++) {
+            const std::uint32_t after = c + 1 == end ? begin : c + 1;
+            table.out[fill[mesh.face_indices[c]]++] = {mesh.face_indices[after],
+                                                       mesh.face_indices[before], c, before};
+        }
     }
-    const auto before = [](const OutCorner& a, const OutCorner& b) {
-        return a.target != b.target ? a.target < b.target : a.corner < b.corner;
+    // Faces are filled in order, so every bucket is already sorted by corner: a stable sort by
+    // target leaves each run of one target sorted by corner.
+    const auto by_target = [](const OutCorner& a, const OutCorner& b) {
+        return a.target < b.target;
     };
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
         const auto begin = table.out.begin() + table.out_start[v];
         const auto end = table.out.begin() + table.out_start[v + 1];
-        if (end - begin > CornerTable::k_scan_bucket) {
-            std::sort(begin, end, before);
+        if (static_cast<std::size_t>(end - begin) > CornerTable::k_small_bucket) {
+            std::stable_sort(begin, end, by_target);
             continue;
         }
-        // Insertion sort: a bucket holds a vertex's valence or so, where std::sort's set-up
-        // costs more than the sorting.
+        // Insertion sort (stable): a bucket holds a vertex's valence or so, where a library
+        // sort's set-up costs more than the sorting.
         for (auto i = begin + (begin != end); i < end; ++i) {
             const OutCorner x = *i;
             auto j = i;
-            for (; j != begin && before(x, *(j - 1)); --j)
+            for (; j != begin && by_target(x, *(j - 1)); --j)
                 *j = *(j - 1);
             *j = x;
         }
     }
     table.twin.assign(corner_count, k_none);
     return table;
-}
-
-std::uint32_t face_of(const Mesh& mesh, std::uint32_t corner) {
-    const auto it = std::upper_bound(mesh.face_offsets.begin(), mesh.face_offsets.end(), corner);
-    return static_cast<std::uint32_t>(it - mesh.face_offsets.begin() - 1);
 }
 
 // The edge offender met first in face order (lowest corner), kept with what its message needs.
@@ -272,124 +264,157 @@ struct EdgeFindings {
     std::uint64_t boundary_edges = 0;
 };
 
-// Classifies every undirected edge once and links the twins of manifold edges.
-EdgeFindings classify_edges(const Mesh& mesh, CornerTable& table) {
-    EdgeFindings findings;
-    for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
-        std::uint32_t i = table.out_start[v];
-        const std::uint32_t end = table.out_start[v + 1];
-        while (i < end) {
-            const std::uint32_t w = table.out[i].target;
-            std::uint32_t j = i;
-            while (j < end && table.out[j].target == w)
-                ++j;
-            const auto [ti, tj] = table.run(w, v);
-            const std::uint32_t forward = j - i;
-            const std::uint32_t backward = tj - ti;
-            // Edge {v, w} is handled from its smaller end, or from v when w has no corner to v.
-            if (v < w || backward == 0) {
-                std::uint32_t first = table.out[i].corner;  // runs are sorted by corner
-                if (backward > 0)
-                    first = std::min(first, table.out[ti].corner);
-                const std::uint32_t uses = forward + backward;
-                if (uses >= 3) {
-                    findings.nonmanifold.add(first, uses, k_none);
-                } else if (uses == 2 && forward != 1) {
-                    const std::uint32_t a = forward == 2 ? i : ti;
-                    findings.misoriented.add(table.out[a].corner, 2, table.out[a + 1].corner);
-                } else if (uses == 1) {
-                    ++findings.boundary_edges;
-                } else {
-                    table.twin[table.out[i].corner] = table.out[ti].corner;
-                    table.twin[table.out[ti].corner] = table.out[i].corner;
-                }
-            }
-            i = j;
-        }
-    }
-    return findings;
-}
-
-std::string edge_words(const Mesh& mesh, const CornerTable& table, std::uint32_t corner) {
-    return "edge (" + std::to_string(table.origin(mesh, corner)) + ", " +
-           std::to_string(table.target(mesh, corner)) + ")";
-}
-
-std::string nonmanifold_edge_message(const Mesh& mesh, const CornerTable& table,
-                                     const EdgeOffense& offense) {
-    return edge_words(mesh, table, offense.corner) + " is used by " + std::to_string(offense.uses) +
-           " faces" + and_more(offense.count, "non-manifold edges");
-}
-
-std::string misoriented_edge_message(const Mesh& mesh, const CornerTable& table,
-                                     const EdgeOffense& offense) {
-    return edge_words(mesh, table, offense.corner) + " is used in the same direction by faces " +
-           std::to_string(face_of(mesh, offense.corner)) + " and " +
-           std::to_string(face_of(mesh, offense.other_corner)) + " (inconsistent orientation)" +
-           and_more(offense.count, "misoriented edges");
-}
-
-// --- vertex fans ------------------------------------------------------------------------------
-
 struct FanFindings {
     Tally nonmanifold;
     std::uint64_t unused_vertices = 0;
 };
 
-// Around vertex v, corner c (v -> w) is followed by next[twin[c]] (v -> x, the next face
-// across edge {v, w}). That map is injective, so v's corners form chains and cycles; v is
-// manifold when they form exactly one: one chain (a boundary vertex) or one cycle.
-FanFindings count_fans(const Mesh& mesh, const CornerTable& table) {
-    FanFindings findings;
-    const std::size_t corner_count = mesh.face_indices.size();
+// The entries of one vertex's bucket whose corner follows a corner from w (w -> v): how
+// many, the first of them in bucket order, and the lowest corner w -> v among them.
+struct FromRun {
+    std::uint32_t count = 0;
+    std::uint32_t entry = k_none;
+    std::uint32_t lowest_in_corner = k_none;
+};
+
+// One vertex's bucket, looked up by source. Small buckets are scanned whole for each lookup
+// (they fit a few cache lines); larger ones get an index sorted by source.
+class BucketBySource {
+  public:
+    void load(std::span<const OutCorner> bucket) {
+        m_bucket = bucket;
+        if (bucket.size() <= CornerTable::k_small_bucket)
+            return;
+        m_order.resize(bucket.size());
+        for (std::uint32_t i = 0; i < bucket.size(); ++i)
+            m_order[i] = i;
+        std::sort(m_order.begin(), m_order.end(), [&](std::uint32_t a, std::uint32_t b) {
+            return bucket[a].source != bucket[b].source ? bucket[a].source < bucket[b].source
+                                                        : a < b;
+        });
+    }
+    FromRun from(std::uint32_t w) const {
+        FromRun run;
+        auto take = [&](std::uint32_t e) {
+            if (run.count++ == 0)
+                run.entry = e;
+            run.lowest_in_corner = std::min(run.lowest_in_corner, m_bucket[e].in_corner);
+        };
+        if (m_bucket.size() <= CornerTable::k_small_bucket) {
+            for (std::uint32_t e = 0; e < m_bucket.size(); ++e) {
+                if (m_bucket[e].source == w)
+                    take(e);
+            }
+            return run;
+        }
+        auto it = std::lower_bound(
+            m_order.begin(), m_order.end(), w,
+            [&](std::uint32_t e, std::uint32_t t) { return m_bucket[e].source < t; });
+        for (; it != m_order.end() && m_bucket[*it].source == w; ++it)
+            take(*it);
+        return run;
+    }
+
+  private:
+    std::span<const OutCorner> m_bucket;
+    std::vector<std::uint32_t> m_order;
+};
+
+// Every vertex's edges and fan from its own bucket. Corner w -> v is the in_corner of the
+// bucket entry whose source is w, so edge {v, w} is used forward by the entries with target w
+// and backward by those with source w. Each undirected edge is classified once, from its
+// smaller end (or from v when no corner runs w -> v), and the twins of manifold edges are
+// linked. Around v, corner c (v -> w) is followed by the next face's corner out of v: the one
+// after the corner w -> v, i.e. the entry whose source is w, when edge {v, w} is manifold. That
+// map is injective, so v's corners form chains and cycles; v is manifold when they form
+// exactly one: one chain (a boundary vertex) or one cycle.
+void classify_edges_and_fans(const Mesh& mesh, CornerTable& table, EdgeFindings& edges,
+                             FanFindings& fans) {
+    BucketBySource by_source;
+    std::vector<std::uint32_t> successor;
+    std::vector<std::uint8_t> flags;
     constexpr std::uint8_t k_has_predecessor = 1;
     constexpr std::uint8_t k_visited = 2;
-    Array<std::uint8_t> flags(corner_count, 0);
-    auto successor = [&](std::uint32_t c) {
-        const std::uint32_t t = table.twin[c];
-        return t == k_none ? k_none : table.next[t];
-    };
-    // s (v -> x) is the successor of some corner exactly when the corner before it in its
-    // face (w -> v) has a twin (v -> w, whose successor is then s): one pass in memory order.
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        const std::uint32_t begin = mesh.face_offsets[f];
-        const std::uint32_t end = mesh.face_offsets[f + 1];
-        for (std::uint32_t s = begin, before = end - 1; s < end; before = s++) {
-            if (table.twin[before] != k_none)
-                flags[s] |= k_has_predecessor;
-        }
-    }
     for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
-        const std::uint32_t begin = table.out_start[v];
-        const std::uint32_t end = table.out_start[v + 1];
-        if (begin == end) {
-            ++findings.unused_vertices;
+        const std::span<const OutCorner> bucket(table.out.data() + table.out_start[v],
+                                                table.out_start[v + 1] - table.out_start[v]);
+        if (bucket.empty()) {
+            ++fans.unused_vertices;
             continue;
         }
-        std::uint64_t fans = 0;
-        auto walk = [&](std::uint32_t c) {
-            ++fans;
-            for (; c != k_none && !(flags[c] & k_visited); c = successor(c))
-                flags[c] |= k_visited;
+        by_source.load(bucket);
+        successor.assign(bucket.size(), k_none);
+        flags.assign(bucket.size(), 0);
+        std::size_t i = 0;
+        while (i < bucket.size()) {
+            const std::uint32_t w = bucket[i].target;
+            std::size_t j = i;
+            while (j < bucket.size() && bucket[j].target == w)
+                ++j;
+            const FromRun back = by_source.from(w);
+            const auto forward = static_cast<std::uint32_t>(j - i);
+            const std::uint32_t backward = back.count;
+            if (forward == 1 && backward == 1) {
+                successor[i] = back.entry;
+                flags[back.entry] |= k_has_predecessor;
+            }
+            if (v < w || backward == 0) {
+                // Runs are sorted by corner.
+                const std::uint32_t first = std::min(bucket[i].corner, back.lowest_in_corner);
+                const std::uint32_t uses = forward + backward;
+                if (uses >= 3) {
+                    edges.nonmanifold.add(first, uses, k_none);
+                } else if (uses == 2 && forward == 2) {
+                    edges.misoriented.add(bucket[i].corner, 2, bucket[i + 1].corner);
+                } else if (uses == 1) {
+                    ++edges.boundary_edges;
+                } else {
+                    const std::uint32_t c = bucket[i].corner;
+                    const std::uint32_t t = bucket[back.entry].in_corner;
+                    table.twin[c] = t;
+                    table.twin[t] = c;
+                }
+            }
+            i = j;
+        }
+        std::uint64_t fan_count = 0;
+        auto walk = [&](std::uint32_t e) {
+            ++fan_count;
+            for (; e != k_none && !(flags[e] & k_visited); e = successor[e])
+                flags[e] |= k_visited;
         };
-        for (std::uint32_t i = begin; i < end; ++i) {  // chains, from their first corner
-            const std::uint32_t c = table.out[i].corner;
-            if (!(flags[c] & k_has_predecessor))
-                walk(c);
+        for (std::uint32_t e = 0; e < bucket.size(); ++e) {  // chains, from their first corner
+            if (!(flags[e] & k_has_predecessor))
+                walk(e);
         }
-        for (std::uint32_t i = begin; i < end; ++i) {  // what is left lies on cycles
-            const std::uint32_t c = table.out[i].corner;
-            if (!(flags[c] & k_visited))
-                walk(c);
+        for (std::uint32_t e = 0; e < bucket.size(); ++e) {  // what is left lies on cycles
+            if (!(flags[e] & k_visited))
+                walk(e);
         }
-        if (fans > 1) {
-            findings.nonmanifold.add([&] {
-                return "vertex " + std::to_string(v) + " joins " + std::to_string(fans) +
+        if (fan_count > 1) {
+            fans.nonmanifold.add([&] {
+                return "vertex " + std::to_string(v) + " joins " + std::to_string(fan_count) +
                        " separate fans of faces (a non-manifold \"bow-tie\" vertex)";
             });
         }
     }
-    return findings;
+}
+
+std::string edge_words(const Mesh& mesh, std::uint32_t corner) {
+    return "edge (" + std::to_string(mesh.face_indices[corner]) + ", " +
+           std::to_string(corner_target(mesh, corner)) + ")";
+}
+
+std::string nonmanifold_edge_message(const Mesh& mesh, const EdgeOffense& offense) {
+    return edge_words(mesh, offense.corner) + " is used by " + std::to_string(offense.uses) +
+           " faces" + and_more(offense.count, "non-manifold edges");
+}
+
+std::string misoriented_edge_message(const Mesh& mesh, const EdgeOffense& offense) {
+    return edge_words(mesh, offense.corner) + " is used in the same direction by faces " +
+           std::to_string(face_of(mesh, offense.corner)) + " and " +
+           std::to_string(face_of(mesh, offense.other_corner)) + " (inconsistent orientation)" +
+           and_more(offense.count, "misoriented edges");
 }
 
 // --- statistics of a valid mesh ---------------------------------------------------------------
@@ -399,10 +424,15 @@ FanFindings count_fans(const Mesh& mesh, const CornerTable& table) {
 // cycles are the boundary loops.
 std::uint64_t count_boundary_loops(const Mesh& mesh, const CornerTable& table) {
     Array<std::uint32_t> boundary_next(mesh.vertex_count(), k_none);
-    for (std::uint32_t c = 0; c < mesh.face_indices.size(); ++c) {
-        // Only called on manifold meshes, where a corner without a twin is a boundary edge.
-        if (table.twin[c] == k_none)
-            boundary_next[table.origin(mesh, c)] = table.target(mesh, c);
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        const std::uint32_t begin = mesh.face_offsets[f];
+        const std::uint32_t end = mesh.face_offsets[f + 1];
+        for (std::uint32_t c = begin; c < end; ++c) {
+            // Only called on manifold meshes, where a corner without a twin is a boundary edge.
+            if (table.twin[c] == k_none)
+                boundary_next[mesh.face_indices[c]] =
+                    mesh.face_indices[c + 1 == end ? begin : c + 1];
+        }
     }
     std::uint64_t loops = 0;
     for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -469,8 +499,9 @@ Status validate(const Mesh& mesh, const std::string& name, ManifoldReport* repor
                 CornerTable& table) {
     PMC_TRY(check_elements(mesh, name));
     table = build_corner_table(mesh);
-    const EdgeFindings edges = classify_edges(mesh, table);
-    const FanFindings fans = count_fans(mesh, table);
+    EdgeFindings edges;
+    FanFindings fans;
+    classify_edges_and_fans(mesh, table, edges, fans);
 
     ManifoldReport counts;
     counts.boundary_edges = edges.boundary_edges;
@@ -483,12 +514,12 @@ Status validate(const Mesh& mesh, const std::string& name, ManifoldReport* repor
 
     if (edges.nonmanifold.count > 0) {
         return make_error(ErrorCode::non_manifold,
-                          prefixed(name, nonmanifold_edge_message(mesh, table, edges.nonmanifold) +
+                          prefixed(name, nonmanifold_edge_message(mesh, edges.nonmanifold) +
                                              also_found(edges, fans, false)));
     }
     if (edges.misoriented.count > 0) {
         return make_error(ErrorCode::non_manifold,
-                          prefixed(name, misoriented_edge_message(mesh, table, edges.misoriented) +
+                          prefixed(name, misoriented_edge_message(mesh, edges.misoriented) +
                                              also_found(edges, fans, true)));
     }
     if (fans.nonmanifold.count > 0) {

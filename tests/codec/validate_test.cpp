@@ -209,6 +209,47 @@ TEST(Validate, ElementRulesAreInvalidMesh) {
     EXPECT_TRUE(refused(validate_mesh(offsets), ErrorCode::invalid_mesh, {"offsets"}));
 }
 
+// A closed double cone: apex 0, rim vertices base .. base + rim - 1, second apex base + rim.
+// Every vertex of valence above 16 takes the validator's large-bucket path.
+void add_double_cone(Mesh& mesh, std::uint32_t base, std::uint32_t rim) {
+    for (std::uint32_t i = 0; i < rim; ++i) {
+        const std::uint32_t a = base + i, b = base + (i + 1) % rim;
+        mesh.add_face({0, a, b});
+        mesh.add_face({base + rim, b, a});
+    }
+}
+
+TEST(Validate, HighValenceVerticesGetTheSameVerdicts) {
+    constexpr std::uint32_t k_rim = 40;
+    Mesh one = with_positions(k_rim + 2);
+    add_double_cone(one, 1, k_rim);
+    ManifoldReport report;
+    ASSERT_TRUE(validate_mesh(one, "", &report).ok());
+    EXPECT_EQ(report.boundary_edges, 0u);
+
+    // Two cones sharing apex 0: two closed fans of 40 faces each there.
+    Mesh glued = with_positions(2 * (k_rim + 1) + 1);
+    add_double_cone(glued, 1, k_rim);
+    add_double_cone(glued, k_rim + 2, k_rim);
+    EXPECT_TRUE(refused(validate_mesh(glued, "", &report), ErrorCode::non_manifold,
+                        {"vertex 0 joins 2 separate fans"}));
+    EXPECT_EQ(report.nonmanifold_vertices, 1u);
+
+    // Face 2 (0, 2, 3) flipped to (0, 3, 2): its three edges now run as in faces 0, 3 and 4.
+    // The first offender is the one with the lowest corner, 2 -> 0 on face 0.
+    Mesh flipped = one;
+    std::swap(flipped.face_indices[7], flipped.face_indices[8]);
+    EXPECT_TRUE(refused(validate_mesh(flipped, "", &report), ErrorCode::non_manifold,
+                        {"edge (2, 0)", "faces 0 and 2", "2 more misoriented edges"}));
+    EXPECT_EQ(report.misoriented_edges, 3u);
+
+    // A third face on edge (0, 1) of the apex.
+    Mesh three = one;
+    three.add_face({1, 0, k_rim + 1});
+    EXPECT_TRUE(refused(validate_mesh(three, "", &report), ErrorCode::non_manifold,
+                        {"edge (0, 1) is used by 3 faces"}));
+}
+
 TEST(Validate, LargeFanAndHighDegreeFacesAreFast) {
     // A disc of 200000 triangles around one vertex, plus a 200000-gon closing it: closed.
     constexpr std::uint32_t k_rim = 200000;
