@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 3. All integers little-endian; varint = LEB128 (7 bits a byte).
+// The pmc stream, version 4. All integers little-endian; varint = LEB128 (7 bits a byte).
 //
 //   stream      := header base_chunk lod_chunk*            (lod_count - 1 LOD chunks)
 //   header      := magic:"PMC\x1a" version:u16 flags:u16 bits:u8
@@ -37,9 +37,10 @@ namespace pmc::codec {
 inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // 2: models adapt with a shrinking step (range_coder.hpp) and chunks end with a short flush.
 // 3: two-speed models, unary magnitude classes (models.hpp), chunk models carried over
-// (lod_models.hpp) and edge contexts by patch degree. An older stream would decode to
-// different symbols, so it is refused.
-inline constexpr std::uint16_t k_format_version = 3;
+// (lod_models.hpp) and edge contexts by patch degree.
+// 4: edge symbols in the face conquest's order, without an edge conquest (lod_chunk.hpp).
+// An older stream would decode to different symbols, so it is refused.
+inline constexpr std::uint16_t k_format_version = 4;
 
 inline constexpr std::uint16_t k_flag_connectivity_prediction = 1u << 0;
 inline constexpr std::uint16_t k_flag_curvature_prediction = 1u << 1;

@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <type_traits>
 
-#include "edge_conquest.hpp"
 #include "face_conquest.hpp"
 #include "frenet.hpp"
 #include "geometry.hpp"
@@ -20,17 +19,19 @@ int degree_context(std::uint32_t degree) {
     return static_cast<int>(std::min<std::uint32_t>(degree, 8) - 3);
 }
 
-// An edge symbol's context: the degree of the face that is not a patch (3 .. 9+), or "both
-// faces are patches"; times the degree of the patch face (3-4, 5-6, 7+). Measured on the
-// corpus at 10 bits, the patch degree made the mean 16.98 -> 16.94 bpv and the median
-// pmc/Draco on triangle meshes 1.098 -> 1.095.
-int edge_context(std::span<const std::uint32_t> face_degree, Index fa, Index fb, bool pa, bool pb) {
-    int other = k_edge_contexts - 1;
-    if (pa != pb)
-        other = static_cast<int>(std::min<std::uint32_t>(face_degree[pa ? fb : fa], 9)) - 3;
-    const std::uint32_t patch_degree = face_degree[pa ? fa : fb];
-    const int patch = patch_degree <= 4 ? 0 : patch_degree <= 6 ? 1 : 2;
-    return patch * k_edge_contexts + other;
+// An edge symbol's context, for the edge between patch face `patch` and face `other`: the
+// degree of `other` when it is not a patch (3 .. 9+), or "both faces are patches"; times the
+// degree of the patch face (3-4, 5-6, 7+). Measured on the corpus at 10 bits, the patch
+// degree made the mean 16.98 -> 16.94 bpv and the median pmc/Draco on triangle meshes
+// 1.098 -> 1.095.
+int edge_context(std::span<const std::uint32_t> face_degree, Index patch, Index other,
+                 bool other_is_patch) {
+    int other_context = k_edge_contexts - 1;
+    if (!other_is_patch)
+        other_context = static_cast<int>(std::min<std::uint32_t>(face_degree[other], 9)) - 3;
+    const std::uint32_t patch_degree = face_degree[patch];
+    const int patch_context = patch_degree <= 4 ? 0 : patch_degree <= 6 ? 1 : 2;
+    return patch_context * k_edge_contexts + other_context;
 }
 
 // Connectivity prediction from geometry (Section 4.1): running means of a measure (face area,
@@ -145,6 +146,38 @@ bool code_symbol(Io& io, BitModel& predicted_model, BitModel& plain_model, int& 
     }
 }
 
+// The symbol of edge h (a halfedge of patch face fa): inserted by re-edging or not, unless the
+// face across is a hole (holes never change). Marks the edge done.
+template <typename Io>
+bool code_edge(Io& io, const HalfedgeMesh& mesh, Index h, Index fa, const LodTruth* truth,
+               int predict, LodModels& models, ClassMeans& edge_means, LodContent& content,
+               LodScratch& scratch) {
+    scratch.edge_done.insert(h >> 1);
+    const Index fb = mesh.face(mesh.twin(h));
+    if (mesh.is_hole(fb))
+        return true;
+    const int context = edge_context(scratch.face_degree, fa, fb, scratch.face_patch.contains(fb));
+    int predicted = ClassMeans::k_unknown;
+    double length = 0;
+    if (predict) {
+        length = edge_length(mesh, h);
+        predicted = edge_means.predict(length);
+    }
+    int inserted = 0;
+    if constexpr (!Io::k_decoding)
+        inserted = truth->edge_inserted[h >> 1] == truth->stamp;
+    if (!code_symbol(io, models.edge[context * k_prediction_contexts + predicted],
+                     models.edge[context * k_prediction_contexts + ClassMeans::k_unknown],
+                     inserted)) {
+        return false;
+    }
+    if (predict)
+        edge_means.add(inserted, length);
+    if (inserted)
+        content.inserted_edges.push_back(h);
+    return true;
+}
+
 }  // namespace
 
 template <typename Io>
@@ -157,6 +190,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     content.inserted_edges.clear();
     content.face_order.clear();
     content.all_convex = true;
+    scratch.patch_gates.clear();
     scratch.face_patch.reset(mesh.face_slots());
     if (options.curvature_prediction)
         scratch.laplacians.reset(mesh.vertex_slots());
@@ -255,42 +289,27 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 return;
             }
             content.patches.push_back({f, residual});
+            scratch.patch_gates.push_back(gate);
         });
     if (failed)
         return corrupt(failure);
 
-    edge_conquest(
-        mesh, departures, scratch.edge_done, scratch.vertex_done, scratch.queue, [&](Index h) {
-            if (failed)
-                return;
-            const Index fa = mesh.face(h), fb = mesh.face(mesh.twin(h));
-            if (mesh.is_hole(fa) || mesh.is_hole(fb))
-                return;
-            const bool pa = scratch.face_patch.contains(fa), pb = scratch.face_patch.contains(fb);
-            if (!pa && !pb)
-                return;
-            const int context = edge_context(scratch.face_degree, fa, fb, pa, pb);
-            int predicted = ClassMeans::k_unknown;
-            double length = 0;
-            if (predict) {
-                length = edge_length(mesh, h);
-                predicted = edge_means.predict(length);
-            }
-            int inserted = 0;
-            if constexpr (!Io::k_decoding) {
-                inserted = truth->edge_inserted[h >> 1] == truth->stamp;
-            }
-            if (!code_symbol(io, models.edge[context * k_prediction_contexts + predicted],
-                             models.edge[context * k_prediction_contexts + ClassMeans::k_unknown],
-                             inserted)) {
+    // The edge symbols, in the order of the patch faces' conquest (see lod_chunk.hpp): each
+    // patch face's edges from its gate, each edge at the first patch face that has it.
+    scratch.edge_done.reset(mesh.halfedge_slots() / 2);
+    for (std::size_t i = 0; i < content.patches.size() && !failed; ++i) {
+        const Index fa = content.patches[i].face;
+        const Index gate = scratch.patch_gates[i];
+        Index h = gate;
+        do {
+            if (!scratch.edge_done.contains(h >> 1) &&
+                !code_edge(io, mesh, h, fa, truth, predict, models, edge_means, content, scratch)) {
                 failed = true;
-                return;
+                break;
             }
-            if (predict)
-                edge_means.add(inserted, length);
-            if (inserted)
-                content.inserted_edges.push_back(h);
-        });
+            h = mesh.next(h);
+        } while (h != gate);
+    }
     if (failed)
         return corrupt("edge symbols run past the chunk");
     return {};

@@ -5,8 +5,14 @@
 //      state of the face across the gate); for those faces the residual minus the curvature
 //      prediction, rotated into the patch's Frenet frame (tangential and normal components
 //      modelled separately);
-//   2. edge conquest: per edge with a patch face on a side and no hole face, "was inserted by
-//      re-edging".
+//   2. edge symbols: per edge with a patch face on a side and no hole face, "was inserted by
+//      re-edging" (context: the degrees of both faces, whether both are patches). They come in
+//      the face conquest's order: each patch face's edges from its gate, each edge at the
+//      first patch face that has it. The paper conquers the edges with a FIFO of their own
+//      (Section 3.1.3); only patch edges carry symbols, and that second full traversal of the
+//      mesh, reading every halfedge again, cost more than it earned. Measured (format 3 -> 4):
+//      corpus sizes +0.001% at 10 bits and +0.005% at 12, encode 1-4% and decode 6-7% faster
+//      on the 1M-face meshes.
 // The decoder then undoes the lifting, inserts the centres and removes the inserted edges
 // (decoder.cpp); the encoder has already decimated and lifted before coding.
 
@@ -55,6 +61,7 @@ struct LodContent {
 struct LodScratch {
     StampSet conquered, edge_done, vertex_done, face_patch;
     LargeVector<Index> queue;
+    LargeVector<Index> patch_gates;          // the gate of each of content.patches, for the edges
     LargeVector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
     LaplacianCache laplacians;               // curvature prediction, per chunk
 };
