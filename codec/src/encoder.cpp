@@ -1,7 +1,8 @@
-// The encoder driver (Section 3.1): validate, quantize, then repeat decimation step -> lifting
-// -> chunk pass (logged, decision_log.hpp) until nothing can be removed; code the base mesh;
-// range-code the logged chunks coarsest first, the models carrying over from chunk to chunk;
-// lay out the stream coarsest first (format.hpp).
+// The encoder driver (Section 3.1): validate, quantize, build the mesh in the input's conquest
+// order (input_order.hpp), then repeat decimation step -> lifting -> chunk pass (logged,
+// decision_log.hpp) until nothing can be removed; code the base mesh; range-code the logged
+// chunks coarsest first, the models carrying over from chunk to chunk; lay out the stream
+// coarsest first (format.hpp).
 
 #include <algorithm>
 #include <string>
@@ -16,6 +17,7 @@
 #include "format.hpp"
 #include "geometry.hpp"
 #include "halfedge_mesh.hpp"
+#include "input_order.hpp"
 #include "lifting.hpp"
 #include "lod_chunk.hpp"
 #include "pmc/codec/codec.hpp"
@@ -43,9 +45,17 @@ struct StepChunk {
 
 class Encoder {
   public:
-    Encoder(HalfedgeMesh mesh, const EncodeOptions& options, Index input_faces, double volume)
-        : m_mesh(std::move(mesh)), m_options(options), m_precision(options.bits), m_volume(volume) {
-        m_lods.push_back(conquer_input(input_faces));
+    // `mesh` is laid out in the input's conquest order (input_order.hpp): its faces 0 ..
+    // input_faces - 1 are the input's, each component starting at a face in component_starts,
+    // and original[v] is the input id of vertex v.
+    Encoder(HalfedgeMesh mesh, const EncodeOptions& options, Index input_faces, double volume,
+            std::span<const Index> component_starts, LargeVector<Index> original)
+        : m_mesh(std::move(mesh)),
+          m_options(options),
+          m_precision(options.bits),
+          m_volume(volume),
+          m_original(std::move(original)) {
+        m_lods.push_back(input_record(input_faces, component_starts));
         fit_state(m_mesh, m_state);
         for (const Index d : m_departures) {
             m_state.fixed[m_mesh.from(d)] = 1;
@@ -55,10 +65,6 @@ class Encoder {
             if (m_mesh.vertex_halfedge(v) == k_none)
                 m_isolated.push_back(v);
         }
-        m_original.resize(m_mesh.vertex_slots());
-        for (Index v = 0; v < m_mesh.vertex_slots(); ++v)
-            m_original[v] = v;
-        renumber();  // in the input's conquest order, which conquer_input() left in m_content
     }
 
     void decimate_all() {
@@ -211,25 +217,16 @@ class Encoder {
     }
 
     // One departure halfedge per connected component: the first halfedge of the component's
-    // lowest-numbered input face, components ordered by that face. Found while conquering the
-    // input (conquering from each face not yet reached visits exactly its component, in the
-    // order face_conquest gives from that departure), so this pass also yields the input's
-    // conquest order for renumber() and its LOD record.
-    LodRecord conquer_input(Index input_faces) {
+    // lowest-numbered input face, which the layout made the face its component starts with
+    // (input_order.hpp). The input LOD is convex when every input face is, each tested from
+    // its conquest gate (its face_halfedge() in this layout).
+    LodRecord input_record(Index input_faces, std::span<const Index> component_starts) {
         LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true};
-        m_content.face_order.clear();
-        m_scratch.conquered.reset(m_mesh.face_slots());
-        for (Index f = 0; f < input_faces; ++f) {
-            if (m_scratch.conquered.contains(f))
-                continue;
-            m_departures.push_back(m_mesh.face_halfedge(f));
-            conquer_component(
-                m_mesh, m_departures.back(), m_scratch.conquered, m_scratch.queue,
-                [&](Index g, Index gate) {
-                    m_content.face_order.push_back(g);
-                    if (r.convex && !m_mesh.is_hole(g) && !is_convex_face(m_mesh, gate))
-                        r.convex = false;
-                });
+        for (const Index start : component_starts)
+            m_departures.push_back(m_mesh.face_halfedge(start));
+        for (Index f = 0; f < input_faces && r.convex; ++f) {
+            if (!is_convex_face(m_mesh, m_mesh.face_halfedge(f)))
+                r.convex = false;
         }
         return r;
     }
@@ -357,10 +354,16 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
     LargeVector<Index> twins;
     PMC_TRY(validate_mesh_with_twins(mesh, twins));
     const Grid grid = make_grid(mesh.positions, options.bits);
+    // Built in the input's conquest order, so the first LOD's passes walk memory forwards.
+    InputOrder order = conquer_input_corners(mesh.face_offsets, twins);
+    LargeVector<Index> original;
+    const HalfedgeMesh::Layout layout{order.faces, order.gates, &original};
     PMC_TRY_ASSIGN(HalfedgeMesh hm,
                    HalfedgeMesh::build(quantize(mesh.positions, grid), mesh.face_offsets,
-                                       mesh.face_indices, {}, twins));
+                                       mesh.face_indices, {}, twins, &layout));
     LargeVector<Index>().swap(twins);  // the mesh holds its twins now
+    LargeVector<Index>().swap(order.faces);
+    LargeVector<Index>().swap(order.gates);
     double volume = 1;
     if (!mesh.positions.empty()) {
         Vec3d lo = mesh.positions[0], hi = lo;
@@ -374,7 +377,8 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
         for (int a = 0; a < 3; ++a)
             volume *= (hi[a] - lo[a]) / side;
     }
-    Encoder encoder(std::move(hm), options, static_cast<Index>(mesh.face_count()), volume);
+    Encoder encoder(std::move(hm), options, static_cast<Index>(mesh.face_count()), volume,
+                    order.component_starts, std::move(original));
     encoder.decimate_all();
     encoder.code_logs();
     return encoder.assemble(grid);

@@ -9,12 +9,51 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
                                          std::span<const std::uint32_t> face_offsets,
                                          std::span<const std::uint32_t> face_indices,
                                          std::span<const std::uint8_t> hole_faces,
-                                         std::span<const Index> corner_twins) {
+                                         std::span<const Index> corner_twins,
+                                         const Layout* layout) {
     HalfedgeMesh m;
     const std::size_t nv = positions.size();
     const std::size_t nf = face_offsets.empty() ? 0 : face_offsets.size() - 1;
     const std::size_t nc = face_indices.size();
-    m.m_positions.assign(positions.begin(), positions.end());
+    // The input face of face id i, and the vertex id of every input vertex.
+    auto input_face = [&](std::size_t i) -> std::size_t { return layout ? layout->faces[i] : i; };
+    LargeVector<Index> vertex_id;
+    if (layout != nullptr) {
+        if (layout->faces.size() != nf || layout->gates.size() != nf) {
+            return make_error(ErrorCode::invalid_argument,
+                              "build layout does not list every face once");
+        }
+        // Vertices in the order the faces first use them, unused ones last.
+        vertex_id.assign(nv, k_none);
+        Index next_vertex = 0;
+        for (std::size_t i = 0; i < nf; ++i) {
+            const std::size_t f = layout->faces[i];
+            if (f >= nf || layout->gates[i] < face_offsets[f] ||
+                layout->gates[i] >= face_offsets[f + 1]) {
+                return make_error(ErrorCode::invalid_argument, "build layout names a bad face");
+            }
+            for (std::uint32_t c = face_offsets[f]; c < face_offsets[f + 1]; ++c) {
+                Index& id = vertex_id[face_indices[c]];
+                if (id == k_none)
+                    id = next_vertex++;
+            }
+        }
+        for (Index& id : vertex_id) {
+            if (id == k_none)
+                id = next_vertex++;
+        }
+        m.m_positions.resize(nv);
+        for (std::size_t v = 0; v < nv; ++v)
+            m.m_positions[vertex_id[v]] = positions[v];
+        if (layout->vertex_source != nullptr) {
+            layout->vertex_source->resize(nv);
+            for (std::size_t v = 0; v < nv; ++v)
+                (*layout->vertex_source)[vertex_id[v]] = static_cast<Index>(v);
+        }
+    } else {
+        m.m_positions.assign(positions.begin(), positions.end());
+    }
+    auto vid = [&](std::uint32_t v) -> Index { return layout ? vertex_id[v] : v; };
     m.m_vertex_he.assign(nv, k_none);
     m.m_live_vertices = nv;
 
@@ -24,8 +63,8 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     m.m_he.reserve(nc + nc / 8 + 16);  // one per corner, plus the boundary halfedges
     auto pair_corner = [&](std::size_t c, Index twin_corner, Index w, Index u) {
         const Index h = static_cast<Index>(m.m_he.size());
-        m.m_he.push_back({w, k_none, k_none, k_none});
-        m.m_he.push_back({u, k_none, k_none, k_none});
+        m.m_he.push_back({vid(w), k_none, k_none, k_none});
+        m.m_he.push_back({vid(u), k_none, k_none, k_none});
         corner_he[c] = h;
         if (twin_corner != k_none)
             corner_he[twin_corner] = h + 1;
@@ -34,8 +73,9 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
         return face_indices[c + 1 < f_end ? c + 1 : f_begin];
     };
     if (!corner_twins.empty()) {
-        // The validator's pairing (corner_twins.hpp).
-        for (std::size_t f = 0; f < nf; ++f) {
+        // The validator's pairing (corner_twins.hpp), halfedges numbered in face id order.
+        for (std::size_t i = 0; i < nf; ++i) {
+            const std::size_t f = input_face(i);
             const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
             for (std::uint32_t c = b; c < e; ++c) {
                 if (corner_he[c] == k_none)
@@ -81,7 +121,8 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     }
     const std::size_t nh = m.m_he.size();
     m.m_face_he.reserve(nf + 16);
-    for (std::size_t f = 0; f < nf; ++f) {
+    for (std::size_t i = 0; i < nf; ++i) {
+        const std::size_t f = input_face(i);
         const bool hole = !hole_faces.empty() && hole_faces[f] != 0;
         const Index id = m.new_face(hole);
         const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
@@ -91,10 +132,14 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
             m.m_he[h].next = hn;
             m.m_he[hn].prev = h;
             m.m_he[h].face = id;
-            m.m_vertex_he[face_indices[c]] = h;
         }
-        m.m_face_he[id] = corner_he[b];
+        m.m_face_he[id] = corner_he[layout ? layout->gates[i] : b];
     }
+    // Each vertex's halfedge is that of its last corner in input order, whatever the layout:
+    // the decimation walks vertex rings from it (decimation.hpp), so the layout changes no
+    // encoder decision.
+    for (std::size_t c = 0; c < nc; ++c)
+        m.m_vertex_he[vid(face_indices[c])] = corner_he[c];
     // Boundary halfedges: link each into a loop and give each loop a hole face.
     LargeVector<Index> hole_out(nv, k_none);
     for (Index h = 0; h < nh; ++h) {

@@ -32,11 +32,25 @@ class HalfedgeMesh {
     // that are holes already (the decoder's base mesh). `corner_twins`, if not empty, is the
     // pairing validate_mesh_with_twins() found (corner_twins.hpp), used instead of pairing the
     // corners again.
+    //
+    // Ids: without a layout, face i is input face i, vertex v input vertex v, and a face's
+    // halfedge is that of its first corner. A layout (with corner_twins) lays the mesh out in
+    // another face order: face i is input face faces[i], its halfedge that of corner gates[i]
+    // (one of its own), halfedges are numbered face by face in that order, vertices in the
+    // order the faces first use them (unused ones last, in input order), and vertex_source
+    // (if given) receives the input id of every vertex. Either way a vertex's halfedge is that
+    // of its last corner in input order, and hole faces come after the input's faces.
+    struct Layout {
+        std::span<const Index> faces;
+        std::span<const Index> gates;
+        LargeVector<Index>* vertex_source = nullptr;
+    };
     static Result<HalfedgeMesh> build(std::vector<IVec3> positions,
                                       std::span<const std::uint32_t> face_offsets,
                                       std::span<const std::uint32_t> face_indices,
                                       std::span<const std::uint8_t> hole_faces = {},
-                                      std::span<const Index> corner_twins = {});
+                                      std::span<const Index> corner_twins = {},
+                                      const Layout* layout = nullptr);
 
     // --- navigation --------------------------------------------------------------------
     Index twin(Index h) const { return h ^ 1u; }
