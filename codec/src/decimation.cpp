@@ -205,6 +205,13 @@ class StepRunner {
             patch.residual[k] = static_cast<std::int32_t>(
                 m_mesh.position(v)[k] - div_round(sum[k], static_cast<std::int64_t>(d)));
         }
+        if (m_state.lift_sums != nullptr) {
+            for (const Index a : m_border) {
+                auto& acc = (*m_state.lift_sums)[a];
+                for (int k = 0; k < 3; ++k)
+                    acc[k] += patch.residual[k];
+            }
+        }
         // Re-edging: cut the triangle (a_i+1, v, a_i) off every larger face around v.
         m_inserted.clear();
         for (std::size_t i = 0; i < d; ++i) {
@@ -244,6 +251,8 @@ class StepRunner {
 }  // namespace
 
 void fit_state(const HalfedgeMesh& mesh, DecimationState& state) {
+    if (state.lift_sums != nullptr && state.lift_sums->size() < mesh.vertex_slots())
+        state.lift_sums->resize(mesh.vertex_slots(), {0, 0, 0});
     if (state.vertex_mark.size() < mesh.vertex_slots()) {
         state.vertex_mark.resize(mesh.vertex_slots(), 0);
         state.fixed.resize(mesh.vertex_slots(), 0);

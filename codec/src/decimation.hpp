@@ -19,6 +19,7 @@
 
 #include "halfedge_mesh.hpp"
 #include "large_array.hpp"
+#include "lifting.hpp"
 #include "stamp_set.hpp"
 
 namespace pmc::codec {
@@ -48,6 +49,10 @@ struct DecimationState {
     LargeVector<Index> queue;
     StampSet queued;          // in the queue this step: a vertex is queued once (see run())
     DecimationResult result;  // the last step's; kept so its buffer is reused step after step
+    // When set, a step adds each patch's residual to the lifting sums of its border vertices
+    // (the vertices of the patch face, add_lifting_sums() in lifting.hpp) as it removes the
+    // centre, while their records are in cache; the caller applies and zeroes them.
+    LiftSums* lift_sums = nullptr;
 };
 
 // Runs one decimation step. Positions are read (convexity, residuals), not changed. The result

@@ -58,7 +58,7 @@ class Decoder {
         }
         renumber(content);
         if ((m_header.flags & k_flag_lifting) != 0) {
-            apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_scratch);
+            apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_sums);
         }
         for (const PatchResidual& p : content.patches) {
             const IVec3 b = face_barycentre(m_mesh, p.face);
@@ -153,7 +153,7 @@ class Decoder {
     std::vector<Index> m_departure_edges;  // sorted edge ids
     LodScratch m_scratch;
     LodModels m_models;  // carried from chunk to chunk (lod_models.hpp)
-    LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
+    LiftSums m_lift_sums;
     std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)
     LargeVector<Index> m_creation;  // creation index (output number) of every vertex id
     LargeVector<Index> m_renumbered_creation;

@@ -56,6 +56,8 @@ class Encoder {
           m_volume(volume),
           m_original(std::move(original)) {
         m_lods.push_back(input_record(input_faces, component_starts));
+        if (m_options.lifting)
+            m_state.lift_sums = &m_lift_sums;
         fit_state(m_mesh, m_state);
         for (const Index d : m_departures) {
             m_state.fixed[m_mesh.from(d)] = 1;
@@ -294,13 +296,10 @@ class Encoder {
 
     StepChunk code_step(const DecimationResult& step) {
         m_residuals.clear();
-        m_lift.clear();
-        for (const Patch& p : step.patches) {
+        for (const Patch& p : step.patches)
             m_residuals.push_back(p.residual);
-            m_lift.push_back({p.face, p.residual});
-        }
-        if (m_options.lifting) {
-            apply_lifting(m_mesh, m_lift, LiftDirection::forward, m_lift_scratch);
+        if (m_options.lifting) {  // the step added the sums (DecimationState::lift_sums)
+            apply_lifting_sums(m_mesh, LiftDirection::forward, m_lift_sums);
         }
         LodTruth truth{m_state.face_patch, m_state.face_patch_index, m_residuals,
                        m_state.edge_inserted, m_state.step};
@@ -338,8 +337,7 @@ class Encoder {
     HalfedgeMesh::Renumbering m_renumbering;
     LargeVector<std::uint8_t> m_renumbered_fixed;
     LargeVector<IVec3> m_residuals;
-    LargeVector<PatchResidual> m_lift;
-    LargeVector<std::array<std::int64_t, 3>> m_lift_scratch;
+    LiftSums m_lift_sums;
     LodScratch m_scratch;
 };
 

@@ -1,30 +1,35 @@
 #include "lifting.hpp"
 
+#include <algorithm>
+
 #include "geometry.hpp"
 
 namespace pmc::codec {
 
-void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches, LiftDirection dir,
-                   LargeVector<std::array<std::int64_t, 3>>& scratch) {
-    const Index slots = mesh.vertex_slots();
-    if (scratch.size() < slots)
-        scratch.resize(slots, {0, 0, 0});
+void add_lifting_sums(const HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
+                      LiftSums& sums) {
+    if (sums.size() < mesh.vertex_slots())
+        sums.resize(mesh.vertex_slots(), {0, 0, 0});
     for (const PatchResidual& p : patches) {
         const Index h0 = mesh.face_halfedge(p.face);
         Index h = h0;
         do {
-            auto& acc = scratch[mesh.to(h)];
+            auto& acc = sums[mesh.to(h)];
             for (int k = 0; k < 3; ++k)
                 acc[k] += p.residual[k];
             h = mesh.next(h);
         } while (h != h0);
     }
+}
+
+void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums) {
     // Each vertex's update depends only on its own sum and valence, so the order of updates
     // does not matter: they are applied in id order, which walks the vertex rings (for the
     // valence) mostly forwards in memory -- in the order the patches listed them, the ring
-    // walks were the largest cost of this function. A zero sum moves nothing and is skipped.
+    // walks were the largest cost of the lifting. A zero sum moves nothing and is skipped.
+    const Index slots = std::min<Index>(mesh.vertex_slots(), static_cast<Index>(sums.size()));
     for (Index v = 0; v < slots; ++v) {
-        auto& acc = scratch[v];
+        auto& acc = sums[v];
         if (acc[0] == 0 && acc[1] == 0 && acc[2] == 0)
             continue;
         const std::int64_t faces = mesh.vertex_valence(v);

@@ -20,9 +20,26 @@ struct PatchResidual {
 
 enum class LiftDirection { forward, inverse };
 
-// `scratch` is per-vertex memory reused across calls (all zero between calls).
-// Work: O(vertex slots + sum of patch degrees + valences of the patch vertices).
-void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches, LiftDirection dir,
-                   LargeVector<std::array<std::int64_t, 3>>& scratch);
+// Per-vertex sums of the residuals of the patch faces around each vertex (all zero between
+// steps): the lifting's only state.
+using LiftSums = LargeVector<std::array<std::int64_t, 3>>;
+
+// Adds every patch's residual to the sum of each vertex of its face; `sums` grows to the
+// mesh's vertex slots. Work: O(sum of patch degrees).
+void add_lifting_sums(const HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
+                      LiftSums& sums);
+
+// Moves every vertex with a non-zero sum by round(sum / (2 |F_j|)) (subtracts it for
+// `inverse`) and zeroes the sums. Work: O(vertex slots + valences of the moved vertices).
+void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums);
+
+// Both, for the decoder, which learns the patches from the chunk. The encoder adds the sums
+// while it decimates, when the border vertices are at hand (decimation.hpp), and only applies
+// them. `sums` is all zero between calls.
+inline void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
+                          LiftDirection dir, LiftSums& sums) {
+    add_lifting_sums(mesh, patches, sums);
+    apply_lifting_sums(mesh, dir, sums);
+}
 
 }  // namespace pmc::codec

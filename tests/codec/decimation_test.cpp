@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <vector>
 
 #include "decimation.hpp"
 #include "halfedge_fixture.hpp"
 #include "halfedge_mesh.hpp"
+#include "lifting.hpp"
 #include "pmc/io/synthetic.hpp"
 
 namespace pmc::codec {
@@ -85,6 +87,40 @@ TEST(Decimation, ConvexStepPaysAnswersFromTheDryRunAndChangesNothing) {
         EXPECT_TRUE(convex_step_pays(mesh, departures, state, counted));
         EXPECT_FALSE(convex_step_pays(mesh, departures, state, 2 * counted));
         EXPECT_TRUE(snapshot(mesh) == before) << "the dry run changed the mesh";
+    }
+}
+
+TEST(Decimation, StepAddsTheLiftingSumsOfItsPatchFaces) {
+    // The encoder lifts from the sums the step adds while it removes each centre; they must be
+    // what add_lifting_sums() makes from the finished patch faces, polygons (re-edging) too.
+    for (const Mesh& input : {io::synthetic::bumpy_sphere(3, 7), io::synthetic::quad_torus(12, 9),
+                              io::synthetic::mixed_degree_surface(6)}) {
+        for (const ConvexOnly convex : {ConvexOnly::yes, ConvexOnly::no}) {
+            StepSetup setup(input);
+            auto& [mesh, departures, state] = setup;
+            LiftSums during;
+            state.lift_sums = &during;
+            const DecimationResult step = decimation_step(mesh, departures, state, convex);
+            ASSERT_GT(step.patches.size(), 0u);
+            std::vector<PatchResidual> patches;
+            for (const Patch& p : step.patches)
+                patches.push_back({p.face, p.residual});
+            LiftSums after;
+            add_lifting_sums(mesh, patches, after);
+            ASSERT_EQ(during.size(), after.size());
+            std::size_t moved = 0;
+            for (std::size_t v = 0; v < during.size(); ++v) {
+                EXPECT_EQ(during[v], after[v]) << "vertex " << v;
+                moved += during[v] != std::array<std::int64_t, 3>{0, 0, 0};
+            }
+            EXPECT_GT(moved, 0u);
+            // A dry run adds nothing.
+            LiftSums dry;
+            state.lift_sums = &dry;
+            (void)count_centres(mesh, departures, state, convex, ~std::uint64_t{0});
+            for (const auto& sum : dry)
+                EXPECT_EQ(sum, (std::array<std::int64_t, 3>{0, 0, 0}));
+        }
     }
 }
 
