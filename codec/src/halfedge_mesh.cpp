@@ -15,43 +15,17 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     const std::size_t nv = positions.size();
     const std::size_t nf = face_offsets.empty() ? 0 : face_offsets.size() - 1;
     const std::size_t nc = face_indices.size();
-    // The input face of face id i, and the vertex id of every input vertex.
+    // The input face of face id i, and (with a layout) the vertex id of every input vertex.
     auto input_face = [&](std::size_t i) -> std::size_t { return layout ? layout->faces[i] : i; };
     LargeVector<Index> vertex_id;
+    Index next_vertex = 0;
     if (layout != nullptr) {
-        if (layout->faces.size() != nf || layout->gates.size() != nf) {
+        if (layout->faces.size() != nf || layout->gates.size() != nf || corner_twins.size() != nc) {
             return make_error(ErrorCode::invalid_argument,
-                              "build layout does not list every face once");
+                              "build layout does not list every face once, or comes without "
+                              "the corner twins");
         }
-        // Vertices in the order the faces first use them, unused ones last.
         vertex_id.assign(nv, k_none);
-        Index next_vertex = 0;
-        for (std::size_t i = 0; i < nf; ++i) {
-            const std::size_t f = layout->faces[i];
-            if (f >= nf || layout->gates[i] < face_offsets[f] ||
-                layout->gates[i] >= face_offsets[f + 1]) {
-                return make_error(ErrorCode::invalid_argument, "build layout names a bad face");
-            }
-            for (std::uint32_t c = face_offsets[f]; c < face_offsets[f + 1]; ++c) {
-                Index& id = vertex_id[face_indices[c]];
-                if (id == k_none)
-                    id = next_vertex++;
-            }
-        }
-        for (Index& id : vertex_id) {
-            if (id == k_none)
-                id = next_vertex++;
-        }
-        m.m_positions.resize(nv);
-        for (std::size_t v = 0; v < nv; ++v)
-            m.m_positions[vertex_id[v]] = positions[v];
-        if (layout->vertex_source != nullptr) {
-            layout->vertex_source->resize(nv);
-            for (std::size_t v = 0; v < nv; ++v)
-                (*layout->vertex_source)[vertex_id[v]] = static_cast<Index>(v);
-        }
-    } else {
-        m.m_positions.assign(positions.begin(), positions.end());
     }
     auto vid = [&](std::uint32_t v) -> Index { return layout ? vertex_id[v] : v; };
     m.m_vertex_he.assign(nv, k_none);
@@ -72,15 +46,51 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
     auto corner_target = [&](std::size_t c, std::size_t f_begin, std::size_t f_end) {
         return face_indices[c + 1 < f_end ? c + 1 : f_begin];
     };
+    // Face id i (input face f), once every corner of f has its halfedge.
+    m.m_face_he.reserve(nf + 16);
+    auto link_face = [&](std::size_t i, std::size_t f) {
+        const bool hole = !hole_faces.empty() && hole_faces[f] != 0;
+        const Index id = m.new_face(hole);
+        const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
+        for (std::uint32_t c = b; c < e; ++c) {
+            const Index h = corner_he[c];
+            const Index hn = corner_he[c + 1 < e ? c + 1 : b];
+            m.m_he[h].next = hn;
+            m.m_he[hn].prev = h;
+            m.m_he[h].face = id;
+        }
+        m.m_face_he[id] = corner_he[layout ? layout->gates[i] : b];
+    };
     if (!corner_twins.empty()) {
-        // The validator's pairing (corner_twins.hpp), halfedges numbered in face id order.
+        // The validator's pairing (corner_twins.hpp). One pass over the faces in id order
+        // numbers each face's new vertices, pairs its corners and links it, while its
+        // corners are in cache (with a layout that order is not the input's).
         for (std::size_t i = 0; i < nf; ++i) {
             const std::size_t f = input_face(i);
+            if (f >= nf) {
+                return make_error(ErrorCode::invalid_argument, "build layout names a bad face");
+            }
             const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
+            if (layout != nullptr) {
+                if (layout->gates[i] < b || layout->gates[i] >= e) {
+                    return make_error(ErrorCode::invalid_argument,
+                                      "build layout gives a face a gate of another");
+                }
+                for (std::uint32_t c = b; c < e; ++c) {
+                    Index& id = vertex_id[face_indices[c]];
+                    if (id == k_none)
+                        id = next_vertex++;
+                }
+            }
             for (std::uint32_t c = b; c < e; ++c) {
                 if (corner_he[c] == k_none)
                     pair_corner(c, corner_twins[c], corner_target(c, b, e), face_indices[c]);
             }
+            // A face listed twice finds its corners paired already.
+            if (m.m_he[corner_he[b]].face != k_none) {
+                return make_error(ErrorCode::invalid_argument, "build layout lists a face twice");
+            }
+            link_face(i, f);
         }
     } else {
         // Corners grouped by their start vertex (counting sort), to find each corner's twin.
@@ -118,22 +128,26 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
             }
             pair_corner(c, twin_corner, w, u);
         }
+        for (std::size_t f = 0; f < nf; ++f)
+            link_face(f, f);
     }
     const std::size_t nh = m.m_he.size();
-    m.m_face_he.reserve(nf + 16);
-    for (std::size_t i = 0; i < nf; ++i) {
-        const std::size_t f = input_face(i);
-        const bool hole = !hole_faces.empty() && hole_faces[f] != 0;
-        const Index id = m.new_face(hole);
-        const std::uint32_t b = face_offsets[f], e = face_offsets[f + 1];
-        for (std::uint32_t c = b; c < e; ++c) {
-            const Index h = corner_he[c];
-            const Index hn = corner_he[c + 1 < e ? c + 1 : b];
-            m.m_he[h].next = hn;
-            m.m_he[hn].prev = h;
-            m.m_he[h].face = id;
+    if (layout != nullptr) {
+        // Unused vertices last, in input order; then the positions in the new order.
+        for (Index& id : vertex_id) {
+            if (id == k_none)
+                id = next_vertex++;
         }
-        m.m_face_he[id] = corner_he[layout ? layout->gates[i] : b];
+        m.m_positions.resize(nv);
+        for (std::size_t v = 0; v < nv; ++v)
+            m.m_positions[vertex_id[v]] = positions[v];
+        if (layout->vertex_source != nullptr) {
+            layout->vertex_source->resize(nv);
+            for (std::size_t v = 0; v < nv; ++v)
+                (*layout->vertex_source)[vertex_id[v]] = static_cast<Index>(v);
+        }
+    } else {
+        m.m_positions.assign(positions.begin(), positions.end());
     }
     // Each vertex's halfedge is that of its last corner in input order, whatever the layout:
     // the decimation walks vertex rings from it (decimation.hpp), so the layout changes no

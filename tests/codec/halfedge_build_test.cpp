@@ -202,16 +202,32 @@ TEST(HalfedgeBuild, ConquestLayoutIsTheSameMeshRenumbered) {
     }
 }
 
-TEST(HalfedgeBuild, LayoutThatMissesAFaceIsRefused) {
-    const Mesh mesh = io::synthetic::test_families().front().mesh;
+TEST(HalfedgeBuild, BadLayoutsAreRefused) {
+    const Mesh mesh = io::synthetic::quad_torus(4, 3);
     LargeVector<std::uint32_t> twins;
     ASSERT_TRUE(validate_mesh_with_twins(mesh, twins).ok());
-    InputOrder order = conquer_input_corners(mesh.face_offsets, twins);
-    order.faces.pop_back();
-    order.gates.pop_back();
-    const HalfedgeMesh::Layout short_layout{order.faces, order.gates, nullptr};
+    const InputOrder order = conquer_input_corners(mesh.face_offsets, twins);
+    ASSERT_GE(order.faces.size(), 2u);
+    auto refused = [&](std::vector<Index> faces, std::vector<Index> gates) {
+        const HalfedgeMesh::Layout layout{faces, gates, nullptr};
+        return !HalfedgeMesh::build(integer_positions(mesh), mesh.face_offsets, mesh.face_indices,
+                                    {}, twins, &layout)
+                    .ok();
+    };
+    const std::vector<Index> faces(order.faces.begin(), order.faces.end());
+    const std::vector<Index> gates(order.gates.begin(), order.gates.end());
+    EXPECT_FALSE(refused(faces, gates));
+    EXPECT_TRUE(refused({faces.begin(), faces.end() - 1}, {gates.begin(), gates.end() - 1}));
+    std::vector<Index> twice = faces, twice_gates = gates;
+    twice.back() = twice.front();  // one face listed twice, another missing
+    twice_gates.back() = twice_gates.front();
+    EXPECT_TRUE(refused(twice, twice_gates));
+    std::vector<Index> wrong_gate = gates;
+    std::swap(wrong_gate[0], wrong_gate[1]);  // gates of other faces
+    EXPECT_TRUE(refused(faces, wrong_gate));
+    const HalfedgeMesh::Layout no_twins{faces, gates, nullptr};
     EXPECT_FALSE(HalfedgeMesh::build(integer_positions(mesh), mesh.face_offsets, mesh.face_indices,
-                                     {}, twins, &short_layout)
+                                     {}, {}, &no_twins)
                      .ok());
 }
 
