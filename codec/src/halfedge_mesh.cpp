@@ -5,6 +5,10 @@
 
 namespace pmc::codec {
 
+namespace {
+constexpr std::size_t k_layout_prefetch = 16;  // faces ahead (build with a layout)
+}  // namespace
+
 Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
                                          std::span<const std::uint32_t> face_offsets,
                                          std::span<const std::uint32_t> face_indices,
@@ -66,6 +70,18 @@ Result<HalfedgeMesh> HalfedgeMesh::build(std::vector<IVec3> positions,
         // numbers each face's new vertices, pairs its corners and links it, while its
         // corners are in cache (with a layout that order is not the input's).
         for (std::size_t i = 0; i < nf; ++i) {
+            if (layout != nullptr && i + k_layout_prefetch < nf) {
+                // A layout visits the input's faces out of order; its gates say where a face's
+                // corners lie before the face is reached, so their lines are fetched ahead.
+                const Index f_ahead = layout->faces[i + k_layout_prefetch];
+                const Index g_ahead = layout->gates[i + k_layout_prefetch];
+                if (f_ahead < nf && g_ahead < nc) {
+                    __builtin_prefetch(&face_offsets[f_ahead]);
+                    __builtin_prefetch(&face_indices[g_ahead]);
+                    __builtin_prefetch(&corner_twins[g_ahead]);
+                    __builtin_prefetch(&corner_he[g_ahead], 1);
+                }
+            }
             const std::size_t f = input_face(i);
             if (f >= nf) {
                 return make_error(ErrorCode::invalid_argument, "build layout names a bad face");

@@ -5,6 +5,10 @@
 
 namespace pmc::codec {
 
+namespace {
+constexpr std::size_t k_prefetch = 16;  // gates ahead
+}  // namespace
+
 InputOrder conquer_input_corners(std::span<const std::uint32_t> face_offsets,
                                  std::span<const std::uint32_t> twins) {
     InputOrder order;
@@ -26,6 +30,13 @@ InputOrder conquer_input_corners(std::span<const std::uint32_t> face_offsets,
         queue.clear();
         queue.push_back(face_offsets[first]);
         for (std::size_t head = 0; head < queue.size(); ++head) {
+            if (head + k_prefetch < queue.size()) {
+                // The FIFO says which gates come next; their faces lie anywhere in the input,
+                // so the lines they need are fetched while this face is handled.
+                const Index ahead = queue[head + k_prefetch];
+                __builtin_prefetch(&corner_face[ahead]);
+                __builtin_prefetch(&twins[ahead]);
+            }
             const Index gate = queue[head];
             const Index f = corner_face[gate];
             if (conquered.contains(f))
