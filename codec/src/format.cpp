@@ -156,6 +156,14 @@ Result<StreamInfo> inspect(std::span<const std::uint8_t> prefix) {
     return stream_info(h);
 }
 
+bool is_current_format(std::span<const std::uint8_t> prefix) {
+    static_assert(k_format_tag_bytes == sizeof(k_magic) + sizeof(k_format_version));
+    if (prefix.size() < k_format_tag_bytes || std::memcmp(prefix.data(), k_magic, 4) != 0)
+        return false;
+    const auto version = static_cast<std::uint16_t>(prefix[4] | (prefix[5] << 8));
+    return version == k_format_version;
+}
+
 Result<std::uint64_t> header_size(std::span<const std::uint8_t> prefix) {
     PMC_TRY_ASSIGN(Header h, read_header(prefix));
     return h.size;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <set>
 
+#include "pmc/codec/codec.hpp"
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/stream_store.hpp"
 
@@ -118,7 +119,17 @@ Result<bool> Archiver::is_unchanged(const std::filesystem::path& source, const s
         return false;
     }
     PMC_TRY_ASSIGN(const SourceStamp stamp, stamp_file(source));
-    return stamp == entry->stamp;
+    if (!(stamp == entry->stamp))
+        return false;
+    // An unchanged source whose stream this build cannot read (written in another format
+    // version, or lost from the store) is archived again: that is what makes it readable.
+    if (entry->stream) {
+        const Result<std::vector<std::uint8_t>> tag =
+            m_store.read_prefix(entry->stream->location, codec::k_format_tag_bytes);
+        if (!tag.ok() || !codec::is_current_format(*tag))
+            return false;
+    }
+    return true;
 }
 
 Result<CleanupReport> Archiver::remove_unreferenced_streams() {

@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "entry_builders.hpp"
+#include "pmc/codec/codec.hpp"
+#include "pmc/io/synthetic.hpp"
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/stream_store.hpp"
 #include "temp_dir.hpp"
@@ -97,9 +99,17 @@ TEST_F(ArchiverCommit, FailureOfANewSourceIsRecordedWithoutStream) {
     EXPECT_FALSE(entry("bad").has_stream());
 }
 
+// A real stream, so that it carries this build's format tag.
+std::vector<std::uint8_t> current_stream() {
+    auto encoded = codec::encode(io::synthetic::tetrahedron(), {});
+    EXPECT_TRUE(encoded.ok());
+    return encoded.ok() ? encoded->bytes : std::vector<std::uint8_t>{};
+}
+
 TEST_F(ArchiverCommit, UnchangedMeansSameSizeMtimeAndHash) {
     const auto source = temp_dir().write_file("cube.off", "OFF\n0 0 0\n");
-    PreparedArchive prepared = test::prepared_stream("cube", source, {1, 2}, {2});
+    const std::vector<std::uint8_t> stream = current_stream();
+    PreparedArchive prepared = test::prepared_stream("cube", source, stream, {stream.size()});
     prepared.stamp = *stamp_file(source);
     EXPECT_FALSE(*m_archiver->is_unchanged(source, "cube"));
     commit(prepared);
@@ -107,6 +117,28 @@ TEST_F(ArchiverCommit, UnchangedMeansSameSizeMtimeAndHash) {
     EXPECT_FALSE(*m_archiver->is_unchanged(source, "other-name"));
     // Same size, new bytes and mtime.
     temp_dir().write_file("cube.off", "OFF\n1 0 0\n");
+    EXPECT_FALSE(*m_archiver->is_unchanged(source, "cube"));
+}
+
+TEST_F(ArchiverCommit, AStreamThisBuildCannotReadIsNotUnchanged) {
+    // The source is the same, but its stream was written in another format version (by an
+    // older or newer pmc), or is gone from the store: archiving it again is what repairs it.
+    const auto source = temp_dir().write_file("cube.off", "OFF\n0 0 0\n");
+    std::vector<std::uint8_t> stream = current_stream();
+    ASSERT_GE(stream.size(), codec::k_format_tag_bytes);
+    ASSERT_TRUE(codec::is_current_format(stream));
+    stream[4] ^= 0x40;  // the version's low byte
+    ASSERT_FALSE(codec::is_current_format(stream));
+    PreparedArchive prepared = test::prepared_stream("cube", source, stream, {stream.size()});
+    prepared.stamp = *stamp_file(source);
+    commit(prepared);
+    EXPECT_FALSE(*m_archiver->is_unchanged(source, "cube"));
+
+    prepared = test::prepared_stream("cube", source, current_stream(), {stream.size()});
+    prepared.stamp = *stamp_file(source);
+    commit(prepared);
+    EXPECT_TRUE(*m_archiver->is_unchanged(source, "cube"));
+    ASSERT_TRUE(m_store->remove(entry("cube").stream->location).ok());
     EXPECT_FALSE(*m_archiver->is_unchanged(source, "cube"));
 }
 

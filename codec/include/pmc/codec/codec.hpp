@@ -100,6 +100,13 @@ Result<StreamInfo> inspect(std::span<const std::uint8_t> prefix);
 // at least this many. Returns truncated_stream when `prefix` is too short to tell.
 Result<std::uint64_t> header_size(std::span<const std::uint8_t> prefix);
 
+// Whether `prefix` starts with a pmc stream of the format this build writes and reads: the
+// magic and the format version, the first k_format_tag_bytes bytes. Checks nothing else. A
+// stream of another version (written by another pmc) is not decodable here and must be made
+// again from its source.
+inline constexpr std::size_t k_format_tag_bytes = 6;
+bool is_current_format(std::span<const std::uint8_t> prefix);
+
 // encode() and decode() keep the large arrays they free (up to 512 MiB, process-wide) for the
 // next call, which then need not fault that memory in again. A process about to sit idle
 // calls this to hand it back to the system. Safe to call at any time, from any thread.

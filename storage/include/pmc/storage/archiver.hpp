@@ -79,7 +79,9 @@ class Archiver {
     Result<ArchiveOutcome> commit(const PreparedArchive& prepared);
 
     // True when the catalog already holds this source with the same size, mtime and hash
-    // (the hash is computed only when size and mtime match).
+    // (the hash is computed only when size and mtime match), and, when it has a stream, that
+    // stream is in the store and of this build's format version (codec::is_current_format),
+    // so a pmc upgrade that changes the format re-archives what it can no longer read.
     Result<bool> is_unchanged(const std::filesystem::path& source, const std::string& name);
 
     // Removes store files that no catalog entry references, and debris of interrupted writes,
