@@ -127,8 +127,8 @@ class Decoder {
     // memory mostly forwards; then remaps every id the decoder holds. Ids never affect what
     // is decoded; vertices keep their creation index for the output.
     void renumber(LodContent& content) {
-        HalfedgeMesh::Renumbering& map = m_renumbering;
-        if (!m_mesh.compact(content.face_order, m_isolated, map))
+        HalfedgeMesh::Renumbering& map = m_scratch.numbering;
+        if (!m_mesh.compact_numbered(content.face_order, m_isolated, map))
             return;
         for (PatchResidual& p : content.patches)
             p.face = map.face[p.face];
@@ -157,7 +157,6 @@ class Decoder {
     std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)
     LargeVector<Index> m_creation;  // creation index (output number) of every vertex id
     LargeVector<Index> m_renumbered_creation;
-    HalfedgeMesh::Renumbering m_renumbering;
 };
 
 }  // namespace

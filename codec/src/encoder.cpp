@@ -194,12 +194,12 @@ class Encoder {
     }
 
   private:
-    // Compacts the mesh in the conquest order the last pass over it collected
-    // (m_content.face_order, from record() or the chunk pass) and remaps every id the encoder
-    // keeps across steps.
+    // Compacts the mesh in the conquest order the last pass over it collected and numbered
+    // (m_content.face_order and m_scratch.numbering, from record() or the chunk pass) and
+    // remaps every id the encoder keeps across steps.
     void renumber() {
-        HalfedgeMesh::Renumbering& map = m_renumbering;
-        if (!m_mesh.compact(m_content.face_order, m_isolated, map))
+        HalfedgeMesh::Renumbering& map = m_scratch.numbering;
+        if (!m_mesh.compact_numbered(m_content.face_order, m_isolated, map))
             return;
         for (Index& d : m_departures)
             d = map.halfedge[d];
@@ -264,9 +264,11 @@ class Encoder {
     LodRecord record() {
         LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true};
         m_content.face_order.clear();
+        m_mesh.start_numbering(m_scratch.numbering);
         face_conquest(m_mesh, m_departures, m_scratch.conquered, m_scratch.queue,
                       [&](Index f, Index gate) {
                           m_content.face_order.push_back(f);
+                          m_mesh.number_face(gate, m_scratch.numbering);
                           if (r.convex && !m_mesh.is_hole(f) && !is_convex_face(m_mesh, gate))
                               r.convex = false;
                       });
@@ -334,7 +336,6 @@ class Encoder {
     LodModels m_layout;             // names models in the logs; never adapted
     LargeVector<Index> m_original;  // input id of every current vertex id (renumber())
     LargeVector<Index> m_renumbered_original;
-    HalfedgeMesh::Renumbering m_renumbering;
     LargeVector<std::uint8_t> m_renumbered_fixed;
     LargeVector<IVec3> m_residuals;
     LiftSums m_lift_sums;

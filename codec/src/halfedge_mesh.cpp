@@ -324,8 +324,8 @@ Index HalfedgeMesh::remove_vertex(Index v, std::span<const Index> spokes) {
     return merged;
 }
 
-bool HalfedgeMesh::compact(std::span<const Index> faces, std::span<const Index> isolated,
-                           Renumbering& map) {
+// Face i of `faces` becomes face i; fails unless `faces` lists every live face exactly once.
+bool HalfedgeMesh::number_faces(std::span<const Index> faces, Renumbering& map) const {
     if (faces.size() != live_faces())
         return false;
     map.face.assign(m_face_he.size(), k_none);
@@ -335,37 +335,57 @@ bool HalfedgeMesh::compact(std::span<const Index> faces, std::span<const Index> 
             return false;
         map.face[f] = static_cast<Index>(i);
     }
+    return true;
+}
+
+void HalfedgeMesh::start_numbering(Renumbering& map) const {
     map.halfedge.assign(m_he.size(), k_none);
     map.vertex.assign(m_positions.size(), k_none);
-    Index next_pair = 0, next_vertex = 0;
-    for (const Index f : faces) {
-        const Index h0 = m_face_he[f];
-        Index h = h0;
-        do {
-            if (map.halfedge[h] == k_none) {
-                map.halfedge[h] = next_pair;
-                map.halfedge[h ^ 1u] = next_pair + 1;
-                next_pair += 2;
-            }
-            Index& v = map.vertex[m_he[h].to];
-            if (v == k_none)
-                v = next_vertex++;
-            h = m_he[h].next;
-        } while (h != h0);
+    map.next_pair = 0;
+    map.next_vertex = 0;
+}
+
+bool HalfedgeMesh::compact(std::span<const Index> faces, std::span<const Index> isolated,
+                           Renumbering& map) {
+    if (!number_faces(faces, map))
+        return false;
+    start_numbering(map);
+    for (const Index f : faces)
+        number_face(m_face_he[f], map);
+    return apply_renumbering(faces, isolated, map);
+}
+
+bool HalfedgeMesh::compact_numbered(std::span<const Index> faces, std::span<const Index> isolated,
+                                    Renumbering& map) {
+    if (map.halfedge.size() != m_he.size() || map.vertex.size() != m_positions.size() ||
+        map.next_pair != m_he.size() - 2 * m_free_edges.size()) {
+        return false;
     }
+    return number_faces(faces, map) && apply_renumbering(faces, isolated, map);
+}
+
+// Builds the renumbered arrays from the maps (number_faces() made map.face; the isolated
+// vertices are numbered last here) and swaps them in. Fails, changing nothing, when the numbering
+// misses a live edge or vertex or numbers a dead one.
+bool HalfedgeMesh::apply_renumbering(std::span<const Index> faces, std::span<const Index> isolated,
+                                     Renumbering& map) {
+    Index next_vertex = map.next_vertex;
     for (const Index v : isolated) {
         if (v >= m_positions.size() || m_vertex_he[v] != k_none || map.vertex[v] != k_none)
             return false;
         map.vertex[v] = next_vertex++;
     }
+    const Index next_pair = map.next_pair;
     // The spares keep the current capacity: the decoder grows its mesh after compacting.
     m_spare_he.reserve(m_he.capacity());
     m_spare_he.resize(next_pair);
     for (Index h = 0; h < m_he.size(); ++h) {
         const Index n = map.halfedge[h];
+        const Halfedge& old = m_he[h];
+        if ((n == k_none) != (old.face == k_none))
+            return false;
         if (n == k_none)
             continue;
-        const Halfedge& old = m_he[h];
         m_spare_he[n] = {map.vertex[old.to], map.halfedge[old.next], map.halfedge[old.prev],
                          map.face[old.face]};
     }
@@ -383,8 +403,11 @@ bool HalfedgeMesh::compact(std::span<const Index> faces, std::span<const Index> 
     m_spare_vertex_he.resize(next_vertex);
     for (Index v = 0; v < m_positions.size(); ++v) {
         const Index n = map.vertex[v];
-        if (n == k_none)
+        if (n == k_none) {
+            if (m_vertex_he[v] != k_none)
+                return false;
             continue;
+        }
         m_spare_positions[n] = m_positions[v];
         m_spare_vertex_he[n] = m_vertex_he[v] == k_none ? k_none : map.halfedge[m_vertex_he[v]];
     }

@@ -139,8 +139,34 @@ class HalfedgeMesh {
     // `map` is filled (its capacity is reused across calls; so are the mesh's own buffers).
     struct Renumbering {
         LargeVector<Index> halfedge, vertex, face;
+        Index next_pair = 0, next_vertex = 0;  // the numbers number_face() gives next
     };
     bool compact(std::span<const Index> faces, std::span<const Index> isolated, Renumbering& map);
+
+    // compact() in parts, for a pass that walks every face anyway while its records are in
+    // cache (the chunk's face conquest): start_numbering(), then number_face() on each face
+    // of `faces` in order, from any of its halfedges (edges and vertices are numbered in the
+    // order that walk first meets them), then compact_numbered() with no change to the mesh in
+    // between. compact_numbered() checks that the numbering covers every live edge and vertex
+    // exactly once (whatever order the faces were numbered in), and otherwise, like compact(),
+    // changes nothing and returns false.
+    void start_numbering(Renumbering& map) const;
+    void number_face(Index start, Renumbering& map) const {
+        Index h = start;
+        do {
+            if (map.halfedge[h] == k_none) {
+                map.halfedge[h] = map.next_pair;
+                map.halfedge[h ^ 1u] = map.next_pair + 1;
+                map.next_pair += 2;
+            }
+            Index& v = map.vertex[m_he[h].to];
+            if (v == k_none)
+                v = map.next_vertex++;
+            h = m_he[h].next;
+        } while (h != start);
+    }
+    bool compact_numbered(std::span<const Index> faces, std::span<const Index> isolated,
+                          Renumbering& map);
     std::size_t live_faces() const { return m_face_he.size() - m_free_faces.size(); }
 
     // Capacity for this many vertex, face and halfedge slots (the decoder, which knows roughly
@@ -148,6 +174,9 @@ class HalfedgeMesh {
     void reserve(std::size_t vertices, std::size_t faces, std::size_t halfedges);
 
   private:
+    bool number_faces(std::span<const Index> faces, Renumbering& map) const;
+    bool apply_renumbering(std::span<const Index> faces, std::span<const Index> isolated,
+                           Renumbering& map);
     Index new_face(bool hole);
     Index new_edge();
     void free_face(Index f);

@@ -204,6 +204,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     scratch.patch_edges.clear();
     scratch.edge_done.reset(mesh.halfedge_slots() / 2);
     scratch.face_patch.reset(mesh.face_slots());
+    mesh.start_numbering(scratch.numbering);
     if (options.curvature_prediction)
         scratch.laplacians.reset(mesh.vertex_slots());
     if (scratch.face_degree.size() < mesh.face_slots())
@@ -222,6 +223,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
         mesh, departures, scratch.conquered, scratch.queue,
         [&](Index f, Index gate, std::uint32_t degree) {
             content.face_order.push_back(f);
+            mesh.number_face(gate, scratch.numbering);
             // The face's Newell normal from the gate, computed at most once: the convexity
             // test, the area prediction and the patch frame all need it.
             DVec3 normal{};

@@ -53,7 +53,8 @@ struct LodContent {
     LargeVector<Index> patch_truth_index;  // encoder: index into LodTruth::residuals
     LargeVector<Index> inserted_edges;     // a halfedge of each inserted edge
     // Every face the conquest visited (holes too), in order, which both sides renumber their
-    // mesh by; and (encoder only) whether all real faces are convex, for the LOD record.
+    // mesh by (HalfedgeMesh::compact_numbered with LodScratch::numbering); and (encoder only)
+    // whether all real faces are convex, for the LOD record.
     LargeVector<Index> face_order;
     bool all_convex = true;
 };
@@ -71,6 +72,9 @@ struct LodScratch {
         double length;
     };
     LargeVector<PatchEdge> patch_edges;
+    // The renumbering both sides compact the mesh by after the chunk, made as the conquest
+    // visits each face (HalfedgeMesh::number_face), which saves compact() its own walk.
+    HalfedgeMesh::Renumbering numbering;
     LargeVector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
     LaplacianCache laplacians;               // curvature prediction, per chunk
 };

@@ -1,7 +1,9 @@
 // HalfedgeMesh::compact renumbers the encoder's mesh for locality. It must change ids only:
 // the same polygons over the same vertices, twins still paired, every stored halfedge (face
 // and vertex anchors) pointing at the same combinatorial element, and a face list that is not
-// every live face exactly once must be refused without touching the mesh.
+// every live face exactly once must be refused without touching the mesh. The same for
+// compact_numbered, whose numbering the chunk's conquest makes, and which must also refuse a
+// numbering that misses edges or was made before the mesh changed.
 
 #include <gtest/gtest.h>
 
@@ -58,42 +60,119 @@ std::vector<Index> conquest_order(const HalfedgeMesh& mesh, Index departure) {
     return order;
 }
 
-TEST(HalfedgeCompact, RenumbersIdsAndNothingElse) {
-    // Holes (hole faces), several degrees, and a mesh whose ids are first scrambled by edits.
+// What a mesh looked like before compacting, to check what compacting kept.
+struct Before {
+    std::vector<std::vector<Index>> cycles;
+    std::vector<Index> vertex_he;
+    Index departure = k_none, departure_face_degree = 0;
+};
+
+Before take(const HalfedgeMesh& mesh, Index departure) {
+    Before b;
+    b.cycles = cycles(mesh, {});
+    for (Index v = 0; v < mesh.vertex_slots(); ++v)
+        b.vertex_he.push_back(mesh.vertex_halfedge(v));
+    b.departure = departure;
+    b.departure_face_degree = mesh.face_degree(mesh.face(departure));
+    return b;
+}
+
+void expect_renumbered_only(const Before& before, const HalfedgeMesh& mesh,
+                            const HalfedgeMesh::Renumbering& map) {
+    EXPECT_EQ(mesh.live_faces(), mesh.face_slots());  // no free slots are left
+    EXPECT_EQ(cycles(mesh, {}), cycles_after_rename(before.cycles, map.vertex));
+    for (Index h = 0; h < map.halfedge.size(); h += 2) {
+        if (map.halfedge[h] != k_none) {
+            EXPECT_EQ(map.halfedge[h] ^ 1u, map.halfedge[h + 1]);
+        }
+    }
+    for (Index v = 0; v < before.vertex_he.size(); ++v) {
+        ASSERT_NE(map.vertex[v], k_none);
+        EXPECT_EQ(mesh.vertex_halfedge(map.vertex[v]), map.halfedge[before.vertex_he[v]]);
+    }
+    const Index departure = map.halfedge[before.departure];
+    EXPECT_EQ(mesh.face_degree(mesh.face(departure)), before.departure_face_degree);
+    // The conquest order is now the id order.
+    const auto order = conquest_order(mesh, departure);
+    for (Index i = 0; i < order.size(); ++i)
+        EXPECT_EQ(order[i], i);
+}
+
+// Holes (hole faces), several degrees, and ids first scrambled by edits: re-edged corners,
+// so free lists and appended slots exist before compacting.
+std::vector<HalfedgeMesh> edited_meshes() {
+    std::vector<HalfedgeMesh> out;
     for (const Mesh& input :
          {io::synthetic::grid_with_holes(9, 2), io::synthetic::mixed_degree_surface(5)}) {
         HalfedgeMesh mesh = build_from(input);
-        // Re-edge a few corners so free lists and appended slots exist before compacting.
         for (Index f = 0; f < 6 && f < mesh.face_slots(); ++f) {
             if (!mesh.is_hole(f) && mesh.face_degree(f) > 3)
                 mesh.split_corner(mesh.face_halfedge(f));
         }
-        const Index departure = mesh.face_halfedge(0);
-        const auto before = cycles(mesh, {});
-        std::vector<Index> old_vertex_he;
-        for (Index v = 0; v < mesh.vertex_slots(); ++v)
-            old_vertex_he.push_back(mesh.vertex_halfedge(v));
-        const Index departure_face_degree = mesh.face_degree(mesh.face(departure));
-
-        HalfedgeMesh::Renumbering map;
-        ASSERT_TRUE(mesh.compact(conquest_order(mesh, departure), {}, map));
-        EXPECT_EQ(mesh.live_faces(), mesh.face_slots());  // no free slots are left
-        EXPECT_EQ(cycles(mesh, {}), cycles_after_rename(before, map.vertex));
-        for (Index h = 0; h < map.halfedge.size(); h += 2) {
-            if (map.halfedge[h] != k_none) {
-                EXPECT_EQ(map.halfedge[h] ^ 1u, map.halfedge[h + 1]);
-            }
-        }
-        for (Index v = 0; v < old_vertex_he.size(); ++v) {
-            ASSERT_NE(map.vertex[v], k_none);
-            EXPECT_EQ(mesh.vertex_halfedge(map.vertex[v]), map.halfedge[old_vertex_he[v]]);
-        }
-        EXPECT_EQ(mesh.face_degree(mesh.face(map.halfedge[departure])), departure_face_degree);
-        // The conquest order is now the id order.
-        const auto order = conquest_order(mesh, map.halfedge[departure]);
-        for (Index i = 0; i < order.size(); ++i)
-            EXPECT_EQ(order[i], i);
+        out.push_back(std::move(mesh));
     }
+    return out;
+}
+
+TEST(HalfedgeCompact, RenumbersIdsAndNothingElse) {
+    for (HalfedgeMesh& mesh : edited_meshes()) {
+        const Before before = take(mesh, mesh.face_halfedge(0));
+        HalfedgeMesh::Renumbering map;
+        ASSERT_TRUE(mesh.compact(conquest_order(mesh, before.departure), {}, map));
+        expect_renumbered_only(before, mesh, map);
+    }
+}
+
+// The chunk pass numbers each face as its conquest visits it, from the face's gate rather
+// than its face_halfedge(): the compacted mesh must meet every promise compact()'s does.
+TEST(HalfedgeCompact, NumberingMadeDuringTheConquestCompactsTheSame) {
+    for (HalfedgeMesh& mesh : edited_meshes()) {
+        const Before before = take(mesh, mesh.face_halfedge(0));
+        HalfedgeMesh::Renumbering map;
+        mesh.start_numbering(map);
+        StampSet conquered;
+        LargeVector<Index> queue;
+        std::vector<Index> order;
+        const Index departures[] = {before.departure};
+        face_conquest(mesh, departures, conquered, queue, [&](Index f, Index gate) {
+            order.push_back(f);
+            mesh.number_face(gate, map);
+        });
+        ASSERT_TRUE(mesh.compact_numbered(order, {}, map));
+        expect_renumbered_only(before, mesh, map);
+    }
+}
+
+TEST(HalfedgeCompact, RefusesANumberingThatMissesEdgesOrIsStale) {
+    HalfedgeMesh mesh = build_from(io::synthetic::quad_torus(5, 4));
+    const auto before = cycles(mesh, {});
+    const std::vector<Index> order = conquest_order(mesh, mesh.face_halfedge(0));
+    HalfedgeMesh::Renumbering map;
+
+    // Half of the faces numbered: the other half's edges have no number.
+    mesh.start_numbering(map);
+    for (std::size_t i = 0; i < order.size() / 2; ++i)
+        mesh.number_face(mesh.face_halfedge(order[i]), map);
+    EXPECT_FALSE(mesh.compact_numbered(order, {}, map));
+    // Nothing numbered at all.
+    mesh.start_numbering(map);
+    EXPECT_FALSE(mesh.compact_numbered(order, {}, map));
+    // A complete numbering with a bad face list.
+    for (const Index f : order)
+        mesh.number_face(mesh.face_halfedge(f), map);
+    const std::vector<Index> missing(order.begin(), order.end() - 1);
+    EXPECT_FALSE(mesh.compact_numbered(missing, {}, map));
+    EXPECT_EQ(cycles(mesh, {}), before);  // untouched
+
+    // Numbered, then the mesh changed: the numbering is stale.
+    mesh.start_numbering(map);
+    for (const Index f : order)
+        mesh.number_face(mesh.face_halfedge(f), map);
+    mesh.split_corner(mesh.face_halfedge(order[3]));
+    const auto edited = cycles(mesh, {});
+    const std::vector<Index> edited_order = conquest_order(mesh, mesh.face_halfedge(0));
+    EXPECT_FALSE(mesh.compact_numbered(edited_order, {}, map));
+    EXPECT_EQ(cycles(mesh, {}), edited);
 }
 
 TEST(HalfedgeCompact, RefusesAFaceListThatIsNotEveryLiveFaceOnce) {
