@@ -225,8 +225,8 @@ class StepRunner {
         }
         patch.face = m_mesh.remove_vertex(v, m_spokes);
         auto& patches = m_state.result.patches;
-        m_state.face_patch[patch.face] = m_state.step;
-        m_state.face_patch_index[patch.face] = static_cast<Index>(patches.size());
+        m_state.face_patch[patch.face] = {m_state.step, static_cast<Index>(patches.size()),
+                                          patch.residual};
         patches.push_back(patch);
         for (const Index a : m_border)
             m_state.vertex_mark[a] = m_state.step;
@@ -260,8 +260,7 @@ void fit_state(const HalfedgeMesh& mesh, DecimationState& state) {
     }
     if (state.face_patch.size() < mesh.face_slots()) {
         const std::size_t n = mesh.face_slots() + mesh.face_slots() / 2 + 16;
-        state.face_patch.resize(n, 0);
-        state.face_patch_index.resize(n, k_none);
+        state.face_patch.resize(n);
     }
     if (state.edge_inserted.size() < mesh.halfedge_slots() / 2) {
         const std::size_t n = mesh.halfedge_slots() / 2 + mesh.halfedge_slots() / 4 + 16;

@@ -32,6 +32,16 @@ struct Patch {
 
 enum class ConvexOnly { yes, no };
 
+// What a step records per face slot for the chunk that codes it, in one record: the chunk's
+// face conquest reads it for every face, in conquest order, which is not the order the step
+// made the patches in, so whether a face is a patch and its residual come with one random
+// read (before: a stamp array, an index array and the residual list, three).
+struct PatchMark {
+    std::uint32_t step = 0;  // == DecimationState::step: a patch face of that step
+    Index index = k_none;    // its patch's index in DecimationResult::patches
+    IVec3 residual{};        // that patch's residual
+};
+
 struct DecimationResult {
     LargeVector<Patch> patches;
 };
@@ -41,8 +51,7 @@ struct DecimationState {
     std::uint32_t step = 0;
     LargeVector<std::uint8_t> fixed;           // departure vertices: never removed
     LargeVector<std::uint32_t> vertex_mark;    // == step: visited or locked in this step
-    LargeVector<std::uint32_t> face_patch;     // == step: a patch face of this step
-    LargeVector<Index> face_patch_index;       // its index in DecimationResult::patches
+    LargeVector<PatchMark> face_patch;         // per face slot
     LargeVector<std::uint32_t> edge_inserted;  // == step: inserted by re-edging in this step
     LargeVector<std::uint32_t> tag;            // scratch for the manifold test
     std::uint32_t tag_value = 0;

@@ -297,14 +297,10 @@ class Encoder {
     }
 
     StepChunk code_step(const DecimationResult& step) {
-        m_residuals.clear();
-        for (const Patch& p : step.patches)
-            m_residuals.push_back(p.residual);
         if (m_options.lifting) {  // the step added the sums (DecimationState::lift_sums)
             apply_lifting_sums(m_mesh, LiftDirection::forward, m_lift_sums);
         }
-        LodTruth truth{m_state.face_patch, m_state.face_patch_index, m_residuals,
-                       m_state.edge_inserted, m_state.step};
+        LodTruth truth{m_state.face_patch, m_state.edge_inserted, m_state.step};
         LodCodingOptions coding;
         coding.curvature_prediction = m_options.curvature_prediction;
         coding.prediction_allowed = m_options.connectivity_prediction;
@@ -337,7 +333,6 @@ class Encoder {
     LargeVector<Index> m_original;  // input id of every current vertex id (renumber())
     LargeVector<Index> m_renumbered_original;
     LargeVector<std::uint8_t> m_renumbered_fixed;
-    LargeVector<IVec3> m_residuals;
     LiftSums m_lift_sums;
     LodScratch m_scratch;
 };

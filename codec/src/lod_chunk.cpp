@@ -272,7 +272,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             const int context = degree_context(degree) * k_across_contexts + across_state;
             int is_patch = 0;
             if constexpr (!Io::k_decoding)
-                is_patch = truth->face_patch[f] == truth->stamp;
+                is_patch = truth->face_patch[f].step == truth->stamp;
             if (!code_symbol(io, models.face[context * k_prediction_contexts + predicted],
                              models.face[context * k_prediction_contexts + ClassMeans::k_unknown],
                              is_patch)) {
@@ -292,9 +292,9 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             scratch.face_patch.insert(f);
             IVec3 residual{};
             if constexpr (!Io::k_decoding) {
-                const Index i = truth->face_patch_index[f];
-                residual = truth->residuals[i];
-                content.patch_truth_index.push_back(i);
+                const PatchMark& mark = truth->face_patch[f];
+                residual = mark.residual;
+                content.patch_truth_index.push_back(mark.index);
             }
             if (!code_residual(io, models, mesh, gate, face_normal(), options, scratch.laplacians,
                                residual)) {

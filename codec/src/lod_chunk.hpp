@@ -20,6 +20,7 @@
 #include <span>
 #include <vector>
 
+#include "decimation.hpp"
 #include "geometry.hpp"
 #include "halfedge_mesh.hpp"
 #include "large_array.hpp"
@@ -40,9 +41,7 @@ struct LodCodingOptions {
 
 // What the encoder knows about the step it is coding (nullptr when decoding).
 struct LodTruth {
-    std::span<const std::uint32_t> face_patch;  // == stamp: patch face
-    std::span<const Index> face_patch_index;    // index into residuals
-    std::span<const IVec3> residuals;
+    std::span<const PatchMark> face_patch;         // .step == stamp: patch face
     std::span<const std::uint32_t> edge_inserted;  // == stamp: inserted edge
     std::uint32_t stamp = 0;
 };
@@ -50,7 +49,7 @@ struct LodTruth {
 // The chunk's content in conquest order (filled in both directions).
 struct LodContent {
     LargeVector<PatchResidual> patches;    // face + world residual r_f
-    LargeVector<Index> patch_truth_index;  // encoder: index into LodTruth::residuals
+    LargeVector<Index> patch_truth_index;  // encoder: PatchMark::index of each patch
     LargeVector<Index> inserted_edges;     // a halfedge of each inserted edge
     // Every face the conquest visited (holes too), in order, which both sides renumber their
     // mesh by (HalfedgeMesh::compact_numbered with LodScratch::numbering); and (encoder only)
