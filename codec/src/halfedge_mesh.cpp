@@ -345,16 +345,6 @@ void HalfedgeMesh::start_numbering(Renumbering& map) const {
     map.next_vertex = 0;
 }
 
-bool HalfedgeMesh::compact(std::span<const Index> faces, std::span<const Index> isolated,
-                           Renumbering& map) {
-    if (!number_faces(faces, map))
-        return false;
-    start_numbering(map);
-    for (const Index f : faces)
-        number_face(m_face_he[f], map);
-    return apply_renumbering(faces, isolated, map);
-}
-
 bool HalfedgeMesh::compact_numbered(std::span<const Index> faces, std::span<const Index> isolated,
                                     Renumbering& map) {
     if (map.halfedge.size() != m_he.size() || map.vertex.size() != m_positions.size() ||

@@ -127,29 +127,24 @@ class HalfedgeMesh {
 
     Index add_isolated_vertex(const IVec3& p);
 
-    // Renumbers the mesh for locality (encoder, between steps): faces in the order given, which
-    // must list every live face once (the conquest order); edges in the order they are first
-    // met walking those faces from face_halfedge(); vertices in the order they are first met on
-    // the same walk, then `isolated` (live vertices no face uses, kept in that order). Every
-    // other vertex without faces (a removed one) is dropped, as are free slots. Twins stay
-    // paired, and every face_halfedge() / vertex_halfedge() keeps pointing at the same
-    // combinatorial halfedge, so no traversal changes. Gives old -> new ids (k_none for
-    // dropped elements) so the caller can remap what it keeps; changes
-    // nothing, when `faces` is not every live face exactly once (then it returns false).
-    // `map` is filled (its capacity is reused across calls; so are the mesh's own buffers).
+    // Renumbers the mesh for locality (both sides, between LODs), in three parts, so that a
+    // pass that walks every face anyway (the chunk's face conquest) numbers each face while
+    // its records are in cache: start_numbering(), then number_face() on each face of `faces`
+    // in order, from any of its halfedges, then compact_numbered(faces, ...) with no change to
+    // the mesh in between. Faces take the order given, which must list every live face once
+    // (the conquest order); edges and vertices the order that walk first meets them, then
+    // `isolated` (live vertices no face uses, kept in that order). Every other vertex without
+    // faces (a removed one) is dropped, as are free slots. Twins stay paired, and every
+    // face_halfedge() / vertex_halfedge() keeps pointing at the same combinatorial halfedge,
+    // so no traversal changes. `map` gives old -> new ids (k_none for dropped elements) so the
+    // caller can remap what it keeps; its capacity is reused across calls, as are the mesh's
+    // own buffers. compact_numbered() changes nothing and returns false when `faces` is not
+    // every live face exactly once, or the numbering does not cover every live edge and
+    // vertex exactly once (it was made on another mesh, before a change, or missed faces).
     struct Renumbering {
         LargeVector<Index> halfedge, vertex, face;
         Index next_pair = 0, next_vertex = 0;  // the numbers number_face() gives next
     };
-    bool compact(std::span<const Index> faces, std::span<const Index> isolated, Renumbering& map);
-
-    // compact() in parts, for a pass that walks every face anyway while its records are in
-    // cache (the chunk's face conquest): start_numbering(), then number_face() on each face
-    // of `faces` in order, from any of its halfedges (edges and vertices are numbered in the
-    // order that walk first meets them), then compact_numbered() with no change to the mesh in
-    // between. compact_numbered() checks that the numbering covers every live edge and vertex
-    // exactly once (whatever order the faces were numbered in), and otherwise, like compact(),
-    // changes nothing and returns false.
     void start_numbering(Renumbering& map) const;
     void number_face(Index start, Renumbering& map) const {
         Index h = start;
@@ -189,7 +184,7 @@ class HalfedgeMesh {
         Index to, next, prev, face;
     };
     LargeVector<Halfedge> m_he;
-    // compact() builds the renumbered arrays here and swaps them in, so the memory of one
+    // compact_numbered() builds the renumbered arrays here and swaps them in, so the memory of one
     // LOD is reused by the next instead of being freed and faulted in again.
     LargeVector<Halfedge> m_spare_he;
     LargeVector<IVec3> m_spare_positions;

@@ -72,7 +72,7 @@ struct LodScratch {
     };
     LargeVector<PatchEdge> patch_edges;
     // The renumbering both sides compact the mesh by after the chunk, made as the conquest
-    // visits each face (HalfedgeMesh::number_face), which saves compact() its own walk.
+    // visits each face (HalfedgeMesh::number_face), so compacting needs no walk of its own.
     HalfedgeMesh::Renumbering numbering;
     LargeVector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
     LaplacianCache laplacians;               // curvature prediction, per chunk

@@ -1,10 +1,10 @@
 #pragma once
 // A set of element ids below a bound, as one bit per id. The conquests test and mark every
 // element they meet once per LOD, and both sides renumber their mesh after every LOD
-// (HalfedgeMesh::compact), so ids stay dense and the bound stays close to the live mesh size:
-// emptying the set costs size / 64 word writes, nothing next to the pass that uses it. One
-// bit per id keeps the set of a million-face mesh within the caches (a 32-bit stamp per id,
-// as before, measured as the largest source of cache misses in the face conquest).
+// (HalfedgeMesh::compact_numbered), so ids stay dense and the bound stays close to the live
+// mesh size: emptying the set costs size / 64 word writes, nothing next to the pass that uses
+// it. One bit per id keeps the set of a million-face mesh within the caches (a 32-bit stamp
+// per id, as before, measured as the largest source of cache misses in the face conquest).
 
 #include <algorithm>
 #include <cstdint>

@@ -1,9 +1,9 @@
-// HalfedgeMesh::compact renumbers the encoder's mesh for locality. It must change ids only:
-// the same polygons over the same vertices, twins still paired, every stored halfedge (face
-// and vertex anchors) pointing at the same combinatorial element, and a face list that is not
-// every live face exactly once must be refused without touching the mesh. The same for
-// compact_numbered, whose numbering the chunk's conquest makes, and which must also refuse a
-// numbering that misses edges or was made before the mesh changed.
+// HalfedgeMesh::compact_numbered renumbers the mesh for locality, by the numbering the chunk's
+// conquest makes face by face (number_face). It must change ids only: the same polygons over
+// the same vertices, twins still paired, every stored halfedge (face and vertex anchors)
+// pointing at the same combinatorial element. A face list that is not every live face exactly
+// once, and a numbering that misses edges or was made before the mesh changed, must be
+// refused without touching the mesh.
 
 #include <gtest/gtest.h>
 
@@ -49,6 +49,17 @@ std::vector<std::vector<Index>> cycles_after_rename(std::vector<std::vector<Inde
     }
     std::sort(cs.begin(), cs.end());
     return cs;
+}
+
+// Numbers the faces of `faces` that exist, each from its face_halfedge(), then compacts.
+bool compact_in_order(HalfedgeMesh& mesh, const std::vector<Index>& faces,
+                      std::span<const Index> isolated, HalfedgeMesh::Renumbering& map) {
+    mesh.start_numbering(map);
+    for (const Index f : faces) {
+        if (f < mesh.face_slots() && mesh.face_alive(f))
+            mesh.number_face(mesh.face_halfedge(f), map);
+    }
+    return mesh.compact_numbered(faces, isolated, map);
 }
 
 std::vector<Index> conquest_order(const HalfedgeMesh& mesh, Index departure) {
@@ -118,13 +129,13 @@ TEST(HalfedgeCompact, RenumbersIdsAndNothingElse) {
     for (HalfedgeMesh& mesh : edited_meshes()) {
         const Before before = take(mesh, mesh.face_halfedge(0));
         HalfedgeMesh::Renumbering map;
-        ASSERT_TRUE(mesh.compact(conquest_order(mesh, before.departure), {}, map));
+        ASSERT_TRUE(compact_in_order(mesh, conquest_order(mesh, before.departure), {}, map));
         expect_renumbered_only(before, mesh, map);
     }
 }
 
 // The chunk pass numbers each face as its conquest visits it, from the face's gate rather
-// than its face_halfedge(): the compacted mesh must meet every promise compact()'s does.
+// than its face_halfedge(): the compacted mesh must keep the same promises.
 TEST(HalfedgeCompact, NumberingMadeDuringTheConquestCompactsTheSame) {
     for (HalfedgeMesh& mesh : edited_meshes()) {
         const Before before = take(mesh, mesh.face_halfedge(0));
@@ -182,15 +193,15 @@ TEST(HalfedgeCompact, RefusesAFaceListThatIsNotEveryLiveFaceOnce) {
     HalfedgeMesh::Renumbering map;
 
     std::vector<Index> missing(order.begin(), order.end() - 1);
-    EXPECT_FALSE(mesh.compact(missing, {}, map));
+    EXPECT_FALSE(compact_in_order(mesh, missing, {}, map));
     std::vector<Index> repeated = missing;
     repeated.push_back(order.front());
-    EXPECT_FALSE(mesh.compact(repeated, {}, map));
+    EXPECT_FALSE(compact_in_order(mesh, repeated, {}, map));
     std::vector<Index> out_of_range = missing;
     out_of_range.push_back(mesh.face_slots() + 7);
-    EXPECT_FALSE(mesh.compact(out_of_range, {}, map));
+    EXPECT_FALSE(compact_in_order(mesh, out_of_range, {}, map));
     const Index not_isolated[] = {0};
-    EXPECT_FALSE(mesh.compact(order, not_isolated, map));
+    EXPECT_FALSE(compact_in_order(mesh, order, not_isolated, map));
     EXPECT_EQ(cycles(mesh, {}), before);  // untouched
 }
 
