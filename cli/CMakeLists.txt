@@ -5,7 +5,7 @@ if(PMC_CLI_SOURCES)
 add_library(pmc_cli STATIC ${PMC_CLI_SOURCES})
 target_include_directories(pmc_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pmc_cli PUBLIC pmc_storage pmc_io pmc_codec CLI11::CLI11 pmc_sanitize
-                              PRIVATE pmc_warnings draco::draco)
+                              PRIVATE pmc_warnings draco::draco OpenMeshCore OpenMeshTools)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pmc_main.cpp)

@@ -6,8 +6,11 @@
 // no mesh could be read at all.
 
 #include "bench_measure.hpp"
+#include "bench_rd.hpp"
+#include "bench_rd_report.hpp"
 #include "bench_report.hpp"
 #include "commands.hpp"
+#include "output_file.hpp"
 
 #include "pmc/codec/codec.hpp"
 
@@ -20,6 +23,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -36,6 +40,9 @@ struct BenchArgs {
     std::vector<std::string> inputs;
     BenchOptions options;
     bool json = false;
+    bool rd = false;
+    RdOptions rd_options;
+    std::string plots;  // --rd: a directory for one SVG per mesh; empty for none
 };
 
 struct BenchInput {
@@ -84,24 +91,84 @@ std::vector<BenchInput> collect_inputs(const std::vector<std::string>& arguments
 }
 
 // Progress on stderr, only for a person watching: a bench of a large corpus takes minutes.
-void report_progress(std::size_t index, std::size_t count, const BenchRow& row, double seconds) {
+void report_progress(std::size_t index, std::size_t count, const std::string& label, bool failed,
+                     double seconds) {
     static const bool interactive = isatty(STDERR_FILENO) != 0;
     if (!interactive)
         return;
-    std::fprintf(stderr, "[%zu/%zu] %s: %s (%.1f s)\n", index + 1, count, row.label.c_str(),
-                 row.error ? "error" : "ok", seconds);
+    std::fprintf(stderr, "[%zu/%zu] %s: %s (%.1f s)\n", index + 1, count, label.c_str(),
+                 failed ? "error" : "ok", seconds);
+}
+
+// "sub/mesh.obj" -> "sub_mesh.obj.svg"; "../corpus/mesh.obj" -> "corpus_mesh.obj.svg".
+fs::path plot_name(const std::string& label) {
+    std::string name;
+    for (const fs::path& part : fs::path(label).lexically_normal()) {
+        if (part == ".." || part == "." || part == "/" || part.empty())
+            continue;
+        name += (name.empty() ? "" : "_") + part.string();
+    }
+    return name + ".svg";
+}
+
+void write_plots(const std::vector<RdRow>& rows, const fs::path& directory) {
+    std::error_code error;
+    fs::create_directories(directory, error);
+    if (error)
+        throw CommandError(directory.string() + ": cannot create: " + error.message(),
+                           k_exit_failure);
+    for (const RdRow& row : rows) {
+        if (row.error)
+            continue;
+        std::ostringstream svg;
+        write_rd_svg(svg, row);
+        if (const Status written =
+                write_file_atomically(directory / plot_name(row.label), svg.str());
+            !written.ok())
+            throw CommandError(written.error());
+    }
+}
+
+void run_rd_bench(const BenchArgs& args, const std::vector<BenchInput>& inputs) {
+    RdOptions options = args.rd_options;
+    options.bits = args.options.bits;
+    std::vector<RdRow> rows;
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        rows.push_back(measure_rd(inputs[i].path, inputs[i].label, options));
+        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+        report_progress(i, inputs.size(), rows.back().label, rows.back().error.has_value(),
+                        elapsed.count());
+    }
+    if (args.json)
+        write_rd_json(std::cout, rows, options);
+    else
+        write_rd_text(std::cout, rows, options);
+    std::cout.flush();
+    if (!args.plots.empty())
+        write_plots(rows, args.plots);
+    const bool any_measured =
+        std::any_of(rows.begin(), rows.end(), [](const RdRow& r) { return !r.error; });
+    if (!any_measured)
+        throw CommandError("none of the " + std::to_string(rows.size()) + " files was measured",
+                           k_exit_failure);
 }
 
 void run_bench(const BenchArgs& args) {
     const std::vector<BenchInput> inputs = collect_inputs(args.inputs);
     if (inputs.empty())
         throw CommandError("no .off, .obj or .ply file found", k_exit_failure);
+    if (args.rd) {
+        run_rd_bench(args, inputs);
+        return;
+    }
     std::vector<BenchRow> rows;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
         const auto start = std::chrono::steady_clock::now();
         rows.push_back(measure_mesh(inputs[i].path, inputs[i].label, args.options));
         const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
-        report_progress(i, inputs.size(), rows.back(), elapsed.count());
+        report_progress(i, inputs.size(), rows.back().label, rows.back().error.has_value(),
+                        elapsed.count());
     }
     const BenchSummary summary = summarize(rows);
     if (args.json)
@@ -133,6 +200,15 @@ void register_bench_command(CLI::App& app) {
         ->check(CLI::Range(1, 1000))
         ->capture_default_str();
     command->add_flag("--json", args->json, "Write {\"meshes\": [...], \"summary\": {...}}");
+    command->add_flag("--rd", args->rd,
+                      "Rate against distortion: every LOD's RMS and maximum distance beside a "
+                      "ladder of quadric-simplified Draco files");
+    command
+        ->add_option("--samples", args->rd_options.samples,
+                     "--rd: area samples on each surface per distance")
+        ->check(CLI::Range(1000u, 10000000u))
+        ->capture_default_str();
+    command->add_option("--plots", args->plots, "--rd: write one SVG plot per mesh into DIR");
     command->footer(
         "Bits per vertex: conn and geom are the entropy-coded connectivity symbols and geometry\n"
         "residuals; base is the stream header, LOD table and base mesh; total = 8 * bytes / V.\n"

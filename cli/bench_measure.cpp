@@ -23,10 +23,6 @@ double seconds_since(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-std::string describe(const std::string& step, const Error& error) {
-    return step + " (" + error_code_name(error.code) + "): " + error.message;
-}
-
 void record_mesh_shape(const Mesh& mesh, BenchRow& row) {
     row.read = true;
     row.vertices = mesh.vertex_count();
@@ -50,7 +46,7 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
         Result<codec::Encoded> result = codec::encode(mesh, encode_options);
         encode_times.push_back(seconds_since(start));
         if (!result.ok())
-            return describe("pmc encode", result.error());
+            return describe_failure("pmc encode", result.error());
         if (!encoded)
             encoded = std::move(result).value();
     }
@@ -59,7 +55,7 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
         const Result<codec::Decoded> decoded = codec::decode(encoded->bytes);
         decode_times.push_back(seconds_since(start));
         if (!decoded.ok())
-            return describe("pmc decode", decoded.error());
+            return describe_failure("pmc decode", decoded.error());
         if (!decoded->complete || decoded->mesh.vertex_count() != mesh.vertex_count() ||
             decoded->mesh.face_count() != mesh.face_count()) {
             return "pmc decode: got " + std::to_string(decoded->mesh.vertex_count()) +
@@ -87,7 +83,7 @@ std::optional<std::string> measure_draco(const Mesh& mesh, const BenchOptions& o
         const Result<storage::DracoSize> size =
             storage::draco_compressed_size(mesh, options.bits, level);
         if (!size.ok())
-            return describe("draco level " + std::to_string(level), size.error());
+            return describe_failure("draco level " + std::to_string(level), size.error());
         out.bytes = size->bytes;
         encode_times.push_back(size->encode_seconds);
         decode_times.push_back(size->decode_seconds);
@@ -125,7 +121,7 @@ BenchRow measure_mesh(const std::filesystem::path& path, const std::string& labe
     row.label = label;
     Result<Mesh> mesh = io::read_mesh_file(path);
     if (!mesh.ok()) {
-        row.error = describe("read", mesh.error());
+        row.error = describe_failure("read", mesh.error());
         return row;
     }
     record_mesh_shape(*mesh, row);
@@ -138,6 +134,10 @@ BenchRow measure_mesh(const std::filesystem::path& path, const std::string& labe
         row.draco.push_back(draco);
     }
     return row;
+}
+
+std::string describe_failure(const std::string& step, const Error& error) {
+    return step + " (" + error_code_name(error.code) + "): " + error.message;
 }
 
 double median(std::vector<double> values) {

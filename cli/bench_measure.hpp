@@ -70,6 +70,9 @@ struct BenchRow {
 BenchRow measure_mesh(const std::filesystem::path& path, const std::string& label,
                       const BenchOptions& options);
 
+// "step (code): message": how a bench row records the step that failed.
+std::string describe_failure(const std::string& step, const Error& error);
+
 // The median of `values` (mean of the middle two for an even count); 0 for none.
 double median(std::vector<double> values);
 

@@ -44,9 +44,33 @@ std::unique_ptr<draco::Mesh> to_draco(const pmc::Mesh& mesh) {
     return out;
 }
 
+pmc::Mesh from_draco(const draco::Mesh& mesh) {
+    pmc::Mesh out;
+    const draco::PointAttribute* position =
+        mesh.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+    out.positions.resize(mesh.num_points());
+    for (std::uint32_t p = 0; p < mesh.num_points(); ++p) {
+        std::array<float, 3> value{};
+        position->GetMappedValue(draco::PointIndex(p), value.data());
+        out.positions[p] = {value[0], value[1], value[2]};
+    }
+    for (draco::FaceIndex f(0); f < mesh.num_faces(); ++f) {
+        const draco::Mesh::Face& face = mesh.face(f);
+        out.add_face({face[0].value(), face[1].value(), face[2].value()});
+    }
+    return out;
+}
+
 }  // namespace
 
 Result<DracoSize> draco_compressed_size(const pmc::Mesh& mesh, int quantization_bits,
+                                        int compression_level) {
+    PMC_TRY_ASSIGN(DracoRoundTrip trip,
+                   draco_round_trip(mesh, quantization_bits, compression_level));
+    return trip.size;
+}
+
+Result<DracoRoundTrip> draco_round_trip(const pmc::Mesh& mesh, int quantization_bits,
                                         int compression_level) {
     if (quantization_bits < 1 || quantization_bits > 30) {
         return make_error(
@@ -68,7 +92,8 @@ Result<DracoSize> draco_compressed_size(const pmc::Mesh& mesh, int quantization_
     const int speed = 10 - compression_level;
     encoder.SetSpeedOptions(speed, speed);
 
-    DracoSize size;
+    DracoRoundTrip trip;
+    DracoSize& size = trip.size;
     const auto encode_start = std::chrono::steady_clock::now();
     draco::EncoderBuffer buffer;
     const draco::Status encoded = encoder.EncodeMeshToBuffer(*input, &buffer);
@@ -89,7 +114,8 @@ Result<DracoSize> draco_compressed_size(const pmc::Mesh& mesh, int quantization_
         return make_error(ErrorCode::internal, std::string("Draco cannot decode its own stream: ") +
                                                    decoded.status().error_msg());
     }
-    return size;
+    trip.decoded = from_draco(*decoded.value());
+    return trip;
 }
 
 }  // namespace pmc::storage

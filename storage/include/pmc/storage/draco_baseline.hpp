@@ -23,4 +23,14 @@ struct DracoSize {
 Result<DracoSize> draco_compressed_size(const pmc::Mesh& mesh, int quantization_bits,
                                         int compression_level = k_draco_default_level);
 
+// The same, and what a Draco user gets back: the decoded triangles (positions as Draco
+// dequantizes them; Draco may renumber and drop vertices no face uses). `pmc bench --rd`
+// measures that mesh's distance to the input.
+struct DracoRoundTrip {
+    DracoSize size;
+    pmc::Mesh decoded;
+};
+Result<DracoRoundTrip> draco_round_trip(const pmc::Mesh& mesh, int quantization_bits,
+                                        int compression_level = k_draco_default_level);
+
 }  // namespace pmc::storage

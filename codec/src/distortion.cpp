@@ -1,0 +1,155 @@
+#include "distortion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pmc::codec {
+namespace {
+
+// splitmix64: a fixed seed, so the same meshes always give the same samples.
+class SampleRandom {
+  public:
+    double uniform() {  // in [0, 1)
+        std::uint64_t z = (m_state += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        z ^= z >> 31;
+        return static_cast<double>(z >> 11) * 0x1.0p-53;
+    }
+
+  private:
+    std::uint64_t m_state = 0x5eed5eed5eed5eedull;
+};
+
+double triangle_area(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+    const Vec3d u{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const Vec3d w{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const Vec3d n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+// At most `count` of the vertices the triangles use, spread evenly over their numbering.
+void sample_corners(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles,
+                    std::uint32_t count, std::vector<Vec3d>& corners) {
+    corners.clear();
+    std::vector<std::uint8_t> used(points.size(), 0);
+    std::size_t used_count = 0;
+    for (const std::uint32_t v : triangles) {
+        used_count += used[v] == 0;
+        used[v] = 1;
+    }
+    const std::size_t stride = std::max<std::size_t>(1, (used_count + count - 1) / count);
+    std::size_t seen = 0;
+    for (std::size_t v = 0; v < points.size(); ++v) {
+        if (used[v] && seen++ % stride == 0)
+            corners.push_back(points[v]);
+    }
+}
+
+double bounding_diagonal(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles) {
+    if (triangles.empty())
+        return 0;
+    Vec3d lo = points[triangles[0]], hi = lo;
+    for (const std::uint32_t v : triangles) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], points[v][k]);
+            hi[k] = std::max(hi[k], points[v][k]);
+        }
+    }
+    const Vec3d d{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+}  // namespace
+
+void sample_surface(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles,
+                    std::uint32_t count, std::vector<Vec3d>& samples) {
+    samples.clear();
+    const std::size_t n = triangles.size() / 3;
+    double total = 0;
+    for (std::size_t t = 0; t < n; ++t) {
+        total += triangle_area(points[triangles[3 * t]], points[triangles[3 * t + 1]],
+                               points[triangles[3 * t + 2]]);
+    }
+    if (!(total > 0)) {
+        for (const std::uint32_t v : triangles)
+            samples.push_back(points[v]);
+        return;
+    }
+    SampleRandom random;
+    samples.reserve(count);
+    // Sample i falls at (i + jitter) / count of the running area: every triangle gets its share.
+    std::size_t t = 0;
+    double running =
+        triangle_area(points[triangles[0]], points[triangles[1]], points[triangles[2]]);
+    for (std::uint32_t i = 0; i < count; ++i) {
+        const double target = (i + random.uniform()) / count * total;
+        while (running < target && t + 1 < n) {
+            ++t;
+            running += triangle_area(points[triangles[3 * t]], points[triangles[3 * t + 1]],
+                                     points[triangles[3 * t + 2]]);
+        }
+        const Vec3d& a = points[triangles[3 * t]];
+        const Vec3d& b = points[triangles[3 * t + 1]];
+        const Vec3d& c = points[triangles[3 * t + 2]];
+        const double s = std::sqrt(random.uniform()), r = random.uniform();
+        const double wa = 1 - s, wb = s * (1 - r), wc = s * r;
+        samples.push_back({wa * a[0] + wb * b[0] + wc * c[0], wa * a[1] + wb * b[1] + wc * c[1],
+                           wa * a[2] + wb * b[2] + wc * c[2]});
+    }
+}
+
+DistortionMeter::DistortionMeter(std::span<const Vec3d> points,
+                                 std::span<const std::uint32_t> triangles, std::uint32_t samples)
+    : m_samples(std::max<std::uint32_t>(samples, 1)),
+      m_diagonal(bounding_diagonal(points, triangles)),
+      m_reference_empty(triangles.empty()) {
+    m_reference.build(points, triangles);
+    sample_surface(points, triangles, m_samples, m_reference_samples);
+    sample_corners(points, triangles, m_samples, m_reference_corners);
+}
+
+DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
+                                                     std::span<const Vec3d> area_samples,
+                                                     std::span<const Vec3d> corner_samples) {
+    OneSided out;
+    double sum = 0;
+    for (const Vec3d& p : area_samples) {
+        const double d = target.nearest_squared(p);
+        sum += d;
+        out.max = std::max(out.max, d);
+    }
+    for (const Vec3d& p : corner_samples)
+        out.max = std::max(out.max, target.nearest_squared(p));
+    out.rms = area_samples.empty() ? 0 : std::sqrt(sum / static_cast<double>(area_samples.size()));
+    out.max = std::sqrt(out.max);
+    return out;
+}
+
+SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> points,
+                                         std::span<const std::uint32_t> triangles) {
+    if (m_reference_empty || !(m_diagonal > 0))
+        return {};
+    if (triangles.empty()) {
+        const double inf = std::numeric_limits<double>::infinity();
+        return {inf, inf};
+    }
+    m_candidate.build(points, triangles);
+    sample_surface(points, triangles, m_samples, m_candidate_samples);
+    sample_corners(points, triangles, m_samples, m_candidate_corners);
+    const OneSided forward = one_sided(m_candidate, m_reference_samples, m_reference_corners);
+    const OneSided backward = one_sided(m_reference, m_candidate_samples, m_candidate_corners);
+    return {std::max(forward.rms, backward.rms) / m_diagonal,
+            std::max(forward.max, backward.max) / m_diagonal};
+}
+
+SurfaceDistance surface_distance(const Mesh& reference, const Mesh& other,
+                                 const DistanceOptions& options) {
+    const Mesh a = triangulate(reference, options.triangulation);
+    const Mesh b = triangulate(other, options.triangulation);
+    DistortionMeter meter(a.positions, a.face_indices, options.samples);
+    return meter.measure(b.positions, b.face_indices);
+}
+
+}  // namespace pmc::codec

@@ -1,0 +1,55 @@
+#pragma once
+// A bounding-volume hierarchy over a triangle soup, for nearest-surface queries (the distortion
+// measurement, distortion.hpp). Built in O(n) after an O(n) radix sort of the triangles by the
+// Morton code of their centroids: each node splits its range where the highest differing code
+// bit changes, so nodes are compact in space. Queries descend nearer child first and prune by
+// box distance; the answer is exact (the smallest distance to any triangle), only the work
+// depends on the tree's shape.
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "pmc/codec/mesh.hpp"
+
+namespace pmc::codec {
+
+class TriangleBvh {
+  public:
+    // `triangles` holds 3 indices into `points` per triangle. Replaces any earlier content; the
+    // buffers are reused.
+    void build(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles);
+
+    bool empty() const { return m_triangles.empty(); }
+
+    // The squared distance from `p` to the nearest triangle, or `bound` when none is nearer
+    // than sqrt(bound) (infinity when the hierarchy is empty).
+    double nearest_squared(const Vec3d& p,
+                           double bound = std::numeric_limits<double>::infinity()) const;
+
+  private:
+    struct Triangle {
+        Vec3d a, ab, ac;  // a vertex and the two edges from it
+    };
+    struct Node {
+        Vec3d lo, hi;
+        std::uint32_t first = 0;  // leaf: first triangle; inner: index of the right child
+        std::uint32_t count = 0;  // leaf: triangles (> 0); inner: 0 (the left child follows)
+    };
+    std::uint32_t build_node(std::uint32_t begin, std::uint32_t end, int bit);
+
+    std::vector<Triangle> m_triangles;  // in leaf order
+    std::vector<Node> m_nodes;          // depth first, the root at 0
+    std::vector<std::uint32_t> m_codes;
+    std::vector<std::uint32_t> m_order, m_scratch;
+};
+
+// The point of the triangle (a, a + ab, a + ac) nearest to p, degenerate triangles included.
+Vec3d closest_point_on_triangle(const Vec3d& p, const Vec3d& a, const Vec3d& ab, const Vec3d& ac);
+
+// The squared distance from p to that point.
+double point_triangle_squared(const Vec3d& p, const Vec3d& a, const Vec3d& ab, const Vec3d& ac);
+
+}  // namespace pmc::codec

@@ -1,0 +1,269 @@
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "pmc/codec/triangulate.hpp"
+
+namespace pmc::codec {
+namespace {
+
+// The share of a diagonal's length charged whatever it bends: breaks ties between the
+// triangulations of a flat polygon in favour of short diagonals (well-shaped triangles).
+constexpr double k_length_weight = 0.01;
+
+struct UnitNormal {
+    Vec3d n{0, 0, 0};
+    bool degenerate = true;
+};
+
+Vec3d minus(const Vec3d& a, const Vec3d& b) {
+    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+
+double length(const Vec3d& v) {
+    return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+UnitNormal triangle_normal(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+    const Vec3d u = minus(b, a), w = minus(c, a);
+    const Vec3d n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    const double len = length(n);
+    if (!(len > 0))
+        return {};
+    return {{n[0] / len, n[1] / len, n[2] / len}, false};
+}
+
+// sin(theta / 2) for the angle theta between two unit normals; a degenerate triangle counts
+// as folded all the way, so slivers are avoided where the polygon allows.
+double bending(const UnitNormal& a, const UnitNormal& b) {
+    if (a.degenerate || b.degenerate)
+        return 1.0;
+    return 0.5 * length(minus(a.n, b.n));
+}
+
+bool lexicographically_less(const Vec3d& a, const Vec3d& b) {
+    if (a[0] != b[0])
+        return a[0] < b[0];
+    if (a[1] != b[1])
+        return a[1] < b[1];
+    return a[2] < b[2];
+}
+
+// The dynamic programme over one polygon's chords, with its tables kept for the next polygon.
+class SurfaceTriangulator {
+  public:
+    void run(std::span<const Vec3d> positions, std::span<const std::uint32_t> corners,
+             std::span<const Vec3d> outside, std::vector<std::uint32_t>& triangles) {
+        load(positions, corners, outside);
+        solve();
+        emit(triangles);
+    }
+
+  private:
+    // The cycle from its corner with the smallest position, so both sides of the codec, whose
+    // cycles may start at different corners, triangulate alike.
+    void load(std::span<const Vec3d> positions, std::span<const std::uint32_t> corners,
+              std::span<const Vec3d> outside) {
+        m_degree = corners.size();
+        std::size_t first = 0;
+        for (std::size_t i = 1; i < m_degree; ++i) {
+            if (lexicographically_less(positions[corners[i]], positions[corners[first]]))
+                first = i;
+        }
+        m_corners.resize(m_degree);
+        m_points.resize(m_degree);
+        m_outside.resize(m_degree);
+        for (std::size_t i = 0; i < m_degree; ++i) {
+            const std::size_t from = (first + i) % m_degree;
+            m_corners[i] = corners[from];
+            m_points[i] = positions[m_corners[i]];
+            m_outside[i] = UnitNormal{};
+            if (!outside.empty()) {
+                const Vec3d& n = outside[from];
+                m_outside[i] = {n, !(n[0] != 0 || n[1] != 0 || n[2] != 0)};
+            }
+        }
+        const std::size_t cells = m_degree * m_degree;
+        m_cost.assign(cells, 0.0);
+        m_apex.assign(cells, 0);
+        m_normal.assign(cells, UnitNormal{});
+    }
+
+    std::size_t cell(std::size_t i, std::size_t j) const { return i * m_degree + j; }
+
+    // What joining triangle (i, k, j) to the best triangle of sub-polygon (a, b) across their
+    // chord costs, or, when (a, b) is a polygon edge, to the face across it (nothing when that
+    // face's normal is unknown).
+    double chord_cost(std::size_t a, std::size_t b, const UnitNormal& triangle) const {
+        const double len = length(minus(m_points[b], m_points[a]));
+        if (b == a + 1)
+            return edge_cost(a, len, triangle);
+        return len * (bending(triangle, m_normal[cell(a, b)]) + k_length_weight);
+    }
+
+    // Edge `a` runs from corner a to corner a + 1 (the last from corner d - 1 to corner 0).
+    double edge_cost(std::size_t a, double len, const UnitNormal& triangle) const {
+        if (m_outside[a].degenerate)
+            return 0.0;
+        return len * bending(triangle, m_outside[a]);
+    }
+
+    void solve() {
+        for (std::size_t span = 2; span < m_degree; ++span) {
+            for (std::size_t i = 0; i + span < m_degree; ++i) {
+                const std::size_t j = i + span;
+                double best = std::numeric_limits<double>::infinity();
+                const bool root = span == m_degree - 1;
+                const double closing = root ? length(minus(m_points[0], m_points[j])) : 0.0;
+                for (std::size_t k = i + 1; k < j; ++k) {
+                    const UnitNormal n = triangle_normal(m_points[i], m_points[k], m_points[j]);
+                    double cost = m_cost[cell(i, k)] + m_cost[cell(k, j)] + chord_cost(i, k, n) +
+                                  chord_cost(k, j, n);
+                    if (root)  // the polygon's last edge, from corner d - 1 back to 0
+                        cost += edge_cost(j, closing, n);
+                    if (cost < best) {
+                        best = cost;
+                        m_apex[cell(i, j)] = static_cast<std::uint32_t>(k);
+                        m_normal[cell(i, j)] = n;
+                    }
+                }
+                m_cost[cell(i, j)] = best;
+            }
+        }
+    }
+
+    void emit(std::vector<std::uint32_t>& triangles) {
+        m_stack.clear();
+        m_stack.push_back({0, static_cast<std::uint32_t>(m_degree - 1)});
+        while (!m_stack.empty()) {
+            const auto [i, j] = m_stack.back();
+            m_stack.pop_back();
+            const std::uint32_t k = m_apex[cell(i, j)];
+            triangles.insert(triangles.end(), {m_corners[i], m_corners[k], m_corners[j]});
+            if (k > i + 1)
+                m_stack.push_back({i, k});
+            if (j > k + 1)
+                m_stack.push_back({k, j});
+        }
+    }
+
+    std::size_t m_degree = 0;
+    std::vector<std::uint32_t> m_corners;
+    std::vector<Vec3d> m_points;
+    std::vector<double> m_cost;
+    std::vector<std::uint32_t> m_apex;
+    std::vector<UnitNormal> m_normal;
+    std::vector<UnitNormal> m_outside;  // per polygon edge: the face across it
+    std::vector<std::array<std::uint32_t, 2>> m_stack;
+};
+
+void fan(std::span<const std::uint32_t> corners, std::vector<std::uint32_t>& triangles) {
+    for (std::size_t k = 1; k + 1 < corners.size(); ++k)
+        triangles.insert(triangles.end(), {corners[0], corners[k], corners[k + 1]});
+}
+
+void triangulate_with(SurfaceTriangulator& surface, std::span<const Vec3d> positions,
+                      std::span<const std::uint32_t> corners, std::span<const Vec3d> outside,
+                      Triangulation rule, std::vector<std::uint32_t>& triangles) {
+    if (corners.size() < 3)
+        return;
+    if (corners.size() == 3 || rule == Triangulation::fan ||
+        corners.size() > k_max_surface_degree) {
+        fan(corners, triangles);
+        return;
+    }
+    surface.run(positions, corners, outside, triangles);
+}
+
+// Each face's unit Newell normal (zero when degenerate).
+std::vector<Vec3d> face_normals(const Mesh& mesh) {
+    std::vector<Vec3d> normals(mesh.face_count());
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        const auto face = mesh.face(f);
+        Vec3d n{0, 0, 0};
+        for (std::size_t i = 0; i < face.size(); ++i) {
+            const Vec3d& p = mesh.positions[face[i]];
+            const Vec3d& q = mesh.positions[face[(i + 1) % face.size()]];
+            n[0] += (p[1] - q[1]) * (p[2] + q[2]);
+            n[1] += (p[2] - q[2]) * (p[0] + q[0]);
+            n[2] += (p[0] - q[0]) * (p[1] + q[1]);
+        }
+        const double len = length(n);
+        normals[f] = len > 0 ? Vec3d{n[0] / len, n[1] / len, n[2] / len} : Vec3d{0, 0, 0};
+    }
+    return normals;
+}
+
+// For every corner c of every face, the face across the edge from c to the next corner
+// (UINT32_MAX on a boundary, or where more than two faces share the edge): the faces' edges
+// sorted by their vertex pair, so the pairing does not depend on any hash order.
+std::vector<std::uint32_t> faces_across(const Mesh& mesh) {
+    struct Side {
+        std::uint32_t lo, hi, corner, face;
+    };
+    std::vector<Side> sides;
+    sides.reserve(mesh.face_indices.size());
+    for (std::uint32_t f = 0; f < mesh.face_count(); ++f) {
+        const auto face = mesh.face(f);
+        for (std::size_t i = 0; i < face.size(); ++i) {
+            const std::uint32_t a = face[i], b = face[(i + 1) % face.size()];
+            sides.push_back({std::min(a, b), std::max(a, b),
+                             static_cast<std::uint32_t>(mesh.face_offsets[f] + i), f});
+        }
+    }
+    std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+        return x.lo != y.lo ? x.lo < y.lo : (x.hi != y.hi ? x.hi < y.hi : x.corner < y.corner);
+    });
+    std::vector<std::uint32_t> across(mesh.face_indices.size(), UINT32_MAX);
+    for (std::size_t i = 0; i < sides.size();) {
+        std::size_t j = i;
+        while (j < sides.size() && sides[j].lo == sides[i].lo && sides[j].hi == sides[i].hi)
+            ++j;
+        if (j - i == 2) {
+            across[sides[i].corner] = sides[i + 1].face;
+            across[sides[i + 1].corner] = sides[i].face;
+        }
+        i = j;
+    }
+    return across;
+}
+
+}  // namespace
+
+void triangulate_polygon(std::span<const Vec3d> positions, std::span<const std::uint32_t> corners,
+                         Triangulation rule, std::vector<std::uint32_t>& triangles,
+                         std::span<const Vec3d> outside_normals) {
+    SurfaceTriangulator surface;
+    triangulate_with(surface, positions, corners, outside_normals, rule, triangles);
+}
+
+Mesh triangulate(const Mesh& mesh, Triangulation rule) {
+    Mesh out;
+    out.positions = mesh.positions;
+    std::vector<std::uint32_t> triangles;
+    triangles.reserve(
+        3 * (mesh.face_indices.size() - std::min(mesh.face_indices.size(), 2 * mesh.face_count())));
+    SurfaceTriangulator surface;
+    std::vector<Vec3d> normals, outside;
+    std::vector<std::uint32_t> across;
+    if (rule == Triangulation::surface) {
+        normals = face_normals(mesh);
+        across = faces_across(mesh);
+    }
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        outside.clear();
+        if (rule == Triangulation::surface && mesh.face_degree(f) > 3) {
+            for (std::uint32_t c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
+                outside.push_back(across[c] == UINT32_MAX ? Vec3d{0, 0, 0} : normals[across[c]]);
+        }
+        triangulate_with(surface, mesh.positions, mesh.face(f), outside, rule, triangles);
+    }
+    out.face_indices = std::move(triangles);
+    out.face_offsets.resize(out.face_indices.size() / 3 + 1);
+    for (std::size_t t = 0; t < out.face_offsets.size(); ++t)
+        out.face_offsets[t] = static_cast<std::uint32_t>(3 * t);
+    return out;
+}
+
+}  // namespace pmc::codec

@@ -1,0 +1,90 @@
+// `pmc bench --rd`: every LOD of the stream is measured and the budgets pick what fits. The
+// chosen LOD is the finest whose prefix fits the bytes, the chosen rung the one of least RMS
+// among those that fit, and the ratio theirs; the ladder ends with the full mesh; the full
+// LOD lies within the quantization's reach of the input; one SVG is written per mesh.
+
+#include "bench_rd.hpp"
+#include "bench_rd_report.hpp"
+#include "temp_dir.hpp"
+
+#include "pmc/io/mesh_file.hpp"
+#include "pmc/io/synthetic.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace pmc::test {
+namespace {
+
+class BenchRd : public TempDirTest {
+  protected:
+    cli::RdRow measure(const Mesh& mesh, const char* name) {
+        const auto path = temp_dir().file(name);
+        EXPECT_TRUE(io::write_mesh_file(mesh, path).ok());
+        cli::RdOptions options;
+        options.bits = 10;
+        options.samples = 5000;
+        return cli::measure_rd(path, name, options);
+    }
+};
+
+TEST_F(BenchRd, MeasuresEveryLodAndChoosesWhatFitsEachBudget) {
+    const cli::RdRow row = measure(io::synthetic::bumpy_sphere(3, 5), "sphere.off");
+    ASSERT_FALSE(row.error) << *row.error;
+    ASSERT_GE(row.lods.size(), 3u);
+    ASSERT_FALSE(row.ladder.empty());
+    EXPECT_EQ(row.ladder.back().fraction, 1.0);
+    EXPECT_EQ(row.ladder.back().vertices, row.vertices);
+    // The full LOD is the input up to quantization: within a cell's diagonal (the grid's step is
+    // the box's longest side over 2^bits, and the relative figures are over the box diagonal).
+    EXPECT_LT(row.lods.back().surface.hausdorff, std::sqrt(3.0) / 1024);
+    EXPECT_GT(row.lods.front().surface.rms, row.lods.back().surface.rms);
+    ASSERT_EQ(row.budgets.size(), std::size(cli::k_rd_budgets));
+    for (const cli::RdBudget& budget : row.budgets) {
+        if (budget.lod) {
+            EXPECT_LE(row.lods[*budget.lod].bytes, budget.bytes);
+            if (*budget.lod + 1 < row.lods.size())
+                EXPECT_GT(row.lods[*budget.lod + 1].bytes, budget.bytes);
+            EXPECT_EQ(budget.pmc_rms, row.lods[*budget.lod].surface.rms);
+        }
+        if (!budget.rung)
+            continue;
+        for (const cli::LadderRung& rung : row.ladder) {
+            if (rung.bytes <= budget.bytes)
+                EXPECT_LE(budget.rung_rms, rung.distance.rms);
+        }
+        ASSERT_TRUE(budget.ratio());
+        if (budget.lod)
+            EXPECT_DOUBLE_EQ(*budget.ratio(), budget.pmc_rms / budget.rung_rms);
+        else
+            EXPECT_TRUE(std::isinf(*budget.ratio()));
+    }
+    // The whole Draco file fits the 100% budget, and nothing fits none.
+    EXPECT_TRUE(row.budgets.back().rung);
+}
+
+TEST_F(BenchRd, WritesAPlotAndAJsonRowPerMesh) {
+    const cli::RdRow row = measure(io::synthetic::quad_torus(24, 16), "torus.obj");
+    ASSERT_FALSE(row.error) << *row.error;
+    std::ostringstream svg;
+    cli::write_rd_svg(svg, row);
+    EXPECT_EQ(svg.str().rfind("<svg", 0), 0u);
+    EXPECT_NE(svg.str().find("polyline"), std::string::npos);
+    EXPECT_NE(svg.str().find("</svg>"), std::string::npos);
+    std::ostringstream json;
+    cli::write_rd_json(json, {row}, {});
+    EXPECT_NE(json.str().find("\"hausdorff\""), std::string::npos);
+    EXPECT_NE(json.str().find("\"median_ratio\""), std::string::npos);
+}
+
+TEST_F(BenchRd, RecordsAnUnreadableFileAsAnError) {
+    const auto path = temp_dir().write_file("broken.off", "OFF\n3 1 0\n0 0 0\n");
+    const cli::RdRow row = cli::measure_rd(path, "broken.off", {});
+    ASSERT_TRUE(row.error);
+    EXPECT_NE(row.error->find("read"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pmc::test

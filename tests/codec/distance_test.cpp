@@ -1,0 +1,180 @@
+// The surface distance (distance.hpp, distortion.hpp, triangle_bvh.hpp) against brute force:
+// the hierarchy's nearest distance is the minimum over every triangle, computed here by an
+// independent formula (project onto the plane, else the nearest edge); the sampled measure is
+// what the same samples give by brute force; and figures that are known exactly come out so.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "distortion.hpp"
+#include "pmc/codec/distance.hpp"
+#include "pmc/codec/triangulate.hpp"
+#include "pmc/io/synthetic.hpp"
+#include "triangle_bvh.hpp"
+
+namespace pmc::codec {
+namespace {
+
+double dot(const Vec3d& a, const Vec3d& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+Vec3d minus(const Vec3d& a, const Vec3d& b) {
+    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+Vec3d cross(const Vec3d& u, const Vec3d& w) {
+    return {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+}
+
+double segment_distance(const Vec3d& p, const Vec3d& a, const Vec3d& b) {
+    const Vec3d ab = minus(b, a);
+    const double len = dot(ab, ab);
+    const double t = len > 0 ? std::clamp(dot(minus(p, a), ab) / len, 0.0, 1.0) : 0.0;
+    const Vec3d q{a[0] + t * ab[0] - p[0], a[1] + t * ab[1] - p[1], a[2] + t * ab[2] - p[2]};
+    return std::sqrt(dot(q, q));
+}
+
+// The distance to a triangle another way: the foot of the perpendicular when it falls inside
+// (all three edge tests agree), else the nearest of the three edges.
+double brute_triangle_distance(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+    const Vec3d n = cross(minus(b, a), minus(c, a));
+    const double n2 = dot(n, n);
+    if (n2 > 0) {
+        const double h = dot(minus(p, a), n) / n2;
+        const Vec3d foot{p[0] - h * n[0], p[1] - h * n[1], p[2] - h * n[2]};
+        const bool inside = dot(cross(minus(b, a), minus(foot, a)), n) >= 0 &&
+                            dot(cross(minus(c, b), minus(foot, b)), n) >= 0 &&
+                            dot(cross(minus(a, c), minus(foot, c)), n) >= 0;
+        if (inside)
+            return std::fabs(h) * std::sqrt(n2);
+    }
+    return std::min(
+        {segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
+}
+
+double brute_nearest(const Mesh& triangles, const Vec3d& p) {
+    double best = INFINITY;
+    for (std::size_t t = 0; t < triangles.face_count(); ++t) {
+        const auto f = triangles.face(t);
+        best = std::min(
+            best, brute_triangle_distance(p, triangles.positions[f[0]], triangles.positions[f[1]],
+                                          triangles.positions[f[2]]));
+    }
+    return best;
+}
+
+// A flat nx x ny grid of triangles at height z.
+Mesh flat_grid(int nx, int ny, double z) {
+    Mesh quads = io::synthetic::quad_grid(nx, ny);
+    for (Vec3d& p : quads.positions)
+        p[2] = z;
+    return triangulate(quads, Triangulation::fan);
+}
+
+TEST(TriangleBvh, NearestDistanceIsTheMinimumOverEveryTriangle) {
+    const Mesh sphere = triangulate(io::synthetic::bumpy_sphere(2, 7), Triangulation::fan);
+    TriangleBvh bvh;
+    bvh.build(sphere.positions, sphere.face_indices);
+    // Points inside, on and far outside the surface, and on a degenerate triangle's line.
+    std::vector<Vec3d> points;
+    for (int i = 0; i < 400; ++i) {
+        const double t = 0.37 * i;
+        const double r = 0.2 + 0.01 * (i % 300);
+        points.push_back({r * std::cos(t) * std::sin(0.7 * t), r * std::sin(t) * std::sin(0.7 * t),
+                          r * std::cos(0.7 * t)});
+    }
+    for (const Vec3d& p : points) {
+        const double expected = brute_nearest(sphere, p);
+        EXPECT_NEAR(std::sqrt(bvh.nearest_squared(p)), expected, 1e-12 * (1 + expected));
+    }
+}
+
+TEST(TriangleBvh, HandlesDegenerateTriangles) {
+    // A sliver whose corners are collinear: its distance is that of the segment.
+    const std::vector<Vec3d> points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+    const std::vector<std::uint32_t> triangle = {0, 1, 2};
+    TriangleBvh bvh;
+    bvh.build(points, triangle);
+    EXPECT_NEAR(std::sqrt(bvh.nearest_squared({1, 1, 0})), 1.0, 1e-15);
+    EXPECT_NEAR(std::sqrt(bvh.nearest_squared({3, 0, 0})), 1.0, 1e-15);
+    TriangleBvh empty;
+    empty.build(points, {});
+    EXPECT_TRUE(std::isinf(empty.nearest_squared({0, 0, 0})));
+}
+
+TEST(SurfaceDistance, MeterAgreesWithBruteForceOnTheSameSamples) {
+    const Mesh reference = triangulate(io::synthetic::bumpy_sphere(2, 3), Triangulation::fan);
+    Mesh other = triangulate(io::synthetic::triangle_sphere(1), Triangulation::fan);
+    for (Vec3d& p : other.positions) {
+        for (double& c : p)
+            c *= 1.05;
+    }
+    const std::uint32_t samples = 3000;
+    DistortionMeter meter(reference.positions, reference.face_indices, samples);
+    const SurfaceDistance measured = meter.measure(other.positions, other.face_indices);
+
+    // By hand: the same samples (sample_surface), each distance by brute force, every vertex
+    // counted for the maximum, the larger figure of the two directions, over the diagonal.
+    auto one_sided = [&](const Mesh& from, const Mesh& to, double& rms, double& max) {
+        std::vector<Vec3d> area_samples;
+        sample_surface(from.positions, from.face_indices, samples, area_samples);
+        double sum = 0;
+        max = 0;
+        for (const Vec3d& p : area_samples) {
+            const double d = brute_nearest(to, p);
+            sum += d * d;
+            max = std::max(max, d);
+        }
+        for (const Vec3d& p : from.positions)  // fewer vertices than samples: all are used
+            max = std::max(max, brute_nearest(to, p));
+        rms = std::sqrt(sum / static_cast<double>(area_samples.size()));
+    };
+    double rms_ab, max_ab, rms_ba, max_ba;
+    one_sided(reference, other, rms_ab, max_ab);
+    one_sided(other, reference, rms_ba, max_ba);
+    Vec3d lo = reference.positions[0], hi = lo;
+    for (const Vec3d& p : reference.positions) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], p[k]);
+            hi[k] = std::max(hi[k], p[k]);
+        }
+    }
+    const double diagonal = std::sqrt(dot(minus(hi, lo), minus(hi, lo)));
+    EXPECT_NEAR(measured.rms, std::max(rms_ab, rms_ba) / diagonal, 1e-12);
+    EXPECT_NEAR(measured.hausdorff, std::max(max_ab, max_ba) / diagonal, 1e-12);
+    EXPECT_GT(measured.rms, 0.005);  // the spheres really are apart
+}
+
+TEST(SurfaceDistance, ParallelPlanesAreTheirGapApart) {
+    const Mesh low = flat_grid(8, 8, 0.0);
+    const Mesh high = flat_grid(8, 8, 0.25);
+    const SurfaceDistance d = surface_distance(low, high, {20000, Triangulation::surface});
+    const double diagonal = std::sqrt(2.0);  // the low grid's box: 1 x 1 x 0
+    EXPECT_NEAR(d.rms, 0.25 / diagonal, 1e-12);
+    EXPECT_NEAR(d.hausdorff, 0.25 / diagonal, 1e-12);
+}
+
+TEST(SurfaceDistance, AMeshIsNoDistanceFromItself) {
+    const Mesh mesh = io::synthetic::mixed_degree_surface(4);
+    const SurfaceDistance d = surface_distance(mesh, mesh);
+    EXPECT_LT(d.rms, 1e-12);
+    EXPECT_LT(d.hausdorff, 1e-12);
+}
+
+TEST(SurfaceDistance, DegenerateInputsHaveDefinedAnswers) {
+    const Mesh mesh = io::synthetic::tetrahedron();
+    Mesh no_faces;
+    no_faces.positions = mesh.positions;
+    const SurfaceDistance none = surface_distance(no_faces, mesh);  // no reference surface
+    EXPECT_EQ(none.rms, 0);
+    EXPECT_EQ(none.hausdorff, 0);
+    const SurfaceDistance missing = surface_distance(mesh, no_faces);
+    EXPECT_TRUE(std::isinf(missing.rms));
+    EXPECT_TRUE(std::isinf(missing.hausdorff));
+}
+
+}  // namespace
+}  // namespace pmc::codec
