@@ -11,6 +11,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "archive_location.hpp"
+#include "catalog_json.hpp"
 #include "commands.hpp"
 #include "json_writer.hpp"
 #include "pmc/codec/codec.hpp"
@@ -32,42 +34,10 @@ T value_or_fail(Result<T> result) {
     return std::move(result).value();
 }
 
-struct LocationArgs {
-    std::string db;
-    std::string store;
-};
-
-void add_location_options(CLI::App* command, LocationArgs& args) {
-    command->add_option("--db", args.db, "Catalog (default: $PMC_DB, else the per-user data dir)");
-    command->add_option("--store", args.store,
-                        "Stream store (default: $PMC_STORE, else the one the catalog records)");
-}
-
-storage::Archive open(const LocationArgs& args, storage::ArchiveAccess access) {
-    return value_or_fail(storage::open_archive({args.db, args.store}, access));
-}
-
 std::string fixed(double value, int digits) {
     std::ostringstream out;
     out << std::fixed << std::setprecision(digits) << value;
     return out.str();
-}
-
-// Source bytes per stream byte; nullopt without a stream.
-std::optional<double> ratio_of(const CatalogEntry& entry) {
-    if (!entry.stream || entry.stream->bytes == 0) {
-        return std::nullopt;
-    }
-    return static_cast<double>(entry.stream->source_bytes) /
-           static_cast<double>(entry.stream->bytes);
-}
-
-// pmc's stream size over Draco's (below 1: pmc is smaller).
-std::optional<double> versus_draco(const CatalogEntry& entry) {
-    if (!entry.stream || !entry.draco_bytes || *entry.draco_bytes == 0) {
-        return std::nullopt;
-    }
-    return static_cast<double>(entry.stream->bytes) / static_cast<double>(*entry.draco_bytes);
 }
 
 // --- add -------------------------------------------------------------------------------------
@@ -103,7 +73,7 @@ void print_outcome(const storage::ArchiveOutcome& outcome) {
 }
 
 void run_add(const AddArgs& args) {
-    storage::Archive archive = open(args.location, storage::ArchiveAccess::write);
+    storage::Archive archive = open_archive(args.location, storage::ArchiveAccess::write);
     storage::Archiver archiver(archive.catalog, archive.store);
     std::size_t failed = 0;
     for (const std::string& file : args.files) {
@@ -152,34 +122,6 @@ struct ListArgs {
     bool json = false;
 };
 
-template <typename T>
-void optional_field(JsonWriter& json, std::string_view name, const std::optional<T>& value) {
-    json.key(name);
-    if (value) {
-        json.value(*value);
-    } else {
-        json.null();
-    }
-}
-
-void write_entry_fields(JsonWriter& json, const CatalogEntry& entry) {
-    json.field("name", entry.name);
-    json.field("status", storage::status_name(entry.status));
-    json.field("error", entry.error);
-    json.field("kept_previous_stream",
-               entry.status == storage::EntryStatus::failed && entry.has_stream());
-    json.field("source", entry.source_path);
-    // Of the source the served stream was made from (the failed attempt's is in `pmc show`).
-    json.field("source_bytes", entry.stream ? entry.stream->source_bytes : entry.stamp.size);
-    json.field("input_format", entry.input_format);
-    json.field("vertices", entry.vertices);
-    json.field("faces", entry.faces);
-    optional_field(json, "bytes", entry.stream ? std::optional(entry.stream->bytes) : std::nullopt);
-    optional_field(json, "draco_bytes", entry.draco_bytes);
-    optional_field(json, "ratio", ratio_of(entry));
-    optional_field(json, "vs_draco", versus_draco(entry));
-}
-
 void print_list_text(const std::vector<CatalogEntry>& entries) {
     std::cout << std::left << std::setw(32) << "NAME" << std::setw(10) << "STATUS" << std::right
               << std::setw(10) << "VERTICES" << std::setw(10) << "FACES" << std::setw(12)
@@ -211,20 +153,14 @@ void print_list_text(const std::vector<CatalogEntry>& entries) {
 }
 
 void run_list(const ListArgs& args) {
-    storage::Archive archive = open(args.location, storage::ArchiveAccess::read);
+    storage::Archive archive = open_archive(args.location, storage::ArchiveAccess::read);
     const std::vector<CatalogEntry> entries = value_or_fail(archive.catalog.list());
     if (!args.json) {
         print_list_text(entries);
         return;
     }
     JsonWriter json(std::cout);
-    json.begin_array();
-    for (const CatalogEntry& entry : entries) {
-        json.begin_object();
-        write_entry_fields(json, entry);
-        json.end_object();
-    }
-    json.end_array();
+    write_entry_array(json, entries);
     std::cout << '\n';
 }
 
@@ -244,36 +180,6 @@ struct ShowArgs {
     LocationArgs location;
     bool json = false;
 };
-
-void write_show_json(const CatalogEntry& entry) {
-    JsonWriter json(std::cout);
-    json.begin_object();
-    write_entry_fields(json, entry);
-    json.field("content_hash", storage::hash_to_hex(entry.stamp.content_hash));
-    json.field("source_mtime_ns", entry.stamp.mtime_ns);
-    json.field("degree_histogram", entry.degree_histogram);
-    json.field("encoder_options", entry.encoder_options);
-    optional_field(json, "stream",
-                   entry.stream ? std::optional(entry.stream->location) : std::nullopt);
-    json.field("encode_seconds", entry.encode_seconds);
-    json.field("total_seconds", entry.total_seconds);
-    optional_field(json, "draco_encode_seconds", entry.draco_encode_seconds);
-    optional_field(json, "draco_decode_seconds", entry.draco_decode_seconds);
-    json.field("updated_at", entry.updated_at);
-    json.key("lods");
-    json.begin_array();
-    for (const storage::LodRow& lod : entry.lods) {
-        json.begin_object();
-        json.field("index", lod.index);
-        json.field("bytes", lod.byte_end);
-        json.field("vertices", lod.vertices);
-        json.field("faces", lod.faces);
-        json.end_object();
-    }
-    json.end_array();
-    json.end_object();
-    std::cout << '\n';
-}
 
 void print_show_text(const CatalogEntry& entry) {
     const auto ratio = ratio_of(entry);
@@ -313,10 +219,14 @@ void print_show_text(const CatalogEntry& entry) {
 }
 
 void run_show(const ShowArgs& args) {
-    storage::Archive archive = open(args.location, storage::ArchiveAccess::read);
+    storage::Archive archive = open_archive(args.location, storage::ArchiveAccess::read);
     const CatalogEntry entry = value_or_fail(archive.catalog.find(args.model));
     if (args.json) {
-        write_show_json(entry);
+        JsonWriter json(std::cout);
+        json.begin_object();
+        write_show_fields(json, entry);
+        json.end_object();
+        std::cout << '\n';
     } else {
         print_show_text(entry);
     }

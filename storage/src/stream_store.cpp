@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <system_error>
+#include <utility>
 
 namespace pmc::storage {
 
@@ -52,13 +53,14 @@ Status write_all(int fd, std::span<const std::uint8_t> bytes, const std::filesys
     return {};
 }
 
-// Reads exactly `count` bytes from offset 0 with pread; truncated_stream if the file is
-// shorter. The only reads this store ever issues for a prefix.
-Status read_exactly(int fd, std::uint8_t* out, std::uint64_t count,
+// Reads exactly `count` bytes at `offset` with pread; truncated_stream if the file is shorter.
+// The only reads this store ever issues.
+Status read_exactly(int fd, std::uint8_t* out, std::uint64_t offset, std::uint64_t count,
                     const std::filesystem::path& path, std::uint64_t& done) {
     done = 0;
     while (done < count) {
-        const ssize_t got = ::pread(fd, out + done, count - done, static_cast<off_t>(done));
+        const ssize_t got =
+            ::pread(fd, out + done, count - done, static_cast<off_t>(offset + done));
         if (got < 0 && errno == EINTR) {
             continue;
         }
@@ -67,8 +69,9 @@ Status read_exactly(int fd, std::uint8_t* out, std::uint64_t count,
         }
         if (got == 0) {
             return make_error(ErrorCode::truncated_stream,
-                              path.string() + ": holds " + std::to_string(done) +
-                                  " bytes, the catalog expects at least " + std::to_string(count));
+                              path.string() + ": holds " + std::to_string(offset + done) +
+                                  " bytes, at least " + std::to_string(offset + count) +
+                                  " were expected");
         }
         done += static_cast<std::uint64_t>(got);
     }
@@ -177,26 +180,63 @@ Status StreamStore::write_atomically(std::span<const std::uint8_t> bytes,
 Result<std::vector<std::uint8_t>> StreamStore::read_prefix(std::string_view location,
                                                            std::uint64_t count,
                                                            std::uint64_t* bytes_read) const {
+    if (bytes_read != nullptr) {
+        *bytes_read = 0;
+    }
+    PMC_TRY_ASSIGN(const StreamReader reader, open_reader(location));
+    std::vector<std::uint8_t> bytes(count);
+    PMC_TRY(reader.read(0, bytes, bytes_read));
+    return bytes;
+}
+
+Result<StreamReader> StreamStore::open_reader(std::string_view location) const {
     if (!is_location(location)) {
         return make_error(ErrorCode::invalid_argument,
                           "\"" + std::string(location) + "\" is not a stream store location");
     }
-    const std::filesystem::path path = path_of(location);
+    std::filesystem::path path = path_of(location);
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) {
         return errno_error(path, "cannot open stream", errno);
     }
-    std::vector<std::uint8_t> bytes(count);
+    struct stat info {};
+    if (::fstat(fd, &info) != 0) {
+        const int error_number = errno;
+        ::close(fd);
+        return errno_error(path, "cannot stat stream", error_number);
+    }
+    return StreamReader(fd, static_cast<std::uint64_t>(info.st_size), std::move(path));
+}
+
+StreamReader::StreamReader(StreamReader&& other) noexcept
+    : m_fd(std::exchange(other.m_fd, -1)), m_size(other.m_size), m_path(std::move(other.m_path)) {}
+
+StreamReader& StreamReader::operator=(StreamReader&& other) noexcept {
+    if (this != &other) {
+        if (m_fd >= 0) {
+            ::close(m_fd);
+        }
+        m_fd = std::exchange(other.m_fd, -1);
+        m_size = other.m_size;
+        m_path = std::move(other.m_path);
+    }
+    return *this;
+}
+
+StreamReader::~StreamReader() {
+    if (m_fd >= 0) {
+        ::close(m_fd);
+    }
+}
+
+Status StreamReader::read(std::uint64_t offset, std::span<std::uint8_t> out,
+                          std::uint64_t* bytes_read) const {
     std::uint64_t done = 0;
-    Status status = read_exactly(fd, bytes.data(), count, path, done);
-    ::close(fd);
+    const Status status = read_exactly(m_fd, out.data(), offset, out.size(), m_path, done);
     if (bytes_read != nullptr) {
         *bytes_read = done;
     }
-    if (!status.ok()) {
-        return status.error();
-    }
-    return bytes;
+    return status;
 }
 
 Result<std::uint64_t> StreamStore::size_of(std::string_view location) const {

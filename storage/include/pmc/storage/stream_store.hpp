@@ -46,6 +46,36 @@ struct CleanupReport {
     std::uint64_t bytes_freed = 0;
 };
 
+// One stored stream opened for reading at any offset: what `pmc serve` answers range requests
+// from. size() is the file's size when it was opened; the open file stays readable after the
+// store removes it (POSIX unlink semantics), so one request sees one consistent stream.
+class StreamReader {
+  public:
+    StreamReader(StreamReader&& other) noexcept;
+    StreamReader& operator=(StreamReader&& other) noexcept;
+    StreamReader(const StreamReader&) = delete;
+    StreamReader& operator=(const StreamReader&) = delete;
+    ~StreamReader();
+
+    std::uint64_t size() const { return m_size; }
+    const std::filesystem::path& path() const { return m_path; }
+
+    // Fills `out` with the bytes at [offset, offset + out.size()): pread()s that ask for exactly
+    // the bytes still missing, never more. `bytes_read` (when given) receives the sum of what
+    // the reads returned. truncated_stream when the file ends first, io_error on a failed read.
+    Status read(std::uint64_t offset, std::span<std::uint8_t> out,
+                std::uint64_t* bytes_read = nullptr) const;
+
+  private:
+    friend class StreamStore;
+    StreamReader(int fd, std::uint64_t size, std::filesystem::path path)
+        : m_fd(fd), m_size(size), m_path(std::move(path)) {}
+
+    int m_fd = -1;
+    std::uint64_t m_size = 0;
+    std::filesystem::path m_path;
+};
+
 class StreamStore {
   public:
     // Opens the store, creating the directory (and parents) when missing. io_error on failure.
@@ -64,6 +94,10 @@ class StreamStore {
     // invalid_argument for a location that is not a store file name.
     Result<std::vector<std::uint8_t>> read_prefix(std::string_view location, std::uint64_t count,
                                                   std::uint64_t* bytes_read = nullptr) const;
+
+    // Opens a stored stream for reads at any offset (see StreamReader). not_found when the file
+    // is missing, invalid_argument for a location that is not a store file name.
+    Result<StreamReader> open_reader(std::string_view location) const;
 
     // Size of a stored stream; not_found when missing.
     Result<std::uint64_t> size_of(std::string_view location) const;
