@@ -74,6 +74,14 @@ class ByteReader {
         return false;
     }
 
+    // Passes over n bytes; false (and nothing passed) when fewer remain.
+    bool skip(std::size_t n) {
+        if (remaining() < n)
+            return false;
+        m_pos += n;
+        return true;
+    }
+
     std::size_t position() const { return m_pos; }
     std::size_t remaining() const { return m_bytes.size() - m_pos; }
 

@@ -2,6 +2,10 @@
 
 #include "geometry.hpp"
 
+#include <algorithm>
+#include <limits>
+#include <vector>
+
 namespace pmc::codec {
 namespace {
 
@@ -88,6 +92,8 @@ class StepRunner {
 
     bool can_be_centre(Index v) {
         if (m_state.fixed[v])
+            return false;
+        if (m_state.quadrics != nullptr && m_state.cost[v] > m_state.max_cost)
             return false;
         const Index h0 = m_mesh.vertex_halfedge(v);
         if (h0 == k_none)
@@ -224,6 +230,8 @@ class StepRunner {
                 m_state.edge_inserted[inserted >> 1] = m_state.step;
         }
         patch.face = m_mesh.remove_vertex(v, m_spokes);
+        if (m_state.quadrics != nullptr)
+            hand_on_quadric(v, m_border, *m_state.quadrics);
         auto& patches = m_state.result.patches;
         m_state.face_patch[patch.face] = {m_state.step, static_cast<Index>(patches.size()),
                                           patch.residual};
@@ -250,6 +258,39 @@ class StepRunner {
 
 }  // namespace
 
+void measure_removal_costs(const HalfedgeMesh& mesh, DecimationState& state, double share) {
+    fit_state(mesh, state);
+    std::vector<float> costs;
+    costs.reserve(mesh.live_vertices());
+    std::vector<Index> border;
+    for (Index v = 0; v < mesh.vertex_slots(); ++v) {
+        state.cost[v] = std::numeric_limits<float>::infinity();
+        const Index h0 = mesh.vertex_halfedge(v);
+        if (h0 == k_none || state.fixed[v])
+            continue;
+        border.clear();
+        bool hole = false;
+        Index h = h0;
+        do {
+            hole = mesh.is_hole(mesh.face(h));
+            border.push_back(mesh.to(h));
+            h = mesh.rotate(h);
+        } while (h != h0 && !hole);
+        if (hole || border.size() < 3)
+            continue;
+        state.cost[v] = static_cast<float>(removal_cost(mesh, v, border, *state.quadrics));
+        costs.push_back(state.cost[v]);
+    }
+    if (costs.empty()) {
+        state.max_cost = 0;
+        return;
+    }
+    const auto at = std::min(costs.size() - 1,
+                             static_cast<std::size_t>(share * static_cast<double>(costs.size())));
+    std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(at), costs.end());
+    state.max_cost = costs[at];
+}
+
 void fit_state(const HalfedgeMesh& mesh, DecimationState& state) {
     if (state.lift_sums != nullptr && state.lift_sums->size() < mesh.vertex_slots())
         state.lift_sums->resize(mesh.vertex_slots(), {0, 0, 0});
@@ -258,6 +299,8 @@ void fit_state(const HalfedgeMesh& mesh, DecimationState& state) {
         state.fixed.resize(mesh.vertex_slots(), 0);
         state.tag.resize(mesh.vertex_slots(), 0);
     }
+    if (state.quadrics != nullptr && state.cost.size() < mesh.vertex_slots())
+        state.cost.resize(mesh.vertex_slots(), 0);
     if (state.face_patch.size() < mesh.face_slots()) {
         const std::size_t n = mesh.face_slots() + mesh.face_slots() / 2 + 16;
         state.face_patch.resize(n);

@@ -9,7 +9,10 @@
 // vertex, not on a boundary (hole face), has degree >= 3, and removing it keeps the mesh a
 // valid polygon mesh: no border vertex of the patch may gain an edge to another border vertex
 // beyond its two neighbours on the patch (which also forbids duplicate edges). In convex-only
-// steps the new face must also be convex.
+// steps the new face must also be convex. With an error gate (DecimationState::quadrics), its
+// removal must also cost at most the step's threshold (removal_cost.hpp): the conquest's order
+// and locks stay, only the costly vertices (creases, corners, curved spots) wait for a later,
+// coarser step.
 //
 // The decoder never sees this order: it only needs the faces and edges the step marked.
 
@@ -20,6 +23,7 @@
 #include "halfedge_mesh.hpp"
 #include "large_array.hpp"
 #include "lifting.hpp"
+#include "removal_cost.hpp"
 #include "stamp_set.hpp"
 
 namespace pmc::codec {
@@ -62,7 +66,19 @@ struct DecimationState {
     // (the vertices of the patch face, add_lifting_sums() in lifting.hpp) as it removes the
     // centre, while their records are in cache; the caller applies and zeroes them.
     LiftSums* lift_sums = nullptr;
+    // The error gate, when set: each vertex's quadric (removal_cost.hpp), handed on to its
+    // patch as it is removed; its removal cost, measured by measure_removal_costs() before the
+    // step; and the most a centre may cost in this step.
+    Quadrics* quadrics = nullptr;
+    LargeVector<float> cost;  // per vertex slot; infinite for a vertex that cannot be a centre
+    float max_cost = 0;
 };
+
+// Measures what removing each vertex that could be a centre would cost (not locked by a
+// departure, off the boundary, degree >= 3) and sets state.max_cost to the given quantile of
+// those costs (0 < share <= 1): the cheapest `share` may go in this step. Needs
+// state.quadrics. Work: O(sum of valences).
+void measure_removal_costs(const HalfedgeMesh& mesh, DecimationState& state, double share);
 
 // Runs one decimation step. Positions are read (convexity, residuals), not changed. The result
 // is state.result, valid until the next step.

@@ -109,7 +109,7 @@ class Decoder {
     Mesh output(const Grid& grid) const {
         std::vector<Vec3d> positions(m_mesh.vertex_slots());
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
-            positions[m_creation[v]] = grid.cell_centre(m_mesh.position(v));
+            positions[m_creation[v]] = grid.position(m_mesh.position(v));
         }
         return m_mesh.to_mesh(positions, m_creation);
     }
@@ -172,24 +172,34 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
                                   " faces, beyond the decoder's limits");
         }
     }
-    // The finest LOD that is complete in the prefix and allowed by the limits.
-    std::uint64_t end = header.size;
-    std::size_t reachable = 0;
-    std::uint64_t end_of_reachable = 0;
-    std::vector<std::uint64_t> starts;
-    for (std::size_t k = 0; k < header.chunks.size(); ++k) {
+    // A stream of one LOD ends with its table, and LOD 0 with it (format.hpp).
+    if (prefix.size() < header.table_offset() || (header.lod_count == 1 && !header.has_table)) {
+        return make_error(ErrorCode::truncated_stream,
+                          "the stream ends before its base mesh is complete (" +
+                              std::to_string(prefix.size()) + " bytes, the base mesh ends at " +
+                              std::to_string(header.table_offset() +
+                                             (header.lod_count == 1 ? header.table_bytes : 0)) +
+                              ")");
+    }
+    if (header.has_table && prefix.size() > header.stream_bytes()) {
+        return make_error(ErrorCode::corrupt_stream,
+                          std::to_string(prefix.size() - header.stream_bytes()) +
+                              " bytes after the last LOD (the stream ends at " +
+                              std::to_string(header.stream_bytes()) + ")");
+    }
+    // The finest LOD that is complete in the prefix and allowed by the limits: the base mesh
+    // always (it is complete), the others once the table is there too.
+    std::vector<std::uint64_t> starts = {header.size};
+    std::size_t reachable = 1;
+    std::uint64_t end_of_reachable = header.table_offset();
+    std::uint64_t end = header.table_offset() + header.table_bytes;
+    for (std::size_t k = 1; header.has_table && k < header.chunks.size(); ++k) {
         starts.push_back(end);
         end += header.chunks[k].bytes;
         if (end > prefix.size() || k > limits.max_lod)
             break;
         reachable = k + 1;
         end_of_reachable = end;
-    }
-    if (reachable == 0) {
-        return make_error(ErrorCode::truncated_stream,
-                          "the stream ends before its base mesh is complete (" +
-                              std::to_string(prefix.size()) + " bytes, the base mesh ends at " +
-                              std::to_string(header.size + header.chunks[0].bytes) + ")");
     }
     auto chunk_bytes = [&](std::size_t k) {
         return prefix.subspan(starts[k], header.chunks[k].bytes);
@@ -202,14 +212,8 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     PMC_TRY_ASSIGN(DecodedBaseMesh base, decode_base_mesh(chunk_bytes(0), header.chunks[0].vertices,
                                                           header.chunks[0].faces));
     // With adaptive quantization the base mesh is on a coarser grid: one bit per refinement
-    // LOD in the whole stream.
-    int refinements = 0;
-    for (const ChunkEntry& c : header.chunks)
-        refinements += (c.flags & k_lod_refinement) ? 1 : 0;
-    if ((header.chunks[0].flags & k_lod_refinement) != 0 || refinements >= header.bits) {
-        return make_error(ErrorCode::corrupt_stream, "impossible refinement LODs");
-    }
-    int precision = header.bits - refinements;
+    // LOD in the whole stream (read_header() checked the count against the table).
+    int precision = header.bits - static_cast<int>(header.refinements);
     // Room for the finest reachable LOD up front, so the mesh grows without reallocating. The
     // counts are the header's claim, so the reservation is capped in proportion to the bytes
     // actually present: a forged header cannot make the decoder allocate more than a small
@@ -233,13 +237,14 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     }
     Grid grid;
     grid.min = {header.min[0], header.min[1], header.min[2]};
-    grid.step = header.step * static_cast<double>(1u << (header.bits - precision));
-    grid.bits = precision;
+    grid.step = header.step;
+    grid.bits = header.bits;
+    grid.coarsening = header.bits - precision;
     Decoded out;
     out.mesh = decoder.output(grid);
     out.lod = static_cast<std::uint32_t>(reachable - 1);
-    out.lod_count = static_cast<std::uint32_t>(header.chunks.size());
-    out.complete = reachable == header.chunks.size();
+    out.lod_count = static_cast<std::uint32_t>(header.lod_count);
+    out.complete = reachable == header.lod_count;
     out.info = stream_info(header);
     return out;
 }

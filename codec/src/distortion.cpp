@@ -47,6 +47,12 @@ void sample_corners(std::span<const Vec3d> points, std::span<const std::uint32_t
     }
 }
 
+// Vertices checked for the maximum besides the area samples: the maximum is often at a corner
+// (a cut-off tip, a moved vertex), and a quarter of the area samples' cost finds most of them.
+std::uint32_t corner_samples(std::uint32_t area_samples) {
+    return std::max<std::uint32_t>(1, area_samples / 4);
+}
+
 double bounding_diagonal(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles) {
     if (triangles.empty())
         return 0;
@@ -107,7 +113,7 @@ DistortionMeter::DistortionMeter(std::span<const Vec3d> points,
       m_reference_empty(triangles.empty()) {
     m_reference.build(points, triangles);
     sample_surface(points, triangles, m_samples, m_reference_samples);
-    sample_corners(points, triangles, m_samples, m_reference_corners);
+    sample_corners(points, triangles, corner_samples(m_samples), m_reference_corners);
 }
 
 DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
@@ -115,13 +121,16 @@ DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
                                                      std::span<const Vec3d> corner_samples) {
     OneSided out;
     double sum = 0;
+    // The samples follow their surface's triangle order, so each query starts from the last
+    // one's nearest triangle (triangle_bvh.hpp).
+    std::uint32_t hint = 0;
     for (const Vec3d& p : area_samples) {
-        const double d = target.nearest_squared(p);
+        const double d = target.nearest_squared(p, hint);
         sum += d;
         out.max = std::max(out.max, d);
     }
     for (const Vec3d& p : corner_samples)
-        out.max = std::max(out.max, target.nearest_squared(p));
+        out.max = std::max(out.max, target.nearest_squared(p, hint));
     out.rms = area_samples.empty() ? 0 : std::sqrt(sum / static_cast<double>(area_samples.size()));
     out.max = std::sqrt(out.max);
     return out;
@@ -137,7 +146,7 @@ SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> points,
     }
     m_candidate.build(points, triangles);
     sample_surface(points, triangles, m_samples, m_candidate_samples);
-    sample_corners(points, triangles, m_samples, m_candidate_corners);
+    sample_corners(points, triangles, corner_samples(m_samples), m_candidate_corners);
     const OneSided forward = one_sided(m_candidate, m_reference_samples, m_reference_corners);
     const OneSided backward = one_sided(m_reference, m_candidate_samples, m_candidate_corners);
     return {std::max(forward.rms, backward.rms) / m_diagonal,

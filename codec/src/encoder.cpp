@@ -5,6 +5,8 @@
 // coarsest first (format.hpp).
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 #include <string>
 
 #include "adaptive_quantization.hpp"
@@ -13,6 +15,7 @@
 #include "corner_twins.hpp"
 #include "decimation.hpp"
 #include "decision_log.hpp"
+#include "distortion.hpp"
 #include "face_conquest.hpp"
 #include "format.hpp"
 #include "geometry.hpp"
@@ -21,6 +24,7 @@
 #include "lifting.hpp"
 #include "lod_chunk.hpp"
 #include "pmc/codec/codec.hpp"
+#include "pmc/codec/triangulate.hpp"
 #include "quantize.hpp"
 #include "symbol_io.hpp"
 
@@ -28,10 +32,13 @@ namespace pmc::codec {
 namespace {
 
 constexpr std::uint64_t k_convex_phase_divisor = 8;
+// The share of the candidate centres a gated step lets go, cheapest first (set_error_gate()).
+constexpr double k_error_gate_share = 0.5;
 
 struct LodRecord {
     std::uint64_t vertices = 0, faces = 0;
     bool convex = false;
+    std::optional<SurfaceDistance> distortion;
 };
 
 struct StepChunk {
@@ -48,16 +55,26 @@ class Encoder {
     // `mesh` is laid out in the input's conquest order (input_order.hpp): its faces 0 ..
     // input_faces - 1 are the input's, each component starting at a face in component_starts,
     // and original[v] is the input id of vertex v.
-    Encoder(HalfedgeMesh mesh, const EncodeOptions& options, Index input_faces, double volume,
-            std::span<const Index> component_starts, LargeVector<Index> original)
+    Encoder(HalfedgeMesh mesh, const Mesh& input, const Grid& grid, const EncodeOptions& options,
+            double volume, std::span<const Index> component_starts, LargeVector<Index> original)
         : m_mesh(std::move(mesh)),
           m_options(options),
+          m_grid(grid),
           m_precision(options.bits),
           m_volume(volume),
           m_original(std::move(original)) {
-        m_lods.push_back(input_record(input_faces, component_starts));
+        if (options.measure_distortion) {
+            const Mesh reference = triangulate(input, Triangulation::surface);
+            m_meter.emplace(reference.positions, reference.face_indices,
+                            options.distortion_samples);
+        }
+        m_lods.push_back(input_record(static_cast<Index>(input.face_count()), component_starts));
         if (m_options.lifting)
             m_state.lift_sums = &m_lift_sums;
+        if (m_options.error_driven_decimation) {
+            initial_quadrics(m_mesh, m_quadrics);
+            m_state.quadrics = &m_quadrics;
+        }
         fit_state(m_mesh, m_state);
         for (const Index d : m_departures) {
             m_state.fixed[m_mesh.from(d)] = 1;
@@ -89,6 +106,8 @@ class Encoder {
             // the pace it needs (convex_step_pays()): that sphere's dry run was 6% of its
             // encode, and the corpus's total size changed by -0.005% at 10 bits, -0.003% at 12.
             const std::uint64_t live = m_mesh.live_vertices();
+            if (m_state.quadrics != nullptr)
+                set_error_gate(live);
             if (phase == ConvexOnly::yes && !m_last_convex_step_large) {
                 // count < live / 8 <=> count < ceil(live / 8); the dry run stops there.
                 const std::uint64_t enough =
@@ -104,14 +123,36 @@ class Encoder {
             m_last_convex_step_large = phase == ConvexOnly::yes &&
                                        step.patches.size() * k_convex_phase_divisor >= 2 * live;
             if (step.patches.empty()) {
+                if (m_state.quadrics != nullptr &&
+                    m_state.max_cost != std::numeric_limits<float>::infinity()) {
+                    m_open_gate = true;  // the gate held back every centre: try them all
+                    continue;
+                }
                 if (phase == ConvexOnly::no)
                     break;
                 phase = ConvexOnly::no;
                 continue;
             }
+            m_open_gate = false;
             m_chunks.push_back(code_step(step));
             m_lods.push_back(record_coded());
         }
+    }
+
+    // The error gate of the next step (decimation.hpp, removal_cost.hpp): once fewer than half
+    // the input's vertices are left, only the cheapest half of the candidates may go. The
+    // finest steps stay ungated: they hold most of the stream's bits, and the regular pattern
+    // of centres the conquest finds there codes cheapest, while the surface each of their
+    // removals moves is small. The quadrics follow every removal all the same. A step the gate
+    // left empty is made again without it (m_open_gate), so the gate never stops the
+    // decimation short of where the mesh allows.
+    void set_error_gate(std::uint64_t live) {
+        if (m_open_gate || 2 * live >= m_lods.front().vertices) {
+            fit_state(m_mesh, m_state);
+            m_state.max_cost = std::numeric_limits<float>::infinity();
+            return;
+        }
+        measure_removal_costs(m_mesh, m_state, k_error_gate_share);
     }
 
     // Codes the logged chunks coarsest first, as the decoder will meet them, so each starts
@@ -134,50 +175,21 @@ class Encoder {
         }
     }
 
-    Encoded assemble(const Grid& grid) {
+    Encoded assemble() {
         EncodedBaseMesh base = encode_base_mesh(m_mesh, m_departures, m_isolated);
-        Header header;
-        header.flags = flags();
-        header.bits = m_options.bits;
-        for (int k = 0; k < 3; ++k)
-            header.min[k] = grid.min[k];
-        header.step = grid.step;
-        header.vertices = m_lods.front().vertices;
-        header.faces = m_lods.front().faces;
-        // m_lods[0] is the input, m_lods.back() the base mesh; the stream is coarsest first.
-        const std::size_t lod_count = m_lods.size();
-        std::vector<std::span<const std::uint8_t>> payloads;
-        payloads.push_back(base.bytes);
-        for (std::size_t i = m_chunks.size(); i-- > 0;)
-            payloads.push_back(m_chunks[i].bytes);
-        for (std::size_t k = 0; k < lod_count; ++k) {
-            const LodRecord& lod = m_lods[lod_count - 1 - k];
-            ChunkEntry e;
-            e.bytes = payloads[k].size();
-            e.vertices = lod.vertices;
-            e.faces = lod.faces;
-            e.flags = lod.convex ? k_lod_convex : 0;
-            if (k > 0 && m_chunks[m_chunks.size() - k].refinement)
-                e.flags |= k_lod_refinement;
-            e.crc = crc32(payloads[k]);
-            header.chunks.push_back(e);
-        }
-        // The first LOD worth showing (Section 3.1.1): the coarsest whose faces are all convex,
-        // or the full mesh when none is (its own faces may be concave).
-        header.first_convex_lod = lod_count - 1;
-        for (std::size_t k = 0; k < lod_count; ++k) {
-            if (header.chunks[k].flags & k_lod_convex) {
-                header.first_convex_lod = k;
-                break;
-            }
-        }
+        Header header = stream_header(base.bytes);
+        const std::vector<std::uint8_t> table = write_table(header);
+        header.table_bytes = table.size();
         Encoded out;
         out.bytes = write_header(header);
-        out.stats.header_bytes = out.bytes.size();
+        header.size = out.bytes.size();
+        header.has_table = true;
+        out.stats.header_bytes = header.size + table.size();
         out.stats.base_mesh_bytes = base.bytes.size();
-        for (const auto& p : payloads)
-            out.bytes.insert(out.bytes.end(), p.begin(), p.end());
-        header.size = out.stats.header_bytes;
+        out.bytes.insert(out.bytes.end(), base.bytes.begin(), base.bytes.end());
+        out.bytes.insert(out.bytes.end(), table.begin(), table.end());
+        for (std::size_t i = m_chunks.size(); i-- > 0;)
+            out.bytes.insert(out.bytes.end(), m_chunks[i].bytes.begin(), m_chunks[i].bytes.end());
         out.info = stream_info(header);
         for (const StepChunk& c : m_chunks) {
             out.stats.connectivity_bits += c.connectivity_bits;
@@ -194,6 +206,62 @@ class Encoder {
     }
 
   private:
+    // Everything the header and the table say (m_lods[0] is the input, m_lods.back() the
+    // base mesh; the stream is coarsest first), but for the table's own size.
+    Header stream_header(std::span<const std::uint8_t> base_bytes) const {
+        Header header;
+        header.flags = flags();
+        header.bits = m_options.bits;
+        for (int k = 0; k < 3; ++k)
+            header.min[k] = m_grid.min[k];
+        header.step = m_grid.step;
+        header.vertices = m_lods.front().vertices;
+        header.faces = m_lods.front().faces;
+        const std::size_t lod_count = m_lods.size();
+        header.lod_count = lod_count;
+        for (std::size_t k = 0; k < lod_count; ++k) {
+            const LodRecord& lod = m_lods[lod_count - 1 - k];
+            const std::span<const std::uint8_t> payload =
+                k == 0 ? base_bytes
+                       : std::span<const std::uint8_t>(m_chunks[lod_count - 1 - k].bytes);
+            ChunkEntry e;
+            e.bytes = payload.size();
+            e.vertices = lod.vertices;
+            e.faces = lod.faces;
+            e.flags = lod.convex ? k_lod_convex : 0;
+            if (k > 0 && m_chunks[lod_count - 1 - k].refinement) {
+                e.flags |= k_lod_refinement;
+                ++header.refinements;
+            }
+            e.crc = crc32(payload);
+            e.distortion = lod.distortion;
+            header.chunks.push_back(e);
+        }
+        // The first LOD worth showing (Section 3.1.1): the coarsest whose faces are all convex,
+        // or the full mesh when none is (its own faces may be concave).
+        header.first_convex_lod = lod_count - 1;
+        for (std::size_t k = 0; k < lod_count; ++k) {
+            if (header.chunks[k].flags & k_lod_convex) {
+                header.first_convex_lod = k;
+                break;
+            }
+        }
+        return header;
+    }
+
+    // The mesh as it is now, as the decoder will output it at this LOD, against the input.
+    std::optional<SurfaceDistance> measure_distortion() {
+        if (!m_meter)
+            return std::nullopt;
+        Grid grid = m_grid;
+        grid.coarsening = m_options.bits - m_precision;
+        std::vector<Vec3d> positions(m_mesh.vertex_slots());
+        for (Index v = 0; v < m_mesh.vertex_slots(); ++v)
+            positions[v] = grid.position(m_mesh.position(v));
+        const Mesh lod = triangulate(m_mesh.to_mesh(positions), Triangulation::surface);
+        return m_meter->measure(lod.positions, lod.face_indices);
+    }
+
     // Compacts the mesh in the conquest order the last pass over it collected and numbered
     // (m_content.face_order and m_scratch.numbering, from record() or the chunk pass) and
     // remaps every id the encoder keeps across steps.
@@ -207,14 +275,20 @@ class Encoder {
             v = map.vertex[v];
         m_renumbered_original.assign(m_mesh.vertex_slots(), k_none);
         m_renumbered_fixed.assign(m_mesh.vertex_slots(), 0);
+        if (m_state.quadrics != nullptr)
+            m_renumbered_quadrics.assign(m_mesh.vertex_slots(), Quadric{});
         for (Index v = 0; v < map.vertex.size(); ++v) {
             const Index n = map.vertex[v];
             if (n == k_none)
                 continue;
             m_renumbered_original[n] = m_original[v];
             m_renumbered_fixed[n] = m_state.fixed[v];
+            if (m_state.quadrics != nullptr)
+                m_renumbered_quadrics[n] = m_quadrics[v];
         }
         std::swap(m_original, m_renumbered_original);
+        if (m_state.quadrics != nullptr)
+            std::swap(m_quadrics, m_renumbered_quadrics);
         std::copy(m_renumbered_fixed.begin(), m_renumbered_fixed.end(), m_state.fixed.begin());
     }
 
@@ -223,13 +297,14 @@ class Encoder {
     // (input_order.hpp). The input LOD is convex when every input face is, each tested from
     // its conquest gate (its face_halfedge() in this layout).
     LodRecord input_record(Index input_faces, std::span<const Index> component_starts) {
-        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true};
+        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true, std::nullopt};
         for (const Index start : component_starts)
             m_departures.push_back(m_mesh.face_halfedge(start));
         for (Index f = 0; f < input_faces && r.convex; ++f) {
             if (!is_convex_face(m_mesh, m_mesh.face_halfedge(f)))
                 r.convex = false;
         }
+        r.distortion = measure_distortion();
         return r;
     }
 
@@ -262,7 +337,7 @@ class Encoder {
     // The LOD just made; also renumbers the mesh in conquest order, so the next step's passes
     // walk memory mostly forwards (ids never affect the stream, see halfedge_mesh.hpp).
     LodRecord record() {
-        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true};
+        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), true, std::nullopt};
         m_content.face_order.clear();
         m_mesh.start_numbering(m_scratch.numbering);
         face_conquest(m_mesh, m_departures, m_scratch.conquered, m_scratch.queue,
@@ -273,13 +348,16 @@ class Encoder {
                               r.convex = false;
                       });
         renumber();
+        r.distortion = measure_distortion();
         return r;
     }
 
     // The same after a coded step, whose chunk pass has already walked the mesh.
     LodRecord record_coded() {
-        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), m_content.all_convex};
+        LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), m_content.all_convex,
+                    std::nullopt};
         renumber();
+        r.distortion = measure_distortion();
         return r;
     }
 
@@ -321,7 +399,9 @@ class Encoder {
 
     HalfedgeMesh m_mesh;
     EncodeOptions m_options;
-    bool m_last_convex_step_large = false;  // see decimate_all()
+    Grid m_grid;                             // the input's (full precision)
+    std::optional<DistortionMeter> m_meter;  // the input triangulated, when measuring
+    bool m_last_convex_step_large = false;   // see decimate_all()
     std::vector<Index> m_departures, m_isolated;
     DecimationState m_state;
     std::vector<LodRecord> m_lods;
@@ -335,6 +415,8 @@ class Encoder {
     LargeVector<std::uint8_t> m_renumbered_fixed;
     LiftSums m_lift_sums;
     LodScratch m_scratch;
+    Quadrics m_quadrics, m_renumbered_quadrics;  // the error gate's (decimation.hpp)
+    bool m_open_gate = false;                    // see set_error_gate()
 };
 
 }  // namespace
@@ -371,11 +453,11 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
         for (int a = 0; a < 3; ++a)
             volume *= (hi[a] - lo[a]) / side;
     }
-    Encoder encoder(std::move(hm), options, static_cast<Index>(mesh.face_count()), volume,
-                    order.component_starts, std::move(original));
+    Encoder encoder(std::move(hm), mesh, grid, options, volume, order.component_starts,
+                    std::move(original));
     encoder.decimate_all();
     encoder.code_logs();
-    return encoder.assemble(grid);
+    return encoder.assemble();
 }
 
 }  // namespace pmc::codec

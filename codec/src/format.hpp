@@ -1,35 +1,58 @@
 #pragma once
-// The pmc stream, version 4. All integers little-endian; varint = LEB128 (7 bits a byte).
+// The pmc stream, version 5. All integers little-endian; varint = LEB128 (7 bits a byte).
 //
-//   stream      := header base_chunk lod_chunk*            (lod_count - 1 LOD chunks)
+//   stream      := header base_chunk table lod_chunk{lod_count - 1}
 //   header      := magic:"PMC\x1a" version:u16 flags:u16 bits:u8
 //                  min_x:f64 min_y:f64 min_z:f64 step:f64
 //                  vertices:varint faces:varint             (full-resolution counts)
-//                  lod_count:varint first_convex_lod:varint
-//                  lod_entry{lod_count}
+//                  lod_count:varint refinements:varint          (refinement LODs, < bits)
+//                  base_entry table_bytes:varint
 //                  header_crc:u32                           (CRC-32 of every byte above)
+//   base_entry  := lod_entry                                 (LOD 0, the base mesh)
+//   table       := first_convex_lod:varint lod_entry{lod_count - 1} section* 0:varint
+//                  table_crc:u32                            (CRC-32 of the table above)
 //   lod_entry   := chunk_bytes:varint vertices:varint faces:varint lod_flags:u8 chunk_crc:u32
+//   section     := tag:varint (> 0) length:varint payload[length]
 //   lod_flags   := bit 0: every face of this LOD is convex
 //                  bit 1: this LOD refines precision by one bit (adaptive quantization)
 //   flags       := bit 0: connectivity prediction allowed, bit 1: curvature prediction,
 //                  bit 2: lifting, bit 3: adaptive quantization
 //
+// Layout: LOD 0 is the header and the base mesh alone, so the coarsest mesh costs no more than
+// itself; the table that says where every finer LOD ends (and what it is) comes next, and is
+// part of LOD 1's prefix. byte_end(0) = header size + base bytes; byte_end(k > 0) = that +
+// table_bytes + chunk_bytes(1..k): a prefix of exactly byte_end(k) bytes decodes to LOD k. The
+// last LOD ends with the stream: a stream of one LOD counts its table in LOD 0.
+// Every chunk is one complete range-coder session; its CRC-32 is checked before it is decoded,
+// so corruption is an error, never a wrong mesh. Bytes past the last LOD are an error.
+//
+// Sections extend the table: tags come in increasing order, each at most once. A tag whose bit
+// 0 is set is required (a reader that does not know it must refuse the stream); an unknown
+// tag with bit 0 clear is skipped. Later versions add sections (per-LOD parts of the chunks,
+// data for the full mesh alone) rather than reshaping the table. Version 5 defines:
+//   tag 2, distortion (optional): {rms:u16 hausdorff:u16}{lod_count}, LOD 0 first: each LOD's
+//        symmetric surface distance to the input (distance.hpp; polygons triangulated as
+//        Triangulation::surface), relative to the input's bounding-box diagonal, as a
+//        distance code (encode_distance() below; rounded up, so a stored figure is never
+//        below the measured one).
+//
 // LOD 0's chunk is the base mesh (base_mesh.hpp); chunk k > 0 turns LOD k-1 into LOD k
-// (lod_chunk.hpp). Every chunk is one complete range-coder session. The decimation chunks
-// share one set of adaptive models: each starts from the state the previous decimation chunk
-// left (lod_models.hpp; refinement chunks have their own), so a chunk decodes given the LODs
-// before it, which a decoder always has. byte_end(k) = header size + chunk_bytes(0..k): a prefix of
-// exactly byte_end(k) bytes decodes to LOD k. Each chunk's CRC-32 is checked before it is
-// decoded, so corruption is an error, never a wrong mesh.
+// (lod_chunk.hpp). The decimation chunks share one set of adaptive models: each starts from
+// the state the previous decimation chunk left (lod_models.hpp; refinement chunks have their
+// own), so a chunk decodes given the LODs before it, which a decoder always has.
+//
+// Positions: the grid's nodes (quantize.hpp): cell index i on an axis is min + i * step.
 //
 // Vertex numbering: the decoder numbers vertices in creation order (base mesh vertices in
 // base-chunk order, then every LOD's inserted vertices in face-conquest order).
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "pmc/codec/codec.hpp"
+#include "pmc/codec/distance.hpp"
 #include "pmc/codec/status.hpp"
 
 namespace pmc::codec {
@@ -39,8 +62,9 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // 3: two-speed models, unary magnitude classes (models.hpp), chunk models carried over
 // (lod_models.hpp) and edge contexts by patch degree.
 // 4: edge symbols in the face conquest's order, without an edge conquest (lod_chunk.hpp).
+// 5: the table after the base mesh, sections (per-LOD distortion), positions on grid nodes.
 // An older stream would decode to different symbols, so it is refused.
-inline constexpr std::uint16_t k_format_version = 4;
+inline constexpr std::uint16_t k_format_version = 5;
 
 inline constexpr std::uint16_t k_flag_connectivity_prediction = 1u << 0;
 inline constexpr std::uint16_t k_flag_curvature_prediction = 1u << 1;
@@ -51,12 +75,21 @@ inline constexpr std::uint16_t k_known_flags = 0x0f;
 inline constexpr std::uint8_t k_lod_convex = 1u << 0;
 inline constexpr std::uint8_t k_lod_refinement = 1u << 1;
 
+inline constexpr std::uint64_t k_section_distortion = 2;
+
+// Distances as 16-bit codes: 0 is zero, 0xffff infinity (a LOD with no surface where the
+// input has one), and c in 1..64512 is (1024 + m) * 2^(e - 60) with e * 1024 + m = c - 1:
+// 10 bits of mantissa (0.1%) from about 1e-15 to 8000. Decoding is exact (ldexp).
+std::uint16_t encode_distance(double distance);  // rounds up
+double decode_distance(std::uint16_t code);
+
 struct ChunkEntry {
     std::uint64_t bytes = 0;
     std::uint64_t vertices = 0;
     std::uint64_t faces = 0;
     std::uint8_t flags = 0;
     std::uint32_t crc = 0;
+    std::optional<SurfaceDistance> distortion;  // from the distortion section
 };
 
 struct Header {
@@ -66,17 +99,31 @@ struct Header {
     double step = 1;
     std::uint64_t vertices = 0;
     std::uint64_t faces = 0;
+    std::uint64_t lod_count = 0;
+    std::uint64_t refinements =
+        0;  // adaptive-quantization LODs: the base is that many bits coarser
     std::uint64_t first_convex_lod = 0;
+    // chunks[0] is the base mesh; the others are known once the table is read (has_table).
     std::vector<ChunkEntry> chunks;
-    std::uint64_t size = 0;  // bytes, when read
+    bool has_table = false;
+    std::uint64_t size = 0;         // header bytes, when read
+    std::uint64_t table_bytes = 0;  // the table's size, checksum included
+
+    // Where LOD k's chunk starts and where its prefix ends (k > 0 needs the table's offset only).
+    std::uint64_t table_offset() const { return size + chunks[0].bytes; }
+    std::uint64_t stream_bytes() const;  // needs the table
 };
 
+// The header and the table (with their checksums), for a complete list of LODs.
 std::vector<std::uint8_t> write_header(const Header& header);
+std::vector<std::uint8_t> write_table(const Header& header);
 
 // Parses and checks the header (magic, version, CRC, plausibility of every count) without
-// trusting any of it before it is checked.
+// trusting any of it before it is checked, then the table when `prefix` holds it whole
+// (has_table); a prefix that ends between the header and the table's end gives the base alone.
 Result<Header> read_header(std::span<const std::uint8_t> prefix);
 
+// The header as the public type; its lods are every LOD with the table, LOD 0 alone without.
 StreamInfo stream_info(const Header& header);
 
 }  // namespace pmc::codec

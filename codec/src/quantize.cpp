@@ -19,8 +19,10 @@ Grid make_grid(std::span<const Vec3d> positions, int bits) {
     }
     const double side = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
     grid.min = lo;
-    // A degenerate box (one point) still needs a positive step.
-    grid.step = side > 0 ? side / static_cast<double>(1u << bits) : 1.0;
+    // A box of no size (one point, or points that all coincide) still needs a positive step;
+    // every vertex is node 0, at min exactly, whatever the step.
+    const double step = side / static_cast<double>((1u << bits) - 1);
+    grid.step = step > 0 ? step : 1.0;
     return grid;
 }
 
@@ -29,7 +31,7 @@ std::vector<IVec3> quantize(std::span<const Vec3d> positions, const Grid& grid) 
     std::vector<IVec3> cells(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
         for (int a = 0; a < 3; ++a) {
-            const double c = std::floor((positions[i][a] - grid.min[a]) / grid.step);
+            const double c = std::floor((positions[i][a] - grid.min[a]) / grid.step + 0.5);
             cells[i][a] = static_cast<std::int32_t>(std::clamp(c, 0.0, static_cast<double>(top)));
         }
     }

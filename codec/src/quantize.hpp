@@ -1,7 +1,12 @@
 #pragma once
-// The integer grid of Section 3: q bits per axis on one cubic grid over the bounding box.
-// step = max_side / 2^q; cell = floor((p - min) / step) clamped to [0, 2^q - 1]; a cell is
-// reconstructed at its centre, so every vertex lands within half a cell of its input.
+// The integer grid of Section 3: q bits per axis on one cubic grid over the bounding box, its
+// 2^q nodes per axis spanning the box's longest side: step = max_side / (2^q - 1), node index
+// round((p - min) / step) clamped to [0, 2^q - 1], reconstructed at min + index * step. Every
+// vertex lands within half a step of its input, and the box's extremes (the planes of a CAD
+// part's outer faces, a mesh whose points all coincide) exactly.
+//
+// Adaptive quantization (Section 5.2) drops low bits: at `coarsening` r a coordinate c stands
+// for the nodes c * 2^r .. c * 2^r + 2^r - 1 and is reconstructed at their middle.
 
 #include <span>
 #include <vector>
@@ -15,10 +20,16 @@ struct Grid {
     Vec3d min{0, 0, 0};
     double step = 1.0;
     int bits = 12;
+    int coarsening = 0;  // low bits dropped (adaptive quantization)
 
-    Vec3d cell_centre(const IVec3& cell) const {
-        return {min[0] + (cell[0] + 0.5) * step, min[1] + (cell[1] + 0.5) * step,
-                min[2] + (cell[2] + 0.5) * step};
+    // Exact powers of two and half-integers, then one product and one sum per axis: the same
+    // bits on every platform.
+    Vec3d position(const IVec3& cell) const {
+        const double scale = static_cast<double>(1u << coarsening);
+        const double middle = (scale - 1) / 2;
+        return {min[0] + (cell[0] * scale + middle) * step,
+                min[1] + (cell[1] * scale + middle) * step,
+                min[2] + (cell[2] * scale + middle) * step};
     }
 };
 

@@ -203,9 +203,22 @@ std::uint32_t TriangleBvh::build_node(std::uint32_t begin, std::uint32_t end, in
 }
 
 double TriangleBvh::nearest_squared(const Vec3d& p, double bound) const {
+    return search(p, bound, nullptr);
+}
+
+double TriangleBvh::nearest_squared(const Vec3d& p, std::uint32_t& hint) const {
+    if (m_triangles.empty())
+        return std::numeric_limits<double>::infinity();
+    if (hint >= m_triangles.size())
+        hint = 0;
+    const Triangle& guess = m_triangles[hint];
+    const double start = point_triangle_squared(p, guess.a, guess.ab, guess.ac);
+    return search(p, start, &hint);
+}
+
+double TriangleBvh::search(const Vec3d& p, double best, std::uint32_t* nearest) const {
     if (m_nodes.empty())
-        return bound;
-    double best = bound;
+        return best;
     std::uint32_t stack[128];
     int top = 0;
     stack[top++] = 0;
@@ -216,7 +229,12 @@ double TriangleBvh::nearest_squared(const Vec3d& p, double bound) const {
         if (node.count > 0) {
             for (std::uint32_t t = node.first; t < node.first + node.count; ++t) {
                 const Triangle& tri = m_triangles[t];
-                best = std::min(best, point_triangle_squared(p, tri.a, tri.ab, tri.ac));
+                const double d = point_triangle_squared(p, tri.a, tri.ab, tri.ac);
+                if (d < best) {
+                    best = d;
+                    if (nearest != nullptr)
+                        *nearest = t;
+                }
             }
             continue;
         }

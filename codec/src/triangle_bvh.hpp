@@ -29,6 +29,12 @@ class TriangleBvh {
     double nearest_squared(const Vec3d& p,
                            double bound = std::numeric_limits<double>::infinity()) const;
 
+    // The same, starting from the distance to triangle `hint` (a position in leaf order, as
+    // the last answer gave it; any value is valid): points queried in spatial order prune
+    // most of the tree at once when each starts from its predecessor's nearest triangle.
+    // `hint` becomes the nearest triangle's position.
+    double nearest_squared(const Vec3d& p, std::uint32_t& hint) const;
+
   private:
     struct Triangle {
         Vec3d a, ab, ac;  // a vertex and the two edges from it
@@ -39,6 +45,7 @@ class TriangleBvh {
         std::uint32_t count = 0;  // leaf: triangles (> 0); inner: 0 (the left child follows)
     };
     std::uint32_t build_node(std::uint32_t begin, std::uint32_t end, int bit);
+    double search(const Vec3d& p, double best, std::uint32_t* nearest) const;
 
     std::vector<Triangle> m_triangles;  // in leaf order
     std::vector<Node> m_nodes;          // depth first, the root at 0

@@ -196,35 +196,45 @@ std::vector<Vec3d> face_normals(const Mesh& mesh) {
 }
 
 // For every corner c of every face, the face across the edge from c to the next corner
-// (UINT32_MAX on a boundary, or where more than two faces share the edge): the faces' edges
-// sorted by their vertex pair, so the pairing does not depend on any hash order.
+// (UINT32_MAX on a boundary, or where the edge is not shared by exactly two faces): the corners
+// are bucketed by their vertex (a counting sort), and corner a -> b finds its partner b -> a
+// among b's corners. Deterministic (no hashing); work O(corners * valence).
 std::vector<std::uint32_t> faces_across(const Mesh& mesh) {
-    struct Side {
-        std::uint32_t lo, hi, corner, face;
-    };
-    std::vector<Side> sides;
-    sides.reserve(mesh.face_indices.size());
+    const std::size_t corners = mesh.face_indices.size();
+    std::vector<std::uint32_t> face_of(corners), next_vertex(corners);
     for (std::uint32_t f = 0; f < mesh.face_count(); ++f) {
         const auto face = mesh.face(f);
         for (std::size_t i = 0; i < face.size(); ++i) {
-            const std::uint32_t a = face[i], b = face[(i + 1) % face.size()];
-            sides.push_back({std::min(a, b), std::max(a, b),
-                             static_cast<std::uint32_t>(mesh.face_offsets[f] + i), f});
+            face_of[mesh.face_offsets[f] + i] = f;
+            next_vertex[mesh.face_offsets[f] + i] = face[(i + 1) % face.size()];
         }
     }
-    std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
-        return x.lo != y.lo ? x.lo < y.lo : (x.hi != y.hi ? x.hi < y.hi : x.corner < y.corner);
-    });
-    std::vector<std::uint32_t> across(mesh.face_indices.size(), UINT32_MAX);
-    for (std::size_t i = 0; i < sides.size();) {
-        std::size_t j = i;
-        while (j < sides.size() && sides[j].lo == sides[i].lo && sides[j].hi == sides[i].hi)
-            ++j;
-        if (j - i == 2) {
-            across[sides[i].corner] = sides[i + 1].face;
-            across[sides[i + 1].corner] = sides[i].face;
+    std::vector<std::uint32_t> start(mesh.vertex_count() + 1, 0), by_vertex(corners);
+    for (const std::uint32_t v : mesh.face_indices)
+        ++start[v + 1];
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+        start[v + 1] += start[v];
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t c = 0; c < corners; ++c)
+        by_vertex[fill[mesh.face_indices[c]]++] = c;
+    std::vector<std::uint32_t> across(corners, UINT32_MAX);
+    for (std::uint32_t c = 0; c < corners; ++c) {
+        const std::uint32_t a = mesh.face_indices[c], b = next_vertex[c];
+        std::uint32_t partner = UINT32_MAX, shared = 0;
+        for (std::uint32_t i = start[b]; i < start[b + 1]; ++i) {
+            const std::uint32_t d = by_vertex[i];
+            if (next_vertex[d] == a) {
+                partner = d;
+                ++shared;
+            }
         }
-        i = j;
+        // Corners a -> b other than c would make the edge shared by three faces or more.
+        for (std::uint32_t i = start[a]; i < start[a + 1]; ++i) {
+            const std::uint32_t d = by_vertex[i];
+            shared += d != c && next_vertex[d] == b;
+        }
+        if (shared == 1)
+            across[c] = face_of[partner];
     }
     return across;
 }
@@ -247,7 +257,8 @@ Mesh triangulate(const Mesh& mesh, Triangulation rule) {
     SurfaceTriangulator surface;
     std::vector<Vec3d> normals, outside;
     std::vector<std::uint32_t> across;
-    if (rule == Triangulation::surface) {
+    const bool polygons = mesh.face_indices.size() > 3 * mesh.face_count();
+    if (rule == Triangulation::surface && polygons) {
         normals = face_normals(mesh);
         across = faces_across(mesh);
     }

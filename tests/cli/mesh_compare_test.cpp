@@ -20,7 +20,7 @@ namespace {
 constexpr double k_step = 1.0 / 256;
 
 // What a decoder would output: vertices renumbered (decoded i = original order[i]), each face
-// rotated, positions moved to the centre of their quantization cell.
+// rotated, positions moved to their nearest quantization node.
 struct FakeDecoding {
     Mesh mesh;
     std::vector<std::uint32_t> order;
@@ -43,7 +43,7 @@ FakeDecoding fake_decoding(const Mesh& original) {
     for (std::uint32_t v : result.order) {
         Vec3d p = original.positions[v];
         for (int axis = 0; axis < 3; ++axis) {
-            p[axis] = low[axis] + (std::floor((p[axis] - low[axis]) / k_step) + 0.5) * k_step;
+            p[axis] = low[axis] + std::floor((p[axis] - low[axis]) / k_step + 0.5) * k_step;
         }
         result.mesh.positions.push_back(p);
     }
@@ -142,18 +142,18 @@ TEST(MeshCompare, ByPositionSaysWhenCellsCollide) {
         << result.message();
 }
 
-TEST(MeshCompare, ByPositionHandlesTheTopCellOfTheGrid) {
-    // The maximum coordinate falls on the grid's upper edge; the codec clamps it into the last
-    // cell, and so must the oracle.
+TEST(MeshCompare, ByPositionHandlesTheTopNodeOfTheGrid) {
+    // The maximum coordinate is the grid's last node; a decoding a rounding below or above it
+    // must match it, and a decoding a node away must not.
     Mesh original;
     original.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     original.add_face({0, 1, 2});
-    const double step = 1.0 / 16;
+    const double step = 1.0 / 15;
     Mesh decoded = original;
-    decoded.positions = {{step / 2, step / 2, step / 2},
-                         {1 - step / 2, step / 2, step / 2},
-                         {step / 2, 1 - step / 2, step / 2}};
+    decoded.positions = {{0, 0, 0}, {15 * step, 0, 0}, {0, 1 + 1e-12, 0}};
     EXPECT_TRUE(same_mesh_by_position(original, decoded, step));
+    decoded.positions[1][0] = 14 * step;
+    EXPECT_FALSE(same_mesh_by_position(original, decoded, step));
 }
 
 TEST(MeshCompare, IsValidManifoldCarriesTheValidatorsMessage) {

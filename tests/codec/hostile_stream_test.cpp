@@ -47,6 +47,33 @@ std::uint64_t next_random(std::uint64_t& state) {
     return state >> 17;
 }
 
+// The chunks of a stream, the base mesh first (format.hpp: the table sits between it and the
+// others).
+std::vector<std::vector<std::uint8_t>> split_chunks(const std::vector<std::uint8_t>& stream,
+                                                    const Header& h) {
+    std::vector<std::vector<std::uint8_t>> chunks;
+    std::size_t at = h.size;
+    for (std::size_t k = 0; k < h.chunks.size(); ++k) {
+        chunks.emplace_back(stream.begin() + at, stream.begin() + at + h.chunks[k].bytes);
+        at += h.chunks[k].bytes + (k == 0 ? h.table_bytes : 0);
+    }
+    return chunks;
+}
+
+// A stream from a (possibly forged) header and chunks, the header and table written anew so
+// their own checksums hold.
+std::vector<std::uint8_t> reassemble(Header h,
+                                     const std::vector<std::vector<std::uint8_t>>& chunks) {
+    const std::vector<std::uint8_t> table = write_table(h);
+    h.table_bytes = table.size();
+    std::vector<std::uint8_t> bytes = write_header(h);
+    bytes.insert(bytes.end(), chunks[0].begin(), chunks[0].end());
+    bytes.insert(bytes.end(), table.begin(), table.end());
+    for (std::size_t k = 1; k < chunks.size(); ++k)
+        bytes.insert(bytes.end(), chunks[k].begin(), chunks[k].end());
+    return bytes;
+}
+
 // A decode result must be an error, or a mesh that is valid and matches the LOD table.
 void expect_safe(const std::vector<std::uint8_t>& bytes) {
     const std::vector<std::uint8_t> exact(bytes.begin(), bytes.end());
@@ -116,12 +143,7 @@ TEST(HostileStream, ForgedChunksWithValidChecksumsAreSafe) {
         ASSERT_TRUE(header.ok());
         for (int trial = 0; trial < trials(800); ++trial) {
             Header h = *header;
-            std::vector<std::vector<std::uint8_t>> chunks;
-            std::size_t at = h.size;
-            for (const ChunkEntry& c : h.chunks) {
-                chunks.emplace_back(stream.begin() + at, stream.begin() + at + c.bytes);
-                at += c.bytes;
-            }
+            std::vector<std::vector<std::uint8_t>> chunks = split_chunks(stream, h);
             const std::size_t victim = next_random(seed) % chunks.size();
             auto& chunk = chunks[victim];
             const int edits = 1 + static_cast<int>(next_random(seed) % 6);
@@ -135,10 +157,7 @@ TEST(HostileStream, ForgedChunksWithValidChecksumsAreSafe) {
                 h.chunks[k].bytes = chunks[k].size();
                 h.chunks[k].crc = crc32(chunks[k]);
             }
-            std::vector<std::uint8_t> forged = write_header(h);
-            for (const auto& c : chunks)
-                forged.insert(forged.end(), c.begin(), c.end());
-            expect_safe(forged);
+            expect_safe(reassemble(h, chunks));
         }
     }
 }
@@ -149,10 +168,7 @@ TEST(HostileStream, ForgedHeadersAreRejectedBeforeAllocating) {
     ASSERT_TRUE(header.ok());
     Header h = *header;
     h.chunks.back().vertices = h.vertices = 1ull << 40;  // absurd counts
-    const std::vector<std::uint8_t> forged = write_header(h);
-    std::vector<std::uint8_t> bytes = forged;
-    bytes.insert(bytes.end(), stream.begin() + header->size, stream.end());
-    auto d = decode(bytes);
+    auto d = decode(reassemble(h, split_chunks(stream, *header)));
     ASSERT_FALSE(d.ok());
     EXPECT_EQ(d.error().code, ErrorCode::limit_exceeded);
 
@@ -179,9 +195,7 @@ TEST(HostileStream, ClaimedCountsBeyondTheBytesCostNoAllocation) {
     Header h = *header;
     h.chunks.back().vertices = h.vertices = 1ull << 30;
     h.chunks.back().faces = h.faces = 1ull << 30;
-    std::vector<std::uint8_t> bytes = write_header(h);
-    bytes.insert(bytes.end(), stream.begin() + header->size, stream.end());
-    auto d = decode(bytes);
+    auto d = decode(reassemble(h, split_chunks(stream, *header)));
     ASSERT_FALSE(d.ok());
     EXPECT_EQ(d.error().code, ErrorCode::corrupt_stream) << d.error().message;
 }

@@ -169,7 +169,7 @@ std::string point_text(const Vec3d& p) {
         const Vec3d& want = original.positions[vertex_order[i]];
         for (int axis = 0; axis < 3; ++axis) {
             const double error = std::abs(got[axis] - want[axis]);
-            // Half a cell, plus the rounding of min + (cell + 0.5) * step in double: a few ulps
+            // Half a step, plus the rounding of min + node * step in double: a few ulps
             // of the coordinate's magnitude (it matters at 24 bits, where a cell is ~1e-7).
             const double magnitude = std::max(std::abs(got[axis]), std::abs(want[axis]));
             const double tolerance =
@@ -188,8 +188,8 @@ std::string point_text(const Vec3d& p) {
 
 using Cell = std::array<std::int64_t, 3>;
 
-// Quantization cells as the codec computes them: floor((p - min) / step), clamped to the grid
-// of round(longest side / step) cells.
+// Quantization nodes as the codec computes them: round((p - min) / step), clamped to the grid's
+// round(longest side / step) + 1 nodes.
 class CellGrid {
   public:
     CellGrid(const Mesh& original, double step) : m_step(step) {
@@ -205,13 +205,13 @@ class CellGrid {
         double longest = 0;
         for (int axis = 0; axis < 3; ++axis)
             longest = std::max(longest, high[axis] - m_min[axis]);
-        m_cells = std::max<std::int64_t>(1, std::llround(longest / step));
+        m_cells = std::llround(longest / step) + 1;
     }
 
     Cell cell(const Vec3d& p) const {
         Cell c{};
         for (int axis = 0; axis < 3; ++axis) {
-            const double index = std::floor((p[axis] - m_min[axis]) / m_step);
+            const double index = std::floor((p[axis] - m_min[axis]) / m_step + 0.5);
             c[axis] = std::clamp<std::int64_t>(static_cast<std::int64_t>(index), 0, m_cells - 1);
         }
         return c;

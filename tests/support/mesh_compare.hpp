@@ -23,8 +23,8 @@ namespace pmc::test {
                                              double step);
 
 // The same check when the vertex order is unknown (a mesh read back from a file): vertices are
-// matched by their quantization cell floor((p - min) / step), min being the corner of the
-// original's bounding box and cells clamped to the grid as the codec does. Fails, saying so,
+// matched by their quantization node round((p - min) / step), min being the corner of the
+// original's bounding box and nodes clamped to the grid as the codec does. Fails, saying so,
 // when two vertices of either mesh share a cell (the matching would be ambiguous).
 ::testing::AssertionResult same_mesh_by_position(const Mesh& original, const Mesh& decoded,
                                                  double step);

@@ -7,9 +7,11 @@
 // an error or a valid mesh; counts are validated before allocation (see DecodeLimits).
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
+#include "pmc/codec/distance.hpp"
 #include "pmc/codec/mesh.hpp"
 #include "pmc/codec/status.hpp"
 
@@ -18,6 +20,7 @@ namespace pmc::codec {
 inline constexpr int k_min_bits = 4;
 inline constexpr int k_max_bits = 24;
 inline constexpr int k_default_bits = 12;
+inline constexpr std::uint32_t k_default_distortion_samples = 2000;
 
 struct EncodeOptions {
     int bits = k_default_bits;            // quantization bits per axis, k_min_bits..k_max_bits
@@ -25,6 +28,14 @@ struct EncodeOptions {
     bool curvature_prediction = true;     // Section 4.2
     bool lifting = true;                  // Section 5.1.1
     bool adaptive_quantization = false;   // Section 5.2 (Lee's quasi-optimal rule)
+    // The decimation keeps the vertices whose removal would move the surface most (creases,
+    // corners, curved spots) for coarser LODs (decimation.hpp). Encoder only: the stream does
+    // not depend on it to decode, so it is not recorded.
+    bool error_driven_decimation = true;
+    // Each LOD's distance to the input (distance.hpp), measured at encode time and stored in
+    // the LOD table; distortion_samples area samples per surface and LOD.
+    bool measure_distortion = true;
+    std::uint32_t distortion_samples = k_default_distortion_samples;
 };
 
 struct LodInfo {
@@ -33,6 +44,11 @@ struct LodInfo {
     std::uint64_t faces = 0;
     bool all_convex = false;
     bool refinement = false;  // adaptive quantization: this LOD adds one bit of precision
+    // The LOD's symmetric surface distance to the full-resolution input (distance.hpp),
+    // relative to the input's bounding-box diagonal, with its polygons triangulated as
+    // Triangulation::surface; stored rounded up to 0.1%. Absent when the stream was encoded
+    // without measure_distortion.
+    std::optional<SurfaceDistance> distortion;
 };
 
 struct StreamInfo {

@@ -21,6 +21,8 @@ namespace pmc::codec {
 struct SurfaceDistance {
     double rms = 0;        // root mean square distance, relative to the bounding-box diagonal
     double hausdorff = 0;  // sampled maximum distance, relative likewise
+
+    bool operator==(const SurfaceDistance&) const = default;
 };
 
 struct DistanceOptions {
