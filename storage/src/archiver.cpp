@@ -54,7 +54,7 @@ CatalogEntry entry_for(const PreparedArchive& prepared) {
         const auto& lods = prepared.encoded->info.lods;
         for (std::size_t i = 0; i < lods.size(); ++i) {
             entry.lods.push_back(LodRow{static_cast<std::uint32_t>(i), lods[i].byte_end,
-                                        lods[i].vertices, lods[i].faces});
+                                        lods[i].vertices, lods[i].faces, lods[i].distortion});
         }
     }
     return entry;

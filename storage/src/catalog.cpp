@@ -144,15 +144,30 @@ Status insert_lods(Database& db, std::int64_t mesh_id, const std::vector<LodRow>
     clear.bind(1, mesh_id);
     PMC_TRY(clear.run());
     PMC_TRY_ASSIGN(Statement insert,
-                   db.prepare("INSERT INTO lods (mesh_id, lod_index, byte_end, vertices, faces) "
-                              "VALUES (?1, ?2, ?3, ?4, ?5)"));
+                   db.prepare("INSERT INTO lods (mesh_id, lod_index, byte_end, vertices, faces, "
+                              "rms, hausdorff) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
     for (const LodRow& lod : lods) {
         insert.reset();
         insert.bind(1, mesh_id).bind(2, lod.index).bind(3, lod.byte_end).bind(4, lod.vertices);
         insert.bind(5, lod.faces);
+        if (lod.distortion) {
+            insert.bind(6, lod.distortion->rms).bind(7, lod.distortion->hausdorff);
+        } else {
+            insert.bind_null(6).bind_null(7);
+        }
         PMC_TRY(insert.run());
     }
     return {};
+}
+
+constexpr const char* k_lod_columns = "lod_index, byte_end, vertices, faces, rms, hausdorff";
+
+LodRow read_lod_row(const Statement& select) {
+    LodRow row{static_cast<std::uint32_t>(select.column_int(0)), select.column_uint(1),
+               select.column_uint(2), select.column_uint(3), std::nullopt};
+    if (!select.is_null(4) && !select.is_null(5))
+        row.distortion = codec::SurfaceDistance{select.column_double(4), select.column_double(5)};
+    return row;
 }
 
 }  // namespace
@@ -309,8 +324,8 @@ Status Catalog::record_failure(const CatalogEntry& entry) {
 
 Result<std::vector<LodRow>> Catalog::load_lods(std::int64_t mesh_id) {
     PMC_TRY_ASSIGN(Statement select,
-                   m_db.prepare("SELECT lod_index, byte_end, vertices, faces FROM lods "
-                                "WHERE mesh_id = ?1 ORDER BY lod_index"));
+                   m_db.prepare("SELECT " + std::string(k_lod_columns) +
+                                " FROM lods WHERE mesh_id = ?1 ORDER BY lod_index"));
     select.bind(1, mesh_id);
     std::vector<LodRow> lods;
     while (true) {
@@ -318,8 +333,7 @@ Result<std::vector<LodRow>> Catalog::load_lods(std::int64_t mesh_id) {
         if (!has_row) {
             return lods;
         }
-        lods.push_back(LodRow{static_cast<std::uint32_t>(select.column_int(0)),
-                              select.column_uint(1), select.column_uint(2), select.column_uint(3)});
+        lods.push_back(read_lod_row(select));
     }
 }
 
@@ -418,17 +432,15 @@ Result<std::optional<LodRow>> Catalog::lod_within_budget(std::int64_t mesh_id,
                                                          std::uint64_t max_bytes) {
     constexpr auto k_max = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
     PMC_TRY_ASSIGN(Statement select,
-                   m_db.prepare("SELECT lod_index, byte_end, vertices, faces FROM lods "
-                                "WHERE mesh_id = ?1 AND byte_end <= ?2 "
+                   m_db.prepare("SELECT " + std::string(k_lod_columns) +
+                                " FROM lods WHERE mesh_id = ?1 AND byte_end <= ?2 "
                                 "ORDER BY lod_index DESC LIMIT 1"));
     select.bind(1, mesh_id).bind(2, std::min(max_bytes, k_max));
     PMC_TRY_ASSIGN(const bool found, select.step());
     if (!found) {
         return std::optional<LodRow>{};
     }
-    return std::optional<LodRow>{LodRow{static_cast<std::uint32_t>(select.column_int(0)),
-                                        select.column_uint(1), select.column_uint(2),
-                                        select.column_uint(3)}};
+    return std::optional<LodRow>{read_lod_row(select)};
 }
 
 Result<std::optional<std::string>> Catalog::remove(std::string_view name) {

@@ -48,6 +48,7 @@ codec::StreamInfo stream_info_of(const CatalogEntry& entry) {
         lod.byte_end = row.byte_end;
         lod.vertices = row.vertices;
         lod.faces = row.faces;
+        lod.distortion = row.distortion;
         info.lods.push_back(lod);
     }
     return info;

@@ -61,6 +61,12 @@ CREATE TABLE meta (
     value TEXT NOT NULL
 ) WITHOUT ROWID;
 )sql",
+    // 3: each LOD's stored distance to the input (relative RMS and maximum, the stream's LOD
+    // table), NULL where the stream was encoded without measuring it.
+    R"sql(
+ALTER TABLE lods ADD COLUMN rms REAL;
+ALTER TABLE lods ADD COLUMN hausdorff REAL;
+)sql",
 };
 
 Error newer_than_known(const Database& db, std::int64_t version) {

@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <iomanip>
+#include <sstream>
+
 #include <array>
 #include <cctype>
 #include <cstdio>
@@ -235,6 +238,52 @@ TEST_F(ArchiveEndToEnd, PmcGetBudgetEdgeCases) {
     RunResult unknown = run(pmc_get.string() + " gird --max-bytes 1M" + options);
     EXPECT_NE(unknown.exit_code, 0);
     EXPECT_NE(unknown.output.find("did you mean: grid"), std::string::npos) << unknown.output;
+}
+
+// --max-error reads only the prefix of the LOD it picks (the catalog holds every LOD's stored
+// error), with --hausdorff the maximum; --triangulate writes triangles.
+TEST_F(ArchiveEndToEnd, PmcGetMaxErrorReadsOnlyThePrefixOfTheLodItPicks) {
+    const std::filesystem::path pmc_get = std::filesystem::path(PMC_BINARY_DIR) / "cli" / "pmc-get";
+    if (!std::filesystem::exists(pmc_get)) {
+        GTEST_SKIP() << pmc_get << " is not built";
+    }
+    const auto source = write_mesh("sphere.off", io::synthetic::bumpy_sphere(3, 8));
+    ASSERT_EQ(archive(source).status, "archived");
+    const CatalogEntry entry = catalog().get("sphere")->value();
+    ASSERT_GE(entry.lods.size(), 3u);
+    const std::string base = pmc_get.string() + " sphere --db " +
+                             (temp_path() / "catalog.sqlite").string() + " -o " +
+                             (temp_path() / "out.off").string();
+    for (const bool hausdorff : {false, true}) {
+        for (std::uint32_t k = 0; k < entry.lods.size(); ++k) {
+            ASSERT_TRUE(entry.lods[k].distortion);
+            auto error_of = [&](std::uint32_t i) {
+                return hausdorff ? entry.lods[i].distortion->hausdorff
+                                 : entry.lods[i].distortion->rms;
+            };
+            std::uint32_t expected = 0;
+            while (error_of(expected) > error_of(k))
+                ++expected;
+            std::ostringstream bound;
+            bound << std::setprecision(17) << error_of(k);
+            RunResult got =
+                run(base + " --max-error " + bound.str() + (hausdorff ? " --hausdorff" : ""));
+            ASSERT_EQ(got.exit_code, 0) << got.output;
+            EXPECT_NE(got.output.find("LOD " + std::to_string(expected) + " "), std::string::npos)
+                << got.output;
+            EXPECT_EQ(bytes_read_in(got.output), entry.lods[expected].byte_end) << got.output;
+        }
+    }
+    RunResult triangles = run(base + " --lod 1 --triangulate");
+    ASSERT_EQ(triangles.exit_code, 0) << triangles.output;
+    auto written = io::read_mesh_file(temp_path() / "out.off");
+    ASSERT_TRUE(written.ok()) << written.error().message;
+    for (std::size_t f = 0; f < written->face_count(); ++f)
+        EXPECT_EQ(written->face_degree(f), 3u);
+    EXPECT_EQ(written->vertex_count(), entry.lods[1].vertices);
+    RunResult impossible = run(base + " --max-error 1e-12");
+    EXPECT_NE(impossible.exit_code, 0);
+    EXPECT_NE(impossible.output.find("no LOD has"), std::string::npos) << impossible.output;
 }
 
 }  // namespace

@@ -30,8 +30,13 @@ inline CatalogEntry archived_entry(const std::string& name,
     entry.total_seconds = 2.5;
     for (std::size_t i = 0; i < byte_ends.size(); ++i) {
         const std::uint64_t vertices = 10 * (i + 1);
-        entry.lods.push_back(
-            LodRow{static_cast<std::uint32_t>(i), byte_ends[i], vertices, 2 * vertices});
+        // Stored distortions on all but the first LOD, so both kinds of row are exercised.
+        std::optional<codec::SurfaceDistance> distortion;
+        if (i > 0)
+            distortion = codec::SurfaceDistance{0.01 / static_cast<double>(i),
+                                                0.05 / static_cast<double>(i)};
+        entry.lods.push_back(LodRow{static_cast<std::uint32_t>(i), byte_ends[i], vertices,
+                                    2 * vertices, distortion});
     }
     entry.vertices = entry.lods.back().vertices;
     entry.faces = entry.lods.back().faces;

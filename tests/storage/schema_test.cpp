@@ -77,7 +77,7 @@ INSERT INTO lods VALUES (1, 0, 30, 4, 4), (1, 1, 40, 8, 6);
     EXPECT_FALSE(lion.draco_encode_seconds.has_value());
     EXPECT_EQ(lion.stream->source_bytes, 100u);  // from the stamp: v1 did not record it
     ASSERT_EQ(lion.lods.size(), 2u);
-    EXPECT_EQ(lion.lods[1], (LodRow{1, 40, 8, 6}));
+    EXPECT_EQ(lion.lods[1], (LodRow{1, 40, 8, 6, std::nullopt}));  // no distortion before v3
     EXPECT_EQ(*catalog->database().query_int(
                   "SELECT count(*) FROM sqlite_schema WHERE name = 'meshes_by_stream'"),
               1);

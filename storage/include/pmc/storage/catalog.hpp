@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pmc/codec/distance.hpp"
 #include "pmc/codec/status.hpp"
 #include "pmc/storage/database.hpp"
 #include "pmc/storage/source_stamp.hpp"
@@ -36,6 +37,8 @@ struct LodRow {
     std::uint64_t byte_end = 0;  // a prefix of exactly this many bytes decodes to this LOD
     std::uint64_t vertices = 0;
     std::uint64_t faces = 0;
+    // The LOD's distance to the input as the stream stores it (codec::LodInfo::distortion).
+    std::optional<codec::SurfaceDistance> distortion;
 
     bool operator==(const LodRow&) const = default;
 };

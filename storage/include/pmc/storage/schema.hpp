@@ -14,7 +14,7 @@ namespace pmc::storage {
 
 class Database;
 
-inline constexpr int k_schema_version = 2;
+inline constexpr int k_schema_version = 3;
 
 Result<int> schema_version(Database& db);
 
