@@ -14,6 +14,7 @@
 #include "archive_location.hpp"
 #include "catalog_json.hpp"
 #include "commands.hpp"
+#include "distortion_format.hpp"
 #include "json_writer.hpp"
 #include "pmc/codec/codec.hpp"
 #include "pmc/storage/archiver.hpp"
@@ -211,11 +212,14 @@ void print_show_text(const CatalogEntry& entry) {
     if (entry.lods.empty()) {
         return;
     }
-    std::cout << "\n  LOD       BYTES   VERTICES      FACES\n";
+    std::cout << "\n  LOD       BYTES   VERTICES      FACES       RMS       MAX\n";
     for (const storage::LodRow& lod : entry.lods) {
         std::cout << std::setw(5) << lod.index << std::setw(12) << lod.byte_end << std::setw(11)
-                  << lod.vertices << std::setw(11) << lod.faces << '\n';
+                  << lod.vertices << std::setw(11) << lod.faces
+                  << distortion_cells(lod.distortion, 10) << '\n';
     }
+    std::cout << "  (RMS and MAX: the LOD's distance to the input, relative to its bounding-box "
+                 "diagonal)\n";
 }
 
 void run_show(const ShowArgs& args) {

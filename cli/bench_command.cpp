@@ -209,6 +209,9 @@ void register_bench_command(CLI::App& app) {
         ->check(CLI::Range(1000u, 10000000u))
         ->capture_default_str();
     command->add_option("--plots", args->plots, "--rd: write one SVG plot per mesh into DIR");
+    command->add_flag("--plain-decimation", args->rd_options.plain_decimation,
+                      "--rd: encode without the decimation's error gate (pmc encode "
+                      "--plain-decimation), to measure what it buys");
     command->footer(
         "Bits per vertex: conn and geom are the entropy-coded connectivity symbols and geometry\n"
         "residuals; base is the stream header, LOD table and base mesh; total = 8 * bytes / V.\n"

@@ -11,6 +11,7 @@ namespace {
 std::optional<std::string> measure_lods(const Mesh& mesh, const RdOptions& options, RdRow& row) {
     codec::EncodeOptions encode_options;
     encode_options.bits = options.bits;
+    encode_options.error_driven_decimation = !options.plain_decimation;
     Result<codec::Encoded> encoded = codec::encode(mesh, encode_options);
     if (!encoded.ok())
         return describe_failure("pmc encode", encoded.error());

@@ -25,6 +25,7 @@ inline constexpr int k_rd_draco_level = 10;
 struct RdOptions {
     int bits = codec::k_default_bits;  // pmc and Draco alike
     std::uint32_t samples = 100000;    // area samples per surface for every distance
+    bool plain_decimation = false;     // pmc without its error gate (EncodeOptions)
 };
 
 struct RdLod {

@@ -1,5 +1,7 @@
 #include "catalog_json.hpp"
 
+#include "distortion_format.hpp"
+
 #include <string_view>
 
 #include "pmc/storage/source_stamp.hpp"
@@ -86,6 +88,7 @@ void write_show_fields(JsonWriter& json, const CatalogEntry& entry) {
         json.field("bytes", lod.byte_end);
         json.field("vertices", lod.vertices);
         json.field("faces", lod.faces);
+        write_distortion_fields(json, lod.distortion);
         json.end_object();
     }
     json.end_array();

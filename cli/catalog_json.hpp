@@ -25,7 +25,7 @@ void write_entry_fields(JsonWriter& json, const storage::CatalogEntry& entry);
 void write_entry_array(JsonWriter& json, const std::vector<storage::CatalogEntry>& entries);
 
 // The fields of `pmc show --json`: the list fields, the source's stamp, the stream and the LOD
-// table (`lods`: index, bytes = byte end, vertices, faces; coarsest first).
+// table (`lods`: index, bytes = byte end, vertices, faces, rms, hausdorff; coarsest first).
 void write_show_fields(JsonWriter& json, const storage::CatalogEntry& entry);
 
 }  // namespace pmc::cli

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -19,10 +20,12 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "distortion_format.hpp"
 #include "json_writer.hpp"
 #include "lod_choice.hpp"
 #include "output_file.hpp"
 #include "pmc/codec/codec.hpp"
+#include "pmc/codec/triangulate.hpp"
 #include "pmc/io/mesh_file.hpp"
 #include "pmc/io/synthetic.hpp"
 #include "size_parse.hpp"
@@ -96,6 +99,13 @@ std::string yes_no(bool flag) {
     return flag ? "yes" : "no";
 }
 
+// Three significant digits, for figures that are estimates.
+std::string shortest_of(double number) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", number);
+    return text;
+}
+
 // The shortest text that reads back as the same double.
 std::string shortest(double number) {
     std::array<char, 32> buffer{};
@@ -113,6 +123,8 @@ struct EncodeArgs {
     bool no_curvature_prediction = false;
     bool no_connectivity_prediction = false;
     bool adaptive_quantization = false;
+    bool no_distortion = false;
+    bool plain_decimation = false;
 };
 
 void run_encode(const EncodeArgs& args) {
@@ -125,6 +137,8 @@ void run_encode(const EncodeArgs& args) {
     options.curvature_prediction = !args.no_curvature_prediction;
     options.connectivity_prediction = !args.no_connectivity_prediction;
     options.adaptive_quantization = args.adaptive_quantization;
+    options.measure_distortion = !args.no_distortion;
+    options.error_driven_decimation = !args.plain_decimation;
     const codec::Encoded encoded = value_or_fail(codec::encode(mesh, options), input);
     check_or_fail(write_file_atomically(output, encoded.bytes), output);
 
@@ -152,6 +166,11 @@ void add_encode(CLI::App& app) {
                       "Disable the connectivity prediction (4.1)");
     command->add_flag("--adaptive-quantization", args->adaptive_quantization,
                       "Enable adaptive quantization (5.2)");
+    command->add_flag("--no-distortion", args->no_distortion,
+                      "Do not measure and store each LOD's distance to the input");
+    command->add_flag("--plain-decimation", args->plain_decimation,
+                      "Decimate in the conquest's order alone, without keeping the vertices "
+                      "whose removal costs most for coarser LODs");
     command->callback([args] { run_encode(*args); });
 }
 
@@ -162,23 +181,37 @@ struct DecodeArgs {
     std::string output;
     std::uint32_t lod = 0;
     std::string max_bytes;
+    double max_error = 0;
+    bool hausdorff = false;
+    bool triangulate = false;
     CLI::Option* lod_option = nullptr;
     CLI::Option* max_bytes_option = nullptr;
+    CLI::Option* max_error_option = nullptr;
 };
 
-// Checks the request against the header before any decoding, for a precise message.
+// Checks the request against the LOD table before any decoding, for a precise message. A byte
+// budget that ends before the table can only hold the base mesh, which decode() checks itself.
 void check_lod_request(std::span<const std::uint8_t> prefix, const LodCriterion& criterion,
                        const fs::path& input) {
     Result<codec::StreamInfo> info = codec::inspect(prefix);
     if (!info.ok() && info.error().code == ErrorCode::truncated_stream &&
         std::holds_alternative<ByteBudget>(criterion)) {
-        throw CommandError(naming(
-            make_error(ErrorCode::truncated_stream, "the first " + std::to_string(prefix.size()) +
-                                                        " bytes do not hold the whole header (" +
-                                                        info.error().message + ")"),
-            input));
+        return;
     }
     (void)value_or_fail(choose_lod(value_or_fail(std::move(info), input), criterion), input);
+}
+
+// --max-error: the LOD table (in the stream's first bytes) names the LOD, and only its
+// prefix is read and decoded.
+std::vector<std::uint8_t> read_lod_for_error(const DecodeArgs& args, const fs::path& input,
+                                             codec::DecodeLimits& limits) {
+    ErrorBudget budget{args.max_error, args.hausdorff ? ErrorMeasure::hausdorff : ErrorMeasure::rms,
+                       std::nullopt};
+    if (args.max_bytes_option->count() > 0)
+        budget.bytes = value_or_fail(parse_byte_size(args.max_bytes), input, k_exit_usage);
+    const codec::StreamInfo info = value_or_fail(read_stream_info(input), input);
+    limits.max_lod = value_or_fail(choose_lod(info, budget), input);
+    return value_or_fail(read_leading_bytes(input, info.lods[limits.max_lod].byte_end), input);
 }
 
 void run_decode(const DecodeArgs& args) {
@@ -188,7 +221,9 @@ void run_decode(const DecodeArgs& args) {
 
     codec::DecodeLimits limits;
     std::vector<std::uint8_t> prefix;
-    if (args.max_bytes_option->count() > 0) {
+    if (args.max_error_option->count() > 0) {
+        prefix = read_lod_for_error(args, input, limits);
+    } else if (args.max_bytes_option->count() > 0) {
         // Progressive decoding: only the leading bytes are read, as a reader that fetched or
         // received just a prefix of the stream would have them.
         const std::uint64_t budget =
@@ -204,13 +239,22 @@ void run_decode(const DecodeArgs& args) {
         }
     }
     const codec::Decoded decoded = value_or_fail(codec::decode(prefix, limits), input);
-    check_or_fail(io::write_mesh_file(decoded.mesh, output), output);
+    const Mesh mesh = args.triangulate
+                          ? codec::triangulate(decoded.mesh, codec::Triangulation::surface)
+                          : decoded.mesh;
+    check_or_fail(io::write_mesh_file(mesh, output), output);
 
     std::cerr << input.string() << ": decoded LOD " << decoded.lod << " of " << decoded.lod_count
               << " (0.." << decoded.lod_count - 1 << ") from " << prefix.size()
-              << " bytes: " << decoded.mesh.vertex_count() << " vertices, "
-              << decoded.mesh.face_count() << " faces"
-              << (decoded.complete ? ", full resolution" : "") << '\n';
+              << " bytes: " << mesh.vertex_count() << " vertices, " << mesh.face_count()
+              << (args.triangulate ? " triangles" : " faces")
+              << (decoded.complete ? ", full resolution" : "");
+    if (decoded.lod < decoded.info.lods.size() && decoded.info.lods[decoded.lod].distortion) {
+        const codec::SurfaceDistance& d = *decoded.info.lods[decoded.lod].distortion;
+        std::cerr << "; distance to the input: RMS " << shortest_of(d.rms) << ", max "
+                  << shortest_of(d.hausdorff) << " of the bounding-box diagonal";
+    }
+    std::cerr << '\n';
 }
 
 void add_decode(CLI::App& app) {
@@ -233,7 +277,19 @@ void add_decode(CLI::App& app) {
                          "Read only this many leading bytes (50k = 50,000, 50Ki = 51,200; "
                          "M, Mi, G, Gi) and decode the finest LOD they hold")
             ->check(byte_size);
+    args->max_error_option =
+        command
+            ->add_option("--max-error", args->max_error,
+                         "The coarsest LOD whose stored RMS distance to the input (relative "
+                         "to the bounding-box diagonal) is at most this; with --max-bytes, "
+                         "the finest LOD within the bytes, which must meet it")
+            ->check(CLI::PositiveNumber);
+    command->add_flag("--hausdorff", args->hausdorff,
+                      "--max-error bounds the maximum distance instead of the RMS");
+    command->add_flag("--triangulate", args->triangulate,
+                      "Write the LOD's polygons as triangles that follow the surface");
     args->lod_option->excludes(args->max_bytes_option);
+    args->lod_option->excludes(args->max_error_option);
     command->callback([args] { run_decode(*args); });
 }
 
@@ -259,6 +315,7 @@ void write_info_json(const codec::StreamInfo& info, const fs::path& input,
     json.field("curvature_prediction", info.options.curvature_prediction);
     json.field("connectivity_prediction", info.options.connectivity_prediction);
     json.field("adaptive_quantization", info.options.adaptive_quantization);
+    json.field("distortion", info.options.measure_distortion);
     json.end_object();
     json.key("bbox_min");
     json.begin_array();
@@ -280,6 +337,7 @@ void write_info_json(const codec::StreamInfo& info, const fs::path& input,
         json.field("vertices", lod.vertices);
         json.field("faces", lod.faces);
         json.field("all_convex", lod.all_convex);
+        write_distortion_fields(json, lod.distortion);
         json.end_object();
     }
     json.end_array();
@@ -303,13 +361,17 @@ void write_info_text(const codec::StreamInfo& info, const fs::path& input,
     out << "  full resolution: " << info.vertices << " vertices, " << info.faces << " faces\n";
     out << "  first all-convex LOD: " << info.first_convex_lod << '\n';
     out << "  " << std::setw(5) << "LOD" << std::setw(14) << "byte end" << std::setw(12)
-        << "vertices" << std::setw(12) << "faces" << std::setw(8) << "convex" << '\n';
+        << "vertices" << std::setw(12) << "faces" << std::setw(8) << "convex" << std::setw(10)
+        << "rms" << std::setw(10) << "max" << '\n';
     for (std::size_t k = 0; k < info.lods.size(); ++k) {
         const codec::LodInfo& lod = info.lods[k];
         out << "  " << std::setw(5) << k << std::setw(14) << lod.byte_end << std::setw(12)
             << lod.vertices << std::setw(12) << lod.faces << std::setw(8) << yes_no(lod.all_convex)
-            << '\n';
+            << distortion_cells(lod.distortion, 10) << '\n';
     }
+    out << "  rms, max: each LOD's distance to the input, relative to its bounding-box diagonal"
+        << (info.options.measure_distortion ? "" : " (not measured: encoded with --no-distortion)")
+        << '\n';
 }
 
 void run_info(const InfoArgs& args) {

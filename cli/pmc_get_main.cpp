@@ -1,7 +1,10 @@
 // pmc-get: one LOD of an archived model, reading only that LOD's prefix of its stream.
-//   pmc-get MODEL [--max-bytes SIZE | --lod K | --max-vertices N] [-o OUT | -o -] [--db PATH]
+//   pmc-get MODEL [--max-bytes SIZE | --lod K | --max-vertices N] [--max-error E [--hausdorff]]
+//           [--triangulate] [-o OUT | -o -] [--db PATH]
 // Finds MODEL (exact name or unique suffix), picks the finest LOD within the budget (the full
-// mesh without one), reads exactly lods[K].byte_end bytes of the stream (see
+// mesh without one; with --max-error the coarsest LOD whose stored error is at most E, or with
+// --max-bytes too the finest within the bytes, which must meet E), reads exactly
+// lods[K].byte_end bytes of the stream (see
 // pmc/storage/fetch.hpp), decodes them and writes the mesh; stdout (OFF text) by default or
 // with -o -. Reports the LOD, its counts and the bytes read on stderr. Exit status: 0 done,
 // 1 failed (unknown model, nothing fits, I/O), 2 bad command line.
@@ -11,12 +14,14 @@
 #include <exception>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "lod_choice.hpp"
+#include "pmc/codec/triangulate.hpp"
 #include "pmc/io/mesh_file.hpp"
 #include "pmc/storage/fetch.hpp"
 #include "pmc/storage/paths.hpp"
@@ -31,12 +36,16 @@ struct GetArgs {
     std::string max_bytes;
     std::uint32_t lod = 0;
     std::uint64_t max_vertices = 0;
+    double max_error = 0;
+    bool hausdorff = false;
+    bool triangulate = false;
     std::string output = "-";
     std::string db;
     std::string store;
     CLI::Option* max_bytes_option = nullptr;
     CLI::Option* lod_option = nullptr;
     CLI::Option* max_vertices_option = nullptr;
+    CLI::Option* max_error_option = nullptr;
 };
 
 template <typename T>
@@ -48,12 +57,22 @@ T value_or_fail(pmc::Result<T> result) {
 }
 
 pmc::cli::LodCriterion criterion_of(const GetArgs& args) {
+    std::optional<std::uint64_t> max_bytes;
     if (args.max_bytes_option->count() > 0) {
         auto bytes = pmc::cli::parse_byte_size(args.max_bytes);
         if (!bytes.ok()) {
             throw CommandError(bytes.error(), pmc::cli::k_exit_usage);
         }
-        return pmc::cli::ByteBudget{*bytes};
+        max_bytes = *bytes;
+    }
+    if (args.max_error_option->count() > 0) {
+        return pmc::cli::ErrorBudget{
+            args.max_error,
+            args.hausdorff ? pmc::cli::ErrorMeasure::hausdorff : pmc::cli::ErrorMeasure::rms,
+            max_bytes};
+    }
+    if (max_bytes) {
+        return pmc::cli::ByteBudget{*max_bytes};
     }
     if (args.lod_option->count() > 0) {
         return pmc::cli::LodIndex{args.lod};
@@ -100,14 +119,23 @@ void run_get(const GetArgs& args) {
         std::cerr << "pmc-get: warning: the last archiving of " << entry.name << " failed ("
                   << entry.error << "); serving its previous stream\n";
     }
-    write_mesh(decoded.mesh, args.output);
+    const pmc::Mesh mesh =
+        args.triangulate ? pmc::codec::triangulate(decoded.mesh, pmc::codec::Triangulation::surface)
+                         : decoded.mesh;
+    write_mesh(mesh, args.output);
     const double milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::cerr << "pmc-get: " << entry.name << ": LOD " << fetched.lod << " of " << entry.lods.size()
-              << " (0.." << entry.lods.size() - 1 << "): " << decoded.mesh.vertex_count()
-              << " vertices, " << decoded.mesh.face_count() << " faces; " << fetched.bytes_read
-              << " bytes read of " << entry.stream->bytes << " in " << std::fixed
-              << std::setprecision(2) << milliseconds << " ms\n";
+              << " (0.." << entry.lods.size() - 1 << "): " << mesh.vertex_count() << " vertices, "
+              << mesh.face_count() << (args.triangulate ? " triangles; " : " faces; ")
+              << fetched.bytes_read << " bytes read of " << entry.stream->bytes << " in "
+              << std::fixed << std::setprecision(2) << milliseconds << " ms";
+    if (const auto& distortion = entry.lods[fetched.lod].distortion) {
+        std::cerr << std::defaultfloat << std::setprecision(3) << "; distance to the input: RMS "
+                  << distortion->rms << ", max " << distortion->hausdorff
+                  << " of the bounding-box diagonal";
+    }
+    std::cerr << '\n';
 }
 
 void add_options(CLI::App& app, GetArgs& args) {
@@ -126,8 +154,19 @@ void add_options(CLI::App& app, GetArgs& args) {
     args.lod_option = app.add_option("--lod", args.lod, "This LOD index (0 = the base mesh)");
     args.max_vertices_option = app.add_option("--max-vertices", args.max_vertices,
                                               "The finest LOD with at most this many vertices");
+    args.max_error_option =
+        app.add_option("--max-error", args.max_error,
+                       "The coarsest LOD whose stored RMS distance to the input (relative to "
+                       "the bounding-box diagonal) is at most this; with --max-bytes, the finest "
+                       "LOD within the bytes, which must meet it")
+            ->check(CLI::PositiveNumber);
+    app.add_flag("--hausdorff", args.hausdorff,
+                 "--max-error bounds the maximum distance instead of the RMS");
+    app.add_flag("--triangulate", args.triangulate,
+                 "Write the LOD's polygons as triangles that follow the surface");
     args.max_bytes_option->excludes(args.lod_option)->excludes(args.max_vertices_option);
-    args.lod_option->excludes(args.max_vertices_option);
+    args.lod_option->excludes(args.max_vertices_option)->excludes(args.max_error_option);
+    args.max_vertices_option->excludes(args.max_error_option);
     app.add_option("-o,--output", args.output,
                    "Mesh file to write (.off, .obj, .ply), or - for OFF on stdout (default)");
     app.add_option("--db", args.db, "Catalog (default: $PMC_DB, else the per-user data dir)");

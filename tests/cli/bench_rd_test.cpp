@@ -37,16 +37,18 @@ TEST_F(BenchRd, MeasuresEveryLodAndChoosesWhatFitsEachBudget) {
     ASSERT_FALSE(row.ladder.empty());
     EXPECT_EQ(row.ladder.back().fraction, 1.0);
     EXPECT_EQ(row.ladder.back().vertices, row.vertices);
-    // The full LOD is the input up to quantization: within a cell's diagonal (the grid's step is
-    // the box's longest side over 2^bits, and the relative figures are over the box diagonal).
-    EXPECT_LT(row.lods.back().surface.hausdorff, std::sqrt(3.0) / 1024);
+    // The full LOD is the input up to quantization: within half a step's diagonal of it (the
+    // step is the box's longest side over 2^bits - 1; the figures are relative to the box's
+    // diagonal, which is at least that side).
+    EXPECT_LT(row.lods.back().surface.hausdorff, 0.5 * std::sqrt(3.0) / 1023);
     EXPECT_GT(row.lods.front().surface.rms, row.lods.back().surface.rms);
     ASSERT_EQ(row.budgets.size(), std::size(cli::k_rd_budgets));
     for (const cli::RdBudget& budget : row.budgets) {
         if (budget.lod) {
             EXPECT_LE(row.lods[*budget.lod].bytes, budget.bytes);
-            if (*budget.lod + 1 < row.lods.size())
+            if (*budget.lod + 1 < row.lods.size()) {
                 EXPECT_GT(row.lods[*budget.lod + 1].bytes, budget.bytes);
+            }
             EXPECT_EQ(budget.pmc_rms, row.lods[*budget.lod].surface.rms);
         }
         if (!budget.rung)
@@ -56,10 +58,11 @@ TEST_F(BenchRd, MeasuresEveryLodAndChoosesWhatFitsEachBudget) {
                 EXPECT_LE(budget.rung_rms, rung.distance.rms);
         }
         ASSERT_TRUE(budget.ratio());
-        if (budget.lod)
+        if (budget.lod) {
             EXPECT_DOUBLE_EQ(*budget.ratio(), budget.pmc_rms / budget.rung_rms);
-        else
+        } else {
             EXPECT_TRUE(std::isinf(*budget.ratio()));
+        }
     }
     // The whole Draco file fits the 100% budget, and nothing fits none.
     EXPECT_TRUE(row.budgets.back().rung);

@@ -7,10 +7,13 @@
 namespace pmc::cli {
 namespace {
 
-// Three LODs ending at bytes 100, 250 and 400, with 10, 40 and 90 vertices.
+// Three LODs ending at bytes 100, 250 and 400, with 10, 40 and 90 vertices, RMS errors 0.02,
+// 0.005 and 0.0001, maximum errors 0.1, 0.03 and 0.0005.
 codec::StreamInfo three_lods() {
     codec::StreamInfo info;
-    info.lods = {{100, 10, 16, true}, {250, 40, 76, false}, {400, 90, 176, false}};
+    info.lods = {{100, 10, 16, true, false, codec::SurfaceDistance{0.02, 0.1}},
+                 {250, 40, 76, false, false, codec::SurfaceDistance{0.005, 0.03}},
+                 {400, 90, 176, false, false, codec::SurfaceDistance{0.0001, 0.0005}}};
     info.vertices = 90;
     info.faces = 176;
     return info;
@@ -71,6 +74,44 @@ TEST(LodChoice, LodIndex) {
     ASSERT_FALSE(lod.ok());
     EXPECT_EQ(lod.error().code, ErrorCode::not_found);
     EXPECT_NE(lod.error().message.find("3 LODs (0..2)"), std::string::npos) << lod.error().message;
+}
+
+TEST(LodChoice, ErrorBudgetGivesTheCoarsestLodWithinIt) {
+    EXPECT_EQ(chosen(ErrorBudget{0.02}), 0u);
+    EXPECT_EQ(chosen(ErrorBudget{0.019}), 1u);
+    EXPECT_EQ(chosen(ErrorBudget{0.005}), 1u);
+    EXPECT_EQ(chosen(ErrorBudget{0.001}), 2u);
+    EXPECT_EQ(chosen(ErrorBudget{0.05, ErrorMeasure::hausdorff}), 1u);
+    EXPECT_EQ(chosen(ErrorBudget{0.1, ErrorMeasure::hausdorff}), 0u);
+    const auto none = choose_lod(three_lods(), ErrorBudget{0.00001});
+    ASSERT_FALSE(none.ok());
+    EXPECT_EQ(none.error().code, ErrorCode::limit_exceeded);
+    EXPECT_NE(none.error().message.find("LOD 2) has 0.0001"), std::string::npos)
+        << none.error().message;
+}
+
+TEST(LodChoice, ErrorAndByteBudgetsGiveTheFinestThatFitsIfItMeetsTheError) {
+    EXPECT_EQ(chosen(ErrorBudget{0.02, ErrorMeasure::rms, 300}), 1u);
+    EXPECT_EQ(chosen(ErrorBudget{0.001, ErrorMeasure::rms, 400}), 2u);
+    const auto too_few = choose_lod(three_lods(), ErrorBudget{0.001, ErrorMeasure::rms, 300});
+    ASSERT_FALSE(too_few.ok());
+    EXPECT_EQ(too_few.error().code, ErrorCode::limit_exceeded);
+    EXPECT_NE(too_few.error().message.find("LOD 2 meets it and needs 400 bytes"), std::string::npos)
+        << too_few.error().message;
+    EXPECT_NE(too_few.error().message.find("0.005"), std::string::npos) << too_few.error().message;
+    const auto nothing_fits = choose_lod(three_lods(), ErrorBudget{0.02, ErrorMeasure::rms, 50});
+    ASSERT_FALSE(nothing_fits.ok());
+    EXPECT_NE(nothing_fits.error().message.find("needs 100 bytes"), std::string::npos);
+}
+
+TEST(LodChoice, ErrorBudgetNeedsStoredErrors) {
+    codec::StreamInfo info = three_lods();
+    for (codec::LodInfo& lod : info.lods)
+        lod.distortion.reset();
+    const auto lod = choose_lod(info, ErrorBudget{0.01});
+    ASSERT_FALSE(lod.ok());
+    EXPECT_EQ(lod.error().code, ErrorCode::invalid_argument);
+    EXPECT_NE(lod.error().message.find("stores no per-LOD errors"), std::string::npos);
 }
 
 TEST(LodChoice, EmptyTableIsAnError) {

@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -78,6 +80,13 @@ class PmcCommand : public TempDirTest {
         return parsed.value ? std::move(*parsed.value) : JsonValue{};
     }
 };
+
+// A number as text that reads back as the same double (std::to_string keeps 6 decimals).
+std::string exact_text(double value) {
+    std::ostringstream out;
+    out << std::setprecision(17) << value;
+    return out.str();
+}
 
 std::vector<std::string> sample_names() {
     std::vector<std::string> names;
@@ -233,6 +242,107 @@ TEST_F(PmcCommand, ATruncatedFileDecodesToACoarserLod) {
     const CommandRun prefix_info = pmc({"info", path("cut.pmc")});
     EXPECT_EQ(prefix_info.exit_code, 0) << prefix_info.err;
     EXPECT_NE(prefix_info.out.find("(a prefix)"), std::string::npos) << prefix_info.out;
+}
+
+TEST_F(PmcCommand, InfoReportsEachLodsStoredDistortionUnlessItWasNotMeasured) {
+    const fs::path input = sample_file("bumpy_sphere");
+    ASSERT_FALSE(input.empty());
+    const JsonValue measured = encode_and_inspect(input, path("measured.pmc"));
+    ASSERT_FALSE(measured.is_null());
+    EXPECT_TRUE(measured["options"]["distortion"].as_bool());
+    for (const JsonValue& lod : measured["lods"].as_array()) {
+        EXPECT_GE(lod["hausdorff"].as_double(), lod["rms"].as_double());
+        EXPECT_GT(lod["rms"].as_double(), 0.0);
+    }
+    ASSERT_EQ(pmc({"encode", input.string(), "-o", path("plain.pmc"), "--no-distortion"}).exit_code,
+              0);
+    const CommandRun info = pmc({"info", path("plain.pmc"), "--json"});
+    const JsonParse plain = parse_json(info.out);
+    ASSERT_TRUE(plain.value) << plain.error;
+    EXPECT_FALSE((*plain.value)["options"]["distortion"].as_bool());
+    for (const JsonValue& lod : (*plain.value)["lods"].as_array()) {
+        EXPECT_TRUE(lod["rms"].is_null());
+        EXPECT_TRUE(lod["hausdorff"].is_null());
+    }
+    const CommandRun refused =
+        pmc({"decode", path("plain.pmc"), "-o", path("x.off"), "--max-error", "0.01"});
+    EXPECT_EQ(refused.exit_code, 1);
+    EXPECT_NE(refused.err.find("stores no per-LOD errors"), std::string::npos) << refused.err;
+}
+
+// --max-error: the coarsest LOD whose stored RMS (or maximum) is within the bound, and only
+// its prefix is decoded; with --max-bytes, the finest LOD that fits, which must meet it.
+TEST_F(PmcCommand, MaxErrorPicksTheCoarsestLodWithinIt) {
+    const fs::path input = sample_file("bumpy_sphere");
+    ASSERT_FALSE(input.empty());
+    const std::string stream = path("sphere.pmc");
+    const JsonValue info = encode_and_inspect(input, stream);
+    ASSERT_FALSE(info.is_null());
+    const auto& lods = info["lods"].as_array();
+    ASSERT_GE(lods.size(), 3u);
+    for (const char* measure : {"rms", "hausdorff"}) {
+        for (std::size_t k = 0; k < lods.size(); ++k) {
+            const double bound = lods[k][measure].as_double();
+            std::size_t expected = 0;
+            while (lods[expected][measure].as_double() > bound)
+                ++expected;
+            std::vector<std::string> args = {"decode",      stream,        "-o",
+                                             path("e.off"), "--max-error", exact_text(bound)};
+            if (std::string(measure) == "hausdorff")
+                args.push_back("--hausdorff");
+            const CommandRun run = pmc(args);
+            ASSERT_EQ(run.exit_code, 0) << run.err;
+            EXPECT_NE(run.err.find("decoded LOD " + std::to_string(expected) + " "),
+                      std::string::npos)
+                << measure << " bound of LOD " << k << ": " << run.err;
+            EXPECT_NE(run.err.find("from " + std::to_string(lods[expected]["bytes"].as_uint()) +
+                                   " bytes"),
+                      std::string::npos)
+                << run.err;
+        }
+    }
+    // Below every LOD's error: no LOD, and the message says what the finest has.
+    const CommandRun none = pmc({"decode", stream, "-o", path("n.off"), "--max-error", "1e-12"});
+    EXPECT_EQ(none.exit_code, 1);
+    EXPECT_NE(none.err.find("no LOD has"), std::string::npos) << none.err;
+    EXPECT_FALSE(fs::exists(path("n.off")));
+    // With a byte budget that holds only a coarse LOD, a tight bound fails and names the LOD
+    // that meets it.
+    const double tight = lods.back()["rms"].as_double() * 1.0001;
+    const std::string one = std::to_string(lods[1]["bytes"].as_uint());
+    const CommandRun both = pmc({"decode", stream, "-o", path("b.off"), "--max-error",
+                                 exact_text(tight), "--max-bytes", one});
+    EXPECT_EQ(both.exit_code, 1);
+    EXPECT_NE(both.err.find("meets it and needs"), std::string::npos) << both.err;
+    const CommandRun loose =
+        pmc({"decode", stream, "-o", path("l.off"), "--max-error", "1", "--max-bytes", one});
+    ASSERT_EQ(loose.exit_code, 0) << loose.err;
+    EXPECT_NE(loose.err.find("decoded LOD 1 "), std::string::npos) << loose.err;
+}
+
+TEST_F(PmcCommand, TriangulateWritesTheLodAsTriangles) {
+    const fs::path input = sample_file("mixed_degrees");
+    ASSERT_FALSE(input.empty());
+    const std::string stream = path("mixed.pmc");
+    const JsonValue info = encode_and_inspect(input, stream);
+    ASSERT_FALSE(info.is_null());
+    const CommandRun polygons = pmc({"decode", stream, "-o", path("p.off"), "--lod", "1"});
+    ASSERT_EQ(polygons.exit_code, 0) << polygons.err;
+    const CommandRun triangles =
+        pmc({"decode", stream, "-o", path("t.off"), "--lod", "1", "--triangulate"});
+    ASSERT_EQ(triangles.exit_code, 0) << triangles.err;
+    const auto p = io::read_mesh_file(path("p.off"));
+    const auto t = io::read_mesh_file(path("t.off"));
+    ASSERT_TRUE(p.ok() && t.ok());
+    std::size_t expected = 0;
+    for (std::size_t f = 0; f < p->face_count(); ++f) {
+        EXPECT_GE(p->face_degree(f), 3u);
+        expected += p->face_degree(f) - 2;
+    }
+    ASSERT_EQ(t->face_count(), expected);
+    for (std::size_t f = 0; f < t->face_count(); ++f)
+        EXPECT_EQ(t->face_degree(f), 3u);
+    EXPECT_EQ(t->positions, p->positions);
 }
 
 // --- Failures: a message on stderr naming the file, a non-zero exit, no output -------------
