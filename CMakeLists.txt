@@ -30,10 +30,8 @@ if(PMC_SANITIZE)
   target_link_options(pmc_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Everything the decoder recomputes must give the same bits on every platform: no fused
-# multiply-add contraction, no fast-math (see codec/src/format.hpp and the design notes).
-add_library(pmc_strict_fp INTERFACE)
-target_compile_options(pmc_strict_fp INTERFACE -ffp-contract=off -fno-fast-math)
+# pmc_strict_fp (the codec's floating-point rule) is defined in codec/CMakeLists.txt, which the
+# viewer's WebAssembly build (cli/viewer/wasm) includes too.
 
 find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)
@@ -42,6 +40,7 @@ find_package(spdlog REQUIRED)
 find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Beast and Asio, for pmc serve
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 

@@ -39,5 +39,7 @@ void register_codec_commands(CLI::App& app);
 void register_archive_commands(CLI::App& app);
 // bench (cli/bench_command.cpp).
 void register_bench_command(CLI::App& app);
+// serve (the HTTP server and the viewer; cli/serve_command.cpp).
+void register_serve_command(CLI::App& app);
 
 }  // namespace pmc::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     pmc::cli::register_archive_commands(app);
     // Further command groups register here, one line each (archive commands, bench).
     pmc::cli::register_bench_command(app);
+    pmc::cli::register_serve_command(app);
 
     try {
         app.parse(argc, argv);
