@@ -26,3 +26,4 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pmc_get_main.cpp)
   install(TARGETS pmc-get RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
+add_subdirectory(viewer)

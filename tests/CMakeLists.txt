@@ -35,3 +35,13 @@ endif()
 if(TARGET pmc_cli)
   pmc_add_test_suite(pmc_cli_tests cli pmc_cli)
 endif()
+
+# The viewer in headless Chromium against `pmc serve` (tests/viewer; skipped, saying why, where
+# Chromium, node, playwright-core or the WebAssembly decoder is missing). Its screenshot of the
+# viewer is kept as BUILD/viewer-screenshot.png.
+if(TARGET pmc)
+  add_test(NAME viewer.browser
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/run-browser-test.sh $<TARGET_FILE:pmc>
+                   ${PROJECT_BINARY_DIR}/viewer ${PROJECT_BINARY_DIR}/viewer-screenshot.png)
+  set_tests_properties(viewer.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

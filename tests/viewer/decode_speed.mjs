@@ -1,0 +1,31 @@
+// WebAssembly decode speed, for comparison with the native decoder's (`pmc bench`):
+//   node tests/viewer/decode_speed.mjs BUILD/viewer STREAM.pmc [RUNS]
+// Decodes the whole stream RUNS times (default 5) with the viewer's pmc_decoder.wasm under
+// node and prints the median. Each run includes what the viewer's decode adds to
+// pmc::codec::decode (positions to float, faces fanned into triangles).
+import fs from 'node:fs';
+import path from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+const [viewerDir, streamPath, runsText = '5'] = process.argv.slice(2);
+const { default: createPmcDecoder } =
+  await import(pathToFileURL(path.resolve(viewerDir, 'pmc_decoder.js')).href);
+// Handed the bytes directly: this emscripten's loader cannot fetch a file path under node.
+const decoder = await createPmcDecoder({
+  wasmBinary: fs.readFileSync(path.join(viewerDir, 'pmc_decoder.wasm')),
+});
+const stream = fs.readFileSync(streamPath);
+const times = [];
+for (let run = 0; run < Number(runsText); ++run) {
+  decoder.HEAPU8.set(stream, decoder._pmc_buffer(stream.length));
+  const started = performance.now();
+  const status = decoder._pmc_decode(stream.length, 0xffffffff);
+  times.push(performance.now() - started);
+  if (status !== 0) throw new Error(decoder.UTF8ToString(decoder._pmc_error()));
+}
+times.sort((a, b) => a - b);
+console.log(JSON.stringify({
+  stream: streamPath, bytes: stream.length, lod: decoder._pmc_lod(),
+  vertices: decoder._pmc_vertex_count(), faces: decoder._pmc_face_count(),
+  runs: times.length, median_ms: Number(times[times.length >> 1].toFixed(1)),
+}));
