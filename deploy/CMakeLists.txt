@@ -1,17 +1,20 @@
 # Installation of the service and Debian packaging.
 #   cmake --install BUILD [--prefix /usr]   binaries (installed from their own folders), the
-#                                           systemd unit, the example configuration
+#                                           systemd units (pmcd, pmc-serve), the example
+#                                           configuration, the viewer (share/pmc/viewer)
 #   cpack --config BUILD/CPackConfig.cmake  pmc_<version>_<arch>.deb (and a .tar.gz)
 set(PMC_SYSTEMD_UNIT_DIR "lib/systemd/system" CACHE STRING
     "Where the systemd unit is installed (relative to the prefix, or absolute)")
 
-# The unit is written at install time, with that installation's paths (see install_unit.cmake).
-install(CODE "
-  set(PMC_UNIT_SOURCE \"${CMAKE_CURRENT_SOURCE_DIR}/pmcd.service\")
-  set(PMC_UNIT_DIR \"${PMC_SYSTEMD_UNIT_DIR}\")
-  set(PMC_BINDIR \"${CMAKE_INSTALL_BINDIR}\")
-  set(PMC_DOCDIR \"${CMAKE_INSTALL_DOCDIR}\")")
-install(SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/install_unit.cmake)
+# The units are written at install time, with that installation's paths (see install_unit.cmake).
+foreach(unit pmcd.service pmc-serve.service)
+  install(CODE "
+    set(PMC_UNIT_SOURCE \"${CMAKE_CURRENT_SOURCE_DIR}/${unit}\")
+    set(PMC_UNIT_DIR \"${PMC_SYSTEMD_UNIT_DIR}\")
+    set(PMC_BINDIR \"${CMAKE_INSTALL_BINDIR}\")
+    set(PMC_DOCDIR \"${CMAKE_INSTALL_DOCDIR}\")")
+  install(SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/install_unit.cmake)
+endforeach()
 install(FILES pmcd.conf.example DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/packaging.cmake)

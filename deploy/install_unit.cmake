@@ -1,7 +1,7 @@
-# Runs at install time (install(SCRIPT) in deploy/CMakeLists.txt): writes pmcd.service with the
-# paths of this installation, which are known only now (CPack installs with prefix /usr into a
-# staging DESTDIR whatever the build's prefix was). deploy/pmcd.service is written for prefix
-# /usr; for another prefix its pmcd, config and doc paths are rewritten.
+# Runs at install time (install(SCRIPT) in deploy/CMakeLists.txt), once per unit: writes the
+# unit (pmcd.service, pmc-serve.service) with the paths of this installation, which are known only now (CPack installs with prefix /usr into a
+# staging DESTDIR whatever the build's prefix was). The units are written for prefix /usr; for
+# another prefix their pmcd, pmc, config and doc paths are rewritten.
 # Inputs (set by install(CODE) just before): PMC_UNIT_SOURCE, PMC_UNIT_DIR, PMC_BINDIR,
 # PMC_DOCDIR (the last three relative to the prefix, or absolute).
 function(pmc_under_prefix out dir)
@@ -23,10 +23,12 @@ endif()
 
 file(READ "${PMC_UNIT_SOURCE}" pmc_unit)
 string(REPLACE "/usr/bin/pmcd" "${pmc_bindir}/pmcd" pmc_unit "${pmc_unit}")
+string(REPLACE "/usr/bin/pmc " "${pmc_bindir}/pmc " pmc_unit "${pmc_unit}")
 string(REPLACE "/etc/pmc/" "${pmc_sysconfdir}/pmc/" pmc_unit "${pmc_unit}")
 string(REPLACE "/usr/share/doc/pmc/" "${pmc_docdir}/" pmc_unit "${pmc_unit}")
 
-set(pmc_target "$ENV{DESTDIR}${pmc_unitdir}/pmcd.service")
+get_filename_component(pmc_unit_name "${PMC_UNIT_SOURCE}" NAME)
+set(pmc_target "$ENV{DESTDIR}${pmc_unitdir}/${pmc_unit_name}")
 message(STATUS "Installing: ${pmc_target}")
 file(WRITE "${pmc_target}" "${pmc_unit}")
-list(APPEND CMAKE_INSTALL_MANIFEST_FILES "${pmc_unitdir}/pmcd.service")
+list(APPEND CMAKE_INSTALL_MANIFEST_FILES "${pmc_unitdir}/${pmc_unit_name}")

@@ -4,10 +4,14 @@
 // node and prints the median. Each run includes what the viewer's decode adds to
 // pmc::codec::decode (positions to float, faces fanned into triangles).
 import fs from 'node:fs';
+import { createRequire } from 'node:module';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 
 const [viewerDir, streamPath, runsText = '5'] = process.argv.slice(2);
+// This emscripten's ES module output still names CommonJS globals when it runs under node.
+globalThis.__dirname = path.resolve(viewerDir);
+globalThis.require = createRequire(import.meta.url);
 const { default: createPmcDecoder } =
   await import(pathToFileURL(path.resolve(viewerDir, 'pmc_decoder.js')).href);
 // Handed the bytes directly: this emscripten's loader cannot fetch a file path under node.

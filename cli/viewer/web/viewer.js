@@ -54,7 +54,7 @@ function startWorker() {
 
 // One decode at a time; a prefix that arrives while one runs replaces any waiting one, so the
 // page always moves to the finest LOD it has the bytes for.
-const decodes = { running: false, waiting: null, nextId: 0, resolve: new Map() };
+const decodes = { running: false, waiting: null, nextId: 0, resolve: new Map(), msPerFace: 0 };
 
 function decodeLatest(generation, bytes, lod) {
   decodes.waiting = { generation, bytes, lod };
@@ -92,6 +92,7 @@ function show(job, result) {
   state.vertices = result.vertices;
   state.faces = result.faces;
   state.decodeMs.push(result.decodeMs);
+  decodes.msPerFace = result.decodeMs / Math.max(1, result.faces);
   if (state.firstLodMs === null) {
     state.firstLodMs = performance.now();
     $('stat-first').textContent = `${state.firstLodMs.toFixed(0)} ms after opening`;
@@ -172,21 +173,36 @@ async function load() {
   }
 }
 
+// Whether to decode LOD `lod` now or wait for a finer one: a LOD is skipped when the bytes of
+// the target LOD should arrive (at the rate of the last request) before its decode would
+// finish (estimated from the last decode's time per face). On a fast link the page then goes
+// straight to the finest LOD; on a slow one it shows every LOD on the way.
+function worthDecoding(lod, received, end, bytesPerMs) {
+  if (lod === 0 || lod === state.targetLod || !decodes.msPerFace) return true;
+  const remainingMs = (end - received) / bytesPerMs;
+  return remainingMs > decodes.msPerFace * state.lods[lod].faces;
+}
+
 async function streamLods(generation, model, signal) {
   const end = model.lods[state.targetLod].bytes;
   const prefix = new Uint8Array(end);
   let received = 0;
+  let bytesPerMs = 0;
   for (let lod = 0; lod <= state.targetLod; ++lod) {
     const lodEnd = model.lods[lod].bytes;
     if (lodEnd > received) {
+      const startedMs = performance.now();
       prefix.set(await fetchRange(model.stream_url.replace(/^\//, ''), received, lodEnd - 1,
                                   signal), received);
+      bytesPerMs = (lodEnd - received) / Math.max(0.1, performance.now() - startedMs);
       received = lodEnd;
     }
     if (generation !== loadGeneration) return;
     state.bytesReceived = received;
     $('stat-bytes').textContent = `${formatBytes(received)} of ${formatBytes(model.bytes)}`;
-    decodeLatest(generation, prefix.subarray(0, received), lod);
+    if (worthDecoding(lod, received, end, bytesPerMs)) {
+      decodeLatest(generation, prefix.subarray(0, received), lod);
+    }
   }
 }
 
