@@ -35,3 +35,4 @@ echo "== pmc-get bumpy_sphere --max-bytes 3k (the finest LOD within 3,000 bytes)
 echo "== pmc-get bumpy_sphere --max-bytes 1G (the whole stream: the exact mesh)"
 "$build/cli/pmc-get" bumpy_sphere --max-bytes 1G --db "$db" -o "$demo/bumpy_sphere-full.obj"
 echo "demo: outputs in $demo"
+echo "demo: browse it with: $pmc serve --db $db --store $store  (then open http://127.0.0.1:8080/)"
