@@ -19,7 +19,7 @@ add_library(pmc_warnings INTERFACE)
 add_library(pmc_sanitize INTERFACE)
 add_subdirectory(${PMC_SOURCE_DIR}/codec codec EXCLUDE_FROM_ALL)
 
-set(exports _pmc_buffer _pmc_decode _pmc_error _pmc_lod _pmc_lod_count _pmc_vertex_count
+set(exports _pmc_buffer _pmc_decode _pmc_triangulate _pmc_error _pmc_lod _pmc_lod_count _pmc_vertex_count
             _pmc_face_count _pmc_positions _pmc_triangle_count _pmc_triangles)
 list(JOIN exports "," exports)
 add_executable(pmc_decoder decoder_api.cpp)

@@ -2,9 +2,12 @@
 // by wasm/CMakeLists.txt) behind a C interface that JavaScript can call. One result is kept at
 // a time; pointers returned below stay valid until the next pmc_decode() call.
 //
-// JavaScript copies a prefix into memory from pmc_buffer(), calls pmc_decode(), then reads
-// the positions (3 floats per vertex) and triangles (3 indices each: every face fanned from its
-// first vertex, in face order) out of the module's memory.
+// JavaScript copies a prefix into memory from pmc_buffer(), calls pmc_decode() (the codec's
+// decode alone, so its time compares with the native decoder's) and pmc_triangulate(), then
+// reads the positions (3 floats per vertex) and triangles (3 indices each) out of the module's
+// memory. The triangles are pmc::codec::triangulate(Triangulation::surface): the split the
+// encoder measures each LOD's distortion on, so the error the viewer shows is that of what it
+// draws.
 
 #include <cstdint>
 #include <span>
@@ -12,11 +15,13 @@
 #include <vector>
 
 #include "pmc/codec/codec.hpp"
+#include "pmc/codec/triangulate.hpp"
 
 namespace {
 
 struct LastDecode {
     std::vector<std::uint8_t> input;
+    pmc::Mesh mesh;
     std::vector<float> positions;
     std::vector<std::uint32_t> triangles;
     std::uint32_t lod = 0, lod_count = 0;
@@ -27,17 +32,6 @@ struct LastDecode {
 LastDecode& last() {
     static LastDecode state;
     return state;
-}
-
-void fan_triangulate(const pmc::Mesh& mesh, std::vector<std::uint32_t>& triangles) {
-    triangles.clear();
-    triangles.reserve(3 * (mesh.face_indices.size() - 2 * mesh.face_count()));
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        const std::span<const std::uint32_t> face = mesh.face(f);
-        for (std::size_t i = 1; i + 1 < face.size(); ++i) {
-            triangles.insert(triangles.end(), {face[0], face[i], face[i + 1]});
-        }
-    }
 }
 
 }  // namespace
@@ -65,20 +59,33 @@ int pmc_decode(std::uint32_t size, std::uint32_t max_lod) {
         state.error = decoded.error().message;
         return 1 + static_cast<int>(decoded.error().code);
     }
-    const pmc::Mesh& mesh = decoded->mesh;
+    state.mesh = std::move(decoded->mesh);
+    state.positions.clear();
+    state.triangles.clear();
+    state.lod = decoded->lod;
+    state.lod_count = decoded->lod_count;
+    state.vertices = state.mesh.vertex_count();
+    state.faces = state.mesh.face_count();
+    state.error.clear();
+    return 0;
+}
+
+// The last decoded mesh as float positions and surface-following triangles.
+void pmc_triangulate() {
+    LastDecode& state = last();
+    const pmc::Mesh& mesh = state.mesh;
     state.positions.resize(3 * mesh.vertex_count());
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
         for (std::size_t axis = 0; axis < 3; ++axis) {
             state.positions[3 * v + axis] = static_cast<float>(mesh.positions[v][axis]);
         }
     }
-    fan_triangulate(mesh, state.triangles);
-    state.lod = decoded->lod;
-    state.lod_count = decoded->lod_count;
-    state.vertices = mesh.vertex_count();
-    state.faces = mesh.face_count();
-    state.error.clear();
-    return 0;
+    if (mesh.face_indices.size() == 3 * mesh.face_count()) {
+        state.triangles = mesh.face_indices;  // all triangles already: nothing to split
+        return;
+    }
+    state.triangles =
+        pmc::codec::triangulate(mesh, pmc::codec::Triangulation::surface).face_indices;
 }
 
 const char* pmc_error() {

@@ -102,7 +102,8 @@ function show(job, result) {
   $('stat-vertices').textContent = String(result.vertices);
   $('stat-faces').textContent = String(result.faces);
   $('stat-error').textContent = formatError(lodRow);
-  $('stat-decode').textContent = `${result.decodeMs.toFixed(1)} ms`;
+  $('stat-decode').textContent =
+    `${result.decodeMs.toFixed(1)} ms + ${result.triangulateMs.toFixed(1)} ms triangles`;
   if (result.lod === state.targetLod && state.phase === 'loading') {
     state.lastLodMs = performance.now();
     setPhase('done', `LOD ${result.lod} shown: ${formatBytes(state.bytesReceived)} of `
