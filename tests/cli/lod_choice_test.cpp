@@ -76,14 +76,21 @@ TEST(LodChoice, LodIndex) {
     EXPECT_NE(lod.error().message.find("3 LODs (0..2)"), std::string::npos) << lod.error().message;
 }
 
+ErrorBudget rms_within(double max, std::optional<std::uint64_t> bytes = std::nullopt) {
+    return ErrorBudget{max, ErrorMeasure::rms, bytes};
+}
+ErrorBudget maximum_within(double max) {
+    return ErrorBudget{max, ErrorMeasure::hausdorff, std::nullopt};
+}
+
 TEST(LodChoice, ErrorBudgetGivesTheCoarsestLodWithinIt) {
-    EXPECT_EQ(chosen(ErrorBudget{0.02}), 0u);
-    EXPECT_EQ(chosen(ErrorBudget{0.019}), 1u);
-    EXPECT_EQ(chosen(ErrorBudget{0.005}), 1u);
-    EXPECT_EQ(chosen(ErrorBudget{0.001}), 2u);
-    EXPECT_EQ(chosen(ErrorBudget{0.05, ErrorMeasure::hausdorff}), 1u);
-    EXPECT_EQ(chosen(ErrorBudget{0.1, ErrorMeasure::hausdorff}), 0u);
-    const auto none = choose_lod(three_lods(), ErrorBudget{0.00001});
+    EXPECT_EQ(chosen(rms_within(0.02)), 0u);
+    EXPECT_EQ(chosen(rms_within(0.019)), 1u);
+    EXPECT_EQ(chosen(rms_within(0.005)), 1u);
+    EXPECT_EQ(chosen(rms_within(0.001)), 2u);
+    EXPECT_EQ(chosen(maximum_within(0.05)), 1u);
+    EXPECT_EQ(chosen(maximum_within(0.1)), 0u);
+    const auto none = choose_lod(three_lods(), rms_within(0.00001));
     ASSERT_FALSE(none.ok());
     EXPECT_EQ(none.error().code, ErrorCode::limit_exceeded);
     EXPECT_NE(none.error().message.find("LOD 2) has 0.0001"), std::string::npos)
@@ -91,15 +98,15 @@ TEST(LodChoice, ErrorBudgetGivesTheCoarsestLodWithinIt) {
 }
 
 TEST(LodChoice, ErrorAndByteBudgetsGiveTheFinestThatFitsIfItMeetsTheError) {
-    EXPECT_EQ(chosen(ErrorBudget{0.02, ErrorMeasure::rms, 300}), 1u);
-    EXPECT_EQ(chosen(ErrorBudget{0.001, ErrorMeasure::rms, 400}), 2u);
-    const auto too_few = choose_lod(three_lods(), ErrorBudget{0.001, ErrorMeasure::rms, 300});
+    EXPECT_EQ(chosen(rms_within(0.02, 300)), 1u);
+    EXPECT_EQ(chosen(rms_within(0.001, 400)), 2u);
+    const auto too_few = choose_lod(three_lods(), rms_within(0.001, 300));
     ASSERT_FALSE(too_few.ok());
     EXPECT_EQ(too_few.error().code, ErrorCode::limit_exceeded);
     EXPECT_NE(too_few.error().message.find("LOD 2 meets it and needs 400 bytes"), std::string::npos)
         << too_few.error().message;
     EXPECT_NE(too_few.error().message.find("0.005"), std::string::npos) << too_few.error().message;
-    const auto nothing_fits = choose_lod(three_lods(), ErrorBudget{0.02, ErrorMeasure::rms, 50});
+    const auto nothing_fits = choose_lod(three_lods(), rms_within(0.02, 50));
     ASSERT_FALSE(nothing_fits.ok());
     EXPECT_NE(nothing_fits.error().message.find("needs 100 bytes"), std::string::npos);
 }
@@ -108,7 +115,7 @@ TEST(LodChoice, ErrorBudgetNeedsStoredErrors) {
     codec::StreamInfo info = three_lods();
     for (codec::LodInfo& lod : info.lods)
         lod.distortion.reset();
-    const auto lod = choose_lod(info, ErrorBudget{0.01});
+    const auto lod = choose_lod(info, rms_within(0.01));
     ASSERT_FALSE(lod.ok());
     EXPECT_EQ(lod.error().code, ErrorCode::invalid_argument);
     EXPECT_NE(lod.error().message.find("stores no per-LOD errors"), std::string::npos);
