@@ -114,6 +114,8 @@ DistortionMeter::DistortionMeter(std::span<const Vec3d> points,
     m_reference.build(points, triangles);
     sample_surface(points, triangles, m_samples, m_reference_samples);
     sample_corners(points, triangles, corner_samples(m_samples), m_reference_corners);
+    sort_spatially(m_reference_samples);
+    sort_spatially(m_reference_corners);
 }
 
 DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
@@ -121,7 +123,7 @@ DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
                                                      std::span<const Vec3d> corner_samples) {
     OneSided out;
     double sum = 0;
-    // The samples follow their surface's triangle order, so each query starts from the last
+    // The samples are in spatial order (sort_spatially()), so each query starts from the last
     // one's nearest triangle (triangle_bvh.hpp).
     std::uint32_t hint = 0;
     for (const Vec3d& p : area_samples) {
@@ -147,6 +149,8 @@ SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> points,
     m_candidate.build(points, triangles);
     sample_surface(points, triangles, m_samples, m_candidate_samples);
     sample_corners(points, triangles, corner_samples(m_samples), m_candidate_corners);
+    sort_spatially(m_candidate_samples);
+    sort_spatially(m_candidate_corners);
     const OneSided forward = one_sided(m_candidate, m_reference_samples, m_reference_corners);
     const OneSided backward = one_sided(m_reference, m_candidate_samples, m_candidate_corners);
     return {std::max(forward.rms, backward.rms) / m_diagonal,

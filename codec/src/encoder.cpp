@@ -34,6 +34,11 @@ namespace {
 constexpr std::uint64_t k_convex_phase_divisor = 8;
 // The share of the candidate centres a gated step lets go, cheapest first (set_error_gate()).
 constexpr double k_error_gate_share = 0.5;
+// A step that removes at least 2 / k_regular_step_divisor of the live vertices (a quad mesh's
+// every other vertex) follows a regular pattern, which the gate would break.
+constexpr std::uint64_t k_regular_step_divisor = 5;
+// A gated step must remove at least 1 / k_min_gated_step of the live vertices.
+constexpr std::uint64_t k_min_gated_step = 16;
 
 struct LodRecord {
     std::uint64_t vertices = 0, faces = 0;
@@ -122,6 +127,7 @@ class Encoder {
             // a quarter of a step each time to say so.
             m_last_convex_step_large = phase == ConvexOnly::yes &&
                                        step.patches.size() * k_convex_phase_divisor >= 2 * live;
+            m_regular_pattern = step.patches.size() * k_regular_step_divisor >= 2 * live;
             if (step.patches.empty()) {
                 if (m_state.quadrics != nullptr &&
                     m_state.max_cost != std::numeric_limits<float>::infinity()) {
@@ -147,12 +153,17 @@ class Encoder {
     // left empty is made again without it (m_open_gate), so the gate never stops the
     // decimation short of where the mesh allows.
     void set_error_gate(std::uint64_t live) {
-        if (m_open_gate || 2 * live >= m_lods.front().vertices) {
+        if (m_open_gate || m_regular_pattern || 2 * live >= m_lods.front().vertices) {
             fit_state(m_mesh, m_state);
             m_state.max_cost = std::numeric_limits<float>::infinity();
             return;
         }
         measure_removal_costs(m_mesh, m_state, k_error_gate_share);
+        // A gate that leaves too little to remove would make a LOD, a pass over the mesh and a
+        // symbol for every face for a handful of vertices: it opens instead.
+        const std::uint64_t enough = (live + k_min_gated_step - 1) / k_min_gated_step;
+        if (count_centres(m_mesh, m_departures, m_state, ConvexOnly::no, enough) < enough)
+            m_state.max_cost = std::numeric_limits<float>::infinity();
     }
 
     // Codes the logged chunks coarsest first, as the decoder will meet them, so each starts
@@ -255,11 +266,12 @@ class Encoder {
             return std::nullopt;
         Grid grid = m_grid;
         grid.coarsening = m_options.bits - m_precision;
-        std::vector<Vec3d> positions(m_mesh.vertex_slots());
+        m_lod_positions.resize(m_mesh.vertex_slots());
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v)
-            positions[v] = grid.position(m_mesh.position(v));
-        const Mesh lod = triangulate(m_mesh.to_mesh(positions), Triangulation::surface);
-        return m_meter->measure(lod.positions, lod.face_indices);
+            m_lod_positions[v] = grid.position(m_mesh.position(v));
+        m_mesh.to_mesh(m_lod_positions, m_lod_mesh);
+        m_triangulator.run(m_lod_mesh, Triangulation::surface, m_lod_triangles);
+        return m_meter->measure(m_lod_mesh.positions, m_lod_triangles);
     }
 
     // Compacts the mesh in the conquest order the last pass over it collected and numbered
@@ -401,7 +413,12 @@ class Encoder {
     EncodeOptions m_options;
     Grid m_grid;                             // the input's (full precision)
     std::optional<DistortionMeter> m_meter;  // the input triangulated, when measuring
-    bool m_last_convex_step_large = false;   // see decimate_all()
+    // measure_distortion()'s buffers, kept from LOD to LOD.
+    std::vector<Vec3d> m_lod_positions;
+    Mesh m_lod_mesh;
+    std::vector<std::uint32_t> m_lod_triangles;
+    Triangulator m_triangulator;
+    bool m_last_convex_step_large = false;  // see decimate_all()
     std::vector<Index> m_departures, m_isolated;
     DecimationState m_state;
     std::vector<LodRecord> m_lods;
@@ -417,6 +434,7 @@ class Encoder {
     LodScratch m_scratch;
     Quadrics m_quadrics, m_renumbered_quadrics;  // the error gate's (decimation.hpp)
     bool m_open_gate = false;                    // see set_error_gate()
+    bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
 };
 
 }  // namespace

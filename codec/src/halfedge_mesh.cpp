@@ -513,7 +513,15 @@ void HalfedgeMesh::remove_edge(Index h) {
 Mesh HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions,
                            std::span<const Index> rename) const {
     Mesh mesh;
+    to_mesh(vertex_positions, mesh, rename);
+    return mesh;
+}
+
+void HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions, Mesh& mesh,
+                           std::span<const Index> rename) const {
     mesh.positions.assign(vertex_positions.begin(), vertex_positions.end());
+    mesh.face_offsets.assign(1, 0);
+    mesh.face_indices.clear();
     mesh.face_offsets.reserve(m_live_real_faces + 1);
     mesh.face_indices.reserve(m_he.size() / 2);
     for (Index f = 0; f < face_slots(); ++f) {
@@ -527,7 +535,6 @@ Mesh HalfedgeMesh::to_mesh(std::span<const Vec3d> vertex_positions,
         } while (h != h0);
         mesh.face_offsets.push_back(static_cast<std::uint32_t>(mesh.face_indices.size()));
     }
-    return mesh;
 }
 
 }  // namespace pmc::codec

@@ -124,6 +124,9 @@ class HalfedgeMesh {
     // Real (non-hole) faces in id order, vertex v written as rename[v] (or v when rename is
     // empty); vertex_positions must already be in that numbering.
     Mesh to_mesh(std::span<const Vec3d> vertex_positions, std::span<const Index> rename = {}) const;
+    // The same into `out`, whose buffers are reused.
+    void to_mesh(std::span<const Vec3d> vertex_positions, Mesh& out,
+                 std::span<const Index> rename = {}) const;
 
     Index add_isolated_vertex(const IVec3& p);
 

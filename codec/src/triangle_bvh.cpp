@@ -99,6 +99,35 @@ double point_triangle_squared(const Vec3d& p, const Vec3d& a, const Vec3d& ab, c
     return squared_distance(p, closest_point_on_triangle(p, a, ab, ac));
 }
 
+void sort_spatially(std::vector<Vec3d>& points) {
+    if (points.size() < 2)
+        return;
+    Vec3d lo = points[0], hi = points[0];
+    for (const Vec3d& p : points) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], p[k]);
+            hi[k] = std::max(hi[k], p[k]);
+        }
+    }
+    const double cells = double(1u << k_morton_bits_per_axis);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        std::uint32_t code = 0;
+        for (int k = 0; k < 3; ++k) {
+            const double extent = hi[k] - lo[k];
+            const double u = extent > 0 ? (points[i][k] - lo[k]) / extent * cells : 0.0;
+            code |= spread_bits(static_cast<std::uint32_t>(std::clamp(u, 0.0, cells - 1)))
+                    << (2 - k);
+        }
+        keyed[i] = {code, static_cast<std::uint32_t>(i)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<Vec3d> sorted(points.size());
+    for (std::size_t i = 0; i < keyed.size(); ++i)
+        sorted[i] = points[keyed[i].second];
+    points.swap(sorted);
+}
+
 void TriangleBvh::build(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles) {
     const std::size_t n = triangles.size() / 3;
     m_triangles.clear();

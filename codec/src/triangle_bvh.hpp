@@ -12,6 +12,7 @@
 #include <span>
 #include <vector>
 
+#include "large_array.hpp"
 #include "pmc/codec/mesh.hpp"
 
 namespace pmc::codec {
@@ -47,14 +48,19 @@ class TriangleBvh {
     std::uint32_t build_node(std::uint32_t begin, std::uint32_t end, int bit);
     double search(const Vec3d& p, double best, std::uint32_t* nearest) const;
 
-    std::vector<Triangle> m_triangles;  // in leaf order
-    std::vector<Node> m_nodes;          // depth first, the root at 0
-    std::vector<std::uint32_t> m_codes;
-    std::vector<std::uint32_t> m_order, m_scratch;
+    // Large arrays (large_array.hpp): a 1M-face mesh's hierarchy is hundreds of megabytes.
+    LargeVector<Triangle> m_triangles;  // in leaf order
+    LargeVector<Node> m_nodes;          // depth first, the root at 0
+    LargeVector<std::uint32_t> m_codes;
+    LargeVector<std::uint32_t> m_order, m_scratch;
 };
 
 // The point of the triangle (a, a + ab, a + ac) nearest to p, degenerate triangles included.
 Vec3d closest_point_on_triangle(const Vec3d& p, const Vec3d& a, const Vec3d& ab, const Vec3d& ac);
+
+// Reorders points along a Morton curve over their bounding box, so that queries made in that
+// order (with nearest_squared()'s hint) stay near each other in the tree and in memory.
+void sort_spatially(std::vector<Vec3d>& points);
 
 // The squared distance from p to that point.
 double point_triangle_squared(const Vec3d& p, const Vec3d& a, const Vec3d& ab, const Vec3d& ac);

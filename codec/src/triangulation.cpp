@@ -5,6 +5,8 @@
 
 #include "pmc/codec/triangulate.hpp"
 
+#include "large_array.hpp"
+
 namespace pmc::codec {
 namespace {
 
@@ -176,9 +178,9 @@ void triangulate_with(SurfaceTriangulator& surface, std::span<const Vec3d> posit
     surface.run(positions, corners, outside, triangles);
 }
 
-// Each face's unit Newell normal (zero when degenerate).
-std::vector<Vec3d> face_normals(const Mesh& mesh) {
-    std::vector<Vec3d> normals(mesh.face_count());
+// Each face's unit Newell normal (zero when degenerate), into `normals`.
+void face_normals(const Mesh& mesh, LargeVector<Vec3d>& normals) {
+    normals.resize(mesh.face_count());
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         const auto face = mesh.face(f);
         Vec3d n{0, 0, 0};
@@ -192,51 +194,57 @@ std::vector<Vec3d> face_normals(const Mesh& mesh) {
         const double len = length(n);
         normals[f] = len > 0 ? Vec3d{n[0] / len, n[1] / len, n[2] / len} : Vec3d{0, 0, 0};
     }
-    return normals;
 }
 
+// The working arrays of faces_across().
+struct Adjacency {
+    LargeVector<std::uint32_t> face_of, next_vertex, start, by_vertex, fill, across;
+};
+
 // For every corner c of every face, the face across the edge from c to the next corner
-// (UINT32_MAX on a boundary, or where the edge is not shared by exactly two faces): the corners
-// are bucketed by their vertex (a counting sort), and corner a -> b finds its partner b -> a
-// among b's corners. Deterministic (no hashing); work O(corners * valence).
-std::vector<std::uint32_t> faces_across(const Mesh& mesh) {
+// (UINT32_MAX on a boundary, or where the edge is not shared by exactly two faces), into
+// a.across: the corners are bucketed by their vertex (a counting sort), and corner a -> b
+// finds its partner b -> a among b's corners. Deterministic (no hashing); work
+// O(corners * valence).
+void faces_across(const Mesh& mesh, Adjacency& a) {
     const std::size_t corners = mesh.face_indices.size();
-    std::vector<std::uint32_t> face_of(corners), next_vertex(corners);
+    a.face_of.resize(corners);
+    a.next_vertex.resize(corners);
     for (std::uint32_t f = 0; f < mesh.face_count(); ++f) {
         const auto face = mesh.face(f);
         for (std::size_t i = 0; i < face.size(); ++i) {
-            face_of[mesh.face_offsets[f] + i] = f;
-            next_vertex[mesh.face_offsets[f] + i] = face[(i + 1) % face.size()];
+            a.face_of[mesh.face_offsets[f] + i] = f;
+            a.next_vertex[mesh.face_offsets[f] + i] = face[(i + 1) % face.size()];
         }
     }
-    std::vector<std::uint32_t> start(mesh.vertex_count() + 1, 0), by_vertex(corners);
+    a.start.assign(mesh.vertex_count() + 1, 0);
+    a.by_vertex.resize(corners);
     for (const std::uint32_t v : mesh.face_indices)
-        ++start[v + 1];
+        ++a.start[v + 1];
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
-        start[v + 1] += start[v];
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        a.start[v + 1] += a.start[v];
+    a.fill.assign(a.start.begin(), a.start.end() - 1);
     for (std::uint32_t c = 0; c < corners; ++c)
-        by_vertex[fill[mesh.face_indices[c]]++] = c;
-    std::vector<std::uint32_t> across(corners, UINT32_MAX);
+        a.by_vertex[a.fill[mesh.face_indices[c]]++] = c;
+    a.across.assign(corners, UINT32_MAX);
     for (std::uint32_t c = 0; c < corners; ++c) {
-        const std::uint32_t a = mesh.face_indices[c], b = next_vertex[c];
+        const std::uint32_t from = mesh.face_indices[c], to = a.next_vertex[c];
         std::uint32_t partner = UINT32_MAX, shared = 0;
-        for (std::uint32_t i = start[b]; i < start[b + 1]; ++i) {
-            const std::uint32_t d = by_vertex[i];
-            if (next_vertex[d] == a) {
+        for (std::uint32_t i = a.start[to]; i < a.start[to + 1]; ++i) {
+            const std::uint32_t d = a.by_vertex[i];
+            if (a.next_vertex[d] == from) {
                 partner = d;
                 ++shared;
             }
         }
-        // Corners a -> b other than c would make the edge shared by three faces or more.
-        for (std::uint32_t i = start[a]; i < start[a + 1]; ++i) {
-            const std::uint32_t d = by_vertex[i];
-            shared += d != c && next_vertex[d] == b;
+        // Corners from -> to other than c would make the edge shared by three faces or more.
+        for (std::uint32_t i = a.start[from]; i < a.start[from + 1]; ++i) {
+            const std::uint32_t d = a.by_vertex[i];
+            shared += d != c && a.next_vertex[d] == to;
         }
         if (shared == 1)
-            across[c] = face_of[partner];
+            a.across[c] = a.face_of[partner];
     }
-    return across;
 }
 
 }  // namespace
@@ -248,29 +256,44 @@ void triangulate_polygon(std::span<const Vec3d> positions, std::span<const std::
     triangulate_with(surface, positions, corners, outside_normals, rule, triangles);
 }
 
+struct Triangulator::Scratch {
+    SurfaceTriangulator surface;
+    LargeVector<Vec3d> normals;
+    std::vector<Vec3d> outside;
+    Adjacency adjacency;
+};
+
+Triangulator::Triangulator() : m_scratch(std::make_unique<Scratch>()) {}
+Triangulator::~Triangulator() = default;
+
+void Triangulator::run(const Mesh& mesh, Triangulation rule,
+                       std::vector<std::uint32_t>& triangles) {
+    triangles.clear();
+    triangles.reserve(
+        3 * (mesh.face_indices.size() - std::min(mesh.face_indices.size(), 2 * mesh.face_count())));
+    Scratch& s = *m_scratch;
+    const bool polygons = mesh.face_indices.size() > 3 * mesh.face_count();
+    if (rule == Triangulation::surface && polygons) {
+        face_normals(mesh, s.normals);
+        faces_across(mesh, s.adjacency);
+    }
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        s.outside.clear();
+        if (rule == Triangulation::surface && mesh.face_degree(f) > 3) {
+            for (std::uint32_t c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
+                const std::uint32_t across = s.adjacency.across[c];
+                s.outside.push_back(across == UINT32_MAX ? Vec3d{0, 0, 0} : s.normals[across]);
+            }
+        }
+        triangulate_with(s.surface, mesh.positions, mesh.face(f), s.outside, rule, triangles);
+    }
+}
+
 Mesh triangulate(const Mesh& mesh, Triangulation rule) {
     Mesh out;
     out.positions = mesh.positions;
-    std::vector<std::uint32_t> triangles;
-    triangles.reserve(
-        3 * (mesh.face_indices.size() - std::min(mesh.face_indices.size(), 2 * mesh.face_count())));
-    SurfaceTriangulator surface;
-    std::vector<Vec3d> normals, outside;
-    std::vector<std::uint32_t> across;
-    const bool polygons = mesh.face_indices.size() > 3 * mesh.face_count();
-    if (rule == Triangulation::surface && polygons) {
-        normals = face_normals(mesh);
-        across = faces_across(mesh);
-    }
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        outside.clear();
-        if (rule == Triangulation::surface && mesh.face_degree(f) > 3) {
-            for (std::uint32_t c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c)
-                outside.push_back(across[c] == UINT32_MAX ? Vec3d{0, 0, 0} : normals[across[c]]);
-        }
-        triangulate_with(surface, mesh.positions, mesh.face(f), outside, rule, triangles);
-    }
-    out.face_indices = std::move(triangles);
+    Triangulator triangulator;
+    triangulator.run(mesh, rule, out.face_indices);
     out.face_offsets.resize(out.face_indices.size() / 3 + 1);
     for (std::size_t t = 0; t < out.face_offsets.size(); ++t)
         out.face_offsets[t] = static_cast<std::uint32_t>(3 * t);

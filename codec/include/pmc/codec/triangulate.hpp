@@ -24,6 +24,7 @@
 // triangles `pmc decode --triangulate` writes.
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -46,7 +47,25 @@ void triangulate_polygon(std::span<const Vec3d> positions, std::span<const std::
 // The mesh with every face triangulated; positions unchanged, faces in order (face f's
 // triangles follow those of face f - 1). The faces across each polygon's edges are found by
 // their shared vertex pairs (an edge used by more than two faces counts as having none), their
-// normals by Newell's method. Work: O(corners log corners + sum of d^3 over polygons).
+// normals by Newell's method. Work: O(corners * valence + sum of d^3 over polygons).
 Mesh triangulate(const Mesh& mesh, Triangulation rule);
+
+// The same for meshes one after the other, keeping its working memory from one to the next
+// (the encoder triangulates every LOD it measures). Not thread-safe; one per thread.
+class Triangulator {
+  public:
+    Triangulator();
+    ~Triangulator();
+    Triangulator(const Triangulator&) = delete;
+    Triangulator& operator=(const Triangulator&) = delete;
+
+    // The triangles of every face of `mesh`, 3 corner indices each, as triangulate() makes
+    // them, into `triangles` (replaced).
+    void run(const Mesh& mesh, Triangulation rule, std::vector<std::uint32_t>& triangles);
+
+  private:
+    struct Scratch;
+    std::unique_ptr<Scratch> m_scratch;
+};
 
 }  // namespace pmc::codec
