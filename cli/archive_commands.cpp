@@ -17,6 +17,8 @@
 #include "distortion_format.hpp"
 #include "json_writer.hpp"
 #include "pmc/codec/codec.hpp"
+#include "pmc/io/byte_size.hpp"
+#include "pmc/io/printable.hpp"
 #include "pmc/storage/archiver.hpp"
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/paths.hpp"
@@ -48,18 +50,20 @@ struct AddArgs {
     LocationArgs location;
     std::string root;
     int bits = codec::k_default_bits;
+    std::string max_file_bytes;
     bool no_draco_baseline = false;
     bool force = false;
 };
 
 void print_outcome(const storage::ArchiveOutcome& outcome) {
-    if (outcome.status != "archived") {
-        std::cout << "failed    " << outcome.name << ": " << outcome.error
+    if (outcome.status != storage::EntryStatus::archived) {
+        std::cout << "failed    " << io::printable(outcome.name) << ": "
+                  << io::printable(outcome.error ? outcome.error->message : "")
                   << (outcome.kept_previous_stream ? " (previous stream kept)" : "") << '\n';
         return;
     }
-    std::cout << "archived  " << outcome.name << ": " << outcome.source_bytes << " -> "
-              << outcome.stream_bytes << " bytes";
+    std::cout << "archived  " << io::printable(outcome.name) << ": " << outcome.source_bytes
+              << " -> " << outcome.stream_bytes << " bytes";
     if (outcome.stream_bytes > 0) {
         std::cout << " ("
                   << fixed(static_cast<double>(outcome.source_bytes) /
@@ -73,28 +77,46 @@ void print_outcome(const storage::ArchiveOutcome& outcome) {
     std::cout << ", " << fixed(outcome.seconds, 2) << " s\n";
 }
 
+// One file of `pmc add`; false when it failed (recorded in the catalog when it has a name).
+bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_file_bytes,
+             storage::Archiver& archiver) {
+    const Result<std::string> name = storage::archive_name(file, args.root);
+    if (!name.ok()) {
+        // No name, so nothing to record: said here, and counted as a failure.
+        std::cout << "failed    " << io::printable(file) << ": "
+                  << io::printable(name.error().message) << '\n';
+        return false;
+    }
+    storage::ArchiveRequest request;
+    request.source = file;
+    request.name = *name;
+    request.options.bits = args.bits;
+    request.draco_baseline = !args.no_draco_baseline;
+    request.max_file_bytes = max_file_bytes;
+    if (!args.force && value_or_fail(archiver.is_unchanged(request.source, request.name))) {
+        std::cout << "unchanged " << io::printable(request.name) << '\n';
+        return true;
+    }
+    const storage::PreparedArchive prepared = storage::prepare_archive(request);
+    const storage::ArchiveOutcome outcome = value_or_fail(archiver.commit(prepared));
+    print_outcome(outcome);
+    return outcome.status == storage::EntryStatus::archived;
+}
+
 void run_add(const AddArgs& args) {
+    const std::uint64_t max_file_bytes =
+        args.max_file_bytes.empty() ? io::k_default_max_file_bytes
+                                    : value_or_fail(io::parse_byte_size(args.max_file_bytes));
     storage::Archive archive = open_archive(args.location, storage::ArchiveAccess::write);
     storage::Archiver archiver(archive.catalog, archive.store);
     std::size_t failed = 0;
     for (const std::string& file : args.files) {
-        storage::ArchiveRequest request;
-        request.source = file;
-        request.name = storage::archive_name(file, args.root);
-        request.options.bits = args.bits;
-        request.draco_baseline = !args.no_draco_baseline;
-        if (!args.force && value_or_fail(archiver.is_unchanged(request.source, request.name))) {
-            std::cout << "unchanged " << request.name << '\n';
-            continue;
-        }
-        const storage::PreparedArchive prepared = storage::prepare_archive(request);
-        const storage::ArchiveOutcome outcome = value_or_fail(archiver.commit(prepared));
-        print_outcome(outcome);
-        failed += outcome.status == "archived" ? 0 : 1;
+        failed += add_one(args, file, max_file_bytes, archiver) ? 0 : 1;
     }
     if (failed > 0) {
         throw CommandError(std::to_string(failed) + " of " + std::to_string(args.files.size()) +
-                               " files failed (recorded in the catalog; see pmc list)",
+                               " files failed (see above; those with a name are recorded in the "
+                               "catalog: see pmc list)",
                            k_exit_failure);
     }
 }
@@ -106,8 +128,11 @@ void add_add(CLI::App& app) {
     command->add_option("files", args->files, "Mesh files (.off, .obj, .ply)")->required();
     add_location_options(command, args->location);
     command->add_option("--root", args->root,
-                        "Names are paths relative to this directory, without extension "
-                        "(default: the file's stem)");
+                        "Names are paths relative to this directory, without extension; a file "
+                        "outside it fails (default: the file's stem)");
+    command->add_option("--max-file-bytes", args->max_file_bytes,
+                        "Refuse, unread, files larger than this (default 2Gi; 50k = 50,000, "
+                        "50Ki = 51,200; M, Mi, G, Gi)");
     command->add_option("--bits", args->bits, "Quantization bits per axis")
         ->check(CLI::Range(codec::k_min_bits, codec::k_max_bits));
     command->add_flag("--no-draco-baseline", args->no_draco_baseline,
@@ -134,7 +159,7 @@ void print_list_text(const std::vector<CatalogEntry>& entries) {
         any_failed |= entry.status == storage::EntryStatus::failed;
         const auto ratio = ratio_of(entry);
         const auto vs = versus_draco(entry);
-        std::cout << std::left << std::setw(32) << entry.name << std::setw(10)
+        std::cout << std::left << std::setw(32) << io::printable(entry.name) << std::setw(10)
                   << (std::string(storage::status_name(entry.status)) + (kept ? "*" : ""))
                   << std::right << std::setw(10) << entry.vertices << std::setw(10) << entry.faces
                   << std::setw(12) << (entry.stream ? entry.stream->source_bytes : entry.stamp.size)
@@ -147,7 +172,8 @@ void print_list_text(const std::vector<CatalogEntry>& entries) {
         std::cout << "\nfailures (* = the previous good stream is kept and still served):\n";
         for (const CatalogEntry& entry : entries) {
             if (entry.status == storage::EntryStatus::failed) {
-                std::cout << "  " << entry.name << ": " << entry.error << '\n';
+                std::cout << "  " << io::printable(entry.name) << ": " << io::printable(entry.error)
+                          << '\n';
             }
         }
     }
@@ -185,13 +211,13 @@ struct ShowArgs {
 void print_show_text(const CatalogEntry& entry) {
     const auto ratio = ratio_of(entry);
     const auto vs = versus_draco(entry);
-    std::cout << "name:             " << entry.name << '\n'
+    std::cout << "name:             " << io::printable(entry.name) << '\n'
               << "status:           " << storage::status_name(entry.status) << '\n';
     if (!entry.error.empty()) {
-        std::cout << "error:            " << entry.error << '\n';
+        std::cout << "error:            " << io::printable(entry.error) << '\n';
     }
-    std::cout << "source:           " << entry.source_path << " (" << entry.input_format << ", "
-              << entry.stamp.size << " bytes, XXH3 "
+    std::cout << "source:           " << io::printable(entry.source_path) << " ("
+              << entry.input_format << ", " << entry.stamp.size << " bytes, XXH3 "
               << storage::hash_to_hex(entry.stamp.content_hash) << ")\n"
               << "mesh:             " << entry.vertices << " vertices, " << entry.faces
               << " faces, degrees " << entry.degree_histogram << '\n'

@@ -10,7 +10,7 @@
 #include "bench_rd_report.hpp"
 #include "bench_report.hpp"
 #include "commands.hpp"
-#include "output_file.hpp"
+#include "pmc/io/file.hpp"
 
 #include "pmc/codec/codec.hpp"
 
@@ -123,7 +123,7 @@ void write_plots(const std::vector<RdRow>& rows, const fs::path& directory) {
         std::ostringstream svg;
         write_rd_svg(svg, row);
         if (const Status written =
-                write_file_atomically(directory / plot_name(row.label), svg.str());
+                io::write_file_atomically(directory / plot_name(row.label), svg.str());
             !written.ok())
             throw CommandError(written.error());
     }

@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -23,12 +21,13 @@
 #include "distortion_format.hpp"
 #include "json_writer.hpp"
 #include "lod_choice.hpp"
-#include "output_file.hpp"
 #include "pmc/codec/codec.hpp"
 #include "pmc/codec/triangulate.hpp"
+#include "pmc/io/byte_size.hpp"
+#include "pmc/io/file.hpp"
 #include "pmc/io/mesh_file.hpp"
+#include "pmc/io/printable.hpp"
 #include "pmc/io/synthetic.hpp"
-#include "size_parse.hpp"
 
 namespace pmc::cli {
 
@@ -58,41 +57,37 @@ void check_or_fail(const Status& status, const fs::path& path) {
         throw CommandError(naming(status.error(), path));
 }
 
-// At most `limit` leading bytes of a file.
-Result<std::vector<std::uint8_t>> read_leading_bytes(const fs::path& path,
-                                                     std::uint64_t limit = UINT64_MAX) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        return make_error(ErrorCode::io_error, path.string() + ": cannot open for reading: " +
-                                                   std::generic_category().message(errno));
-    }
-    std::vector<std::uint8_t> bytes;
-    constexpr std::size_t k_block = 1 << 16;
-    while (bytes.size() < limit) {
-        const std::size_t want =
-            static_cast<std::size_t>(std::min<std::uint64_t>(k_block, limit - bytes.size()));
-        const std::size_t old_size = bytes.size();
-        bytes.resize(old_size + want);
-        in.read(reinterpret_cast<char*>(bytes.data() + old_size),
-                static_cast<std::streamsize>(want));
-        bytes.resize(old_size + static_cast<std::size_t>(in.gcount()));
-        if (!in)
+struct StreamFile {
+    codec::StreamInfo info;
+    std::uint64_t file_bytes = 0;
+};
+
+// The stream's header and LOD table, read from as few leading bytes of the file as it needs:
+// header_size() says how far the table reaches once it has the header, and a header longer than
+// the first 4 KiB is read in steps four times larger.
+Result<StreamFile> read_stream_info(const fs::path& path) {
+    PMC_TRY_ASSIGN(const io::InputFile file, io::InputFile::open(path));
+    const std::uint64_t file_bytes = file.info().size;
+    std::vector<std::uint8_t> prefix;
+    const auto read = [&](std::uint64_t count) -> Status {
+        prefix.resize(static_cast<std::size_t>(std::min(count, file_bytes)));
+        PMC_TRY_ASSIGN(const std::uint64_t got, file.read_at(0, prefix));
+        prefix.resize(static_cast<std::size_t>(got));
+        return {};
+    };
+    for (std::uint64_t want = 4096;; want *= 4) {
+        PMC_TRY(read(want));
+        const Result<std::uint64_t> needed = codec::header_size(prefix);
+        if (needed.ok()) {
+            if (*needed > prefix.size())
+                PMC_TRY(read(*needed));
+            break;
+        }
+        if (needed.error().code != ErrorCode::truncated_stream || prefix.size() < want)
             break;
     }
-    if (in.bad())
-        return make_error(ErrorCode::io_error, path.string() + ": read failed");
-    return bytes;
-}
-
-// The stream's header and LOD table, read from as few leading bytes of the file as it needs.
-Result<codec::StreamInfo> read_stream_info(const fs::path& path) {
-    constexpr std::uint64_t k_first_read = 4096;
-    PMC_TRY_ASSIGN(std::vector<std::uint8_t> prefix, read_leading_bytes(path, k_first_read));
-    PMC_TRY_ASSIGN(const std::uint64_t needed, codec::header_size(prefix));
-    if (needed > prefix.size() && prefix.size() == k_first_read) {
-        PMC_TRY_ASSIGN(prefix, read_leading_bytes(path, needed));
-    }
-    return codec::inspect(prefix);
+    PMC_TRY_ASSIGN(const codec::StreamInfo info, codec::inspect(prefix));
+    return StreamFile{info, file_bytes};
 }
 
 std::string yes_no(bool flag) {
@@ -140,14 +135,14 @@ void run_encode(const EncodeArgs& args) {
     options.measure_distortion = !args.no_distortion;
     options.error_driven_decimation = !args.plain_decimation;
     const codec::Encoded encoded = value_or_fail(codec::encode(mesh, options), input);
-    check_or_fail(write_file_atomically(output, encoded.bytes), output);
+    check_or_fail(io::write_file_atomically(output, encoded.bytes), output);
 
     const double bits_per_vertex =
         mesh.vertex_count() == 0 ? 0.0 : 8.0 * encoded.bytes.size() / mesh.vertex_count();
-    std::cout << input.string() << " -> " << output.string() << ": " << mesh.vertex_count()
-              << " vertices, " << mesh.face_count() << " faces, " << encoded.info.lods.size()
-              << " LODs, " << encoded.bytes.size() << " bytes (" << std::fixed
-              << std::setprecision(2) << bits_per_vertex << " bits/vertex)\n";
+    std::cout << io::printable(input.string()) << " -> " << io::printable(output.string()) << ": "
+              << mesh.vertex_count() << " vertices, " << mesh.face_count() << " faces, "
+              << encoded.info.lods.size() << " LODs, " << encoded.bytes.size() << " bytes ("
+              << std::fixed << std::setprecision(2) << bits_per_vertex << " bits/vertex)\n";
 }
 
 void add_encode(CLI::App& app) {
@@ -208,10 +203,10 @@ std::vector<std::uint8_t> read_lod_for_error(const DecodeArgs& args, const fs::p
     ErrorBudget budget{args.max_error, args.hausdorff ? ErrorMeasure::hausdorff : ErrorMeasure::rms,
                        std::nullopt};
     if (args.max_bytes_option->count() > 0)
-        budget.bytes = value_or_fail(parse_byte_size(args.max_bytes), input, k_exit_usage);
-    const codec::StreamInfo info = value_or_fail(read_stream_info(input), input);
+        budget.bytes = value_or_fail(io::parse_byte_size(args.max_bytes), input, k_exit_usage);
+    const codec::StreamInfo info = value_or_fail(read_stream_info(input), input).info;
     limits.max_lod = value_or_fail(choose_lod(info, budget), input);
-    return value_or_fail(read_leading_bytes(input, info.lods[limits.max_lod].byte_end), input);
+    return value_or_fail(io::read_leading_bytes(input, info.lods[limits.max_lod].byte_end), input);
 }
 
 void run_decode(const DecodeArgs& args) {
@@ -227,12 +222,12 @@ void run_decode(const DecodeArgs& args) {
         // Progressive decoding: only the leading bytes are read, as a reader that fetched or
         // received just a prefix of the stream would have them.
         const std::uint64_t budget =
-            value_or_fail(parse_byte_size(args.max_bytes), input, k_exit_usage);
-        prefix = value_or_fail(read_leading_bytes(input, budget), input);
+            value_or_fail(io::parse_byte_size(args.max_bytes), input, k_exit_usage);
+        prefix = value_or_fail(io::read_leading_bytes(input, budget), input);
         if (prefix.size() == budget)
             check_lod_request(prefix, ByteBudget{budget}, input);
     } else {
-        prefix = value_or_fail(read_leading_bytes(input), input);
+        prefix = value_or_fail(io::read_leading_bytes(input), input);
         if (args.lod_option->count() > 0) {
             check_lod_request(prefix, LodIndex{args.lod}, input);
             limits.max_lod = args.lod;
@@ -244,8 +239,8 @@ void run_decode(const DecodeArgs& args) {
                           : decoded.mesh;
     check_or_fail(io::write_mesh_file(mesh, output), output);
 
-    std::cerr << input.string() << ": decoded LOD " << decoded.lod << " of " << decoded.lod_count
-              << " (0.." << decoded.lod_count - 1 << ") from " << prefix.size()
+    std::cerr << io::printable(input.string()) << ": decoded LOD " << decoded.lod << " of "
+              << decoded.lod_count << " (0.." << decoded.lod_count - 1 << ") from " << prefix.size()
               << " bytes: " << mesh.vertex_count() << " vertices, " << mesh.face_count()
               << (args.triangulate ? " triangles" : " faces")
               << (decoded.complete ? ", full resolution" : "");
@@ -267,7 +262,7 @@ void add_decode(CLI::App& app) {
     args->lod_option = command->add_option("--lod", args->lod, "Decode up to this LOD index");
     const CLI::Validator byte_size(
         [](std::string& text) {
-            const auto size = parse_byte_size(text);
+            const auto size = io::parse_byte_size(text);
             return size.ok() ? std::string() : size.error().message;
         },
         "SIZE");
@@ -348,8 +343,8 @@ void write_info_text(const codec::StreamInfo& info, const fs::path& input,
                      std::uint64_t file_bytes) {
     std::ostream& out = std::cout;
     const codec::EncodeOptions& options = info.options;
-    out << input.string() << ": pmc stream, format version " << info.format_version << ", "
-        << file_bytes << " of " << info.total_bytes() << " bytes"
+    out << io::printable(input.string()) << ": pmc stream, format version " << info.format_version
+        << ", " << file_bytes << " of " << info.total_bytes() << " bytes"
         << (file_bytes >= info.total_bytes() ? " (complete)" : " (a prefix)") << '\n';
     out << "  quantization: " << options.bits << " bits, step " << shortest(info.step)
         << ", origin (" << shortest(info.bbox_min[0]) << ", " << shortest(info.bbox_min[1]) << ", "
@@ -376,13 +371,11 @@ void write_info_text(const codec::StreamInfo& info, const fs::path& input,
 
 void run_info(const InfoArgs& args) {
     const fs::path input = args.input;
-    const codec::StreamInfo info = value_or_fail(read_stream_info(input), input);
-    std::error_code ignored;
-    const std::uint64_t file_bytes = fs::file_size(input, ignored);
+    const StreamFile stream = value_or_fail(read_stream_info(input), input);
     if (args.json) {
-        write_info_json(info, input, file_bytes);
+        write_info_json(stream.info, input, stream.file_bytes);
     } else {
-        write_info_text(info, input, file_bytes);
+        write_info_text(stream.info, input, stream.file_bytes);
     }
 }
 
@@ -420,8 +413,8 @@ void run_sample(const SampleArgs& args) {
         const fs::path path =
             directory / (sample.name + "." + io::format_name(k_formats[k % std::size(k_formats)]));
         check_or_fail(io::write_mesh_file(sample.mesh, path), path);
-        std::cout << path.string() << ": " << sample.mesh.vertex_count() << " vertices, "
-                  << sample.mesh.face_count() << " faces\n";
+        std::cout << io::printable(path.string()) << ": " << sample.mesh.vertex_count()
+                  << " vertices, " << sample.mesh.face_count() << " faces\n";
     }
 }
 

@@ -22,10 +22,11 @@
 #include "commands.hpp"
 #include "lod_choice.hpp"
 #include "pmc/codec/triangulate.hpp"
+#include "pmc/io/byte_size.hpp"
 #include "pmc/io/mesh_file.hpp"
+#include "pmc/io/printable.hpp"
 #include "pmc/storage/fetch.hpp"
 #include "pmc/storage/paths.hpp"
-#include "size_parse.hpp"
 
 namespace {
 
@@ -59,7 +60,7 @@ T value_or_fail(pmc::Result<T> result) {
 pmc::cli::LodCriterion criterion_of(const GetArgs& args) {
     std::optional<std::uint64_t> max_bytes;
     if (args.max_bytes_option->count() > 0) {
-        auto bytes = pmc::cli::parse_byte_size(args.max_bytes);
+        auto bytes = pmc::io::parse_byte_size(args.max_bytes);
         if (!bytes.ok()) {
             throw CommandError(bytes.error(), pmc::cli::k_exit_usage);
         }
@@ -116,8 +117,9 @@ void run_get(const GetArgs& args) {
     const pmc::codec::Decoded decoded = value_or_fail(pmc::storage::decode_prefix(fetched));
     const pmc::storage::CatalogEntry& entry = fetched.entry;
     if (entry.status == pmc::storage::EntryStatus::failed) {
-        std::cerr << "pmc-get: warning: the last archiving of " << entry.name << " failed ("
-                  << entry.error << "); serving its previous stream\n";
+        std::cerr << "pmc-get: warning: the last archiving of " << pmc::io::printable(entry.name)
+                  << " failed (" << pmc::io::printable(entry.error)
+                  << "); serving its previous stream\n";
     }
     const pmc::Mesh mesh =
         args.triangulate ? pmc::codec::triangulate(decoded.mesh, pmc::codec::Triangulation::surface)
@@ -125,11 +127,12 @@ void run_get(const GetArgs& args) {
     write_mesh(mesh, args.output);
     const double milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << "pmc-get: " << entry.name << ": LOD " << fetched.lod << " of " << entry.lods.size()
-              << " (0.." << entry.lods.size() - 1 << "): " << mesh.vertex_count() << " vertices, "
-              << mesh.face_count() << (args.triangulate ? " triangles; " : " faces; ")
-              << fetched.bytes_read << " bytes read of " << entry.stream->bytes << " in "
-              << std::fixed << std::setprecision(2) << milliseconds << " ms";
+    std::cerr << "pmc-get: " << pmc::io::printable(entry.name) << ": LOD " << fetched.lod << " of "
+              << entry.lods.size() << " (0.." << entry.lods.size() - 1
+              << "): " << mesh.vertex_count() << " vertices, " << mesh.face_count()
+              << (args.triangulate ? " triangles; " : " faces; ") << fetched.bytes_read
+              << " bytes read of " << entry.stream->bytes << " in " << std::fixed
+              << std::setprecision(2) << milliseconds << " ms";
     if (const auto& distortion = entry.lods[fetched.lod].distortion) {
         std::cerr << std::defaultfloat << std::setprecision(3) << "; distance to the input: RMS "
                   << distortion->rms << ", max " << distortion->hausdorff
@@ -142,7 +145,7 @@ void add_options(CLI::App& app, GetArgs& args) {
     app.add_option("model", args.model, "Catalog name, or a unique suffix of one")->required();
     const CLI::Validator byte_size(
         [](std::string& text) {
-            const auto size = pmc::cli::parse_byte_size(text);
+            const auto size = pmc::io::parse_byte_size(text);
             return size.ok() ? std::string() : size.error().message;
         },
         "SIZE");

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "pmc/io/printable.hpp"
 
 namespace {
 
@@ -40,10 +41,11 @@ int main(int argc, char** argv) {
         std::cerr << command_name(app) << ": error: " << error.what() << "\n\n" << app.help();
         return pmc::cli::k_exit_usage;
     } catch (const pmc::cli::CommandError& error) {
-        std::cerr << command_name(app) << ": error: " << error.what() << '\n';
+        std::cerr << command_name(app) << ": error: " << pmc::io::printable(error.what()) << '\n';
         return error.exit_code();
     } catch (const std::exception& error) {
-        std::cerr << command_name(app) << ": internal error: " << error.what() << '\n';
+        std::cerr << command_name(app) << ": internal error: " << pmc::io::printable(error.what())
+                  << '\n';
         return pmc::cli::k_exit_failure;
     }
     return pmc::cli::k_exit_ok;

@@ -5,11 +5,14 @@
 #include "pmc/daemon/config.hpp"
 #include "pmc/daemon/daemon.hpp"
 #include "pmc/daemon/signals.hpp"
+#include "pmc/io/byte_size.hpp"
+#include "pmc/io/printable.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <string>
@@ -20,10 +23,10 @@ namespace {
 struct Flags {
     pmc::daemon::Settings settings;
     std::vector<std::string> watch;  // paths as strings: CLI11 would take a path for a container
-    std::string db, store, config_file;
+    std::string db, store, config_file, max_file_bytes;
     bool once = false;
 
-    // The parsed strings into settings; an empty string is "not given".
+    // The parsed strings into settings; an empty string is "not given". Throws ConfigError.
     void finish() {
         settings.watch_dirs.assign(watch.begin(), watch.end());
         if (!db.empty()) {
@@ -31,6 +34,12 @@ struct Flags {
         }
         if (!store.empty()) {
             settings.store_dir = store;
+        }
+        if (!max_file_bytes.empty()) {
+            const pmc::Result<std::uint64_t> bytes = pmc::io::parse_byte_size(max_file_bytes);
+            if (!bytes.ok())
+                throw pmc::daemon::ConfigError("--max-file-bytes: " + bytes.error().message);
+            settings.max_file_bytes = *bytes;
         }
     }
 };
@@ -43,6 +52,8 @@ void define_flags(CLI::App& app, Flags& flags) {
     app.add_option("--threads", s.threads, "Meshes encoded at once");
     app.add_option("--bits", s.bits, "Quantization bits per axis");
     app.add_option("--settle-ms", s.settle_ms, "Quiet time before a file is taken");
+    app.add_option("--max-file-bytes", flags.max_file_bytes,
+                   "Refuse, unread, mesh files larger than this (default 2Gi)");
     app.add_option("--log-level", s.log_level, "trace, debug, info, warn, error");
     app.add_option("--config", flags.config_file, "Config file (key = value lines)");
     app.add_flag("--once", flags.once, "Scan, archive everything pending, exit");
@@ -73,9 +84,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 1;
     }
-    flags.finish();
-
     try {
+        flags.finish();
         const auto mode = flags.once ? pmc::daemon::RunMode::once : pmc::daemon::RunMode::watch;
         pmc::daemon::Config config =
             pmc::daemon::load_config(flags.settings, mode, flags.config_file);
@@ -88,11 +98,11 @@ int main(int argc, char** argv) {
         }
         return result.exit_code;
     } catch (const pmc::daemon::ConfigError& e) {
-        spdlog::error("configuration: {}", e.what());
+        spdlog::error("configuration: {}", pmc::io::printable(e.what()));
     } catch (const pmc::daemon::StartupError& e) {
-        spdlog::error("{}", e.what());
+        spdlog::error("{}", pmc::io::printable(e.what()));
     } catch (const std::exception& e) {
-        spdlog::critical("{}", e.what());
+        spdlog::critical("{}", pmc::io::printable(e.what()));
     }
     return 1;
 }

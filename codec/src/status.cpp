@@ -8,6 +8,8 @@ const char* error_code_name(ErrorCode code) {
             return "invalid argument";
         case ErrorCode::io_error:
             return "i/o error";
+        case ErrorCode::no_space:
+            return "no space left";
         case ErrorCode::parse_error:
             return "parse error";
         case ErrorCode::invalid_mesh:

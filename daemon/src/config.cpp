@@ -1,15 +1,15 @@
 #include "pmc/daemon/config.hpp"
 
 #include "pmc/codec/codec.hpp"
+#include "pmc/io/byte_size.hpp"
+#include "pmc/io/file.hpp"
 #include "pmc/storage/paths.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <thread>
 
 namespace pmc::daemon {
@@ -90,12 +90,17 @@ void apply_setting(Settings& settings, std::string_view key, std::string_view va
         set_once(settings.draco_baseline, parse_boolean(value, key, where), key, where);
     } else if (key == "settle_ms") {
         set_once(settings.settle_ms, parse_integer(value, key, where), key, where);
+    } else if (key == "max_file_bytes") {
+        const Result<std::uint64_t> bytes = io::parse_byte_size(value);
+        if (!bytes.ok())
+            throw ConfigError(where.prefix() + "`max_file_bytes`: " + bytes.error().message);
+        set_once(settings.max_file_bytes, *bytes, key, where);
     } else if (key == "log_level") {
         set_once(settings.log_level, std::string(value), key, where);
     } else {
         throw ConfigError(where.prefix() + "unknown key `" + std::string(key) +
                           "` (known: watch, db, store, threads, bits, draco_baseline, settle_ms, "
-                          "log_level)");
+                          "max_file_bytes, log_level)");
     }
 }
 
@@ -120,11 +125,6 @@ fs::path absolute_form(const fs::path& path) {
     return result;
 }
 
-bool is_inside(const fs::path& path, const fs::path& dir) {
-    const fs::path relative = path.lexically_relative(dir);
-    return !relative.empty() && *relative.begin() != "..";
-}
-
 std::vector<fs::path> resolve_watch_dirs(const std::vector<fs::path>& requested) {
     if (requested.empty()) {
         throw ConfigError("no directory to watch: give --watch DIR or `watch = DIR` in the config");
@@ -144,7 +144,7 @@ std::vector<fs::path> resolve_watch_dirs(const std::vector<fs::path>& requested)
     // Nested roots would give one file two names.
     for (const fs::path& a : dirs) {
         for (const fs::path& b : dirs) {
-            if (a != b && is_inside(a, b)) {
+            if (a != b && io::is_within(a, b)) {
                 throw ConfigError("watch directory " + a.string() + " lies inside " + b.string() +
                                   "; watch only the outer one");
             }
@@ -155,7 +155,7 @@ std::vector<fs::path> resolve_watch_dirs(const std::vector<fs::path>& requested)
 
 void check_outside_watched(const fs::path& path, std::string_view what, const Config& config) {
     for (const fs::path& dir : config.watch_dirs) {
-        if (path == dir || is_inside(path, dir)) {
+        if (io::is_within(path, dir)) {
             throw ConfigError(std::string(what) + " " + path.string() +
                               " lies inside the watched directory " + dir.string() +
                               "; pmcd never writes under watched directories");
@@ -233,16 +233,14 @@ Settings parse_config_text(std::string_view text, const std::string& origin,
 }
 
 Settings read_config_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw ConfigError("config file " + path.string() + ": cannot be opened");
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) {
-        throw ConfigError("config file " + path.string() + ": read error");
-    }
-    return parse_config_text(text.str(), path.string(), absolute_form(path).parent_path());
+    // A configuration file of more than a mebibyte is not one.
+    constexpr std::uint64_t k_max_config_bytes = std::uint64_t{1} << 20;
+    io::OpenOptions options;
+    options.links = io::Links::follow;
+    const Result<io::FileBytes> text = io::read_file(path, k_max_config_bytes, options);
+    if (!text.ok())
+        throw ConfigError("config file: " + text.error().message);
+    return parse_config_text(text->view(), path.string(), absolute_form(path).parent_path());
 }
 
 Config resolve_config(const Settings& file, const Settings& flags, RunMode mode,
@@ -275,6 +273,11 @@ Config resolve_config(const Settings& file, const Settings& flags, RunMode mode,
                           " ms, not " + std::to_string(settle));
     }
     config.settle = std::chrono::milliseconds(settle);
+
+    config.max_file_bytes =
+        prefer(flags.max_file_bytes, file.max_file_bytes).value_or(io::k_default_max_file_bytes);
+    if (config.max_file_bytes == 0)
+        throw ConfigError("max_file_bytes must be at least 1");
 
     config.log_level = prefer(flags.log_level, file.log_level).value_or("info");
     if (std::find(k_log_levels.begin(), k_log_levels.end(), config.log_level) ==

@@ -2,10 +2,13 @@
 
 #include "pmc/codec/codec.hpp"
 #include "pmc/daemon/inotify_watcher.hpp"
+#include "pmc/daemon/lost_roots.hpp"
 #include "pmc/daemon/notify.hpp"
 #include "pmc/daemon/pending.hpp"
 #include "pmc/daemon/scanner.hpp"
 #include "pmc/daemon/signals.hpp"
+#include "pmc/io/file.hpp"
+#include "pmc/io/printable.hpp"
 #include "pmc/storage/archiver.hpp"
 #include "pmc/storage/paths.hpp"
 #include "pmc/storage/stream_store.hpp"
@@ -36,9 +39,18 @@ namespace {
 // Directory entries a scan visits between two looks at signals and events.
 constexpr std::size_t k_scan_step = 64;
 
-bool is_at_or_below(const fs::path& path, const fs::path& dir) {
-    const fs::path relative = path.lexically_relative(dir);
-    return !relative.empty() && *relative.begin() != "..";
+// Every name and path in the log goes through here: a newline in a file name must not forge a
+// log line.
+std::string shown(const fs::path& path) {
+    return io::printable(path.native());
+}
+
+std::string shown(const std::string& text) {
+    return io::printable(text);
+}
+
+std::string shown(const char* text) {
+    return io::printable(text);
 }
 
 std::string human_bytes(std::uint64_t bytes) {
@@ -54,8 +66,9 @@ std::string human_bytes(std::uint64_t bytes) {
 }
 
 void log_outcome(const storage::ArchiveOutcome& outcome) {
-    if (outcome.status != "archived") {
-        spdlog::warn("failed {}: {}{}", outcome.name, outcome.error,
+    if (outcome.status != storage::EntryStatus::archived) {
+        spdlog::warn("failed {}: {}{}", shown(outcome.name),
+                     shown(outcome.error ? outcome.error->message : std::string()),
                      outcome.kept_previous_stream ? " (the previous stream is kept)" : "");
         return;
     }
@@ -66,9 +79,9 @@ void log_outcome(const storage::ArchiveOutcome& outcome) {
     if (outcome.draco_bytes) {
         draco = fmt::format("Draco {}", human_bytes(*outcome.draco_bytes));
     }
-    spdlog::info("archived {}: {} -> {} ({:.1f}:1 to the source), {}, {:.2f} s", outcome.name,
-                 human_bytes(outcome.source_bytes), human_bytes(outcome.stream_bytes), ratio, draco,
-                 outcome.seconds);
+    spdlog::info("archived {}: {} -> {} ({:.1f}:1 to the source), {}, {:.2f} s",
+                 shown(outcome.name), human_bytes(outcome.source_bytes),
+                 human_bytes(outcome.stream_bytes), ratio, draco, outcome.seconds);
 }
 
 // An eventfd the writer thread bumps when an in-flight slot frees up.
@@ -121,6 +134,8 @@ struct Daemon::Impl {
     void wait_and_handle();
     void handle_signals();
     void handle_watch_events();
+    void lose_root(const fs::path& root);
+    void rewatch_returned_roots();
     void handle_completions();
     void dispatch_settled();
     void submit(const fs::path& source);
@@ -144,6 +159,7 @@ struct Daemon::Impl {
     SignalReader signals;
     WakeFd wake;
     std::unique_ptr<Watcher> watcher;  // none with --once
+    LostRoots lost_roots;              // watched roots deleted or moved away, until they return
     PendingSet pending;
     Scanner scanner;
     std::unique_ptr<Scheduler> scheduler;
@@ -183,8 +199,8 @@ Daemon::Impl::Impl(Config config_, Settings flags_)
     writer = std::make_unique<storage::Archiver>(writer_archive->catalog, writer_archive->store);
     reader_archive = open_archive_or_throw(config, storage::ArchiveAccess::read);
     checker = std::make_unique<storage::Archiver>(reader_archive->catalog, reader_archive->store);
-    spdlog::info("catalog {}, stream store {}", writer_archive->catalog.path().string(),
-                 writer_archive->store.directory().string());
+    spdlog::info("catalog {}, stream store {}", shown(writer_archive->catalog.path()),
+                 shown(writer_archive->store.directory()));
     cleanup_store();
     if (config.mode == RunMode::watch) {
         start_watching();
@@ -234,11 +250,13 @@ std::unique_ptr<Scheduler> Daemon::Impl::make_scheduler() {
 void Daemon::Impl::commit(storage::PreparedArchive&& prepared) {
     auto outcome = writer->commit(prepared);
     if (!outcome) {
-        spdlog::error("cannot store {}: {}", prepared.request.name, outcome.error().message);
+        // A full disk says so (ErrorCode::no_space); the catalog and the store are unchanged.
+        spdlog::error("cannot store {}: {}", shown(prepared.request.name),
+                      shown(outcome.error().message));
         ++commit_errors;
     } else {
         log_outcome(*outcome);
-        ++(outcome->status == "archived" ? archived : failed);
+        ++(outcome->status == storage::EntryStatus::archived ? archived : failed);
     }
     std::lock_guard lock(completed_mutex);
     completed.push_back(prepared.request.source);
@@ -246,7 +264,7 @@ void Daemon::Impl::commit(storage::PreparedArchive&& prepared) {
 
 std::optional<fs::path> Daemon::Impl::root_of(const fs::path& path) const {
     for (const fs::path& root : config.watch_dirs) {
-        if (is_at_or_below(path, root)) {
+        if (io::is_within(path, root)) {
             return root;
         }
     }
@@ -258,10 +276,16 @@ bool Daemon::Impl::is_unchanged(const fs::path& source) {
     if (!root) {
         return true;  // outside every watched tree now (a reload removed it): nothing to do
     }
-    auto unchanged = checker->is_unchanged(source, storage::archive_name(source, *root));
+    const Result<std::string> name = storage::archive_name(source, *root);
+    if (!name) {
+        return false;  // submit() says why it is skipped
+    }
+    io::OpenOptions open;
+    open.beneath = *root;
+    auto unchanged = checker->is_unchanged(source, *name, open);
     if (!unchanged) {
-        spdlog::warn("cannot compare {} with the catalog: {}", source.string(),
-                     unchanged.error().message);
+        spdlog::warn("cannot compare {} with the catalog: {}", shown(source),
+                     shown(unchanged.error().message));
         return false;  // archive it: at worst redone work
     }
     return *unchanged;
@@ -273,7 +297,7 @@ void Daemon::Impl::warn_on_name_clash(const std::string& name, const fs::path& s
     const auto [it, inserted] = name_sources.try_emplace(name, source);
     if (!inserted && it->second != source) {
         spdlog::warn("{} and {} both have the name {}: the one archived last wins",
-                     it->second.string(), source.string(), name);
+                     shown(it->second), shown(source), shown(name));
         it->second = source;
     }
 }
@@ -284,15 +308,27 @@ void Daemon::Impl::submit(const fs::path& source) {
         return;
     }
     const std::optional<fs::path> root = root_of(source);
-    if (!root || is_unchanged(source)) {
+    if (!root) {
+        return;
+    }
+    const Result<std::string> name = storage::archive_name(source, *root);
+    if (!name) {
+        // No name to record a failure under: said here, once each time the file settles.
+        spdlog::warn("skipped {}: {}", shown(source), shown(name.error().message));
+        return;
+    }
+    if (is_unchanged(source)) {
         return;
     }
     storage::ArchiveRequest request;
     request.source = source;
-    request.name = storage::archive_name(source, *root);
+    request.name = *name;
     warn_on_name_clash(request.name, source);
     request.options.bits = config.bits;
     request.draco_baseline = config.draco_baseline == DracoBaseline::yes;
+    // Opened beneath its root: no link on the way is followed, even one renamed in meanwhile.
+    request.open.beneath = *root;
+    request.max_file_bytes = config.max_file_bytes;
     in_flight.insert(source);
     scheduler->submit(std::move(request));
 }
@@ -340,7 +376,7 @@ void Daemon::Impl::handle_completions() {
 void Daemon::Impl::handle_watch_events() {
     auto events = watcher->read_events();
     if (!events) {
-        spdlog::error("{}; rescanning", events.error().message);
+        spdlog::error("{}; rescanning", shown(events.error().message));
         for (const fs::path& root : config.watch_dirs) {
             scanner.add(root);
         }
@@ -373,10 +409,32 @@ void Daemon::Impl::handle_watch_events() {
                 }
                 break;
             case WatchEventKind::root_lost:
-                spdlog::warn("watched directory {} was removed or moved; no longer watched",
-                             event.path.string());
+                lose_root(event.path);
                 break;
         }
+    }
+}
+
+// A watched root deleted or moved away: what was pending below it is forgotten, and the root is
+// looked for until it is back (rewatch_returned_roots).
+void Daemon::Impl::lose_root(const fs::path& root) {
+    spdlog::warn("watched directory {} was removed or moved; watching for it to come back",
+                 shown(root));
+    pending.forget(root);
+    scanner.cancel(root);
+    lost_roots.add(root);
+}
+
+void Daemon::Impl::rewatch_returned_roots() {
+    for (const fs::path& root : lost_roots.take_returned()) {
+        if (Status watched = watcher->watch_tree(root); !watched) {
+            spdlog::error("watched directory {} is back but cannot be watched: {}", shown(root),
+                          shown(watched.error().message));
+            lost_roots.add(root);  // tried again at the next look
+            continue;
+        }
+        spdlog::info("watched directory {} is back: watching and scanning it again", shown(root));
+        scanner.add(root);
     }
 }
 
@@ -398,7 +456,10 @@ std::optional<int> Daemon::Impl::poll_timeout_ms() const {
     if (threads_wanted || !scheduler->has_capacity()) {
         return std::nullopt;  // a freed slot wakes us
     }
-    const auto next = pending.time_to_next_check();
+    std::optional<PendingSet::Clock::duration> next = pending.time_to_next_check();
+    if (const auto look = lost_roots.time_to_next_check()) {
+        next = next ? std::min(*next, *look) : *look;
+    }
     if (!next) {
         return std::nullopt;
     }
@@ -445,6 +506,9 @@ RunResult Daemon::Impl::run() {
         if (stop_requested) {
             break;
         }
+        if (watcher) {
+            rewatch_returned_roots();
+        }
         scanner.step(k_scan_step);
         maybe_rebuild_scheduler();
         dispatch_settled();
@@ -481,7 +545,7 @@ void Daemon::Impl::reload() {
     try {
         next = load_config(flags, config.mode, config.config_file);
     } catch (const ConfigError& e) {
-        spdlog::error("SIGHUP: keeping the current configuration: {}", e.what());
+        spdlog::error("SIGHUP: keeping the current configuration: {}", shown(e.what()));
         notify_service_manager("READY=1");
         return;
     }
@@ -493,25 +557,27 @@ void Daemon::Impl::reload() {
     config.bits = next.bits;
     config.draco_baseline = next.draco_baseline;
     config.settle = next.settle;
+    config.max_file_bytes = next.max_file_bytes;
     config.log_level = next.log_level;
     pending.set_settle(next.settle);
     scanner.set_settle(next.settle);
     if (next.threads != scheduler->options().threads) {
         threads_wanted = next.threads;  // applied once the current work has drained
     }
-    spdlog::info("SIGHUP: configuration reloaded from {}", config.config_file.string());
+    spdlog::info("SIGHUP: configuration reloaded from {}", shown(config.config_file));
     notify_service_manager("READY=1");
 }
 
 void Daemon::Impl::apply_watch_dirs(const std::vector<fs::path>& wanted) {
     for (const fs::path& root : config.watch_dirs) {
         if (std::find(wanted.begin(), wanted.end(), root) == wanted.end()) {
-            spdlog::info("no longer watching {}", root.string());
+            spdlog::info("no longer watching {}", shown(root));
             if (watcher) {
                 watcher->unwatch_tree(root);
             }
             scanner.cancel(root);
             pending.forget(root);
+            lost_roots.forget(root);
         }
     }
     std::vector<fs::path> kept;
@@ -520,12 +586,12 @@ void Daemon::Impl::apply_watch_dirs(const std::vector<fs::path>& wanted) {
                            config.watch_dirs.end();
         if (!known && watcher) {
             if (Status watched = watcher->watch_tree(root); !watched) {
-                spdlog::error("SIGHUP: {}", watched.error().message);
+                spdlog::error("SIGHUP: {}", shown(watched.error().message));
                 continue;
             }
         }
         if (!known) {
-            spdlog::info("now watching {}", root.string());
+            spdlog::info("now watching {}", shown(root));
             scanner.add(root);
         }
         kept.push_back(root);

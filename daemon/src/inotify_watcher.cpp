@@ -1,8 +1,11 @@
 #include "pmc/daemon/inotify_watcher.hpp"
 
 #include <spdlog/spdlog.h>
+
 #include <sys/inotify.h>
 #include <unistd.h>
+#include "pmc/io/file.hpp"
+#include "pmc/io/printable.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -19,11 +22,6 @@ namespace {
 constexpr std::uint32_t k_directory_mask =
     IN_CREATE | IN_MODIFY | IN_CLOSE_WRITE | IN_MOVED_TO | IN_MOVED_FROM | IN_DELETE |
     IN_DELETE_SELF | IN_MOVE_SELF | IN_ONLYDIR | IN_DONT_FOLLOW | IN_EXCL_UNLINK;
-
-bool is_at_or_below(const fs::path& path, const fs::path& dir) {
-    const fs::path relative = path.lexically_relative(dir);
-    return !relative.empty() && *relative.begin() != "..";
-}
 
 Error errno_error(const std::string& what) {
     return make_error(ErrorCode::io_error, what + ": " + std::strerror(errno));
@@ -60,7 +58,7 @@ Status InotifyWatcher::add_directory(const fs::path& dir) {
 // happen for the same directory, which is harmless (inotify returns the same descriptor).
 void InotifyWatcher::add_subtree(const fs::path& dir) {
     if (Status added = add_directory(dir); !added) {
-        spdlog::warn("{}", added.error().message);
+        spdlog::warn("{}", io::printable(added.error().message));
         return;
     }
     std::error_code ec;
@@ -70,18 +68,18 @@ void InotifyWatcher::add_subtree(const fs::path& dir) {
             continue;
         }
         if (Status added = add_directory(it->path()); !added) {
-            spdlog::warn("{}", added.error().message);
+            spdlog::warn("{}", io::printable(added.error().message));
             it.disable_recursion_pending();
         }
     }
     if (ec && ec != std::errc::no_such_file_or_directory) {
-        spdlog::warn("cannot list {}: {}", dir.string(), ec.message());
+        spdlog::warn("cannot list {}: {}", io::printable(dir.native()), ec.message());
     }
 }
 
 void InotifyWatcher::remove_subtree(const fs::path& dir) {
     for (auto it = m_paths.begin(); it != m_paths.end();) {
-        if (it->second == dir || is_at_or_below(it->second, dir)) {
+        if (io::is_within(it->second, dir)) {
             inotify_rm_watch(m_fd, it->first);  // EINVAL when the kernel already dropped it
             it = m_paths.erase(it);
         } else {

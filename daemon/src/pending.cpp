@@ -1,6 +1,6 @@
 #include "pmc/daemon/pending.hpp"
 
-#include <sys/stat.h>
+#include "pmc/io/file.hpp"
 
 #include <algorithm>
 #include <utility>
@@ -8,23 +8,12 @@
 namespace pmc::daemon {
 namespace fs = std::filesystem;
 
-namespace {
-
-bool is_at_or_below(const fs::path& path, const fs::path& dir) {
-    const fs::path relative = path.lexically_relative(dir);
-    return !relative.empty() && *relative.begin() != "..";
-}
-
-}  // namespace
-
 std::optional<FileState> probe_file(const fs::path& path) {
-    struct stat info {};
-    if (::lstat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) {
+    const Result<io::FileInfo> info = io::regular_file_info(path);
+    if (!info.ok()) {
         return std::nullopt;
     }
-    return FileState{
-        static_cast<std::uint64_t>(info.st_size),
-        static_cast<std::int64_t>(info.st_mtim.tv_sec) * 1'000'000'000 + info.st_mtim.tv_nsec};
+    return FileState{info->size, info->mtime_ns};
 }
 
 PendingSet::PendingSet(std::chrono::milliseconds settle, Now now, Probe probe)
@@ -65,7 +54,7 @@ void PendingSet::note_found(const fs::path& path, Settled settled) {
 
 void PendingSet::forget(const fs::path& path) {
     for (auto it = m_entries.lower_bound(path); it != m_entries.end();) {
-        if (it->first != path && !is_at_or_below(it->first, path)) {
+        if (!io::is_within(it->first, path)) {
             break;  // entries below `path` sort right after it
         }
         it = m_entries.erase(it);

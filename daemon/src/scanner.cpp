@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "pmc/io/file.hpp"
+#include "pmc/io/printable.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <string>
@@ -11,11 +14,6 @@ namespace pmc::daemon {
 namespace fs = std::filesystem;
 
 namespace {
-
-bool is_at_or_below(const fs::path& path, const fs::path& dir) {
-    const fs::path relative = path.lexically_relative(dir);
-    return !relative.empty() && *relative.begin() != "..";
-}
 
 Settled settled_by_mtime(const FileState& state, std::chrono::milliseconds settle) {
     const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -41,9 +39,7 @@ void Scanner::add(const fs::path& dir) {
 }
 
 void Scanner::cancel(const fs::path& dir) {
-    const auto below = [&](const fs::path& root) {
-        return root == dir || is_at_or_below(root, dir);
-    };
+    const auto below = [&](const fs::path& root) { return io::is_within(root, dir); };
     m_queued.erase(std::remove_if(m_queued.begin(), m_queued.end(), below), m_queued.end());
     if (m_current && below(m_current->root)) {
         m_current.reset();
@@ -60,7 +56,7 @@ bool Scanner::start_next() {
         if (ec) {
             // A directory that vanished before its scan is no news; anything else is.
             if (ec != std::errc::no_such_file_or_directory) {
-                spdlog::warn("cannot scan {}: {}", root.string(), ec.message());
+                spdlog::warn("cannot scan {}: {}", io::printable(root.native()), ec.message());
                 ++m_counts.unreadable;
             }
             continue;
@@ -90,8 +86,9 @@ void Scanner::visit(const fs::directory_entry& entry, Walk& walk) {
 }
 
 void Scanner::finish(Walk& walk) {
-    spdlog::info("scanned {}: {} mesh files, {} unchanged, {} queued", walk.root.string(),
-                 walk.counts.mesh_files, walk.counts.unchanged, walk.counts.queued);
+    spdlog::info("scanned {}: {} mesh files, {} unchanged, {} queued",
+                 io::printable(walk.root.native()), walk.counts.mesh_files, walk.counts.unchanged,
+                 walk.counts.queued);
     m_counts.mesh_files += walk.counts.mesh_files;
     m_counts.unchanged += walk.counts.unchanged;
     m_counts.queued += walk.counts.queued;
@@ -106,7 +103,8 @@ bool Scanner::step(std::size_t budget) {
             visit(*walk.it, walk);
             walk.it.increment(ec);
             if (ec) {
-                spdlog::warn("scan of {} stopped early: {}", walk.root.string(), ec.message());
+                spdlog::warn("scan of {} stopped early: {}", io::printable(walk.root.native()),
+                             ec.message());
                 ++walk.counts.unreadable;
                 walk.it = fs::recursive_directory_iterator();
             }

@@ -60,7 +60,7 @@ storage::PreparedArchive Scheduler::Impl::prepare_safely(const storage::ArchiveR
     } catch (const std::exception& e) {
         storage::PreparedArchive failed;
         failed.request = request;
-        failed.error = request.source.string() + ": " + e.what();
+        failed.error = make_error(ErrorCode::internal, request.source.string() + ": " + e.what());
         return failed;
     }
 }

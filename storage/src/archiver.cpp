@@ -42,7 +42,7 @@ CatalogEntry entry_for(const PreparedArchive& prepared) {
     entry.degree_histogram = format_degree_histogram(prepared.degree_histogram);
     entry.encoder_options = options_text(prepared.request.options);
     entry.status = prepared.failed() ? EntryStatus::failed : EntryStatus::archived;
-    entry.error = prepared.error;
+    entry.error = prepared.error ? prepared.error->message : std::string();
     entry.draco_bytes = prepared.draco_bytes;
     if (prepared.draco_bytes) {
         entry.draco_encode_seconds = prepared.draco_encode_seconds;
@@ -66,17 +66,15 @@ Result<ArchiveOutcome> Archiver::commit(const PreparedArchive& prepared) {
     const auto start = Clock::now();
     ArchiveOutcome outcome;
     outcome.name = prepared.request.name;
-    outcome.error = prepared.error;
     outcome.source_bytes = prepared.stamp.size;
     outcome.draco_bytes = prepared.draco_bytes;
     CatalogEntry entry = entry_for(prepared);
     if (prepared.failed() || !prepared.encoded) {
         entry.status = EntryStatus::failed;
-        if (entry.error.empty()) {
-            entry.error = prepared.request.source.string() + ": nothing was encoded";
-        }
-        outcome.status = status_name(EntryStatus::failed);
-        outcome.error = entry.error;
+        outcome.status = EntryStatus::failed;
+        outcome.error = prepared.error.value_or(make_error(
+            ErrorCode::internal, prepared.request.source.string() + ": nothing was encoded"));
+        entry.error = outcome.error->message;
         PMC_TRY(m_catalog.record_failure(entry));
         PMC_TRY_ASSIGN(const std::optional<CatalogEntry> now, m_catalog.get(entry.name));
         outcome.kept_previous_stream = now && now->has_stream();
@@ -104,21 +102,22 @@ Result<ArchiveOutcome> Archiver::commit(const PreparedArchive& prepared) {
         }
         PMC_TRY(transaction.commit());
     }
-    outcome.status = status_name(EntryStatus::archived);
+    outcome.status = EntryStatus::archived;
     outcome.seconds = prepared.total_seconds + seconds_since(start);
     return outcome;
 }
 
-Result<bool> Archiver::is_unchanged(const std::filesystem::path& source, const std::string& name) {
+Result<bool> Archiver::is_unchanged(const std::filesystem::path& source, const std::string& name,
+                                    const io::OpenOptions& open) {
     PMC_TRY_ASSIGN(const std::optional<CatalogEntry> entry, m_catalog.get(name));
     if (!entry || entry->source_path != absolute_string(source)) {
         return false;
     }
-    PMC_TRY_ASSIGN(const FileTimes times, stat_file(source));
+    PMC_TRY_ASSIGN(const io::FileInfo times, io::regular_file_info(source));
     if (times.size != entry->stamp.size || times.mtime_ns != entry->stamp.mtime_ns) {
         return false;
     }
-    PMC_TRY_ASSIGN(const SourceStamp stamp, stamp_file(source));
+    PMC_TRY_ASSIGN(const SourceStamp stamp, stamp_file(source, open));
     if (!(stamp == entry->stamp))
         return false;
     // An unchanged source whose stream this build cannot read (written in another format

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "name_match.hpp"
+#include "pmc/io/printable.hpp"
 #include "pmc/storage/schema.hpp"
 #include "pmc/storage/statement.hpp"
 
@@ -99,9 +100,7 @@ Status check_entry(const CatalogEntry& entry) {
         return make_error(ErrorCode::invalid_argument,
                           "catalog entry \"" + entry.name + "\": " + problem);
     };
-    if (entry.name.empty()) {
-        return invalid("empty name");
-    }
+    PMC_TRY(check_archive_name(entry.name));
     if (entry.status == EntryStatus::archived && !entry.stream) {
         return invalid("archived without a stream");
     }
@@ -172,6 +171,26 @@ LodRow read_lod_row(const Statement& select) {
 
 }  // namespace
 
+Status check_archive_name(std::string_view name) {
+    const auto refuse = [&](const std::string& problem) {
+        return make_error(ErrorCode::invalid_argument,
+                          "the name " + io::quoted(name) + " " + problem);
+    };
+    if (name.empty())
+        return refuse("is empty");
+    if (io::has_control_characters(name))
+        return refuse("holds a control character or invalid UTF-8");
+    for (std::size_t start = 0; start <= name.size();) {
+        const std::size_t end = std::min(name.find('/', start), name.size());
+        const std::string_view component = name.substr(start, end - start);
+        if (component.empty() || component == "." || component == "..") {
+            return refuse("has an empty, '.' or '..' component");
+        }
+        start = end + 1;
+    }
+    return {};
+}
+
 const char* status_name(EntryStatus status) {
     switch (status) {
         case EntryStatus::archived:
@@ -241,7 +260,7 @@ Result<std::vector<std::uint64_t>> parse_degree_histogram(std::string_view text)
 Result<Catalog> Catalog::open(const std::filesystem::path& path, const CatalogOptions& options) {
     DatabaseOptions db_options;
     db_options.mode =
-        options.access == CatalogAccess::create ? OpenMode::create : OpenMode::existing;
+        options.access == CatalogAccess::create ? OpenMode::create : OpenMode::read_only;
     db_options.busy_timeout_ms = options.busy_timeout_ms;
     auto opened = Database::open(path, db_options);
     if (!opened.ok() && opened.error().code == ErrorCode::not_found) {
@@ -250,7 +269,20 @@ Result<Catalog> Catalog::open(const std::filesystem::path& path, const CatalogOp
                               " (nothing archived there yet: see pmc add and pmcd, --db, $PMC_DB)");
     }
     PMC_TRY_ASSIGN(Database db, std::move(opened));
-    PMC_TRY(migrate(db));
+    if (options.access == CatalogAccess::create) {
+        PMC_TRY(migrate(db));
+        return Catalog(std::move(db));
+    }
+    PMC_TRY_ASSIGN(const int version, schema_version(db));
+    if (version > k_schema_version)
+        PMC_TRY(migrate(db));  // fails with the message for a newer catalog
+    if (version < k_schema_version) {
+        return make_error(ErrorCode::unsupported_version,
+                          io::printable(path.string()) + ": catalog schema version " +
+                              std::to_string(version) + " is older than this pmc's (" +
+                              std::to_string(k_schema_version) +
+                              "); a reader does not migrate it: run pmcd or pmc add once");
+    }
     return Catalog(std::move(db));
 }
 
@@ -301,6 +333,7 @@ Status Catalog::record_failure(const CatalogEntry& entry) {
         return make_error(ErrorCode::invalid_argument,
                           "record_failure for \"" + entry.name + "\" with status archived");
     }
+    PMC_TRY(check_archive_name(entry.name));
     PMC_TRY_ASSIGN(Transaction transaction, begin_write());
     PMC_TRY_ASSIGN(const std::optional<ExistingRow> existing, find_existing(m_db, entry.name));
     if (existing && existing->location) {

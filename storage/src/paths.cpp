@@ -2,8 +2,12 @@
 
 #include "pmc/storage/archiver.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <system_error>
+
+#include "pmc/io/file.hpp"
+#include "pmc/io/printable.hpp"
 
 namespace pmc::storage {
 
@@ -91,8 +95,7 @@ Result<Archive> open_archive(const ArchiveLocation& location, ArchiveAccess acce
                              StreamStoreOptions store_options) {
     PMC_TRY_ASSIGN(const std::filesystem::path db_path, resolve_db_path(location.db));
     CatalogOptions options;
-    options.access =
-        access == ArchiveAccess::write ? CatalogAccess::create : CatalogAccess::existing;
+    options.access = access == ArchiveAccess::write ? CatalogAccess::create : CatalogAccess::read;
     if (access == ArchiveAccess::write && db_path.has_parent_path()) {
         std::error_code ec;
         std::filesystem::create_directories(db_path.parent_path(), ec);
@@ -103,6 +106,7 @@ Result<Archive> open_archive(const ArchiveLocation& location, ArchiveAccess acce
     }
     PMC_TRY_ASSIGN(Catalog catalog, Catalog::open(db_path, options));
     PMC_TRY_ASSIGN(const std::filesystem::path store_dir, choose_store(catalog, location, access));
+    store_options.access = access == ArchiveAccess::write ? StoreAccess::write : StoreAccess::read;
     PMC_TRY_ASSIGN(StreamStore store, StreamStore::open(store_dir, std::move(store_options)));
     if (access == ArchiveAccess::write) {
         PMC_TRY_ASSIGN(const std::optional<std::filesystem::path> recorded,
@@ -116,20 +120,23 @@ Result<Archive> open_archive(const ArchiveLocation& location, ArchiveAccess acce
 
 // Declared in archiver.hpp; defined here, with the other path rules, so that it links without
 // the codec.
-std::string archive_name(const std::filesystem::path& source, const std::filesystem::path& root) {
-    const std::string stem = source.stem().string();
-    if (root.empty()) {
-        return stem;
+Result<std::string> archive_name(const std::filesystem::path& source,
+                                 const std::filesystem::path& root) {
+    std::string name = source.stem().string();
+    if (!root.empty()) {
+        const std::optional<std::filesystem::path> relative = io::relative_within(source, root);
+        if (!relative) {
+            return make_error(ErrorCode::invalid_argument,
+                              io::quoted(source.string()) + " is not below the root " +
+                                  io::quoted(root.string()) +
+                                  ": names are paths relative to it (give another --root, or "
+                                  "none to name the file by its stem)");
+        }
+        name = (relative->parent_path() / relative->stem()).generic_string();
     }
-    std::error_code ec;
-    const std::filesystem::path abs_source =
-        std::filesystem::absolute(source, ec).lexically_normal();
-    const std::filesystem::path abs_root = std::filesystem::absolute(root, ec).lexically_normal();
-    const std::filesystem::path relative = abs_source.lexically_relative(abs_root);
-    if (ec || relative.empty() || *relative.begin() == "..") {
-        return stem;
-    }
-    return (relative.parent_path() / relative.stem()).generic_string();
+    if (Status checked = check_archive_name(name); !checked.ok())
+        return checked.error().with_context(io::quoted(source.string()));
+    return name;
 }
 
 }  // namespace pmc::storage

@@ -1,23 +1,12 @@
 #include "pmc/storage/source_stamp.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <xxhash.h>
 
-#include <array>
-#include <cerrno>
-#include <cstring>
 #include <memory>
 
 namespace pmc::storage {
 
 namespace {
-
-Error file_error(const std::filesystem::path& path, const char* what, int error_number) {
-    return make_error(error_number == ENOENT ? ErrorCode::not_found : ErrorCode::io_error,
-                      path.string() + ": " + what + ": " + std::strerror(error_number));
-}
 
 struct HashStateDeleter {
     void operator()(XXH3_state_t* state) const { XXH3_freeState(state); }
@@ -25,58 +14,22 @@ struct HashStateDeleter {
 
 }  // namespace
 
-Result<FileTimes> stat_file(const std::filesystem::path& path) {
-    struct stat info {};
-    if (::stat(path.c_str(), &info) != 0) {
-        return file_error(path, "cannot stat", errno);
-    }
-    if (!S_ISREG(info.st_mode)) {
-        return make_error(ErrorCode::io_error, path.string() + ": not a regular file");
-    }
-    FileTimes times;
-    times.size = static_cast<std::uint64_t>(info.st_size);
-    times.mtime_ns =
-        static_cast<std::int64_t>(info.st_mtim.tv_sec) * 1'000'000'000 + info.st_mtim.tv_nsec;
-    return times;
-}
-
-Result<SourceStamp> stamp_file(const std::filesystem::path& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) {
-        return file_error(path, "cannot open", errno);
-    }
-    // Stat the open descriptor, so size and mtime describe the bytes we hash.
-    struct stat info {};
-    if (::fstat(fd, &info) != 0) {
-        const int error_number = errno;
-        ::close(fd);
-        return file_error(path, "cannot stat", error_number);
-    }
+Result<SourceStamp> stamp_file(const std::filesystem::path& path, const io::OpenOptions& options) {
+    PMC_TRY_ASSIGN(const io::InputFile file, io::InputFile::open(path, options));
     std::unique_ptr<XXH3_state_t, HashStateDeleter> state(XXH3_createState());
     XXH3_64bits_reset(state.get());
-    std::array<char, 1 << 16> buffer{};
-    while (true) {
-        const ssize_t got = ::read(fd, buffer.data(), buffer.size());
-        if (got < 0 && errno == EINTR) {
-            continue;
-        }
-        if (got < 0) {
-            const int error_number = errno;
-            ::close(fd);
-            return file_error(path, "cannot read", error_number);
-        }
-        if (got == 0) {
-            break;
-        }
-        XXH3_64bits_update(state.get(), buffer.data(), static_cast<std::size_t>(got));
-    }
-    ::close(fd);
+    PMC_TRY(file.for_each_block([&](std::span<const std::uint8_t> block) {
+        XXH3_64bits_update(state.get(), block.data(), block.size());
+    }));
     SourceStamp stamp;
-    stamp.size = static_cast<std::uint64_t>(info.st_size);
-    stamp.mtime_ns =
-        static_cast<std::int64_t>(info.st_mtim.tv_sec) * 1'000'000'000 + info.st_mtim.tv_nsec;
+    stamp.size = file.info().size;
+    stamp.mtime_ns = file.info().mtime_ns;
     stamp.content_hash = XXH3_64bits_digest(state.get());
     return stamp;
+}
+
+SourceStamp stamp_of(std::string_view bytes, const io::FileInfo& info) {
+    return SourceStamp{info.size, info.mtime_ns, content_hash(bytes)};
 }
 
 std::uint64_t content_hash(std::string_view bytes) {

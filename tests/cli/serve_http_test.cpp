@@ -90,7 +90,8 @@ class ServeHttp : public TempDirTest {
         request.draco_baseline = false;
         const auto outcome = archiver.commit(storage::prepare_archive(request));
         ASSERT_TRUE(outcome.ok());
-        ASSERT_EQ(outcome->status, "archived") << outcome->error;
+        ASSERT_EQ(outcome->status, storage::EntryStatus::archived)
+            << (outcome->error ? outcome->error->message : "");
     }
 
     static std::string read_bytes(const std::filesystem::path& path) {

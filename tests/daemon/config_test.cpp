@@ -43,7 +43,7 @@ TEST_F(ConfigTest, ParsesKeysCommentsAndBlankLines) {
     const Settings settings = parse_config_text(
         "# pmcd\n\nwatch = /a\nwatch=/b   # the second\n  threads = 3\nbits = 14\n"
         "draco_baseline = no\nsettle_ms = 250\nlog_level = debug\ndb = /var/x.sqlite\n"
-        "store = /var/streams\n",
+        "store = /var/streams\nmax_file_bytes = 3Mi\n",
         "test.conf", "/etc/pmc");
     EXPECT_EQ(settings.watch_dirs, (std::vector<fs::path>{"/a", "/b"}));
     EXPECT_EQ(settings.threads, 3);
@@ -53,6 +53,7 @@ TEST_F(ConfigTest, ParsesKeysCommentsAndBlankLines) {
     EXPECT_EQ(settings.log_level, "debug");
     EXPECT_EQ(settings.db_path, fs::path("/var/x.sqlite"));
     EXPECT_EQ(settings.store_dir, fs::path("/var/streams"));
+    EXPECT_EQ(settings.max_file_bytes, 3u << 20);
 }
 
 TEST_F(ConfigTest, RelativePathsAreRelativeToTheConfigFile) {
@@ -77,9 +78,11 @@ TEST_F(ConfigTest, ErrorsNameTheLineAndTheProblem) {
     EXPECT_EQ(parse("draco_baseline = maybe\n"),
               "pmcd.conf:1: `draco_baseline` needs yes or no, not `maybe`");
     EXPECT_EQ(parse("bits = 12\n\nbits = 13\n"), "pmcd.conf:3: `bits` is given twice");
-    EXPECT_NE(
-        error_of([&] { read_config_file(temp_path() / "absent.conf"); }).find("cannot be opened"),
-        std::string::npos);
+    EXPECT_NE(error_of([&] { read_config_file(temp_path() / "absent.conf"); })
+                  .find("cannot open '" + (temp_path() / "absent.conf").string() +
+                        "': No such file or directory"),
+              std::string::npos);
+    EXPECT_EQ(parse("max_file_bytes = lots\n").substr(0, 32), "pmcd.conf:1: `max_file_bytes`: i");
 }
 
 TEST_F(ConfigTest, FlagsWinOverTheFileAndWatchFlagsReplaceTheFilesList) {

@@ -214,7 +214,7 @@ std::map<std::string, storage::CatalogEntry> catalog_entries(const fs::path& db)
         return entries;
     }
     storage::CatalogOptions options;
-    options.access = storage::CatalogAccess::existing;
+    options.access = storage::CatalogAccess::read;
     auto catalog = storage::Catalog::open(db, options);
     if (!catalog) {
         return entries;
@@ -230,7 +230,7 @@ std::map<std::string, storage::CatalogEntry> catalog_entries(const fs::path& db)
 
 void expect_consistent_archive(const fs::path& db, const fs::path& store_dir) {
     storage::CatalogOptions options;
-    options.access = storage::CatalogAccess::existing;
+    options.access = storage::CatalogAccess::read;
     auto catalog = storage::Catalog::open(db, options);
     ASSERT_TRUE(catalog.ok()) << catalog.error().message;
     auto store = storage::StreamStore::open(store_dir);

@@ -160,7 +160,8 @@ TEST(SchedulerTest, AnExceptionInPrepareBecomesThatMeshsFailure) {
     EXPECT_EQ(scheduler.stop(1s), Drained::yes);
     ASSERT_EQ(results.size(), 1u);
     EXPECT_TRUE(results[0].failed());
-    EXPECT_EQ(results[0].error, "/w/a.obj: out of memory, say");
+    ASSERT_TRUE(results[0].error.has_value());
+    EXPECT_EQ(results[0].error->message, "/w/a.obj: out of memory, say");
 }
 
 }  // namespace

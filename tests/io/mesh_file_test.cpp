@@ -162,7 +162,7 @@ TEST_F(MeshFileTest, AFailedWriteLeavesNothingBehind) {
     EXPECT_EQ(entries(), (std::vector<std::string>{"target.off"}));
     // The directory does not exist: nothing can be created.
     const Status missing_dir = write_mesh_file(test::awkward_mesh(), temp_path() / "no" / "m.off");
-    EXPECT_TRUE(fails_with(missing_dir, ErrorCode::io_error, {"m.off"}));
+    EXPECT_TRUE(fails_with(missing_dir, ErrorCode::not_found, {"m.off"}));
     EXPECT_EQ(entries(), (std::vector<std::string>{"target.off"}));
     // An unknown extension writes nothing at all.
     EXPECT_TRUE(fails_with(write_mesh_file(test::awkward_mesh(), temp_path() / "m.stl"),
@@ -172,7 +172,7 @@ TEST_F(MeshFileTest, AFailedWriteLeavesNothingBehind) {
 
 TEST_F(MeshFileTest, ReadErrorsNameThePath) {
     const fs::path missing = temp_path() / "missing.ply";
-    EXPECT_TRUE(fails_with(read_mesh_file(missing), ErrorCode::io_error, {missing.string()}));
+    EXPECT_TRUE(fails_with(read_mesh_file(missing), ErrorCode::not_found, {missing.string()}));
     fs::create_directory(temp_path() / "dir.obj");
     EXPECT_TRUE(
         fails_with(read_mesh_file(temp_path() / "dir.obj"), ErrorCode::io_error, {"dir.obj"}));

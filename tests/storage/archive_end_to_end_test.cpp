@@ -52,7 +52,7 @@ class ArchiveEndToEnd : public pmc::test::TempDirTest {
     ArchiveOutcome archive(const std::filesystem::path& source, bool draco = true) {
         ArchiveRequest request;
         request.source = source;
-        request.name = archive_name(source, temp_path() / "src");
+        request.name = archive_name(source, temp_path() / "src").value();
         request.draco_baseline = draco;
         const PreparedArchive prepared = prepare_archive(request);
         Archiver archiver(catalog(), store());
@@ -70,7 +70,7 @@ class ArchiveEndToEnd : public pmc::test::TempDirTest {
 TEST_F(ArchiveEndToEnd, EveryLodReadsExactlyItsPrefixAndDecodesLikeTheCodec) {
     const auto source = write_mesh("shapes/torus.off", io::synthetic::quad_torus(24, 16));
     const ArchiveOutcome outcome = archive(source);
-    ASSERT_EQ(outcome.status, "archived") << outcome.error;
+    ASSERT_EQ(outcome.status, EntryStatus::archived) << outcome.error->message;
     EXPECT_EQ(outcome.name, "shapes/torus");
     ASSERT_TRUE(outcome.draco_bytes.has_value());
 
@@ -110,7 +110,7 @@ TEST_F(ArchiveEndToEnd, EveryLodReadsExactlyItsPrefixAndDecodesLikeTheCodec) {
 
 TEST_F(ArchiveEndToEnd, ReArchivingAChangedSourceReplacesItsStream) {
     const auto source = write_mesh("sphere.off", io::synthetic::triangle_sphere(2));
-    ASSERT_EQ(archive(source, false).status, "archived");
+    ASSERT_EQ(archive(source, false).status, EntryStatus::archived);
     const CatalogEntry first = catalog().get("sphere")->value();
     EXPECT_FALSE(first.draco_bytes.has_value());
     Archiver archiver(catalog(), store());
@@ -118,7 +118,7 @@ TEST_F(ArchiveEndToEnd, ReArchivingAChangedSourceReplacesItsStream) {
 
     write_mesh("sphere.off", io::synthetic::bumpy_sphere(2, 7));
     EXPECT_FALSE(*archiver.is_unchanged(source, "sphere"));
-    ASSERT_EQ(archive(source).status, "archived");
+    ASSERT_EQ(archive(source).status, EntryStatus::archived);
     const CatalogEntry second = catalog().get("sphere")->value();
     EXPECT_EQ(second.id, first.id);
     EXPECT_NE(second.stream->location, first.stream->location);
@@ -128,14 +128,16 @@ TEST_F(ArchiveEndToEnd, ReArchivingAChangedSourceReplacesItsStream) {
 
 TEST_F(ArchiveEndToEnd, BadSourceIsRecordedAndAGoodOldStreamKept) {
     const auto source = write_mesh("cube.off", io::synthetic::quad_grid(4, 4));
-    ASSERT_EQ(archive(source).status, "archived");
+    ASSERT_EQ(archive(source).status, EntryStatus::archived);
     const std::string good = catalog().get("cube")->value().stream->location;
     // Two quads sharing an edge the same way round: not consistently oriented.
     const auto bad = temp_dir().write_file(
         "src/cube.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 1 3\n");
     const ArchiveOutcome failed = archive(bad);
-    EXPECT_EQ(failed.status, "failed");
-    EXPECT_NE(failed.error.find("cube.off"), std::string::npos) << failed.error;
+    EXPECT_EQ(failed.status, EntryStatus::failed);
+    ASSERT_TRUE(failed.error.has_value());
+    EXPECT_EQ(failed.error->code, ErrorCode::non_manifold) << failed.error->message;
+    EXPECT_NE(failed.error->message.find("cube.off"), std::string::npos) << failed.error->message;
     EXPECT_TRUE(failed.kept_previous_stream);
     const CatalogEntry entry = catalog().get("cube")->value();
     EXPECT_EQ(entry.status, EntryStatus::failed);
@@ -154,7 +156,8 @@ TEST_F(ArchiveEndToEnd, UnreadableSourceFailsWithItsName) {
     request.name = "missing";
     const PreparedArchive prepared = prepare_archive(request);
     ASSERT_TRUE(prepared.failed());
-    EXPECT_NE(prepared.error.find("missing.ply"), std::string::npos);
+    EXPECT_EQ(prepared.error->code, ErrorCode::not_found);
+    EXPECT_NE(prepared.error->message.find("missing.ply"), std::string::npos);
 }
 
 // ---- The pmc-get binary on the budget edge cases ---------------------------------------------
@@ -200,7 +203,7 @@ TEST_F(ArchiveEndToEnd, PmcGetBudgetEdgeCases) {
         GTEST_SKIP() << pmc_get << " is not built";
     }
     const auto source = write_mesh("grid.off", io::synthetic::grid_with_holes(12, 2));
-    ASSERT_EQ(archive(source).status, "archived");
+    ASSERT_EQ(archive(source).status, EntryStatus::archived);
     const CatalogEntry entry = catalog().get("grid")->value();
     ASSERT_GE(entry.lods.size(), 2u);
     const std::string options = " --db " + (temp_path() / "catalog.sqlite").string() + " -o " +
@@ -248,7 +251,7 @@ TEST_F(ArchiveEndToEnd, PmcGetMaxErrorReadsOnlyThePrefixOfTheLodItPicks) {
         GTEST_SKIP() << pmc_get << " is not built";
     }
     const auto source = write_mesh("sphere.off", io::synthetic::bumpy_sphere(3, 8));
-    ASSERT_EQ(archive(source).status, "archived");
+    ASSERT_EQ(archive(source).status, EntryStatus::archived);
     const CatalogEntry entry = catalog().get("sphere")->value();
     ASSERT_GE(entry.lods.size(), 3u);
     const std::string base = pmc_get.string() + " sphere --db " +

@@ -44,7 +44,7 @@ TEST_F(ArchiverCommit, StoresTheStreamThenTheRow) {
     const std::vector<std::uint8_t> bytes = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
     const ArchiveOutcome outcome =
         commit(test::prepared_stream("lion", temp_path() / "lion.off", bytes, {4, 10}));
-    EXPECT_EQ(outcome.status, "archived");
+    EXPECT_EQ(outcome.status, EntryStatus::archived);
     EXPECT_EQ(outcome.stream_bytes, 10u);
     EXPECT_EQ(outcome.draco_bytes, 99u);
     const CatalogEntry lion = entry("lion");
@@ -82,7 +82,7 @@ TEST_F(ArchiverCommit, FailedReArchiveKeepsTheOldGoodStream) {
     const std::string good = entry("lion").stream->location;
     const ArchiveOutcome outcome = commit(
         test::prepared_failure("lion", temp_path() / "lion.off", "lion.off: line 3: bad face"));
-    EXPECT_EQ(outcome.status, "failed");
+    EXPECT_EQ(outcome.status, EntryStatus::failed);
     EXPECT_TRUE(outcome.kept_previous_stream);
     const CatalogEntry lion = entry("lion");
     EXPECT_EQ(lion.status, EntryStatus::failed);
@@ -143,11 +143,42 @@ TEST_F(ArchiverCommit, AStreamThisBuildCannotReadIsNotUnchanged) {
 }
 
 TEST(ArchiveName, IsThePathBelowTheRootWithoutExtension) {
-    EXPECT_EQ(archive_name("/archive/statues/lion.obj", "/archive"), "statues/lion");
-    EXPECT_EQ(archive_name("/archive/statues/lion.obj", "/archive/"), "statues/lion");
-    EXPECT_EQ(archive_name("/archive/lion.ply", "/archive"), "lion");
-    EXPECT_EQ(archive_name("/elsewhere/lion.ply", "/archive"), "lion");
-    EXPECT_EQ(archive_name("/archive/statues/lion.obj", ""), "lion");
+    EXPECT_EQ(archive_name("/archive/statues/lion.obj", "/archive").value(), "statues/lion");
+    EXPECT_EQ(archive_name("/archive/statues/lion.obj", "/archive/").value(), "statues/lion");
+    EXPECT_EQ(archive_name("/archive/lion.ply", "/archive").value(), "lion");
+    EXPECT_EQ(archive_name("/archive/statues/lion.obj", "").value(), "lion");
+}
+
+// `pmc add --root R` used to name a file outside R by its stem without a word.
+TEST(ArchiveName, AFileOutsideTheRootIsAnErrorThatSaysSo) {
+    const Result<std::string> name = archive_name("/elsewhere/lion.ply", "/archive");
+    ASSERT_FALSE(name.ok());
+    EXPECT_EQ(name.error().code, ErrorCode::invalid_argument);
+    EXPECT_NE(name.error().message.find("is not below the root '/archive'"), std::string::npos)
+        << name.error().message;
+    EXPECT_FALSE(archive_name("/archive/../elsewhere/lion.ply", "/archive").ok());
+}
+
+// "...obj" has the stem "..", "sub/..obj" the name "sub/."; a newline in a file name forged log
+// lines and broke pmc list's table. Such names are refused, shown escaped.
+TEST(ArchiveName, DotComponentsAndControlCharactersAreRefused) {
+    for (const char* source :
+         {"/archive/...obj", "/archive/sub/..obj", "/archive/a\nb.obj", "/archive/tab\there.off",
+          "/archive/bad\xff.ply", "/archive/esc\x1b[31m.obj"}) {
+        const Result<std::string> name = archive_name(source, "/archive");
+        ASSERT_FALSE(name.ok()) << source;
+        EXPECT_EQ(name.error().code, ErrorCode::invalid_argument);
+        EXPECT_EQ(name.error().message.find('\n'), std::string::npos) << name.error().message;
+        EXPECT_EQ(name.error().message.find('\x1b'), std::string::npos) << name.error().message;
+    }
+    EXPECT_NE(archive_name("/archive/a\nb.obj", "/archive").error().message.find("a\\nb"),
+              std::string::npos);
+    EXPECT_EQ(archive_name("/archive/caf\xc3\xa9 \xe2\x82\xac.obj", "/archive").value(),
+              "caf\xc3\xa9 \xe2\x82\xac");
+    EXPECT_FALSE(check_archive_name("a//b").ok());
+    EXPECT_FALSE(check_archive_name("a/").ok());
+    EXPECT_FALSE(check_archive_name("").ok());
+    EXPECT_TRUE(check_archive_name("statues/lion").ok());
 }
 
 }  // namespace

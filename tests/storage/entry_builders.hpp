@@ -93,7 +93,7 @@ inline PreparedArchive prepared_failure(const std::string& name,
     prepared.request.source = source;
     prepared.stamp = SourceStamp{7, 8, 9};
     prepared.input_format = "obj";
-    prepared.error = error;
+    prepared.error = make_error(ErrorCode::invalid_mesh, error);
     return prepared;
 }
 

@@ -103,7 +103,7 @@ TEST_F(Schema, RejectsTargetsOutsideTheKnownVersions) {
 }
 
 TEST_F(Schema, ExistingModeDoesNotCreateTheFile) {
-    auto catalog = Catalog::open(temp_path() / "missing.sqlite", {CatalogAccess::existing});
+    auto catalog = Catalog::open(temp_path() / "missing.sqlite", {CatalogAccess::read});
     ASSERT_FALSE(catalog.ok());
     EXPECT_EQ(catalog.error().code, ErrorCode::not_found);
     EXPECT_FALSE(std::filesystem::exists(temp_path() / "missing.sqlite"));

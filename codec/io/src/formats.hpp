@@ -17,6 +17,13 @@ Result<Mesh> parse_off(std::string_view bytes, const std::string& name);
 Result<Mesh> parse_obj(std::string_view bytes, const std::string& name);
 Result<Mesh> parse_ply(std::string_view bytes, const std::string& name);
 
+// Checks a header, seen in the file's first bytes (`head`), against the size of the whole file
+// before the rest is read: a header that declares more records than the file could hold fails
+// with the message the full parse would give. A header that does not end within `head` is left
+// to the full parse. OBJ has no header counts: its memory grows with what is parsed.
+Status check_off_head(std::string_view head, std::uint64_t file_size, const std::string& name);
+Status check_ply_head(std::string_view head, std::uint64_t file_size, const std::string& name);
+
 std::string format_off(const Mesh& mesh);
 std::string format_obj(const Mesh& mesh);
 std::string format_ply(const Mesh& mesh, PlyEncoding encoding);

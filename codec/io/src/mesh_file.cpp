@@ -1,12 +1,12 @@
-// The facade of mesh_file.hpp: picks the format, reads whole files into memory, and writes
-// atomically. The formats themselves live in off_format.cpp, obj_format.cpp and ply_*.cpp.
+// The facade of mesh_file.hpp: picks the format, reads whole files through the file layer
+// (file.hpp) with the format's header check, and writes atomically. The formats themselves live
+// in off_format.cpp, obj_format.cpp and ply_*.cpp.
 
 #include "pmc/io/mesh_file.hpp"
 
 #include <cassert>
 #include <cctype>
 
-#include "file_io.hpp"
 #include "formats.hpp"
 
 namespace pmc::io {
@@ -51,10 +51,28 @@ Result<Mesh> parse_mesh(std::string_view bytes, MeshFormat format, const std::st
     return make_error(ErrorCode::invalid_argument, "unknown mesh format");
 }
 
-Result<Mesh> read_mesh_file(const std::filesystem::path& path) {
+Result<MeshFileBytes> read_mesh_bytes(const std::filesystem::path& path,
+                                      const ReadMeshOptions& options) {
     PMC_TRY_ASSIGN(const MeshFormat format, format_from_path(path));
-    PMC_TRY_ASSIGN(const detail::FileBytes bytes, detail::read_file_bytes(path));
-    return parse_mesh(bytes.view(), format, path.string());
+    PMC_TRY_ASSIGN(const InputFile file, InputFile::open(path, options.open));
+    const std::string name = path.string();
+    HeadCheck check;
+    if (format == MeshFormat::off) {
+        check = [&](std::string_view head, std::uint64_t size) {
+            return detail::check_off_head(head, size, name);
+        };
+    } else if (format == MeshFormat::ply) {
+        check = [&](std::string_view head, std::uint64_t size) {
+            return detail::check_ply_head(head, size, name);
+        };
+    }
+    PMC_TRY_ASSIGN(FileBytes bytes, file.read_all(options.max_bytes, check));
+    return MeshFileBytes{format, std::move(bytes), file.info()};
+}
+
+Result<Mesh> read_mesh_file(const std::filesystem::path& path, const ReadMeshOptions& options) {
+    PMC_TRY_ASSIGN(const MeshFileBytes file, read_mesh_bytes(path, options));
+    return parse_mesh(file.bytes.view(), file.format, path.string());
 }
 
 std::string format_mesh(const Mesh& mesh, MeshFormat format, const WriteOptions& options) {
@@ -74,7 +92,7 @@ std::string format_mesh(const Mesh& mesh, MeshFormat format, const WriteOptions&
 Status write_mesh_file(const Mesh& mesh, const std::filesystem::path& path,
                        const WriteOptions& options) {
     PMC_TRY_ASSIGN(const MeshFormat format, format_from_path(path));
-    return detail::write_file_atomically(path, format_mesh(mesh, format, options));
+    return write_file_atomically(path, format_mesh(mesh, format, options));
 }
 
 }  // namespace pmc::io

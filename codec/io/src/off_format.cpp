@@ -92,10 +92,12 @@ Status read_dimension(TextScanner& scanner, const std::string& name) {
     return {};
 }
 
-Status check_counts_fit(TextScanner& scanner, const std::string& name, const OffLayout& layout,
-                        std::uint64_t counts_line) {
+// `following`: the bytes of the file after the counts line (all of them, not only those read
+// so far).
+Status check_counts_fit(const std::string& name, const OffLayout& layout, std::uint64_t counts_line,
+                        std::uint64_t following) {
     // A hostile header may claim 10^15 vertices; refuse it before anything is reserved.
-    const std::uint64_t available = scanner.remaining_bytes() + 1;  // last newline optional
+    const std::uint64_t available = following + 1;  // last newline optional
     const bool fits =
         layout.vertex_count <= available / k_min_vertex_bytes &&
         layout.face_count <= available / k_min_face_bytes &&
@@ -105,7 +107,7 @@ Status check_counts_fit(TextScanner& scanner, const std::string& name, const Off
         return line_error(ErrorCode::parse_error, name, counts_line,
                           "header declares " + std::to_string(layout.vertex_count) +
                               " vertices and " + std::to_string(layout.face_count) +
-                              " faces, but only " + std::to_string(scanner.remaining_bytes()) +
+                              " faces, but only " + std::to_string(following) +
                               " bytes follow (truncated file or wrong counts)");
     }
     if (layout.vertex_count > k_max_vertices) {
@@ -115,7 +117,10 @@ Status check_counts_fit(TextScanner& scanner, const std::string& name, const Off
     return {};
 }
 
-Result<OffLayout> read_header(TextScanner& scanner, const std::string& name) {
+// The keyword, dimension and counts lines, up to the first vertex; `counts_line` receives the
+// line of the counts, for messages.
+Result<OffLayout> read_layout(TextScanner& scanner, const std::string& name,
+                              std::uint64_t& counts_line) {
     OffLayout layout;
     if (!scanner.skip_empty_lines()) {
         return file_error(ErrorCode::parse_error, name, "file is empty (no OFF header)");
@@ -141,7 +146,7 @@ Result<OffLayout> read_header(TextScanner& scanner, const std::string& name) {
             ErrorCode::parse_error, name, scanner.line(),
             "header: expected \"OFF\" or the counts line, found " + scanner.quote_token());
     }
-    const std::uint64_t counts_line = scanner.line();
+    counts_line = scanner.line();
     PMC_TRY(read_count(scanner, name, "the vertex count", layout.vertex_count));
     PMC_TRY(read_count(scanner, name, "the face count", layout.face_count));
     if (!scanner.at_line_end()) {
@@ -151,7 +156,13 @@ Result<OffLayout> read_header(TextScanner& scanner, const std::string& name) {
     if (!scanner.at_line_end())
         return trailing_error(scanner, name, "header", "the counts");
     scanner.next_line();
-    PMC_TRY(check_counts_fit(scanner, name, layout, counts_line));
+    return layout;
+}
+
+Result<OffLayout> read_header(TextScanner& scanner, const std::string& name) {
+    std::uint64_t counts_line = 0;
+    PMC_TRY_ASSIGN(const OffLayout layout, read_layout(scanner, name, counts_line));
+    PMC_TRY(check_counts_fit(name, layout, counts_line, scanner.remaining_bytes()));
     return layout;
 }
 
@@ -329,6 +340,19 @@ Result<Mesh> parse_off(std::string_view bytes, const std::string& name) {
     mesh.face_indices.reserve(bounded_reserve(layout.face_count * 3, scanner.remaining_bytes(), 2));
     PMC_TRY(read_body(scanner, name, layout, mesh));
     return mesh;
+}
+
+Status check_off_head(std::string_view head, std::uint64_t file_size, const std::string& name) {
+    TextScanner scanner(head, '#');
+    std::uint64_t counts_line = 0;
+    const Result<OffLayout> layout = read_layout(scanner, name, counts_line);
+    const bool whole_file = head.size() == file_size;
+    if (!layout.ok())
+        return whole_file ? Status(layout.error()) : Status{};
+    if (!whole_file && scanner.remaining_bytes() == 0)
+        return {};  // the counts line may go on past the head
+    const std::uint64_t counts_end = head.size() - scanner.remaining_bytes();
+    return check_counts_fit(name, *layout, counts_line, file_size - counts_end);
 }
 
 std::string format_off(const Mesh& mesh) {

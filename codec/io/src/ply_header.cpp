@@ -63,9 +63,13 @@ std::optional<std::string_view> next_header_line(std::string_view bytes, std::si
 
 class HeaderParser {
   public:
-    HeaderParser(std::string_view bytes, const std::string& name) : m_bytes(bytes), m_name(name) {}
+    // `file_size`: of the whole file, of which `bytes` may be only the head.
+    HeaderParser(std::string_view bytes, const std::string& name, std::uint64_t file_size)
+        : m_bytes(bytes), m_name(name), m_file_size(file_size) {}
 
     Result<PlyHeader> parse();
+    // Whether parse() failed because `bytes` ended before "end_header".
+    bool ran_out() const { return m_ran_out; }
 
   private:
     Status parse_line(const std::vector<std::string_view>& words);
@@ -81,6 +85,8 @@ class HeaderParser {
 
     std::string_view m_bytes;
     const std::string& m_name;
+    std::uint64_t m_file_size;
+    bool m_ran_out = false;
     PlyHeader m_header;
     std::uint64_t m_line = 0;
     bool m_has_format = false;
@@ -97,8 +103,10 @@ Result<PlyHeader> HeaderParser::parse() {
     while (!m_done) {
         const auto line = next_header_line(m_bytes, offset);
         ++m_line;
-        if (!line)
+        if (!line) {
+            m_ran_out = true;
             return error("the header has no \"end_header\" line");
+        }
         PMC_TRY(parse_line(split_words(*line)));
     }
     if (!m_has_format)
@@ -208,7 +216,7 @@ Status HeaderParser::parse_property(const std::vector<std::string_view>& words) 
 }
 
 Status HeaderParser::check_body_size() const {
-    const std::uint64_t body = m_bytes.size() - m_header.body_offset;
+    const std::uint64_t body = m_file_size - m_header.body_offset;
     // An ASCII body may omit its final newline.
     std::uint64_t available = body + (m_header.encoding == PlyEncoding::ascii ? 1 : 0);
     for (const PlyElement& element : m_header.elements) {
@@ -236,8 +244,16 @@ Status HeaderParser::check_body_size() const {
 
 }  // namespace
 
+Status check_ply_head(std::string_view head, std::uint64_t file_size, const std::string& name) {
+    HeaderParser parser(head, name, file_size);
+    const Result<PlyHeader> header = parser.parse();
+    if (header.ok() || (parser.ran_out() && head.size() < file_size))
+        return {};  // fits, or the header goes on past the head: the full parse decides
+    return header.error();
+}
+
 Result<PlyHeader> parse_ply_header(std::string_view bytes, const std::string& name) {
-    HeaderParser parser(bytes, name);
+    HeaderParser parser(bytes, name, bytes.size());
     return parser.parse();
 }
 

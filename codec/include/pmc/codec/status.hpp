@@ -12,17 +12,18 @@
 namespace pmc {
 
 enum class ErrorCode {
-    invalid_argument,    // the caller passed options or values outside their contract
-    io_error,            // a file could not be opened, read, written or renamed
-    parse_error,         // a mesh file is malformed (header, body, counts)
-    invalid_mesh,        // well-formed file, but the mesh breaks a rule (index, NaN, face)
-    non_manifold,        // the mesh is not a 2-manifold the codec accepts
-    corrupt_stream,      // a stream fails a checksum or holds impossible values
-    truncated_stream,    // a stream ends before the part that was asked for
-    unsupported_version, // a stream written by an unknown format version
-    limit_exceeded,      // a count beyond what the caller's limits allow
-    not_found,           // a named entry does not exist
-    internal,            // a bug: an invariant did not hold
+    invalid_argument,     // the caller passed options or values outside their contract
+    io_error,             // a file could not be opened, read, written or renamed
+    no_space,             // a write failed because the file system is full (ENOSPC, EDQUOT)
+    parse_error,          // a mesh file is malformed (header, body, counts)
+    invalid_mesh,         // well-formed file, but the mesh breaks a rule (index, NaN, face)
+    non_manifold,         // the mesh is not a 2-manifold the codec accepts
+    corrupt_stream,       // a stream fails a checksum or holds impossible values
+    truncated_stream,     // a stream ends before the part that was asked for
+    unsupported_version,  // a stream written by an unknown format version
+    limit_exceeded,       // a count beyond what the caller's limits allow
+    not_found,            // a named entry does not exist
+    internal,             // a bug: an invariant did not hold
 };
 
 const char* error_code_name(ErrorCode code);
@@ -43,7 +44,7 @@ inline Error make_error(ErrorCode code, std::string message) {
 
 template <typename T>
 class [[nodiscard]] Result {
-public:
+  public:
     Result(T value) : m_data(std::in_place_index<0>, std::move(value)) {}
     Result(Error error) : m_data(std::in_place_index<1>, std::move(error)) {}
 
@@ -72,13 +73,13 @@ public:
         return std::get<1>(m_data);
     }
 
-private:
+  private:
     std::variant<T, Error> m_data;
 };
 
 template <>
 class [[nodiscard]] Result<void> {
-public:
+  public:
     Result() = default;
     Result(Error error) : m_error(std::move(error)), m_failed(true) {}
 
@@ -89,7 +90,7 @@ public:
         return m_error;
     }
 
-private:
+  private:
     Error m_error;
     bool m_failed = false;
 };
@@ -102,15 +103,17 @@ using Status = Result<void>;
 #define PMC_CONCAT(a, b) PMC_CONCAT_INNER(a, b)
 
 // PMC_TRY(expr): evaluate a Status/Result; return its error from the enclosing function.
-#define PMC_TRY(expr)                                                      \
-    do {                                                                   \
-        auto&& pmc_try_result_ = (expr);                                   \
-        if (!pmc_try_result_.ok()) return ::pmc::Error(pmc_try_result_.error()); \
+#define PMC_TRY(expr)                                     \
+    do {                                                  \
+        auto&& pmc_try_result_ = (expr);                  \
+        if (!pmc_try_result_.ok())                        \
+            return ::pmc::Error(pmc_try_result_.error()); \
     } while (false)
 
 // PMC_TRY_ASSIGN(decl, expr): `decl = value` of a Result, or return its error.
 #define PMC_TRY_ASSIGN(decl, expr) PMC_TRY_ASSIGN_IMPL(PMC_CONCAT(pmc_try_, __LINE__), decl, expr)
-#define PMC_TRY_ASSIGN_IMPL(tmp, decl, expr)                 \
-    auto tmp = (expr);                                       \
-    if (!tmp.ok()) return ::pmc::Error(tmp.error());         \
+#define PMC_TRY_ASSIGN_IMPL(tmp, decl, expr) \
+    auto tmp = (expr);                       \
+    if (!tmp.ok())                           \
+        return ::pmc::Error(tmp.error());    \
     decl = std::move(tmp).value()

@@ -8,12 +8,15 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "pmc/io/file.hpp"
 
 namespace pmc::daemon {
 
@@ -43,6 +46,7 @@ struct Settings {
     std::optional<int> bits;
     std::optional<bool> draco_baseline;
     std::optional<long long> settle_ms;
+    std::optional<std::uint64_t> max_file_bytes;
     std::optional<std::string> log_level;
 };
 
@@ -55,6 +59,8 @@ struct Config {
     int bits = 12;                                  // quantization bits per axis
     DracoBaseline draco_baseline = DracoBaseline::yes;
     std::chrono::milliseconds settle = k_default_settle;
+    // Mesh files larger than this are refused unread (pmc/io/file.hpp).
+    std::uint64_t max_file_bytes = io::k_default_max_file_bytes;
     std::string log_level = "info";
     RunMode mode = RunMode::watch;
     std::filesystem::path config_file;  // empty when none was given
@@ -69,14 +75,15 @@ struct Config {
 Settings parse_config_text(std::string_view text, const std::string& origin,
                            const std::filesystem::path& base_dir);
 
-// Reads and parses a config file. Throws ConfigError when it cannot be read.
+// Reads and parses a config file (through the file layer, following a link to it: an
+// administrator may keep it elsewhere). Throws ConfigError when it cannot be read.
 Settings read_config_file(const std::filesystem::path& path);
 
 // Merges the file's settings under the flags' (a flag wins; --watch on the command line
 // replaces the file's watch list), applies defaults and validates: watch directories exist and
 // none lies inside another; the catalog and store are not inside a watched directory; threads
 // in 1..k_max_threads (default: the hardware's concurrency); bits in the codec's range; settle
-// delay in 0..k_max_settle; a known log level. Throws ConfigError.
+// delay in 0..k_max_settle; max_file_bytes at least 1; a known log level. Throws ConfigError.
 Config resolve_config(const Settings& file, const Settings& flags, RunMode mode,
                       const std::filesystem::path& config_file);
 

@@ -16,11 +16,12 @@
 
 #include "pmc/codec/codec.hpp"
 #include "pmc/codec/status.hpp"
+#include "pmc/io/file.hpp"
+#include "pmc/storage/catalog.hpp"
 #include "pmc/storage/source_stamp.hpp"
 
 namespace pmc::storage {
 
-class Catalog;
 class StreamStore;
 struct CleanupReport;
 
@@ -29,6 +30,10 @@ struct ArchiveRequest {
     std::string name;              // catalog name, e.g. "statues/lion" (see archive_name())
     codec::EncodeOptions options;
     bool draco_baseline = true;  // also measure Draco's size (positions only, level 7)
+    // How the source is opened and read (pmc/io/file.hpp): pmcd opens it beneath its watched
+    // root; both pmcd and pmc add cap the bytes read (--max-file-bytes).
+    io::OpenOptions open;
+    std::uint64_t max_file_bytes = io::k_default_max_file_bytes;
 };
 
 // SourceStamp (size, mtime, XXH3-64), used to skip unchanged files: see source_stamp.hpp.
@@ -42,23 +47,25 @@ struct PreparedArchive {
     std::optional<codec::Encoded> encoded;        // empty when failed
     std::optional<std::uint64_t> draco_bytes;     // when measured
     double draco_encode_seconds = 0, draco_decode_seconds = 0;
-    std::string draco_error;  // why the baseline is missing (not a failure)
-    std::string error;        // non-empty when failed (names file + problem)
+    std::string draco_error;     // why the baseline is missing (not a failure)
+    std::optional<Error> error;  // set when failed (its message names file + problem)
     double encode_seconds = 0, total_seconds = 0;
-    bool failed() const { return !error.empty(); }
+    bool failed() const { return error.has_value(); }
 };
 
 // Heavy, pure step. Never throws; a bad mesh gives a PreparedArchive with `error` set.
 PreparedArchive prepare_archive(const ArchiveRequest& request);
 
 // "statues/lion" for root "/archive" and source "/archive/statues/lion.obj"; the stem alone
-// when root is empty or does not contain the source.
-std::string archive_name(const std::filesystem::path& source, const std::filesystem::path& root);
+// when root is empty. invalid_argument when the source is not below a non-empty root, or when
+// the name would not pass check_archive_name() (catalog.hpp).
+Result<std::string> archive_name(const std::filesystem::path& source,
+                                 const std::filesystem::path& root);
 
 struct ArchiveOutcome {
     std::string name;
-    std::string status;  // "archived" or "failed"
-    std::string error;
+    EntryStatus status = EntryStatus::failed;
+    std::optional<Error> error;  // set when failed
     std::uint64_t source_bytes = 0;
     std::uint64_t stream_bytes = 0;
     std::optional<std::uint64_t> draco_bytes;
@@ -82,7 +89,10 @@ class Archiver {
     // (the hash is computed only when size and mtime match), and, when it has a stream, that
     // stream is in the store and of this build's format version (codec::is_current_format),
     // so a pmc upgrade that changes the format re-archives what it can no longer read.
-    Result<bool> is_unchanged(const std::filesystem::path& source, const std::string& name);
+    // The source is looked at and read through the file layer with `open` (as prepare_archive
+    // would read it): a source that is not a regular file is an error, not "unchanged".
+    Result<bool> is_unchanged(const std::filesystem::path& source, const std::string& name,
+                              const io::OpenOptions& open = {});
 
     // Removes store files that no catalog entry references, and debris of interrupted writes,
     // under the catalog's write lock (so no concurrent writer's new stream is taken).

@@ -2,9 +2,10 @@
 // The catalog: one SQLite database holding, per archived mesh, where its stream lives, what the
 // source was and one row per LOD. This is the repository API; all SQL lives behind it.
 //
-// Concurrency: the database is in WAL mode, so any number of readers (pmc-get, pmc list) run
-// while one writer commits; a writer waits up to the busy timeout for another writer. A Catalog
-// object is one connection: use it from one thread at a time (open one per thread).
+// Concurrency: the database is in WAL mode, so any number of readers (pmc-get, pmc list, opened
+// read-only: see database.hpp) run while one writer commits; a writer waits up to the busy timeout
+// for another writer. A Catalog object is one connection: use it from one thread at a time (open
+// one per thread).
 //
 // Failures and re-archives (the rule `pmc list` shows): an entry's status is that of the LAST
 // attempt at archiving its source. A failed attempt records status `failed`, its error and the
@@ -31,6 +32,12 @@ enum class EntryStatus { archived, failed };
 
 const char* status_name(EntryStatus status);  // "archived", "failed"
 Result<EntryStatus> status_from_name(std::string_view name);
+
+// A catalog name is '/'-separated components, none empty, "." or "..", with no control
+// character and no invalid UTF-8 (so names print as they are, and never climb out of a tree
+// when used as paths). invalid_argument, the name shown escaped, otherwise. upsert() and
+// record_failure() refuse entries whose name fails it.
+Status check_archive_name(std::string_view name);
 
 struct LodRow {
     std::uint32_t index = 0;     // 0 = the base mesh (coarsest)
@@ -79,8 +86,9 @@ std::string format_degree_histogram(const std::vector<std::uint64_t>& histogram)
 Result<std::vector<std::uint64_t>> parse_degree_histogram(std::string_view text);
 
 enum class CatalogAccess {
-    create,    // create the file and schema when missing (writers: pmc add, pmcd)
-    existing,  // fail with not_found when the file is missing (readers: pmc-get, pmc list)
+    create,  // create the file and schema when missing (writers: pmc add, pmcd)
+    read,    // never write (readers: pmc-get, pmc list, pmc show): work for a user who may only
+             // read the catalog and on a read-only mount; not_found when the file is missing
 };
 
 struct CatalogOptions {
@@ -90,9 +98,10 @@ struct CatalogOptions {
 
 class Catalog {
   public:
-    // Opens (and creates or migrates to the current schema) the catalog at `path`.
-    // Errors: not_found (missing file with CatalogAccess::existing), io_error, or
-    // unsupported_version for a catalog written by a newer pmc.
+    // Opens (and, to write, creates or migrates to the current schema) the catalog at `path`.
+    // Errors: not_found (missing file with CatalogAccess::read), io_error, or
+    // unsupported_version for a catalog written by a newer pmc, or, to read, by an older one
+    // that no writer has migrated yet.
     static Result<Catalog> open(const std::filesystem::path& path,
                                 const CatalogOptions& options = {});
 

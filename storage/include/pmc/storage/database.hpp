@@ -1,5 +1,9 @@
 #pragma once
-// RAII over one SQLite connection: opened in WAL mode with foreign keys on and a busy timeout.
+// RAII over one SQLite connection, with foreign keys on and a busy timeout. Writers put the
+// database in WAL mode and leave its -wal and -shm files in place when they close, so that
+// readers, which never write (OpenMode::read_only), can open it without creating a file: as
+// another user who may only read it, or on a read-only mount (where it is opened immutable).
+// A full disk is ErrorCode::no_space, whichever way SQLite words it.
 // Low-level: the catalog is the API the rest of pmc uses; these types exist so that every
 // statement and transaction is closed by scope, never by hand.
 // Thread-safety: one Database per thread (SQLite's own serialization is not relied upon).
@@ -18,8 +22,9 @@ namespace pmc::storage {
 class Statement;
 
 enum class OpenMode {
-    create,    // create the file when missing
-    existing,  // not_found when the file is missing
+    create,     // read-write; create the file when missing
+    existing,   // read-write; not_found when the file is missing
+    read_only,  // never writes; not_found when the file is missing
 };
 
 struct DatabaseOptions {
@@ -29,7 +34,8 @@ struct DatabaseOptions {
 
 class Database {
   public:
-    // Opens the file, sets WAL, foreign_keys=ON and the busy timeout. Errors name the file.
+    // Opens the file, sets foreign_keys=ON and the busy timeout, and for writers WAL mode with
+    // persistent -wal and -shm files (see above). Errors name the file.
     static Result<Database> open(const std::filesystem::path& path,
                                  const DatabaseOptions& options = {});
 
@@ -57,6 +63,9 @@ class Database {
 
   private:
     Database(sqlite3* db, std::filesystem::path path) : m_db(db), m_path(std::move(path)) {}
+    // sqlite3_open_v2(name, flags) plus the settings every connection gets.
+    static Result<Database> connect(const std::string& name, int flags,
+                                    const std::filesystem::path& path, int busy_timeout_ms);
 
     sqlite3* m_db = nullptr;
     std::filesystem::path m_path;

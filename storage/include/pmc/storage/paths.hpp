@@ -26,7 +26,8 @@ std::optional<std::filesystem::path> explicit_store_dir(const std::filesystem::p
 
 enum class ArchiveAccess {
     write,  // create catalog and store when missing; record the store in the catalog
-    read,   // the catalog must exist
+    read,   // the catalog must exist; nothing is created or written (CatalogAccess::read,
+            // StoreAccess::read)
 };
 
 struct Archive {

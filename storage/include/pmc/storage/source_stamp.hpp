@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "pmc/codec/status.hpp"
+#include "pmc/io/file.hpp"
 
 namespace pmc::storage {
 
@@ -19,16 +20,14 @@ struct SourceStamp {
     bool operator==(const SourceStamp&) const = default;
 };
 
-struct FileTimes {
-    std::uint64_t size = 0;
-    std::int64_t mtime_ns = 0;
-};
+// Opens the file through the file layer (pmc/io/file.hpp, with `options`: no link followed,
+// nothing but a regular file, beneath a root when asked) and hashes all of it in constant
+// memory; size and mtime come from the open descriptor. Errors name the file.
+Result<SourceStamp> stamp_file(const std::filesystem::path& path,
+                               const io::OpenOptions& options = {});
 
-// stat() only: size and mtime. io_error naming the file when it cannot be read.
-Result<FileTimes> stat_file(const std::filesystem::path& path);
-
-// stat() then hashes the whole file. io_error naming the file on failure.
-Result<SourceStamp> stamp_file(const std::filesystem::path& path);
+// The stamp of bytes already read: XXH3-64 of `bytes`, size and mtime from `info`.
+SourceStamp stamp_of(std::string_view bytes, const io::FileInfo& info);
 
 // XXH3-64 of bytes in memory.
 std::uint64_t content_hash(std::string_view bytes);

@@ -1,9 +1,10 @@
 #pragma once
 // The stream store: one directory holding one file per stream, named by content
-// (<XXH3-128 hex>.pmc), so identical streams are stored once. Writes are atomic: the bytes go
-// to a temporary file (.tmp-*), are fsynced, renamed to the final name, and the directory is
+// (<XXH3-128 hex>.pmc), so identical streams are stored once. Writes go through the file layer
+// (pmc/io/file.hpp): a temporary file, fsynced, renamed to the final name, and the directory
 // fsynced, so after a crash a final name always holds a complete stream. A temporary file that
-// is still there is debris from an interrupted write.
+// is still there (io::is_temporary_name) is debris from an interrupted write. Reads open the
+// stream without following a link and read only what the catalog says is there.
 //
 // Ordering with the catalog (who guarantees what): put() returns only once the stream is
 // durable; the caller commits the catalog row pointing at it afterwards. The store itself never
@@ -24,10 +25,17 @@
 #include <vector>
 
 #include "pmc/codec/status.hpp"
+#include "pmc/io/file.hpp"
 
 namespace pmc::storage {
 
+enum class StoreAccess {
+    write,  // open() creates the directory when missing (pmc add, pmcd)
+    read,   // open() creates nothing; a missing directory holds no stream (pmc-get, pmc list)
+};
+
 struct StreamStoreOptions {
+    StoreAccess access = StoreAccess::write;
     // Fault injection for tests: called after the temporary file is written and fsynced and
     // before the rename. An error returned here aborts put() with that error and leaves the
     // temporary file behind, exactly as a crash at that point would.
@@ -51,14 +59,8 @@ struct CleanupReport {
 // store removes it (POSIX unlink semantics), so one request sees one consistent stream.
 class StreamReader {
   public:
-    StreamReader(StreamReader&& other) noexcept;
-    StreamReader& operator=(StreamReader&& other) noexcept;
-    StreamReader(const StreamReader&) = delete;
-    StreamReader& operator=(const StreamReader&) = delete;
-    ~StreamReader();
-
-    std::uint64_t size() const { return m_size; }
-    const std::filesystem::path& path() const { return m_path; }
+    std::uint64_t size() const { return m_file.info().size; }
+    const std::filesystem::path& path() const { return m_file.path(); }
 
     // Fills `out` with the bytes at [offset, offset + out.size()): pread()s that ask for exactly
     // the bytes still missing, never more. `bytes_read` (when given) receives the sum of what
@@ -68,17 +70,15 @@ class StreamReader {
 
   private:
     friend class StreamStore;
-    StreamReader(int fd, std::uint64_t size, std::filesystem::path path)
-        : m_fd(fd), m_size(size), m_path(std::move(path)) {}
+    explicit StreamReader(io::InputFile file) : m_file(std::move(file)) {}
 
-    int m_fd = -1;
-    std::uint64_t m_size = 0;
-    std::filesystem::path m_path;
+    io::InputFile m_file;  // opened through the file layer (pmc/io/file.hpp)
 };
 
 class StreamStore {
   public:
-    // Opens the store, creating the directory (and parents) when missing. io_error on failure.
+    // Opens the store; for write access, creates the directory (and parents) when missing
+    // (io_error on failure).
     static Result<StreamStore> open(const std::filesystem::path& directory,
                                     StreamStoreOptions options = {});
 
@@ -90,13 +90,15 @@ class StreamStore {
     // Reads exactly the first `count` bytes of a stored stream: one open and pread()s that ask
     // for exactly the bytes still missing, never more. `bytes_read` (when given) receives the
     // sum of what the reads returned, so tests can check that nothing past `count` was read.
-    // not_found when the file is missing, truncated_stream when it is shorter than `count`,
-    // invalid_argument for a location that is not a store file name.
+    // not_found when the file is missing, truncated_stream when it is shorter than `count`
+    // (found from its size, before any memory is taken), invalid_argument for a location that
+    // is not a store file name, io_error for anything but a regular file.
     Result<std::vector<std::uint8_t>> read_prefix(std::string_view location, std::uint64_t count,
                                                   std::uint64_t* bytes_read = nullptr) const;
 
-    // Opens a stored stream for reads at any offset (see StreamReader). not_found when the file
-    // is missing, invalid_argument for a location that is not a store file name.
+    // Opens a stored stream for reads at any offset (see StreamReader), through the file layer.
+    // not_found when the file is missing, invalid_argument for a location that is not a store
+    // file name, io_error for anything but a regular file.
     Result<StreamReader> open_reader(std::string_view location) const;
 
     // Size of a stored stream; not_found when missing.

@@ -18,6 +18,7 @@
 
 #include "pmc/codec/mesh.hpp"
 #include "pmc/codec/status.hpp"
+#include "pmc/io/file.hpp"
 
 namespace pmc::io {
 
@@ -32,8 +33,26 @@ Result<MeshFormat> format_from_path(const std::filesystem::path& path);
 // Parses a whole file held in memory. `name` is used in error messages (usually the path).
 Result<Mesh> parse_mesh(std::string_view bytes, MeshFormat format, const std::string& name);
 
-// Reads and parses a file; the format comes from its extension.
-Result<Mesh> read_mesh_file(const std::filesystem::path& path);
+struct ReadMeshOptions {
+    OpenOptions open;                                    // see file.hpp: links, beneath a root
+    std::uint64_t max_bytes = k_default_max_file_bytes;  // larger files are refused unread
+};
+
+struct MeshFileBytes {
+    MeshFormat format = MeshFormat::off;
+    FileBytes bytes;
+    FileInfo info;  // of the open file: describes these bytes
+};
+
+// A mesh file's bytes, through the file layer (file.hpp: no link followed, nothing but a
+// regular file, at most max_bytes). The header is checked against the file's size after the
+// first bytes are read and before the rest is (a header claiming 10^9 vertices in a 2 GiB file
+// costs 64 KiB), with the parse's own message. The format comes from the extension.
+Result<MeshFileBytes> read_mesh_bytes(const std::filesystem::path& path,
+                                      const ReadMeshOptions& options = {});
+
+// read_mesh_bytes() then parse_mesh().
+Result<Mesh> read_mesh_file(const std::filesystem::path& path, const ReadMeshOptions& options = {});
 
 struct WriteOptions {
     PlyEncoding ply_encoding = PlyEncoding::binary_little_endian;
@@ -43,8 +62,8 @@ struct WriteOptions {
 // doubles bit for bit (binary PLY stores float where every coordinate converts exactly).
 std::string format_mesh(const Mesh& mesh, MeshFormat format, const WriteOptions& options = {});
 
-// Writes atomically: to a temporary file beside `path`, then renamed over it, so a failure
-// leaves no partial output. The format comes from the extension.
+// Writes atomically and durably (write_file_atomically, file.hpp), so a failure leaves no
+// partial output. The format comes from the extension.
 Status write_mesh_file(const Mesh& mesh, const std::filesystem::path& path,
                        const WriteOptions& options = {});
 

@@ -1,10 +1,10 @@
-#include "size_parse.hpp"
+#include "pmc/io/byte_size.hpp"
 
 #include <string>
 
 #include <gtest/gtest.h>
 
-namespace pmc::cli {
+namespace pmc::io {
 namespace {
 
 std::uint64_t parsed(std::string_view text) {
@@ -75,4 +75,4 @@ TEST(ByteSizeParsing, RejectsOverflow) {
 }
 
 }  // namespace
-}  // namespace pmc::cli
+}  // namespace pmc::io

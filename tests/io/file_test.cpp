@@ -1,4 +1,4 @@
-#include "output_file.hpp"
+#include "pmc/io/file.hpp"
 
 #include <filesystem>
 #include <string>
@@ -7,12 +7,12 @@
 
 #include "temp_dir.hpp"
 
-namespace pmc::cli {
+namespace pmc::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-using OutputFile = pmc::test::TempDirTest;
+using AtomicWrite = pmc::test::TempDirTest;
 
 std::size_t entries(const fs::path& directory) {
     std::size_t count = 0;
@@ -21,14 +21,14 @@ std::size_t entries(const fs::path& directory) {
     return count;
 }
 
-TEST_F(OutputFile, WritesTheBytesAndLeavesNoTemporary) {
+TEST_F(AtomicWrite, WritesTheBytesAndLeavesNoTemporary) {
     const fs::path path = temp_dir().file("out.pmc");
     ASSERT_TRUE(write_file_atomically(path, std::string_view("hello\0world", 11)).ok());
     EXPECT_EQ(temp_dir().read_file("out.pmc"), std::string("hello\0world", 11));
     EXPECT_EQ(entries(temp_path()), 1u);
 }
 
-TEST_F(OutputFile, ReplacesAnExistingFile) {
+TEST_F(AtomicWrite, ReplacesAnExistingFile) {
     temp_dir().write_file("out.pmc", "old contents that are longer");
     const fs::path path = temp_dir().file("out.pmc");
     ASSERT_TRUE(write_file_atomically(path, std::string_view("new")).ok());
@@ -36,17 +36,17 @@ TEST_F(OutputFile, ReplacesAnExistingFile) {
     EXPECT_EQ(entries(temp_path()), 1u);
 }
 
-TEST_F(OutputFile, FailureNamesThePathAndLeavesNothing) {
+TEST_F(AtomicWrite, FailureNamesThePathAndLeavesNothing) {
     const fs::path path = temp_dir().file("missing-directory") / "out.pmc";
     const Status status = write_file_atomically(path, std::string_view("x"));
     ASSERT_FALSE(status.ok());
-    EXPECT_EQ(status.error().code, ErrorCode::io_error);
+    EXPECT_EQ(status.error().code, ErrorCode::not_found);
     EXPECT_NE(status.error().message.find(path.string()), std::string::npos)
         << status.error().message;
     EXPECT_EQ(entries(temp_path()), 0u);
 }
 
-TEST_F(OutputFile, RenameOntoADirectoryFailsAndCleansUp) {
+TEST_F(AtomicWrite, RenameOntoADirectoryFailsAndCleansUp) {
     fs::create_directory(temp_dir().file("taken"));
     fs::create_directory(temp_dir().file("taken") / "inside");
     const Status status = write_file_atomically(temp_dir().file("taken"), std::string_view("x"));
@@ -55,4 +55,4 @@ TEST_F(OutputFile, RenameOntoADirectoryFailsAndCleansUp) {
 }
 
 }  // namespace
-}  // namespace pmc::cli
+}  // namespace pmc::io

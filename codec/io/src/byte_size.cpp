@@ -1,8 +1,8 @@
-#include "size_parse.hpp"
+#include "pmc/io/byte_size.hpp"
 
 #include <string>
 
-namespace pmc::cli {
+namespace pmc::io {
 
 namespace {
 
@@ -74,4 +74,4 @@ Result<std::uint64_t> parse_byte_size(std::string_view text) {
     return value * multiplier;
 }
 
-}  // namespace pmc::cli
+}  // namespace pmc::io

@@ -1,0 +1,22 @@
+#pragma once
+// How the file layer words its errors: "<what> '<path>': <the system's reason>", the path made
+// printable, the code chosen from errno (see file.hpp).
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "pmc/codec/status.hpp"
+
+namespace pmc::io::detail {
+
+// "'path'", escaped with printable().
+std::string quoted(const std::filesystem::path& path);
+
+// not_found for ENOENT, no_space for ENOSPC and EDQUOT, io_error otherwise.
+ErrorCode code_for_errno(int error_number);
+
+// "<what> 'path': strerror(error_number)" with code_for_errno's code.
+Error system_error(std::string_view what, const std::filesystem::path& path, int error_number);
+
+}  // namespace pmc::io::detail
