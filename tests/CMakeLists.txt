@@ -33,7 +33,7 @@ if(TARGET pmc_daemon)
   pmc_add_test_suite(pmc_daemon_tests daemon pmc_daemon)
 endif()
 if(TARGET pmc_cli)
-  pmc_add_test_suite(pmc_cli_tests cli pmc_cli)
+  pmc_add_test_suite(pmc_cli_tests cli pmc_cli SQLite::SQLite3)
 endif()
 
 # The viewer in headless Chromium against `pmc serve` (tests/viewer; skipped, saying why, where

@@ -61,6 +61,11 @@ std::string file_uri(const std::filesystem::path& path, std::string_view query) 
     return uri + "?" + std::string(query);
 }
 
+Status first_read(Database& db) {
+    const Result<std::int64_t> tables = db.query_int("SELECT count(*) FROM sqlite_master");
+    return tables.ok() ? Status{} : Status(tables.error());
+}
+
 bool on_read_only_file_system(const std::filesystem::path& path) {
     struct statvfs info {};
     return ::statvfs(path.c_str(), &info) == 0 && (info.f_flag & ST_RDONLY) != 0;
@@ -114,18 +119,17 @@ Result<Database> Database::open(const std::filesystem::path& path, const Databas
         return db;
     }
     const int flags = SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
-    PMC_TRY_ASSIGN(Database db,
-                   connect(file_uri(path, "mode=ro"), flags, path, options.busy_timeout_ms));
-    // The first read opens the WAL index; it is where a reader that may not create the -shm
-    // file fails.
-    const Result<std::int64_t> probe = db.query_int("SELECT count(*) FROM sqlite_master");
-    if (probe.ok())
+    // The first read opens the WAL index: that is where a reader that may not create the -shm
+    // file fails (in the connection's first pragma, or in the probe).
+    Result<Database> db = connect(file_uri(path, "mode=ro"), flags, path, options.busy_timeout_ms);
+    const Status read = db.ok() ? first_read(*db) : Status(db.error());
+    if (read.ok())
         return db;
     if (on_read_only_file_system(path)) {
         // Nothing can change on a read-only mount: no locks, no WAL index needed.
         return connect(file_uri(path, "immutable=1"), flags, path, options.busy_timeout_ms);
     }
-    return probe.error().with_context(
+    return read.error().with_context(
         "cannot read the catalog (a reader needs its -wal and -shm files beside it, which pmcd "
         "and pmc add leave in place; run one of them once)");
 }
@@ -153,7 +157,7 @@ Status Database::execute(std::string_view sql) {
     if (rc != SQLITE_OK) {
         std::string detail = message != nullptr ? message : sqlite3_errstr(rc);
         sqlite3_free(message);
-        return sqlite_error(m_db, rc, detail, m_path, sqlite3_errstr(rc));
+        return sqlite_error(m_db, rc, "\"" + text.substr(0, 40) + "\"", m_path, detail);
     }
     return {};
 }
