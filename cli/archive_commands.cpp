@@ -83,8 +83,7 @@ bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_fil
     const Result<std::string> name = storage::archive_name(file, args.root);
     if (!name.ok()) {
         // No name, so nothing to record: said here, and counted as a failure.
-        std::cout << "failed    " << io::printable(file) << ": "
-                  << io::printable(name.error().message) << '\n';
+        std::cout << "failed    " << io::printable(name.error().message) << '\n';
         return false;
     }
     storage::ArchiveRequest request;

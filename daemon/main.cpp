@@ -1,5 +1,5 @@
 // pmcd: watches directories and archives every polygon mesh dropped into them.
-// Exit status: 0 done (or stopped cleanly), 2 (--once) some meshes recorded as failed,
+// Exit status: 0 done (or stopped cleanly), 2 (--once) some meshes recorded as failed or skipped,
 // 1 the daemon could not work (bad flags or configuration, archive not writable, ...).
 
 #include "pmc/daemon/config.hpp"

@@ -172,6 +172,7 @@ struct Daemon::Impl {
     std::mutex completed_mutex;  // writer -> main: sources whose commit is done
     std::vector<fs::path> completed;
     std::atomic<std::size_t> archived{0}, failed{0}, commit_errors{0};
+    std::size_t skipped = 0;  // main thread: files whose path gives no valid catalog name
 };
 
 namespace {
@@ -314,7 +315,8 @@ void Daemon::Impl::submit(const fs::path& source) {
     const Result<std::string> name = storage::archive_name(source, *root);
     if (!name) {
         // No name to record a failure under: said here, once each time the file settles.
-        spdlog::warn("skipped {}: {}", shown(source), shown(name.error().message));
+        spdlog::warn("skipped {}", shown(name.error().message));  // the message names the file
+        ++skipped;
         return;
     }
     if (is_unchanged(source)) {
@@ -519,15 +521,16 @@ RunResult Daemon::Impl::run() {
     if (drained == Drained::no) {
         spdlog::warn("abandoned the encodes still running; they will be redone at next start");
     }
-    spdlog::info("{}: {} archived, {} failed{}", stop_requested ? "stopped" : "done",
+    spdlog::info("{}: {} archived, {} failed{}{}", stop_requested ? "stopped" : "done",
                  archived.load(), failed.load(),
+                 skipped > 0 ? fmt::format(", {} skipped", skipped) : "",
                  commit_errors > 0 ? fmt::format(", {} not stored", commit_errors.load()) : "");
 
     RunResult result{0, drained};
     if (config.mode == RunMode::once) {
         if (commit_errors > 0 || !finished) {
             result.exit_code = 1;
-        } else if (failed > 0) {
+        } else if (failed > 0 || skipped > 0) {
             result.exit_code = 2;
         }
     }

@@ -278,9 +278,8 @@ Result<Catalog> Catalog::open(const std::filesystem::path& path, const CatalogOp
         PMC_TRY(migrate(db));  // fails with the message for a newer catalog
     if (version < k_schema_version) {
         return make_error(ErrorCode::unsupported_version,
-                          io::printable(path.string()) + ": catalog schema version " +
-                              std::to_string(version) + " is older than this pmc's (" +
-                              std::to_string(k_schema_version) +
+                          path.string() + ": catalog schema version " + std::to_string(version) +
+                              " is older than this pmc's (" + std::to_string(k_schema_version) +
                               "); a reader does not migrate it: run pmcd or pmc add once");
     }
     return Catalog(std::move(db));

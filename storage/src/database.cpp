@@ -10,7 +10,6 @@
 #include <system_error>
 #include <utility>
 
-#include "pmc/io/printable.hpp"
 #include "pmc/storage/statement.hpp"
 
 namespace pmc::storage {
@@ -31,7 +30,7 @@ Error sqlite_error(sqlite3* db, int rc, std::string_view context, const std::fil
     const bool system_failure =
         primary == SQLITE_IOERR || primary == SQLITE_FULL || primary == SQLITE_CANTOPEN;
     const int system_errno = db != nullptr && system_failure ? sqlite3_system_errno(db) : 0;
-    std::string message = io::printable(path.string()) + ": " + std::string(context) + ": ";
+    std::string message = path.string() + ": " + std::string(context) + ": ";
     ErrorCode code = ErrorCode::io_error;
     if (primary == SQLITE_FULL || system_errno == ENOSPC || system_errno == EDQUOT) {
         code = ErrorCode::no_space;
@@ -81,8 +80,7 @@ Status prepare_writer(Database& db, const std::filesystem::path& path) {
         return mode.error();
     PMC_TRY_ASSIGN(const bool has_row, mode->step());
     if (!has_row || mode->column_text(0) != "wal") {
-        return make_error(ErrorCode::io_error,
-                          io::printable(path.string()) + ": cannot switch to WAL mode");
+        return make_error(ErrorCode::io_error, path.string() + ": cannot switch to WAL mode");
     }
     int persist = 1;
     sqlite3_file_control(db.handle(), "main", SQLITE_FCNTL_PERSIST_WAL, &persist);
@@ -108,8 +106,7 @@ Result<Database> Database::connect(const std::string& name, int flags,
 Result<Database> Database::open(const std::filesystem::path& path, const DatabaseOptions& options) {
     std::error_code ec;
     if (options.mode != OpenMode::create && !std::filesystem::exists(path, ec)) {
-        return make_error(ErrorCode::not_found,
-                          io::printable(path.string()) + ": no such database file");
+        return make_error(ErrorCode::not_found, path.string() + ": no such database file");
     }
     if (options.mode != OpenMode::read_only) {
         const int flags =

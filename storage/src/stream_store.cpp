@@ -94,8 +94,7 @@ Result<std::vector<std::uint8_t>> StreamStore::read_prefix(std::string_view loca
     // The catalog's count is checked against the file before any memory is taken for it.
     if (reader.size() < count) {
         return make_error(ErrorCode::truncated_stream,
-                          io::printable(reader.path().string()) + ": holds " +
-                              std::to_string(reader.size()) +
+                          reader.path().string() + ": holds " + std::to_string(reader.size()) +
                               " bytes, the catalog expects at least " + std::to_string(count));
     }
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(count));
@@ -119,9 +118,9 @@ Status StreamReader::read(std::uint64_t offset, std::span<std::uint8_t> out,
         return got.error();
     if (*got != out.size()) {
         return make_error(ErrorCode::truncated_stream,
-                          io::printable(path().string()) + ": holds " +
-                              std::to_string(offset + *got) + " bytes, at least " +
-                              std::to_string(offset + out.size()) + " were expected");
+                          path().string() + ": holds " + std::to_string(offset + *got) +
+                              " bytes, at least " + std::to_string(offset + out.size()) +
+                              " were expected");
     }
     return {};
 }

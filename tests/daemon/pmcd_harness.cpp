@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstring>
@@ -260,6 +261,33 @@ void expect_consistent_archive(const fs::path& db, const fs::path& store_dir) {
     auto temporaries = store->temporaries();
     ASSERT_TRUE(temporaries.ok());
     EXPECT_TRUE(temporaries->empty()) << "temporary files left: " << temporaries->size();
+}
+
+std::vector<std::string> PmcdTestBase::args(std::vector<std::string> extra) const {
+    std::vector<std::string> all{
+        "--watch",        root().string(), "--db", db().string(),        "--store",
+        store().string(), "--threads",     "2",    "--no-draco-baseline"};
+    all.insert(all.end(), extra.begin(), extra.end());
+    return all;
+}
+
+std::string PmcdTestBase::log_text() const {
+    std::ifstream in(log());
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+bool PmcdTestBase::archived(const std::map<std::string, storage::CatalogEntry>& entries,
+                            const std::string& name) {
+    const auto it = entries.find(name);
+    return it != entries.end() && it->second.status == storage::EntryStatus::archived;
+}
+
+bool PmcdTestBase::all_archived(const std::vector<std::string>& names) const {
+    const auto entries = catalog_entries(db());
+    return std::all_of(names.begin(), names.end(),
+                       [&](const std::string& name) { return archived(entries, name); });
 }
 
 }  // namespace pmc::test

@@ -16,8 +16,13 @@
 
 #include "pmc/codec/mesh.hpp"
 #include "pmc/storage/catalog.hpp"
+#include "temp_dir.hpp"
 
 namespace pmc::test {
+
+// Sanitized builds encode several times slower: deadlines are generous, and only ever reached
+// when something is wrong.
+inline constexpr std::chrono::seconds k_batch_timeout{120};
 
 // Polls `condition` every 20 ms until it holds or `timeout` passes; returns the last result.
 bool wait_until(const std::function<bool()>& condition, std::chrono::milliseconds timeout);
@@ -86,5 +91,23 @@ std::map<std::string, storage::CatalogEntry> catalog_entries(const std::filesyst
 // exists and decodes completely, and that the store holds no unreferenced and no temporary
 // file.
 void expect_consistent_archive(const std::filesystem::path& db, const std::filesystem::path& store);
+
+// The fixture of the pmcd suites: a watched directory, the catalog and store beside it (not
+// inside), pmcd's log, and lookups in the catalog.
+class PmcdTestBase : public TempDirTest {
+  protected:
+    std::filesystem::path root() const { return temp_path() / "watched"; }
+    std::filesystem::path db() const { return temp_path() / "state" / "catalog.sqlite"; }
+    std::filesystem::path store() const { return temp_path() / "state" / "streams"; }
+    std::filesystem::path log() const { return temp_path() / "pmcd.log"; }
+
+    // --watch root --db --store --threads 2 --no-draco-baseline, then `extra`.
+    std::vector<std::string> args(std::vector<std::string> extra) const;
+    std::string log_text() const;
+
+    static bool archived(const std::map<std::string, storage::CatalogEntry>& entries,
+                         const std::string& name);
+    bool all_archived(const std::vector<std::string>& names) const;
+};
 
 }  // namespace pmc::test

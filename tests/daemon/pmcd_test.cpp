@@ -24,45 +24,11 @@ namespace synthetic = io::synthetic;
 using namespace std::chrono_literals;
 using storage::EntryStatus;
 
-// Sanitized builds encode several times slower: deadlines are generous, and only ever reached
-// when something is wrong.
-constexpr auto k_batch_timeout = 120s;
-
-class PmcdTest : public TempDirTest {
+class PmcdTest : public PmcdTestBase {
   protected:
-    fs::path root() const { return temp_path() / "watched"; }
-    fs::path db() const { return temp_path() / "state" / "catalog.sqlite"; }
-    fs::path store() const { return temp_path() / "state" / "streams"; }
-    fs::path log() const { return temp_path() / "pmcd.log"; }
-
-    std::vector<std::string> args(std::vector<std::string> extra) const {
-        std::vector<std::string> all{
-            "--watch",        root().string(), "--db", db().string(),        "--store",
-            store().string(), "--threads",     "2",    "--no-draco-baseline"};
-        all.insert(all.end(), extra.begin(), extra.end());
-        return all;
-    }
-
-    std::string log_text() const {
-        std::ifstream in(log());
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    }
-
     void write_bad(const std::string& relative, const std::string& text) const {
         fs::create_directories((root() / relative).parent_path());
         std::ofstream(root() / relative, std::ios::binary) << text;
-    }
-
-    bool archived(const std::map<std::string, storage::CatalogEntry>& entries,
-                  const std::string& name) const {
-        const auto it = entries.find(name);
-        return it != entries.end() && it->second.status == EntryStatus::archived;
-    }
-
-    bool all_archived(const std::vector<std::string>& names) const {
-        const auto entries = catalog_entries(db());
-        return std::all_of(names.begin(), names.end(),
-                           [&](const std::string& name) { return archived(entries, name); });
     }
 };
 

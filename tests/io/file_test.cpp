@@ -206,14 +206,16 @@ TEST_F(OpenFile, ALinkOrFifoRenamedOverTheFileMeanwhileIsNeverFollowedOrWaitedOn
     EXPECT_GT(refused, 0);
 }
 
-TEST_F(OpenFile, ErrorsNameTheFileEscaped) {
+// Messages name the file as it is; printable() shows them on one line.
+TEST_F(OpenFile, ErrorsNameTheFileAndPrintOnOneLine) {
     const fs::path missing = temp_dir().file("line\nbreak.off");
     const Result<InputFile> opened = InputFile::open(missing);
     ASSERT_FALSE(opened.ok());
     EXPECT_EQ(opened.error().code, ErrorCode::not_found);
-    EXPECT_EQ(opened.error().message.find('\n'), std::string::npos) << opened.error().message;
-    EXPECT_NE(opened.error().message.find("line\\nbreak.off"), std::string::npos)
-        << opened.error().message;
+    EXPECT_NE(opened.error().message.find(missing.string()), std::string::npos);
+    const std::string shown = printable(opened.error().message);
+    EXPECT_EQ(shown.find('\n'), std::string::npos) << shown;
+    EXPECT_NE(shown.find("line\\nbreak.off"), std::string::npos) << shown;
 }
 
 // The peak resident memory of this process, in KiB.

@@ -3,7 +3,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "pmc/io/printable.hpp"
+#include "pmc/io/printable.hpp"  // quoted()
 
 namespace pmc::io::detail {
 

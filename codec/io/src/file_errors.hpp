@@ -1,6 +1,7 @@
 #pragma once
-// How the file layer words its errors: "<what> '<path>': <the system's reason>", the path made
-// printable, the code chosen from errno (see file.hpp).
+// How the file layer words its errors: "<what> '<path>': <the system's reason>", the code
+// chosen from errno (see file.hpp). Paths go in as they are; printable() applies where the
+// message is shown.
 
 #include <filesystem>
 #include <string>
@@ -10,7 +11,7 @@
 
 namespace pmc::io::detail {
 
-// "'path'", escaped with printable().
+// "'path'".
 std::string quoted(const std::filesystem::path& path);
 
 // not_found for ENOENT, no_space for ENOSPC and EDQUOT, io_error otherwise.

@@ -95,7 +95,7 @@ std::string printable(std::string_view text) {
 std::string quoted(std::string_view text) {
     // Built by appending: GCC 12 misreports `"'" + std::string&&` under -Wrestrict.
     std::string out = "'";
-    out += printable(text);
+    out += text;
     out += "'";
     return out;
 }

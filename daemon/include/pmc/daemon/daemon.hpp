@@ -33,8 +33,9 @@ inline constexpr std::chrono::milliseconds k_shutdown_grace{2000};
 
 struct RunResult {
     // 0: everything archived (or, watching, a clean stop); 2 (--once): some meshes recorded as
-    // failed; 1: the daemon could not do its work (a store or catalog error, or --once stopped
-    // by a signal before the batch was done).
+    // failed, or skipped because their path gives no valid catalog name; 1: the daemon could
+    // not do its work (a store or catalog error, such as a full disk, or --once stopped by a
+    // signal before the batch was done).
     int exit_code = 0;
     // Drained::no: encodes were abandoned; the caller must exit the process at once, without
     // destroying the Daemon (std::_Exit), which is safe: nothing of theirs was written.

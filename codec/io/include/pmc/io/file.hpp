@@ -20,9 +20,9 @@
 //   rename cannot cross file systems), fsync, rename over the target, fsync of the directory.
 //   A failure leaves the target as it was and removes the temporary.
 //
-// Errors name the file (through printable(), so a control character in a name cannot forge a
-// log line) and the system's reason: not_found (ENOENT), no_space (ENOSPC, EDQUOT),
-// limit_exceeded (over the byte limit), io_error for everything else.
+// Errors name the file (as it is; whatever shows them applies printable(), printable.hpp) and
+// the system's reason: not_found (ENOENT), no_space (ENOSPC, EDQUOT), limit_exceeded (over the
+// byte limit), io_error for everything else.
 // Thread-safety: everything here may be called concurrently; an InputFile is one descriptor,
 // used by one thread at a time.
 
