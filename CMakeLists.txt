@@ -13,6 +13,8 @@ endif()
 option(PMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PMC_WERROR "Treat warnings as errors" OFF)
 option(PMC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PMC_FUZZ "Build only the codec, the mesh files and their libFuzzer targets (needs clang)"
+       OFF)
 
 include(GNUInstallDirs)
 
@@ -32,6 +34,22 @@ endif()
 
 # pmc_strict_fp (the codec's floating-point rule) is defined in codec/CMakeLists.txt, which the
 # viewer's WebAssembly build (cli/viewer/wasm) includes too.
+
+# The fuzz build (deploy/run-fuzzers.sh): the libraries that take hostile bytes, instrumented for
+# libFuzzer's coverage and built with ASan and UBSan, and the targets in tests/fuzz. Nothing
+# else, so it needs none of the other dependencies.
+if(PMC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PMC_FUZZ needs clang (libFuzzer is clang's): CXX=clang++ cmake ...")
+  endif()
+  target_compile_options(pmc_sanitize INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  target_link_options(pmc_sanitize INTERFACE -fsanitize=address,undefined)
+  add_subdirectory(codec)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)

@@ -1,7 +1,8 @@
 # Installation of the service and Debian packaging.
 #   cmake --install BUILD [--prefix /usr]   binaries (installed from their own folders), the
-#                                           systemd units (pmcd, pmc-serve), the example
-#                                           configuration, the viewer (share/pmc/viewer)
+#                                           systemd units (pmcd, pmc-serve), the sysusers.d
+#                                           file of their user, the example configuration,
+#                                           the viewer (share/pmc/viewer)
 #   cpack --config BUILD/CPackConfig.cmake  pmc_<version>_<arch>.deb (and a .tar.gz)
 set(PMC_SYSTEMD_UNIT_DIR "lib/systemd/system" CACHE STRING
     "Where the systemd unit is installed (relative to the prefix, or absolute)")
@@ -16,5 +17,7 @@ foreach(unit pmcd.service pmc-serve.service)
   install(SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/install_unit.cmake)
 endforeach()
 install(FILES pmcd.conf.example DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# pmcd's user and group; the Debian package's postinst creates them (deploy/debian/postinst).
+install(FILES pmc.sysusers DESTINATION lib/sysusers.d RENAME pmc.conf)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/packaging.cmake)

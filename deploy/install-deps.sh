@@ -14,6 +14,9 @@ packages=(
   libtbb-dev libopenmesh-dev libsqlite3-dev libspdlog-dev libgtest-dev libdraco-dev
   libcli11-dev libxxhash-dev sqlite3 libboost-dev
   emscripten chromium
+  # The fuzzers (deploy/run-fuzzers.sh): clang, its libFuzzer and sanitizer runtimes, and the
+  # symbolizer that makes their reports readable.
+  clang-14 libclang-rt-14-dev llvm-14
 )
 command -v node >/dev/null 2>&1 || packages+=(nodejs)
 command -v npm >/dev/null 2>&1 || packages+=(npm)

@@ -26,5 +26,7 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libc6 (>= 2.36), libstdc++6 (>= 12), libgcc-s1, libtbb12, libsqlite3-0, libspdlog1.10, \
 libfmt9, libdraco7, libxxhash0")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd")
+# postinst creates pmcd's user and group from sysusers.d/pmc.conf.
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${CMAKE_CURRENT_LIST_DIR}/debian/postinst")
 
 include(CPack)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, builds pmc with AddressSanitizer + UBSan, and runs every
-# test suite. The corpus tests use ../shared/corpus when it exists (or $PMC_CORPUS_DIR) and
-# skip, saying so, without it.
+# test suite, then the fuzzers for a bounded time each (deploy/run-fuzzers.sh, $PMC_FUZZ_SECONDS
+# seconds a target, 45 by default; 0 skips them). The corpus tests use ../shared/corpus when it
+# exists (or $PMC_CORPUS_DIR) and skip, saying so, without it.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -17,3 +18,9 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 1200
 if [ -x deploy/check-unit.sh ]; then bash deploy/check-unit.sh; fi
+fuzz_seconds="${PMC_FUZZ_SECONDS:-45}"
+if [ "$fuzz_seconds" != "0" ]; then
+    bash deploy/run-fuzzers.sh "$fuzz_seconds"
+else
+    echo "run-tests: fuzzers skipped (PMC_FUZZ_SECONDS=0)"
+fi

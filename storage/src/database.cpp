@@ -106,6 +106,9 @@ Result<Database> Database::connect(const std::string& name, int flags,
 Result<Database> Database::open(const std::filesystem::path& path, const DatabaseOptions& options) {
     std::error_code ec;
     if (options.mode != OpenMode::create && !std::filesystem::exists(path, ec)) {
+        // A directory on the way this user may not enter is not a missing catalog.
+        if (ec && ec != std::errc::no_such_file_or_directory)
+            return make_error(ErrorCode::io_error, path.string() + ": " + ec.message());
         return make_error(ErrorCode::not_found, path.string() + ": no such database file");
     }
     if (options.mode != OpenMode::read_only) {

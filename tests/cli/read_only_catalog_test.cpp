@@ -41,8 +41,8 @@ std::map<std::string, std::string> files_of(const fs::path& directory) {
 
 class ReadOnlyCatalog : public TempDirTest {
   protected:
-    // `pmc add` of two meshes into <base>/state, as the current user.
-    void make_archive(const fs::path& base) {
+    // `pmc add` of two meshes into <base>/state, as the current user (with `options`).
+    void make_archive(const fs::path& base, const ChildOptions& options = {}) {
         fs::create_directories(base / "meshes");
         ASSERT_TRUE(
             io::write_mesh_file(io::synthetic::quad_torus(16, 10), base / "meshes" / "torus.off")
@@ -52,7 +52,8 @@ class ReadOnlyCatalog : public TempDirTest {
                 .ok());
         const ChildRun added = run_child(
             {binary("cli/pmc"), "add", "--no-draco-baseline", "--db", db(base).string(),
-             (base / "meshes" / "torus.off").string(), (base / "meshes" / "ball.obj").string()});
+             (base / "meshes" / "torus.off").string(), (base / "meshes" / "ball.obj").string()},
+            options);
         ASSERT_EQ(added.exit_code, 0) << added.out << added.err;
     }
     static fs::path db(const fs::path& base) { return base / "state" / "catalog.sqlite"; }
@@ -94,6 +95,37 @@ TEST_F(ReadOnlyCatalog, AUserWhoMayOnlyReadItCanListShowAndFetch) {
     as_nobody.user = k_nobody;
     expect_readers_work(temp_path(), outputs, as_nobody);
     EXPECT_EQ(files_of(temp_path() / "state"), before) << "a reader changed the archive";
+}
+
+// The shipped unit writes with UMask=0027 into a 0750 state directory owned by its group: the
+// group's members can read the archive, others cannot.
+TEST_F(ReadOnlyCatalog, TheUnitsUmaskLetsItsGroupReadAndNobodyElse) {
+    if (!can_switch_user())
+        GTEST_SKIP() << "running a reader as another user needs root";
+    constexpr gid_t k_archive_group = 54321;  // need not be named in /etc/group
+    fs::permissions(temp_path(), fs::perms(0755));
+    ChildOptions unit_umask;
+    unit_umask.umask = 0027;
+    make_archive(temp_path(), unit_umask);
+    for (const auto& entry : fs::recursive_directory_iterator(temp_path() / "state")) {
+        EXPECT_EQ(static_cast<int>(entry.symlink_status().permissions() & fs::perms::others_all), 0)
+            << entry.path() << " is open to others";
+        ASSERT_EQ(::chown(entry.path().c_str(), 0, k_archive_group), 0);
+    }
+    ASSERT_EQ(::chown((temp_path() / "state").c_str(), 0, k_archive_group), 0);
+    const fs::path outputs = temp_path() / "outputs";
+    fs::create_directories(outputs);
+    ::chown(outputs.c_str(), k_nobody, k_nogroup);
+    ChildOptions member;
+    member.user = k_nobody;
+    member.group = k_archive_group;
+    expect_readers_work(temp_path(), outputs, member);
+    ChildOptions stranger;
+    stranger.user = k_nobody;
+    const ChildRun list =
+        run_child({binary("cli/pmc"), "list", "--db", db(temp_path()).string()}, stranger);
+    EXPECT_EQ(list.exit_code, 1) << list.out;
+    EXPECT_NE(list.err.find("Permission denied"), std::string::npos) << list.err;
 }
 
 TEST_F(ReadOnlyCatalog, ReadersWorkOnAReadOnlyMount) {

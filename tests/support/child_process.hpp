@@ -16,7 +16,8 @@ namespace pmc::test {
 struct ChildOptions {
     std::chrono::milliseconds timeout{60'000};  // then SIGKILL, and timed_out is set
     std::optional<uid_t> user;                  // run as this user (and its group); needs root
-    std::optional<gid_t> group;
+    std::optional<gid_t> group;                 // with `user`: its group (default nogroup)
+    std::optional<mode_t> umask;
 };
 
 struct ChildRun {

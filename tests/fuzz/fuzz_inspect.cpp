@@ -1,0 +1,40 @@
+// libFuzzer target: codec::inspect(), header_size() and is_current_format() on hostile bytes,
+// the header CRC rewritten so that mutations reach the header parser. What inspect() accepts
+// must be a coherent LOD table; header_size() must agree with it.
+#include <cstdint>
+#include <vector>
+
+#include "fuzz_support.hpp"
+#include "pmc/codec/codec.hpp"
+
+namespace {
+
+void inspect_and_check(const std::vector<std::uint8_t>& stream) {
+    (void)pmc::codec::is_current_format(stream);
+    const auto info = pmc::codec::inspect(stream);
+    const auto size = pmc::codec::header_size(stream);
+    pmc::fuzz::check(info.ok() == size.ok(), "inspect and header_size agree on the header");
+    if (!info.ok())
+        return;
+    pmc::fuzz::check(pmc::codec::is_current_format(stream), "an inspected stream is current");
+    pmc::fuzz::check(!info->lods.empty(), "an inspected stream has LODs");
+    pmc::fuzz::check(*size <= stream.size(), "the header lies within the bytes read");
+    std::uint64_t end = *size;
+    for (const pmc::codec::LodInfo& lod : info->lods) {
+        pmc::fuzz::check(lod.byte_end > end, "LOD byte ends increase");
+        end = lod.byte_end;
+    }
+    pmc::fuzz::check(info->lods.back().vertices == info->vertices, "last LOD has every vertex");
+    pmc::fuzz::check(info->first_convex_lod < info->lods.size(), "first convex LOD in range");
+    pmc::fuzz::check(info->step > 0, "a positive grid step");
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    std::vector<std::uint8_t> stream(data, data + size);
+    inspect_and_check(stream);
+    pmc::fuzz::rewrite_checksums(stream);
+    inspect_and_check(stream);
+    return 0;
+}
