@@ -157,7 +157,9 @@ Status Database::execute(std::string_view sql) {
     if (rc != SQLITE_OK) {
         std::string detail = message != nullptr ? message : sqlite3_errstr(rc);
         sqlite3_free(message);
-        return sqlite_error(m_db, rc, "\"" + text.substr(0, 40) + "\"", m_path, detail);
+        std::string statement = "\"";  // appended: GCC 12 misreports "\"" + string under -Wrestrict
+        statement.append(text, 0, 40).append("\"");
+        return sqlite_error(m_db, rc, statement, m_path, detail);
     }
     return {};
 }

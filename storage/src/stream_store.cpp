@@ -157,11 +157,10 @@ Result<CleanupReport> StreamStore::remove_unreferenced(const std::set<std::strin
     }
     PMC_TRY_ASSIGN(const std::vector<std::string> debris, temporaries());
     for (const std::string& name : debris) {
-        std::error_code ec;
-        const auto bytes = std::filesystem::file_size(m_dir / name, ec);
+        const Result<io::FileInfo> info = io::regular_file_info(m_dir / name);
         PMC_TRY(io::remove_file(m_dir / name));
         report.removed_temporaries.push_back(name);
-        report.bytes_freed += ec ? 0 : bytes;
+        report.bytes_freed += info.ok() ? info->size : 0;
     }
     if (!report.removed_streams.empty() || !report.removed_temporaries.empty()) {
         PMC_TRY(io::sync_directory(m_dir));
