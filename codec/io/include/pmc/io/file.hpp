@@ -43,12 +43,14 @@
 namespace pmc::io {
 
 // What pmc add and pmcd read at most of one file unless configured otherwise (--max-file-bytes,
-// max_file_bytes): 2 GiB, far above any mesh the encoder handles in the memory it is given.
+// max_file_bytes): 2 GiB. Every byte read is held while the file is parsed, and encoding takes
+// several times more, per mesh in flight; a larger scan needs the limit raised knowingly.
 inline constexpr std::uint64_t k_default_max_file_bytes = std::uint64_t{2} << 30;
 
 enum class Links {
     refuse,  // the file itself must not be a symbolic link (the default)
-    follow,  // its last component may be one: an administrator's configuration file
+    follow,  // its last component may be one: an administrator's configuration file (never
+             // beneath a root, where no link is followed)
 };
 
 struct OpenOptions {
