@@ -449,9 +449,10 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
                 hi[a] = std::max(hi[a], p[a]);
             }
         }
-        const double side = grid.step * static_cast<double>(1u << options.bits);
+        // Halved, so that a box wider than the largest double does not overflow.
+        const double half_side = grid.step * static_cast<double>(1u << (options.bits - 1));
         for (int a = 0; a < 3; ++a)
-            volume *= (hi[a] - lo[a]) / side;
+            volume *= (hi[a] / 2 - lo[a] / 2) / half_side;
     }
     Encoder encoder(std::move(hm), mesh, grid, options, volume, order.component_starts,
                     std::move(original));

@@ -7,7 +7,14 @@
 //
 // Adaptive quantization (Section 5.2) drops low bits: at `coarsening` r a coordinate c stands
 // for the nodes c * 2^r .. c * 2^r + 2^r - 1 and is reconstructed at their middle.
+//
+// A box wider than the largest double (its points finite) overflows min + n * step: such a
+// node is computed halved, 2 * (min / 2 + n * (step / 2)), where nothing overflows; halving and
+// doubling are exact. A node that overflows even so (on an axis narrower than the box's
+// longest side the grid reaches past the box, or in a forged stream) is the largest finite
+// double of its sign, so that a decoded mesh is always finite.
 
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -27,10 +34,18 @@ struct Grid {
     Vec3d position(const IVec3& cell) const {
         const double scale = static_cast<double>(1u << coarsening);
         const double middle = (scale - 1) / 2;
-        return {min[0] + (cell[0] * scale + middle) * step,
-                min[1] + (cell[1] * scale + middle) * step,
-                min[2] + (cell[2] * scale + middle) * step};
+        return {node(0, cell[0] * scale + middle), node(1, cell[1] * scale + middle),
+                node(2, cell[2] * scale + middle)};
     }
+
+    // The position of node n (a whole or half-integer index) on an axis.
+    double node(int axis, double n) const {
+        const double at = min[axis] + n * step;
+        return std::isfinite(at) ? at : overflowed_node(axis, n);
+    }
+
+  private:
+    double overflowed_node(int axis, double n) const;
 };
 
 Grid make_grid(std::span<const Vec3d> positions, int bits);

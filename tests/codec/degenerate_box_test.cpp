@@ -2,6 +2,8 @@
 // With a zero-size box the quantization step used to fall back to 1, and every vertex decoded
 // half a unit away from its input (issue #18, defect 9). They must decode exactly, at every bit
 // depth, with and without adaptive quantization, wherever the point is (zero, tiny, huge).
+// And the other end: a box wider than the largest double gave an infinite step, in a stream
+// the decoder refused; a forged grid that overflows decoded to infinite coordinates.
 
 #include <gtest/gtest.h>
 
@@ -10,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "format.hpp"
+#include "mesh_compare.hpp"
 #include "pmc/codec/codec.hpp"
+#include "pmc/codec/validate.hpp"
 #include "pmc/io/synthetic.hpp"
 
 namespace pmc::codec {
@@ -119,6 +124,54 @@ TEST(DegenerateBoundingBox, EveryLodOfACollapsedMeshIsThePoint) {
         ASSERT_TRUE(decoded.ok()) << decoded.error().message;
         for (const Vec3d& q : decoded->mesh.positions)
             EXPECT_TRUE(q[0] == p[0] && q[1] == p[1] && q[2] == p[2]);
+    }
+}
+
+// The encoder made a step of infinity, in a stream its own decoder refused ("grid step is not
+// positive"): a mesh archived that could never be restored.
+TEST(HugeBoundingBox, ABoxWiderThanTheLargestDoubleRoundTrips) {
+    constexpr double k_largest = std::numeric_limits<double>::max();
+    Mesh mesh = io::synthetic::tetrahedron();
+    mesh.positions = {
+        {-k_largest, 0, 1e300}, {k_largest, 1, 0}, {0, -k_largest, 5}, {1, 2, k_largest}};
+    for (int bits = k_min_bits; bits <= k_max_bits; ++bits) {
+        for (const bool adaptive : {false, true}) {
+            EncodeOptions options;
+            options.bits = bits;
+            options.adaptive_quantization = adaptive;
+            const auto encoded = encode(mesh, options);
+            ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+            ASSERT_TRUE(std::isfinite(encoded->info.step)) << bits;
+            const auto decoded = decode(encoded->bytes);
+            ASSERT_TRUE(decoded.ok()) << bits << ": " << decoded.error().message;
+            EXPECT_TRUE(test::same_mesh_exactly(mesh, decoded->mesh, encoded->vertex_order,
+                                                encoded->info.step))
+                << bits;
+        }
+    }
+}
+
+// Found by pmc_fuzz_decode: a header whose origin and step are finite, but whose nodes lie
+// beyond the largest double, decoded to infinite coordinates, which is no valid mesh. Whatever
+// such a forged header holds, a decoded mesh is finite.
+TEST(HugeBoundingBox, AForgedGridThatOverflowsStillDecodesToFiniteCoordinates) {
+    const auto encoded = encode(io::synthetic::quad_torus(8, 6), {});
+    ASSERT_TRUE(encoded.ok());
+    for (const double step : {1e305, 1e308, std::numeric_limits<double>::max()}) {
+        auto header = read_header(encoded->bytes);
+        ASSERT_TRUE(header.ok()) << header.error().message;
+        header->min[0] = 1e308;
+        header->min[1] = -1e308;
+        header->step = step;
+        std::vector<std::uint8_t> forged = write_header(*header);
+        forged.insert(forged.end(),
+                      encoded->bytes.begin() + static_cast<std::ptrdiff_t>(header->size),
+                      encoded->bytes.end());
+        const auto decoded = decode(forged);
+        ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+        EXPECT_TRUE(test::is_valid_manifold(decoded->mesh)) << step;
+        for (const Vec3d& p : decoded->mesh.positions)
+            EXPECT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]));
     }
 }
 
