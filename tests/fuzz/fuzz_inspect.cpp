@@ -19,11 +19,15 @@ void inspect_and_check(const std::vector<std::uint8_t>& stream) {
     pmc::fuzz::check(pmc::codec::is_current_format(stream), "an inspected stream is current");
     pmc::fuzz::check(!info->lods.empty(), "an inspected stream has LODs");
     pmc::fuzz::check(*size <= stream.size(), "the header lies within the bytes read");
-    std::uint64_t end = *size;
+    // LOD 0 is the header and the base mesh, within what header_size() covers (which adds the
+    // table); every finer LOD ends past the table (format.hpp).
+    std::uint64_t end = 0;
     for (const pmc::codec::LodInfo& lod : info->lods) {
         pmc::fuzz::check(lod.byte_end > end, "LOD byte ends increase");
         end = lod.byte_end;
     }
+    pmc::fuzz::check(info->lods.front().byte_end <= *size, "LOD 0 lies within the header's bytes");
+    pmc::fuzz::check(info->lods.back().byte_end >= *size, "the last LOD ends past the table");
     pmc::fuzz::check(info->lods.back().vertices == info->vertices, "last LOD has every vertex");
     pmc::fuzz::check(info->first_convex_lod < info->lods.size(), "first convex LOD in range");
     pmc::fuzz::check(info->step > 0, "a positive grid step");
