@@ -13,7 +13,9 @@ void inspect_and_check(const std::vector<std::uint8_t>& stream) {
     (void)pmc::codec::is_current_format(stream);
     const auto info = pmc::codec::inspect(stream);
     const auto size = pmc::codec::header_size(stream);
-    pmc::fuzz::check(info.ok() == size.ok(), "inspect and header_size agree on the header");
+    // header_size() reads the header alone; inspect() the table as well, which may be corrupt
+    // where the header is not (format 5: the table follows the base mesh).
+    pmc::fuzz::check(size.ok() || !info.ok(), "inspect takes no stream header_size refuses");
     if (!info.ok())
         return;
     pmc::fuzz::check(pmc::codec::is_current_format(stream), "an inspected stream is current");
