@@ -32,6 +32,9 @@ echo "== pmc show bumpy_sphere"
 
 echo "== pmc-get bumpy_sphere --max-bytes 3k (the finest LOD within 3,000 bytes)"
 "$build/cli/pmc-get" bumpy_sphere --max-bytes 3k --db "$db" -o "$demo/bumpy_sphere-3k.off"
+echo "== pmc-get bumpy_sphere --max-error 0.002 --triangulate (the coarsest LOD within 0.2% RMS)"
+"$build/cli/pmc-get" bumpy_sphere --max-error 0.002 --triangulate --db "$db" \
+    -o "$demo/bumpy_sphere-0.2pct.off"
 echo "== pmc-get bumpy_sphere --max-bytes 1G (the whole stream: the exact mesh)"
 "$build/cli/pmc-get" bumpy_sphere --max-bytes 1G --db "$db" -o "$demo/bumpy_sphere-full.obj"
 echo "demo: outputs in $demo"
