@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "bounding_box.hpp"
+
 namespace pmc::codec {
 namespace {
 
@@ -56,14 +58,10 @@ std::uint32_t corner_samples(std::uint32_t area_samples) {
 double bounding_diagonal(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles) {
     if (triangles.empty())
         return 0;
-    Vec3d lo = points[triangles[0]], hi = lo;
-    for (const std::uint32_t v : triangles) {
-        for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], points[v][k]);
-            hi[k] = std::max(hi[k], points[v][k]);
-        }
-    }
-    const Vec3d d{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    BoundingBox box = BoundingBox::around(points[triangles[0]]);
+    for (const std::uint32_t v : triangles)
+        box.extend(points[v]);
+    const Vec3d d{box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]};
     return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 }
 

@@ -447,7 +447,8 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
     }
     LargeVector<Index> twins;
     PMC_TRY(validate_mesh_with_twins(mesh, twins));
-    const Grid grid = make_grid(mesh.positions, options.bits);
+    const BoundingBox box = bounding_box(mesh.positions);
+    const Grid grid = make_grid(box, options.bits);
     // Built in the input's conquest order, so the first LOD's passes walk memory forwards.
     InputOrder order = conquer_input_corners(mesh.face_offsets, twins);
     LargeVector<Index> original;
@@ -460,17 +461,10 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
     LargeVector<Index>().swap(order.gates);
     double volume = 1;
     if (!mesh.positions.empty()) {
-        Vec3d lo = mesh.positions[0], hi = lo;
-        for (const Vec3d& p : mesh.positions) {
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = std::min(lo[a], p[a]);
-                hi[a] = std::max(hi[a], p[a]);
-            }
-        }
         // Halved, so that a box wider than the largest double does not overflow.
         const double half_side = grid.step * static_cast<double>(1u << (options.bits - 1));
         for (int a = 0; a < 3; ++a)
-            volume *= (hi[a] / 2 - lo[a] / 2) / half_side;
+            volume *= (box.hi[a] / 2 - box.lo[a] / 2) / half_side;
     }
     Encoder encoder(std::move(hm), mesh, grid, options, volume, order.component_starts,
                     std::move(original));

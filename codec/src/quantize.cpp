@@ -6,18 +6,11 @@
 
 namespace pmc::codec {
 
-Grid make_grid(std::span<const Vec3d> positions, int bits) {
+Grid make_grid(const BoundingBox& box, int bits) {
     Grid grid;
     grid.bits = bits;
-    if (positions.empty())
-        return grid;
-    Vec3d lo = positions[0], hi = positions[0];
-    for (const Vec3d& p : positions) {
-        for (int a = 0; a < 3; ++a) {
-            lo[a] = std::min(lo[a], p[a]);
-            hi[a] = std::max(hi[a], p[a]);
-        }
-    }
+    const Vec3d& lo = box.lo;
+    const Vec3d& hi = box.hi;
     const double side = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
     grid.min = lo;
     const double nodes = static_cast<double>((1u << bits) - 1);

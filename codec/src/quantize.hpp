@@ -18,6 +18,7 @@
 #include <span>
 #include <vector>
 
+#include "bounding_box.hpp"
 #include "halfedge_mesh.hpp"
 #include "pmc/codec/mesh.hpp"
 
@@ -48,7 +49,8 @@ struct Grid {
     double overflowed_node(int axis, double n) const;
 };
 
-Grid make_grid(std::span<const Vec3d> positions, int bits);
+// The grid of `bits` over `box` (bounding_box() of the positions).
+Grid make_grid(const BoundingBox& box, int bits);
 std::vector<IVec3> quantize(std::span<const Vec3d> positions, const Grid& grid);
 
 }  // namespace pmc::codec

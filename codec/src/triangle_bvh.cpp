@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "bounding_box.hpp"
+
 namespace pmc::codec {
 namespace {
 
@@ -38,6 +40,18 @@ std::uint32_t spread_bits(std::uint32_t x) {
     x = (x | (x << 4)) & 0x030c30c3u;
     x = (x | (x << 2)) & 0x09249249u;
     return x;
+}
+
+// The Morton code of p on a grid of 2^k_morton_bits_per_axis cells an axis over `box`.
+std::uint32_t morton_code(const Vec3d& p, const BoundingBox& box) {
+    const double cells = double(1u << k_morton_bits_per_axis);
+    std::uint32_t code = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double extent = box.hi[k] - box.lo[k];
+        const double u = extent > 0 ? (p[k] - box.lo[k]) / extent * cells : 0.0;
+        code |= spread_bits(static_cast<std::uint32_t>(std::clamp(u, 0.0, cells - 1))) << (2 - k);
+    }
+    return code;
 }
 
 double box_squared(const Vec3d& p, const Vec3d& lo, const Vec3d& hi) {
@@ -102,25 +116,10 @@ double point_triangle_squared(const Vec3d& p, const Vec3d& a, const Vec3d& ab, c
 void sort_spatially(std::vector<Vec3d>& points) {
     if (points.size() < 2)
         return;
-    Vec3d lo = points[0], hi = points[0];
-    for (const Vec3d& p : points) {
-        for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], p[k]);
-            hi[k] = std::max(hi[k], p[k]);
-        }
-    }
-    const double cells = double(1u << k_morton_bits_per_axis);
+    const BoundingBox box = bounding_box(points);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        std::uint32_t code = 0;
-        for (int k = 0; k < 3; ++k) {
-            const double extent = hi[k] - lo[k];
-            const double u = extent > 0 ? (points[i][k] - lo[k]) / extent * cells : 0.0;
-            code |= spread_bits(static_cast<std::uint32_t>(std::clamp(u, 0.0, cells - 1)))
-                    << (2 - k);
-        }
-        keyed[i] = {code, static_cast<std::uint32_t>(i)};
-    }
+    for (std::size_t i = 0; i < points.size(); ++i)
+        keyed[i] = {morton_code(points[i], box), static_cast<std::uint32_t>(i)};
     std::sort(keyed.begin(), keyed.end());
     std::vector<Vec3d> sorted(points.size());
     for (std::size_t i = 0; i < keyed.size(); ++i)
@@ -135,31 +134,19 @@ void TriangleBvh::build(std::span<const Vec3d> points, std::span<const std::uint
     if (n == 0)
         return;
     // Morton codes of the centroids over the centroids' box.
-    Vec3d lo{}, hi{};
-    for (std::size_t t = 0; t < n; ++t) {
-        for (int k = 0; k < 3; ++k) {
-            const double c = (points[triangles[3 * t]][k] + points[triangles[3 * t + 1]][k] +
-                              points[triangles[3 * t + 2]][k]) /
-                             3.0;
-            lo[k] = t == 0 ? c : std::min(lo[k], c);
-            hi[k] = t == 0 ? c : std::max(hi[k], c);
-        }
-    }
-    const double cells = double(1u << k_morton_bits_per_axis);
+    const auto centroid = [&](std::size_t t) {
+        const Vec3d& a = points[triangles[3 * t]];
+        const Vec3d& b = points[triangles[3 * t + 1]];
+        const Vec3d& c = points[triangles[3 * t + 2]];
+        return Vec3d{(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0,
+                     (a[2] + b[2] + c[2]) / 3.0};
+    };
+    BoundingBox box = BoundingBox::around(centroid(0));
+    for (std::size_t t = 1; t < n; ++t)
+        box.extend(centroid(t));
     m_codes.resize(n);
-    for (std::size_t t = 0; t < n; ++t) {
-        std::uint32_t code = 0;
-        for (int k = 0; k < 3; ++k) {
-            const double c = (points[triangles[3 * t]][k] + points[triangles[3 * t + 1]][k] +
-                              points[triangles[3 * t + 2]][k]) /
-                             3.0;
-            const double extent = hi[k] - lo[k];
-            const double u = extent > 0 ? (c - lo[k]) / extent * cells : 0.0;
-            const auto cell = static_cast<std::uint32_t>(std::clamp(u, 0.0, cells - 1));
-            code |= spread_bits(cell) << (2 - k);
-        }
-        m_codes[t] = code;
-    }
+    for (std::size_t t = 0; t < n; ++t)
+        m_codes[t] = morton_code(centroid(t), box);
     // LSD radix sort of the triangle indices by code, 10 bits a pass.
     m_order.resize(n);
     m_scratch.resize(n);
