@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, builds pmc with AddressSanitizer + UBSan, and runs every
 # test suite, then the fuzzers for a bounded time each (deploy/run-fuzzers.sh, $PMC_FUZZ_SECONDS
-# seconds a target, 45 by default; 0 skips them). The corpus tests use ../shared/corpus when it
-# exists (or $PMC_CORPUS_DIR) and skip, saying so, without it.
+# seconds a target, 45 by default; 0 skips them). The corpus tests use ../shared/corpus and
+# ../shared/corpus-attributes when they exist (or $PMC_CORPUS_DIR, $PMC_CORPUS_ATTRIBUTES_DIR)
+# and skip, saying so, without them.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -13,7 +14,11 @@ cmake --build "$build" -j "$(nproc)"
 if [ -z "${PMC_CORPUS_DIR:-}" ] && [ -d "$root/../shared/corpus" ]; then
   export PMC_CORPUS_DIR="$(cd "$root/../shared/corpus" && pwd)"
 fi
+if [ -z "${PMC_CORPUS_ATTRIBUTES_DIR:-}" ] && [ -d "$root/../shared/corpus-attributes" ]; then
+  export PMC_CORPUS_ATTRIBUTES_DIR="$(cd "$root/../shared/corpus-attributes" && pwd)"
+fi
 echo "run-tests: corpus: ${PMC_CORPUS_DIR:-<none>}"
+echo "run-tests: attribute corpus: ${PMC_CORPUS_ATTRIBUTES_DIR:-<none>}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 1200

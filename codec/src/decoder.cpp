@@ -16,6 +16,7 @@
 #include "lod_chunk.hpp"
 #include "pmc/codec/codec.hpp"
 #include "quantize.hpp"
+#include "restore_chunk.hpp"
 #include "symbol_io.hpp"
 
 namespace pmc::codec {
@@ -227,7 +228,9 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
         base.mesh.reserve(v, f + f / 8 + 16, 2 * (v + f) + 64);
     }
     Decoder decoder(header, std::move(base.mesh), std::move(base.departures));
-    for (std::size_t k = 1; k < reachable; ++k) {
+    // The restore LOD is the last (read_header() checked): it applies to the output mesh.
+    const bool restore = (header.chunks[reachable - 1].flags & k_lod_restore) != 0;
+    for (std::size_t k = 1; k + (restore ? 1 : 0) < reachable; ++k) {
         if ((header.chunks[k].flags & k_lod_refinement) != 0) {
             PMC_TRY(decoder.apply_refinement(k, chunk_bytes(k)));
             ++precision;
@@ -242,6 +245,14 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     grid.coarsening = header.bits - precision;
     Decoded out;
     out.mesh = decoder.output(grid);
+    if (restore) {
+        const std::size_t k = reachable - 1;
+        if (Status s = apply_restore(chunk_bytes(k), header.chunks[k].vertices,
+                                     header.chunks[k].faces, out.mesh);
+            !s.ok()) {
+            return s.error().with_context("LOD " + std::to_string(k));
+        }
+    }
     out.lod = static_cast<std::uint32_t>(reachable - 1);
     out.lod_count = static_cast<std::uint32_t>(header.lod_count);
     out.complete = reachable == header.lod_count;

@@ -25,7 +25,10 @@
 #include "lod_chunk.hpp"
 #include "pmc/codec/codec.hpp"
 #include "pmc/codec/triangulate.hpp"
+#include "pmc/codec/validate.hpp"
 #include "quantize.hpp"
+#include "restore_chunk.hpp"
+#include "surface_cut.hpp"
 #include "symbol_io.hpp"
 
 namespace pmc::codec {
@@ -44,6 +47,12 @@ struct LodRecord {
     std::uint64_t vertices = 0, faces = 0;
     bool convex = false;
     std::optional<SurfaceDistance> distortion;
+};
+
+// An input that is not a 2-manifold surface, and the surface it was cut into.
+struct RestoreSource {
+    const Mesh& input;
+    const SurfaceCut& cut;
 };
 
 struct StepChunk {
@@ -186,12 +195,21 @@ class Encoder {
         }
     }
 
-    Encoded assemble() {
+    Result<Encoded> assemble(const RestoreSource* restore) {
         EncodedBaseMesh base = encode_base_mesh(m_mesh, m_departures, m_isolated);
+        Encoded out;
+        out.vertex_order = std::move(base.vertex_order);
+        for (Index& v : out.vertex_order)
+            v = m_original[v];
+        for (std::size_t i = m_chunks.size(); i-- > 0;) {
+            const auto& v = m_chunks[i].inserted_vertices;
+            out.vertex_order.insert(out.vertex_order.end(), v.begin(), v.end());
+        }
+        if (restore != nullptr)
+            PMC_TRY(code_restore(*restore, out));
         Header header = stream_header(base.bytes);
         const std::vector<std::uint8_t> table = write_table(header);
         header.table_bytes = table.size();
-        Encoded out;
         out.bytes = write_header(header);
         header.size = out.bytes.size();
         header.has_table = true;
@@ -201,22 +219,46 @@ class Encoder {
         out.bytes.insert(out.bytes.end(), table.begin(), table.end());
         for (std::size_t i = m_chunks.size(); i-- > 0;)
             out.bytes.insert(out.bytes.end(), m_chunks[i].bytes.begin(), m_chunks[i].bytes.end());
+        out.bytes.insert(out.bytes.end(), m_restore_chunk.begin(), m_restore_chunk.end());
         out.info = stream_info(header);
         for (const StepChunk& c : m_chunks) {
             out.stats.connectivity_bits += c.connectivity_bits;
             out.stats.geometry_bits += c.geometry_bits;
         }
-        out.vertex_order = std::move(base.vertex_order);
-        for (Index& v : out.vertex_order)
-            v = m_original[v];
-        for (std::size_t i = m_chunks.size(); i-- > 0;) {
-            const auto& v = m_chunks[i].inserted_vertices;
-            out.vertex_order.insert(out.vertex_order.end(), v.begin(), v.end());
-        }
         return out;
     }
 
   private:
+    // The restore LOD (restore_chunk.hpp) after the surface's finest; `out.vertex_order` holds
+    // the surface vertex of every decoded vertex, and gets the input vertex of every output
+    // vertex.
+    Status code_restore(const RestoreSource& restore, Encoded& out) {
+        const Mesh& surface = restore.cut.surface;
+        const std::vector<IVec3> cells = quantize(surface.positions, m_grid);
+        const std::size_t decoded = out.vertex_order.size();
+        const std::size_t n = restore.input.vertex_count();
+        std::vector<Vec3d> positions(decoded);
+        std::vector<std::uint32_t> input(decoded);
+        for (std::size_t i = 0; i < decoded; ++i) {
+            const Index s = out.vertex_order[i];
+            positions[i] = m_grid.position(cells[s]);
+            input[i] = s < n ? s : restore.cut.copy_of[s - n];
+        }
+        PMC_TRY_ASSIGN(EncodedRestore coded,
+                       encode_restore(restore.input, positions, input, restore.cut.loose_faces));
+        m_restore_chunk = std::move(coded.bytes);
+        m_restore_record =
+            LodRecord{n, restore.input.face_count(), false, m_lods.front().distortion};
+        out.vertex_order = std::move(coded.output_order);
+        out.stats.cut_edges = restore.cut.cut_edges;
+        out.stats.detached_faces = restore.cut.detached_faces;
+        out.stats.stitched_vertices = coded.stitched_vertices;
+        out.stats.loose_faces = restore.cut.loose_faces.size();
+        out.stats.restore_bytes = m_restore_chunk.size();
+        out.stats.stitch_bytes = coded.stitch_bytes;
+        return {};
+    }
+
     // Everything the header and the table say (m_lods[0] is the input, m_lods.back() the
     // base mesh; the stream is coarsest first), but for the table's own size.
     Header stream_header(std::span<const std::uint8_t> base_bytes) const {
@@ -226,10 +268,11 @@ class Encoder {
         for (int k = 0; k < 3; ++k)
             header.min[k] = m_grid.min[k];
         header.step = m_grid.step;
-        header.vertices = m_lods.front().vertices;
-        header.faces = m_lods.front().faces;
+        const LodRecord& full = m_restore_record ? *m_restore_record : m_lods.front();
+        header.vertices = full.vertices;
+        header.faces = full.faces;
         const std::size_t lod_count = m_lods.size();
-        header.lod_count = lod_count;
+        header.lod_count = lod_count + (m_restore_record ? 1 : 0);
         for (std::size_t k = 0; k < lod_count; ++k) {
             const LodRecord& lod = m_lods[lod_count - 1 - k];
             const std::span<const std::uint8_t> payload =
@@ -248,9 +291,19 @@ class Encoder {
             e.distortion = lod.distortion;
             header.chunks.push_back(e);
         }
+        if (m_restore_record) {
+            ChunkEntry e;
+            e.bytes = m_restore_chunk.size();
+            e.vertices = m_restore_record->vertices;
+            e.faces = m_restore_record->faces;
+            e.flags = k_lod_restore;
+            e.crc = crc32(m_restore_chunk);
+            e.distortion = m_restore_record->distortion;
+            header.chunks.push_back(e);
+        }
         // The first LOD worth showing (Section 3.1.1): the coarsest whose faces are all convex,
         // or the full mesh when none is (its own faces may be concave).
-        header.first_convex_lod = lod_count - 1;
+        header.first_convex_lod = header.lod_count - 1;
         for (std::size_t k = 0; k < lod_count; ++k) {
             if (header.chunks[k].flags & k_lod_convex) {
                 header.first_convex_lod = k;
@@ -423,6 +476,8 @@ class Encoder {
     DecimationState m_state;
     std::vector<LodRecord> m_lods;
     std::vector<StepChunk> m_chunks;
+    std::optional<LodRecord> m_restore_record;  // with the restore LOD (code_restore())
+    std::vector<std::uint8_t> m_restore_chunk;
     int m_precision;
     double m_volume;                // bounding-box volume, the box's longest side taken as 1
     LodContent m_content;           // the last coded chunk's (its buffers are reused)
@@ -437,16 +492,10 @@ class Encoder {
     bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
 };
 
-}  // namespace
-
-Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
-    if (options.bits < k_min_bits || options.bits > k_max_bits) {
-        return make_error(ErrorCode::invalid_argument,
-                          "quantization bits must be in " + std::to_string(k_min_bits) + ".." +
-                              std::to_string(k_max_bits) + ", got " + std::to_string(options.bits));
-    }
-    LargeVector<Index> twins;
-    PMC_TRY(validate_mesh_with_twins(mesh, twins));
+// `mesh` is a 2-manifold surface (the input, or the surface cut from it); `twins` its corner
+// twins from validate_mesh_with_twins().
+Result<Encoded> encode_surface(const Mesh& mesh, LargeVector<Index>& twins,
+                               const EncodeOptions& options, const RestoreSource* restore) {
     const BoundingBox box = bounding_box(mesh.positions);
     const Grid grid = make_grid(box, options.bits);
     // Built in the input's conquest order, so the first LOD's passes walk memory forwards.
@@ -470,7 +519,30 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
                     std::move(original));
     encoder.decimate_all();
     encoder.code_logs();
-    return encoder.assemble();
+    return encoder.assemble(restore);
+}
+
+}  // namespace
+
+Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
+    if (options.bits < k_min_bits || options.bits > k_max_bits) {
+        return make_error(ErrorCode::invalid_argument,
+                          "quantization bits must be in " + std::to_string(k_min_bits) + ".." +
+                              std::to_string(k_max_bits) + ", got " + std::to_string(options.bits));
+    }
+    PMC_TRY(check_mesh_elements(mesh));
+    LargeVector<Index> twins;
+    if (mesh.line_count() == 0 && mesh.point_indices.empty() &&
+        validate_mesh_with_twins(mesh, twins).ok()) {
+        return encode_surface(mesh, twins, options, nullptr);
+    }
+    const SurfaceCut cut = cut_surface(mesh);
+    if (Status s = validate_mesh_with_twins(cut.surface, twins); !s.ok()) {
+        return make_error(ErrorCode::internal,
+                          "the cut left no 2-manifold surface: " + s.error().message);
+    }
+    const RestoreSource restore{mesh, cut};
+    return encode_surface(cut.surface, twins, options, &restore);
 }
 
 }  // namespace pmc::codec

@@ -47,7 +47,8 @@ bool read_entry(ByteReader& r, ChunkEntry& c) {
 Status check_entry(const ChunkEntry& c, std::size_t k) {
     if (c.bytes == 0 || c.bytes > k_max_chunk_bytes)
         return corrupt_table("LOD " + std::to_string(k) + " chunk size out of range");
-    if ((c.flags & ~(k_lod_convex | k_lod_refinement)) != 0)
+    if ((c.flags & ~(k_lod_convex | k_lod_refinement | k_lod_restore)) != 0 ||
+        ((c.flags & k_lod_restore) != 0 && (c.flags & k_lod_refinement) != 0))
         return corrupt_table("bad flags for LOD " + std::to_string(k));
     return {};
 }
@@ -92,8 +93,13 @@ Status check_counts(const Header& h) {
     if (last.vertices != h.vertices || last.faces != h.faces)
         return corrupt_table("last LOD does not match the mesh counts");
     for (std::size_t k = 1; k < h.chunks.size(); ++k) {
-        if (h.chunks[k].vertices < h.chunks[k - 1].vertices) {
-            return corrupt_table("LOD " + std::to_string(k) + " has fewer vertices than LOD " +
+        const bool restore = (h.chunks[k].flags & k_lod_restore) != 0;
+        if (restore && k + 1 != h.chunks.size())
+            return corrupt_table("a restore LOD before the last");
+        if (restore ? h.chunks[k].vertices > h.chunks[k - 1].vertices
+                    : h.chunks[k].vertices < h.chunks[k - 1].vertices) {
+            return corrupt_table("LOD " + std::to_string(k) + " has " +
+                                 (restore ? "more" : "fewer") + " vertices than LOD " +
                                  std::to_string(k - 1));
         }
     }
@@ -253,8 +259,8 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
         return corrupt("no LODs");
     if (h.refinements >= static_cast<std::uint64_t>(h.bits) || h.refinements >= h.lod_count)
         return corrupt("impossible refinement LODs");
-    if ((base.flags & k_lod_refinement) != 0)
-        return corrupt("the base mesh cannot be a refinement LOD");
+    if ((base.flags & (k_lod_refinement | k_lod_restore)) != 0)
+        return corrupt("the base mesh cannot be a refinement or restore LOD");
     PMC_TRY(check_entry(base, 0));
     // The table's size bounds the LOD count before anything is allocated for it.
     if (h.table_bytes < 6 || h.table_bytes > k_max_chunk_bytes)
@@ -303,6 +309,7 @@ StreamInfo stream_info(const Header& header) {
         lod.faces = c.faces;
         lod.all_convex = (c.flags & k_lod_convex) != 0;
         lod.refinement = (c.flags & k_lod_refinement) != 0;
+        lod.restores_input = (c.flags & k_lod_restore) != 0;
         lod.distortion = c.distortion;
         info.lods.push_back(lod);
     }

@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 5. All integers little-endian; varint = LEB128 (7 bits a byte).
+// The pmc stream, version 6. All integers little-endian; varint = LEB128 (7 bits a byte).
 //
 //   stream      := header base_chunk table lod_chunk{lod_count - 1}
 //   header      := magic:"PMC\x1a" version:u16 flags:u16 bits:u8
@@ -15,6 +15,7 @@
 //   section     := tag:varint (> 0) length:varint payload[length]
 //   lod_flags   := bit 0: every face of this LOD is convex
 //                  bit 1: this LOD refines precision by one bit (adaptive quantization)
+//                  bit 2: this LOD restores the input (the last LOD only; see below)
 //   flags       := bit 0: connectivity prediction allowed, bit 1: curvature prediction,
 //                  bit 2: lifting, bit 3: adaptive quantization
 //
@@ -37,8 +38,17 @@
 //        below the measured one).
 //
 // LOD 0's chunk is the base mesh (base_mesh.hpp); chunk k > 0 turns LOD k-1 into LOD k
-// (lod_chunk.hpp). The decimation chunks share one set of adaptive models: each starts from
-// the state the previous decimation chunk left (lod_models.hpp; refinement chunks have their
+// (lod_chunk.hpp), but for a restore LOD's (restore_chunk.hpp).
+//
+// Restore LOD: an input that is not a 2-manifold surface (non-manifold edges or vertices,
+// inconsistent orientation, faces of fewer than 3 vertices or with a vertex twice, lines,
+// points) is cut into one (surface_cut.hpp); every LOD but the last is that surface, decimated
+// and refined as any other, and the last LOD's chunk stitches the surface's copies of a
+// vertex back together and adds the loose faces, lines and points: its mesh is the input,
+// with the input's counts, the only LOD that may be non-manifold. It may have fewer vertices
+// than the LOD before it (the copies). Its distortion is the surface's before it. A 2-manifold
+// input has no restore LOD. The decimation chunks share one set of adaptive models: each starts
+// from the state the previous decimation chunk left (lod_models.hpp; refinement chunks have their
 // own), so a chunk decodes given the LODs before it, which a decoder always has.
 //
 // Positions: the grid's nodes (quantize.hpp): cell index i on an axis is min + i * step.
@@ -63,8 +73,9 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // (lod_models.hpp) and edge contexts by patch degree.
 // 4: edge symbols in the face conquest's order, without an edge conquest (lod_chunk.hpp).
 // 5: the table after the base mesh, sections (per-LOD distortion), positions on grid nodes.
+// 6: the restore LOD (non-manifold input, loose faces, lines and points).
 // An older stream would decode to different symbols, so it is refused.
-inline constexpr std::uint16_t k_format_version = 5;
+inline constexpr std::uint16_t k_format_version = 6;
 
 inline constexpr std::uint16_t k_flag_connectivity_prediction = 1u << 0;
 inline constexpr std::uint16_t k_flag_curvature_prediction = 1u << 1;
@@ -74,6 +85,7 @@ inline constexpr std::uint16_t k_known_flags = 0x0f;
 
 inline constexpr std::uint8_t k_lod_convex = 1u << 0;
 inline constexpr std::uint8_t k_lod_refinement = 1u << 1;
+inline constexpr std::uint8_t k_lod_restore = 1u << 2;
 
 inline constexpr std::uint64_t k_section_distortion = 2;
 

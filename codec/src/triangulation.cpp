@@ -272,7 +272,9 @@ void Triangulator::run(const Mesh& mesh, Triangulation rule,
     triangles.reserve(
         3 * (mesh.face_indices.size() - std::min(mesh.face_indices.size(), 2 * mesh.face_count())));
     Scratch& s = *m_scratch;
-    const bool polygons = mesh.face_indices.size() > 3 * mesh.face_count();
+    bool polygons = false;
+    for (std::size_t f = 0; f < mesh.face_count() && !polygons; ++f)
+        polygons = mesh.face_degree(f) > 3;
     if (rule == Triangulation::surface && polygons) {
         face_normals(mesh, s.normals);
         faces_across(mesh, s.adjacency);
@@ -297,6 +299,9 @@ Mesh triangulate(const Mesh& mesh, Triangulation rule) {
     out.face_offsets.resize(out.face_indices.size() / 3 + 1);
     for (std::size_t t = 0; t < out.face_offsets.size(); ++t)
         out.face_offsets[t] = static_cast<std::uint32_t>(3 * t);
+    out.line_offsets = mesh.line_offsets;
+    out.line_indices = mesh.line_indices;
+    out.point_indices = mesh.point_indices;
     return out;
 }
 

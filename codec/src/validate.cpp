@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <span>
 #include <string>
@@ -95,13 +96,17 @@ struct ElementFindings {
     Tally non_finite;
 };
 
-void check_faces(const Mesh& mesh, ElementFindings& findings) {
+// Which face rules apply: every archived mesh's (indices in range), or also the surface's.
+enum class FaceRules { indices, surface };
+
+void check_faces(const Mesh& mesh, FaceRules rules, ElementFindings& findings) {
     const std::size_t vertex_count = mesh.vertex_count();
+    const bool surface = rules == FaceRules::surface;
     // seen[v] == f + 1 while face f is being checked: a repeat costs O(1) to find.
     Array<std::uint32_t> seen(vertex_count, 0);
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         const auto face = mesh.face(f);
-        if (face.size() < 3) {
+        if (surface && face.size() < 3) {
             findings.too_small.add([&] {
                 return "face " + std::to_string(f) + " has " + std::to_string(face.size()) +
                        " vertices (at least 3 are needed)";
@@ -117,7 +122,7 @@ void check_faces(const Mesh& mesh, ElementFindings& findings) {
                 });
                 break;
             }
-            if (seen[v] == stamp && !repeated) {
+            if (surface && seen[v] == stamp && !repeated) {
                 repeated = true;
                 findings.repeats.add([&] {
                     return "face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
@@ -127,6 +132,37 @@ void check_faces(const Mesh& mesh, ElementFindings& findings) {
             seen[v] = stamp;
         }
     }
+}
+
+// Lines and points: offsets well formed, indices in range (counted as out-of-range faces'
+// kind would mislead, so they have their own message).
+Status check_lines_and_points(const Mesh& mesh, const std::string& name) {
+    const auto& offsets = mesh.line_offsets;
+    if (offsets.empty() || offsets.front() != 0 || offsets.back() != mesh.line_indices.size() ||
+        std::adjacent_find(offsets.begin(), offsets.end(), std::greater<>()) != offsets.end()) {
+        return make_error(ErrorCode::invalid_mesh, prefixed(name, "line offsets are malformed"));
+    }
+    const std::size_t vertex_count = mesh.vertex_count();
+    for (std::size_t l = 0; l < mesh.line_count(); ++l) {
+        for (const std::uint32_t v : mesh.line(l)) {
+            if (v >= vertex_count) {
+                return make_error(ErrorCode::invalid_mesh,
+                                  prefixed(name, "line " + std::to_string(l) + " uses vertex " +
+                                                     std::to_string(v) + ", out of range (" +
+                                                     std::to_string(vertex_count) + " vertices)"));
+            }
+        }
+    }
+    for (std::size_t i = 0; i < mesh.point_indices.size(); ++i) {
+        const std::uint32_t v = mesh.point_indices[i];
+        if (v >= vertex_count) {
+            return make_error(ErrorCode::invalid_mesh,
+                              prefixed(name, "point " + std::to_string(i) + " is vertex " +
+                                                 std::to_string(v) + ", out of range (" +
+                                                 std::to_string(vertex_count) + " vertices)"));
+        }
+    }
+    return {};
 }
 
 void check_coordinates(const Mesh& mesh, ElementFindings& findings) {
@@ -140,14 +176,14 @@ void check_coordinates(const Mesh& mesh, ElementFindings& findings) {
     }
 }
 
-Status check_elements(const Mesh& mesh, const std::string& name) {
+Status check_elements(const Mesh& mesh, const std::string& name, FaceRules rules) {
     PMC_TRY(check_offsets(mesh, name));
     if (mesh.vertex_count() > k_none) {
         return make_error(ErrorCode::invalid_mesh,
                           prefixed(name, "more vertices than 32-bit indices can name"));
     }
     ElementFindings findings;
-    check_faces(mesh, findings);
+    check_faces(mesh, rules, findings);
     check_coordinates(mesh, findings);
     const std::pair<const Tally*, const char*> kinds[] = {
         {&findings.out_of_range, "faces with out-of-range vertices"},
@@ -497,7 +533,7 @@ namespace {
 // validate_mesh, keeping the corner table for a caller that wants the twins.
 Status validate(const Mesh& mesh, const std::string& name, ManifoldReport* report,
                 CornerTable& table) {
-    PMC_TRY(check_elements(mesh, name));
+    PMC_TRY(check_elements(mesh, name, FaceRules::surface));
     table = build_corner_table(mesh);
     EdgeFindings edges;
     FanFindings fans;
@@ -536,6 +572,11 @@ Status validate(const Mesh& mesh, const std::string& name, ManifoldReport* repor
 }
 
 }  // namespace
+
+Status check_mesh_elements(const Mesh& mesh, const std::string& name) {
+    PMC_TRY(check_elements(mesh, name, FaceRules::indices));
+    return check_lines_and_points(mesh, name);
+}
 
 Status validate_mesh(const Mesh& mesh, const std::string& name, ManifoldReport* report) {
     CornerTable table;

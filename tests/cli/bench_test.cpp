@@ -133,8 +133,8 @@ class PmcBench : public TempDirTest {
         return run;
     }
 
-    // meshes/quads.obj, meshes/sub/sphere.off, meshes/sub/three-fins.off (non-manifold: three
-    // triangles on one edge) and a file the scan must skip.
+    // meshes/quads.obj, meshes/sub/sphere.off, meshes/sub/wrong-index.off (a face names a vertex
+    // the file does not have) and a file the scan must skip.
     std::string write_mesh_set() {
         const auto root = temp_dir().file("meshes");
         std::filesystem::create_directories(root / "sub");
@@ -142,9 +142,9 @@ class PmcBench : public TempDirTest {
         EXPECT_TRUE(
             io::write_mesh_file(io::synthetic::triangle_sphere(2), root / "sub" / "sphere.off")
                 .ok());
-        temp_dir().write_file("meshes/sub/three-fins.off",
+        temp_dir().write_file("meshes/sub/wrong-index.off",
                               "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n"
-                              "3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+                              "3 0 1 2\n3 1 0 3\n3 0 1 7\n");
         temp_dir().write_file("meshes/notes.txt", "not a mesh\n");
         return root.string();
     }
@@ -164,11 +164,11 @@ TEST_F(PmcBench, ReportsOneRowPerMeshFileAndAnErrorForTheBadOne) {
     ASSERT_EQ(meshes.size(), 3u);
     EXPECT_EQ(meshes[0]["label"].as_string(), "quads.obj");
     EXPECT_EQ(meshes[1]["label"].as_string(), "sub/sphere.off");
-    EXPECT_EQ(meshes[2]["label"].as_string(), "sub/three-fins.off");
+    EXPECT_EQ(meshes[2]["label"].as_string(), "sub/wrong-index.off");
     EXPECT_TRUE(meshes[0]["error"].is_null());
     EXPECT_TRUE(meshes[1]["error"].is_null());
     ASSERT_FALSE(meshes[2]["error"].is_null());
-    EXPECT_NE(meshes[2]["error"].as_string().find("pmc encode"), std::string::npos)
+    EXPECT_NE(meshes[2]["error"].as_string().find("read"), std::string::npos)
         << meshes[2]["error"].as_string();
 }
 
@@ -218,7 +218,7 @@ TEST_F(PmcBench, PrintsATableWithTheErrorRowAndTheSummary) {
     ASSERT_EQ(run.exit_code, 0) << run.err;
     EXPECT_NE(run.out.find("quads.obj"), std::string::npos) << run.out;
     EXPECT_NE(run.out.find("4:96"), std::string::npos) << run.out;
-    EXPECT_NE(run.out.find("sub/three-fins.off"), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find("sub/wrong-index.off"), std::string::npos) << run.out;
     EXPECT_NE(run.out.find("error: "), std::string::npos) << run.out;
     EXPECT_NE(run.out.find("polygon meshes"), std::string::npos) << run.out;
     EXPECT_NE(run.out.find("triangle meshes"), std::string::npos) << run.out;

@@ -366,9 +366,9 @@ TEST_F(PmcCommand, MissingInputFailsAndNamesIt) {
 }
 
 TEST_F(PmcCommand, InvalidMeshFailsAndNamesIt) {
-    // Two triangles sharing an edge in the same direction: not consistently oriented.
+    // A face names a vertex the file does not have.
     const fs::path input = temp_dir().write_file(
-        "flipped.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 0 1 3\n");
+        "broken.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 0 1 4\n");
     const CommandRun run = pmc({"encode", input.string(), "-o", path("out.pmc")});
     EXPECT_EQ(run.exit_code, 1);
     EXPECT_NE(run.err.find(input.string()), std::string::npos) << run.err;

@@ -1,6 +1,8 @@
 // Every manifold mesh of the shared corpus ($PMC_CORPUS_DIR, MANIFEST.tsv's `manifold` column)
 // round-trips exactly at 10 and 12 bits, and every intermediate LOD decodes to a valid
-// 2-manifold whose counts match the LOD table. Skips, saying so, without the corpus.
+// 2-manifold whose counts match the LOD table; every other mesh file of it and of the
+// attribute corpus ($PMC_CORPUS_ATTRIBUTES_DIR) is cut and restored exactly, but for the one
+// with broken indices, refused by name. Skips, saying so, without the corpora.
 
 #include <gtest/gtest.h>
 
@@ -18,25 +20,70 @@
 namespace pmc::codec {
 namespace {
 
-std::vector<std::string> manifold_corpus_files(std::filesystem::path& dir) {
-    const char* env = std::getenv("PMC_CORPUS_DIR");
+// The rows of `variable`'s folder's MANIFEST.tsv (column names dropped), or none without it.
+std::vector<std::vector<std::string>> manifest_rows(const char* variable,
+                                                    std::filesystem::path& dir) {
+    const char* env = std::getenv(variable);
     if (env == nullptr || !std::filesystem::exists(std::filesystem::path(env) / "MANIFEST.tsv"))
         return {};
     dir = env;
     std::ifstream manifest(dir / "MANIFEST.tsv");
     std::string line;
     std::getline(manifest, line);  // column names
-    std::vector<std::string> files;
+    std::vector<std::vector<std::string>> rows;
     while (std::getline(manifest, line)) {
         std::vector<std::string> cols;
         std::stringstream ss(line);
         std::string col;
         while (std::getline(ss, col, '\t'))
             cols.push_back(col);
+        rows.push_back(std::move(cols));
+    }
+    return rows;
+}
+
+std::vector<std::string> manifold_corpus_files(std::filesystem::path& dir) {
+    std::vector<std::string> files;
+    for (const auto& cols : manifest_rows("PMC_CORPUS_DIR", dir)) {
         if (cols.size() > 7 && cols[7] == "yes")
             files.push_back(cols[0]);
     }
     return files;
+}
+
+// The one corpus file that is rightly refused: four of its faces use OBJ index 0.
+constexpr const char* k_broken_corpus_file = "triceratops-badindex.obj";
+
+enum class Lods { checked, skipped };
+
+// The full stream restores `mesh` exactly, and every LOD before the last (a spread of them on
+// large meshes) is a valid 2-manifold with its table's counts.
+void expect_round_trip(const Mesh& mesh, const EncodeOptions& options, Lods lods_check) {
+    auto encoded = encode(mesh, options);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    auto full = decode(encoded->bytes);
+    ASSERT_TRUE(full.ok()) << full.error().message;
+    ASSERT_TRUE(full->complete);
+    EXPECT_TRUE(
+        test::same_mesh_exactly(mesh, full->mesh, encoded->vertex_order, encoded->info.step));
+    if (lods_check == Lods::skipped)
+        return;
+    const auto& lods = encoded->info.lods;
+    const std::size_t stride = mesh.face_count() > 30000 ? lods.size() / 4 + 1 : 1;
+    for (std::size_t k = 0; k + 1 < lods.size(); k += stride) {
+        auto lod = decode(std::span(encoded->bytes).first(lods[k].byte_end));
+        ASSERT_TRUE(lod.ok()) << "LOD " << k << ": " << lod.error().message;
+        EXPECT_EQ(lod->mesh.vertex_count(), lods[k].vertices) << "LOD " << k;
+        EXPECT_EQ(lod->mesh.face_count(), lods[k].faces) << "LOD " << k;
+        EXPECT_TRUE(test::is_valid_manifold(lod->mesh)) << "LOD " << k;
+    }
+}
+
+void expect_restored(const std::filesystem::path& file) {
+    SCOPED_TRACE(file.string());
+    auto mesh = io::read_mesh_file(file);
+    ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+    expect_round_trip(*mesh, {}, Lods::checked);
 }
 
 TEST(CorpusRoundTrip, EveryManifoldMeshAtTenAndTwelveBits) {
@@ -52,27 +99,51 @@ TEST(CorpusRoundTrip, EveryManifoldMeshAtTenAndTwelveBits) {
             SCOPED_TRACE("bits " + std::to_string(bits));
             EncodeOptions options;
             options.bits = bits;
-            auto encoded = encode(*mesh, options);
-            ASSERT_TRUE(encoded.ok()) << encoded.error().message;
-            auto full = decode(encoded->bytes);
-            ASSERT_TRUE(full.ok()) << full.error().message;
-            ASSERT_TRUE(full->complete);
-            EXPECT_TRUE(test::same_mesh_exactly(*mesh, full->mesh, encoded->vertex_order,
-                                                encoded->info.step));
-            if (bits != 12)
-                continue;
-            // Intermediate LODs: all of them on small meshes, a spread on large ones.
-            const auto& lods = encoded->info.lods;
-            const std::size_t stride = mesh->face_count() > 30000 ? lods.size() / 4 + 1 : 1;
-            for (std::size_t k = 0; k + 1 < lods.size(); k += stride) {
-                auto lod = decode(std::span(encoded->bytes).first(lods[k].byte_end));
-                ASSERT_TRUE(lod.ok()) << "LOD " << k << ": " << lod.error().message;
-                EXPECT_EQ(lod->mesh.vertex_count(), lods[k].vertices) << "LOD " << k;
-                EXPECT_EQ(lod->mesh.face_count(), lods[k].faces) << "LOD " << k;
-                EXPECT_TRUE(test::is_valid_manifold(lod->mesh)) << "LOD " << k;
-            }
+            expect_round_trip(*mesh, options, bits == 12 ? Lods::checked : Lods::skipped);
         }
     }
+}
+
+// The corpus meshes that are not 2-manifolds (MANIFEST.tsv's `manifold` = no): each is cut,
+// coded and restored exactly at 12 bits; only the one with broken indices is refused.
+TEST(CorpusRoundTrip, EveryOtherCorpusMeshIsRestored) {
+    std::filesystem::path dir;
+    const auto rows = manifest_rows("PMC_CORPUS_DIR", dir);
+    if (rows.empty())
+        GTEST_SKIP() << "PMC_CORPUS_DIR is not set or has no MANIFEST.tsv";
+    bool refused_broken = false;
+    for (const auto& cols : rows) {
+        if (cols.size() <= 7 || cols[7] != "no")
+            continue;
+        if (cols[0] == k_broken_corpus_file) {
+            auto mesh = io::read_mesh_file(dir / cols[0]);
+            ASSERT_FALSE(mesh.ok());
+            EXPECT_EQ(mesh.error().code, ErrorCode::invalid_mesh) << mesh.error().message;
+            EXPECT_NE(mesh.error().message.find(cols[0]), std::string::npos);
+            refused_broken = true;
+            continue;
+        }
+        expect_restored(dir / cols[0]);
+    }
+    EXPECT_TRUE(refused_broken) << k_broken_corpus_file << " is not in the manifest";
+}
+
+// Every mesh file of the attribute corpus (PMC_CORPUS_ATTRIBUTES_DIR; material libraries
+// aside), manifold or not, restored exactly: positions and connectivity (its attributes are
+// #17's).
+TEST(CorpusRoundTrip, EveryAttributeCorpusMeshIsRestored) {
+    std::filesystem::path dir;
+    const auto rows = manifest_rows("PMC_CORPUS_ATTRIBUTES_DIR", dir);
+    if (rows.empty())
+        GTEST_SKIP() << "PMC_CORPUS_ATTRIBUTES_DIR is not set or has no MANIFEST.tsv";
+    std::size_t meshes = 0;
+    for (const auto& cols : rows) {
+        if (cols.size() < 3 || cols[2] == "-")  // a material library
+            continue;
+        expect_restored(dir / cols[0]);
+        ++meshes;
+    }
+    EXPECT_GT(meshes, 0u);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -91,6 +92,34 @@ Mesh golden_box(int n) {
     return box;
 }
 
+// golden_box with every defect the restore LOD carries (format.hpp): a fin on an edge (three
+// faces), a tetrahedron touching a corner (a bow-tie vertex), a flipped face, a repeated face,
+// faces of 2 vertices and with a vertex twice, a line and a point.
+Mesh golden_odd_box(int n) {
+    Mesh mesh = golden_box(n);
+    auto add = [&](double x, double y, double z) {
+        mesh.positions.push_back({x, y, z});
+        return static_cast<std::uint32_t>(mesh.positions.size() - 1);
+    };
+    const std::vector<std::uint32_t> first(mesh.face(0).begin(), mesh.face(0).end());
+    const std::uint32_t tip = add(-3, -3, -3);
+    mesh.add_face({first[0], first[1], tip});
+    const std::uint32_t a = add(-1, -2, -1), b = add(-2, -1, -1), c = add(-1, -1, -2);
+    mesh.add_face({tip, a, b});
+    mesh.add_face({tip, b, c});
+    mesh.add_face({tip, c, a});
+    mesh.add_face({a, c, b});
+    std::reverse(mesh.face_indices.begin() + mesh.face_offsets[3],
+                 mesh.face_indices.begin() + mesh.face_offsets[4]);
+    const std::vector<std::uint32_t> repeated(mesh.face(7).begin(), mesh.face(7).end());
+    mesh.add_face(repeated);
+    mesh.add_face({first[2], first[3]});
+    mesh.add_face({first[0], first[2], first[0], tip});
+    mesh.add_line(std::vector<std::uint32_t>{tip, a, first[1]});
+    mesh.point_indices = {add(7, 7, 7), b};
+    return mesh;
+}
+
 struct GoldenCase {
     const char* file;
     Mesh mesh;
@@ -106,7 +135,8 @@ std::vector<GoldenCase> golden_cases() {
     plain.connectivity_prediction = plain.curvature_prediction = plain.lifting = false;
     return {{"terrain-12.pmc", golden_terrain(16), all},
             {"box-10.pmc", golden_box(6), ten},
-            {"box-plain-12.pmc", golden_box(5), plain}};
+            {"box-plain-12.pmc", golden_box(5), plain},
+            {"odd-box-12.pmc", golden_odd_box(5), {}}};
 }
 
 std::vector<std::uint8_t> read_file(const std::filesystem::path& path) {

@@ -1,4 +1,5 @@
-// The decoder treats every stream as hostile. Every prefix of a stream decodes to the finest
+// The decoder treats every stream as hostile (streams of meshes that are not surfaces
+// included: their restore LOD, restore_chunk.hpp). Every prefix of a stream decodes to the finest
 // LOD it holds completely (or fails as truncated before the base mesh); randomly corrupted
 // copies fail with an error or decode to a valid mesh; and corruption that a forger hides from
 // the checksums (chunk CRCs recomputed) still never crashes, hangs or yields an invalid mesh.
@@ -26,6 +27,13 @@ std::vector<std::vector<std::uint8_t>> sample_streams() {
                                 io::synthetic::grid_with_holes(8, 2),
                                 io::synthetic::mixed_degree_surface(6),
                                 io::synthetic::several_components()};
+    for (const char* odd : {"mobius_strip_9", "joined_tetrahedra", "duplicate_faces",
+                            "points_and_lines", "degenerate_faces"}) {
+        for (const io::synthetic::NamedMesh& m : io::synthetic::odd_meshes()) {
+            if (m.name == odd)
+                meshes.push_back(m.mesh);
+        }
+    }
     std::vector<std::vector<std::uint8_t>> streams;
     for (const Mesh& m : meshes) {
         auto e = encode(m);
@@ -83,7 +91,10 @@ void expect_safe(const std::vector<std::uint8_t>& bytes) {
     ASSERT_LT(d->lod, d->info.lods.size());
     EXPECT_EQ(d->mesh.vertex_count(), d->info.lods[d->lod].vertices);
     EXPECT_EQ(d->mesh.face_count(), d->info.lods[d->lod].faces);
-    EXPECT_TRUE(test::is_valid_manifold(d->mesh));
+    if (d->info.lods[d->lod].restores_input)
+        EXPECT_TRUE(check_mesh_elements(d->mesh).ok());
+    else
+        EXPECT_TRUE(test::is_valid_manifold(d->mesh));
 }
 
 TEST(HostileStream, EveryPrefixDecodesToTheLastCompleteLod) {

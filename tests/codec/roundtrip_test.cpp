@@ -137,13 +137,12 @@ TEST(CodecRoundTrip, EmptyMeshAndPointCloud) {
 }
 
 TEST(CodecRoundTrip, RejectsInvalidInputBeforeEncoding) {
-    Mesh bowtie;
-    bowtie.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}};
-    bowtie.add_face({0, 1, 2});
-    bowtie.add_face({0, 3, 4});
-    auto r = encode(bowtie);
+    Mesh out_of_range;
+    out_of_range.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    out_of_range.add_face({0, 1, 3});
+    auto r = encode(out_of_range);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().code, ErrorCode::non_manifold);
+    EXPECT_EQ(r.error().code, ErrorCode::invalid_mesh);
 
     EncodeOptions bad;
     bad.bits = 3;

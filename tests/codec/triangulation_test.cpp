@@ -177,5 +177,27 @@ TEST(Triangulation, MeshTriangulationKeepsPositionsAndCountsTriangles) {
     }
 }
 
+// What a restore LOD holds (format.hpp): faces of 1 and 2 vertices (no triangle), a face with
+// a vertex twice, many small faces beside one quad (the quad still gets its neighbours'
+// normals), lines and points (kept as they are).
+TEST(Triangulation, OddFacesLinesAndPointsOfARestoredMesh) {
+    Mesh mesh = io::synthetic::quad_grid(2, 1);
+    for (int k = 0; k < 8; ++k)
+        mesh.add_face({0, 1});
+    mesh.add_face({2});
+    mesh.add_face({0, 1, 0, 3});
+    mesh.add_line(std::vector<std::uint32_t>{0, 4, 5});
+    mesh.point_indices = {5, 2};
+    for (const Triangulation rule : {Triangulation::fan, Triangulation::surface}) {
+        const Mesh out = triangulate(mesh, rule);
+        EXPECT_EQ(out.face_count(), 2u * 2 + 2) << "two quads and the repeated-vertex face";
+        for (std::size_t t = 0; t < out.face_count(); ++t)
+            EXPECT_EQ(out.face_degree(t), 3u);
+        EXPECT_EQ(out.line_offsets, mesh.line_offsets);
+        EXPECT_EQ(out.line_indices, mesh.line_indices);
+        EXPECT_EQ(out.point_indices, mesh.point_indices);
+    }
+}
+
 }  // namespace
 }  // namespace pmc::codec

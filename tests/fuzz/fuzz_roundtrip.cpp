@@ -5,13 +5,14 @@
 //   byte 1     bit 0 lifting, 1 curvature prediction, 2 connectivity prediction, 3 adaptive
 //              quantization; bit 7 picks the mesh source:
 //     clear:   bytes 2.. are an OFF file (mutations explore what the reader and the encoder take)
-//     set:     byte 2 a synthetic family, bytes 3-4 its size, bytes 5.. move its vertices (three
-//              bytes a vertex): valid connectivity with hostile geometry (coincident points,
-//              flat or needle faces)
+//     set:     byte 2 a synthetic family (from 128: an odd mesh, synthetic.hpp), bytes 3-4 its
+//              size, bytes 5.. move its vertices (three bytes a vertex): fixed connectivity
+//              with hostile geometry (coincident points, flat or needle faces)
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "fuzz_support.hpp"
 #include "pmc/codec/codec.hpp"
@@ -26,6 +27,10 @@ namespace synthetic = pmc::io::synthetic;
 constexpr std::size_t k_max_vertices = 4096;  // keeps one run short
 
 pmc::Mesh family(std::uint8_t which, int a, int b) {
+    if (which >= 128) {  // the meshes that are not surfaces: the cut and the restore LOD
+        static const std::vector<synthetic::NamedMesh> odd = synthetic::odd_meshes();
+        return odd[static_cast<std::size_t>(a) % odd.size()].mesh;
+    }
     switch (which % 12) {
         case 0:
             return synthetic::quad_grid(1 + a % 12, 1 + b % 12);
@@ -94,9 +99,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         mesh_of(std::span(data + 2, size - 2), (data[1] & 0x80) != 0);
     if (!mesh || mesh->vertex_count() > k_max_vertices)
         return 0;
-    const bool valid = pmc::validate_mesh(*mesh).ok();
+    const bool valid = pmc::check_mesh_elements(*mesh).ok();
     const auto encoded = pmc::codec::encode(*mesh, options);
-    pmc::fuzz::check(encoded.ok() == valid, "the encoder takes exactly the valid meshes");
+    pmc::fuzz::check(encoded.ok() == valid, "the encoder takes every mesh whose indices hold");
     if (!encoded.ok())
         return 0;
     const auto decoded = pmc::codec::decode(encoded->bytes);

@@ -87,7 +87,11 @@ void check_decoded(const codec::Decoded& decoded) {
     const codec::LodInfo& lod = decoded.info.lods[decoded.lod];
     check(decoded.mesh.vertex_count() == lod.vertices, "decoded vertex count = LOD table's");
     check(decoded.mesh.face_count() == lod.faces, "decoded face count = LOD table's");
-    check(validate_mesh(decoded.mesh).ok(), "a decoded mesh is a valid 2-manifold");
+    if (lod.restores_input) {
+        check(check_mesh_elements(decoded.mesh).ok(), "a restored mesh's indices are in range");
+    } else {
+        check(validate_mesh(decoded.mesh).ok(), "a decoded mesh is a valid 2-manifold");
+    }
 }
 
 void check_round_trip(const Mesh& original, const codec::Encoded& encoded, const Mesh& decoded) {
@@ -120,6 +124,12 @@ void check_round_trip(const Mesh& original, const codec::Encoded& encoded, const
     std::sort(want.begin(), want.end());
     std::sort(got.begin(), got.end());
     check(want == got, "round trip keeps every polygon as an oriented cycle");
+    check(decoded.line_offsets == original.line_offsets, "round trip keeps the lines' lengths");
+    for (std::size_t i = 0; i < original.line_indices.size(); ++i)
+        check(order[decoded.line_indices[i]] == original.line_indices[i], "lines kept");
+    check(decoded.point_indices.size() == original.point_indices.size(), "points kept");
+    for (std::size_t i = 0; i < original.point_indices.size(); ++i)
+        check(order[decoded.point_indices[i]] == original.point_indices[i], "points kept");
 }
 
 }  // namespace pmc::fuzz

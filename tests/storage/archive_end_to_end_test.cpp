@@ -130,13 +130,13 @@ TEST_F(ArchiveEndToEnd, BadSourceIsRecordedAndAGoodOldStreamKept) {
     const auto source = write_mesh("cube.off", io::synthetic::quad_grid(4, 4));
     ASSERT_EQ(archive(source).status, EntryStatus::archived);
     const std::string good = catalog().get("cube")->value().stream->location;
-    // Two quads sharing an edge the same way round: not consistently oriented.
+    // A face names a vertex the file does not have.
     const auto bad = temp_dir().write_file(
-        "src/cube.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 1 3\n");
+        "src/cube.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 1 4\n");
     const ArchiveOutcome failed = archive(bad);
     EXPECT_EQ(failed.status, EntryStatus::failed);
     ASSERT_TRUE(failed.error.has_value());
-    EXPECT_EQ(failed.error->code, ErrorCode::non_manifold) << failed.error->message;
+    EXPECT_EQ(failed.error->code, ErrorCode::invalid_mesh) << failed.error->message;
     EXPECT_NE(failed.error->message.find("cube.off"), std::string::npos) << failed.error->message;
     EXPECT_TRUE(failed.kept_previous_stream);
     const CatalogEntry entry = catalog().get("cube")->value();

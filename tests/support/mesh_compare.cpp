@@ -161,6 +161,34 @@ std::string point_text(const Vec3d& p) {
     return ::testing::AssertionSuccess();
 }
 
+// Lines and points in the original's order, over the original's vertices.
+::testing::AssertionResult compare_lines_and_points(const Mesh& original, const Mesh& decoded,
+                                                    std::span<const std::uint32_t> vertex_order) {
+    if (decoded.line_offsets != original.line_offsets) {
+        return ::testing::AssertionFailure()
+               << "lines differ: " << original.line_count() << " original, " << decoded.line_count()
+               << " decoded, or their lengths";
+    }
+    auto renamed = [&](std::uint32_t v) {
+        return v < vertex_order.size() ? vertex_order[v] : UINT32_MAX;
+    };
+    for (std::size_t i = 0; i < original.line_indices.size(); ++i) {
+        if (renamed(decoded.line_indices[i]) != original.line_indices[i]) {
+            return ::testing::AssertionFailure() << "line index " << i << " differs";
+        }
+    }
+    if (decoded.point_indices.size() != original.point_indices.size()) {
+        return ::testing::AssertionFailure()
+               << "points differ: " << original.point_indices.size() << " original, "
+               << decoded.point_indices.size() << " decoded";
+    }
+    for (std::size_t i = 0; i < original.point_indices.size(); ++i) {
+        if (renamed(decoded.point_indices[i]) != original.point_indices[i])
+            return ::testing::AssertionFailure() << "point " << i << " differs";
+    }
+    return ::testing::AssertionSuccess();
+}
+
 ::testing::AssertionResult compare_positions(const Mesh& original, const Mesh& decoded,
                                              std::span<const std::uint32_t> vertex_order,
                                              double step) {
@@ -255,6 +283,8 @@ std::string cell_text(const Cell& c) {
     }
     if (auto faces = compare_faces(original, decoded, vertex_order); !faces)
         return faces;
+    if (auto elements = compare_lines_and_points(original, decoded, vertex_order); !elements)
+        return elements;
     return compare_positions(original, decoded, vertex_order, step);
 }
 

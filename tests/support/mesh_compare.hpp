@@ -15,7 +15,8 @@ namespace pmc::test {
 
 // Decoded vertex i is original vertex vertex_order[i] (codec::Encoded::vertex_order). Checks
 // that vertex_order is a permutation, that the faces of `decoded`, renumbered through it, are
-// the faces of `original` as a multiset of oriented cycles, and that every decoded position lies
+// the faces of `original` as a multiset of oriented cycles, that its lines and points are the
+// original's in the original's order, and that every decoded position lies
 // within step / 2 of its original on every axis (plus, for rounding, 1e-9 * step and 8 ulps of
 // the coordinate: at 24 bits a cell is only a few ulps wide).
 ::testing::AssertionResult same_mesh_exactly(const Mesh& original, const Mesh& decoded,

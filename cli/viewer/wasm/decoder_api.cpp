@@ -80,8 +80,11 @@ void pmc_triangulate() {
             state.positions[3 * v + axis] = static_cast<float>(mesh.positions[v][axis]);
         }
     }
-    if (mesh.face_indices.size() == 3 * mesh.face_count()) {
-        state.triangles = mesh.face_indices;  // all triangles already: nothing to split
+    bool all_triangles = true;  // then there is nothing to split
+    for (std::size_t f = 0; f < mesh.face_count() && all_triangles; ++f)
+        all_triangles = mesh.face_degree(f) == 3;
+    if (all_triangles) {
+        state.triangles = mesh.face_indices;
         return;
     }
     state.triangles =

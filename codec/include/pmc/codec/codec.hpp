@@ -49,6 +49,9 @@ struct LodInfo {
     // Triangulation::surface; stored rounded up to 0.1%. Absent when the stream was encoded
     // without measure_distortion.
     std::optional<SurfaceDistance> distortion;
+    // The last LOD of an input that is not a 2-manifold surface: it stitches the surface every
+    // other LOD is back into the input, with its loose faces, lines and points (format.hpp).
+    bool restores_input = false;
 };
 
 struct StreamInfo {
@@ -71,6 +74,16 @@ struct EncodeStats {
     // chunk's coder flush).
     std::uint64_t connectivity_bits = 0;
     std::uint64_t geometry_bits = 0;
+    // An input that is not a 2-manifold surface (surface_cut.hpp, restore_chunk.hpp): the
+    // edges cut, the faces detached from all their neighbours, the copies of vertices the cut
+    // made (each stitched back by the restore LOD), the faces no surface holds, and the
+    // restore LOD's size, of which the stitches take stitch_bytes.
+    std::uint64_t cut_edges = 0;
+    std::uint64_t detached_faces = 0;
+    std::uint64_t stitched_vertices = 0;
+    std::uint64_t loose_faces = 0;
+    std::uint64_t restore_bytes = 0;
+    std::uint64_t stitch_bytes = 0;
 };
 
 struct Encoded {
@@ -78,14 +91,17 @@ struct Encoded {
     StreamInfo info;
     EncodeStats stats;
     // The decoder numbers vertices in the order it creates them (base mesh first, then each
-    // LOD's inserted vertices in conquest order). vertex_order[i] is the input index of the
-    // full-resolution decoded vertex i. Not stored in the stream; tests use it to check
+    // LOD's inserted vertices in conquest order; a restore LOD numbers each input vertex where
+    // its first copy comes). vertex_order[i] is the input index of the full-resolution decoded
+    // vertex i. Not stored in the stream; tests use it to check
     // round-trips exactly, and callers may use it to restore the input numbering.
     std::vector<std::uint32_t> vertex_order;
 };
 
-// Encodes a mesh. Fails with non_manifold / invalid_mesh (the validator's message) when the
-// mesh is not accepted, invalid_argument for bad options. Deterministic: the same mesh and
+// Encodes any mesh that check_mesh_elements() accepts (validate.hpp): a 2-manifold surface as
+// it is, anything else cut into one and restored by a last LOD (format.hpp). Fails with
+// invalid_mesh (its message) for indices out of range or non-finite coordinates,
+// invalid_argument for bad options. Deterministic: the same mesh and
 // options give the same bytes.
 Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options = {});
 

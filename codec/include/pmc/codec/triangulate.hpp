@@ -44,8 +44,9 @@ void triangulate_polygon(std::span<const Vec3d> positions, std::span<const std::
                          Triangulation rule, std::vector<std::uint32_t>& triangles,
                          std::span<const Vec3d> outside_normals = {});
 
-// The mesh with every face triangulated; positions unchanged, faces in order (face f's
-// triangles follow those of face f - 1). The faces across each polygon's edges are found by
+// The mesh with every face triangulated; positions, lines and points unchanged, faces in
+// order (face f's triangles follow those of face f - 1; a face of fewer than 3 vertices has
+// none). The faces across each polygon's edges are found by
 // their shared vertex pairs (an edge used by more than two faces counts as having none), their
 // normals by Newell's method. Work: O(corners * valence + sum of d^3 over polygons).
 Mesh triangulate(const Mesh& mesh, Triangulation rule);

@@ -1,7 +1,8 @@
 #pragma once
-// Synthetic meshes: the families the tests round-trip and `pmc sample` writes. All are valid
-// 2-manifolds (see validate.hpp), consistently oriented outward, deterministic for given
-// parameters, and made by the project itself (no third-party mesh data is shipped).
+// Synthetic meshes: the families the tests round-trip and `pmc sample` writes. All but
+// odd_meshes() are valid 2-manifolds (see validate.hpp), consistently oriented outward,
+// deterministic for given parameters, and made by the project itself (no third-party mesh data is
+// shipped).
 
 #include <cstdint>
 #include <string>
@@ -40,5 +41,11 @@ std::vector<NamedMesh> large_meshes();
 
 // Every family at small sizes, for round-trip tests.
 std::vector<NamedMesh> test_families();
+
+// Meshes that are not 2-manifold surfaces but are what files hold (odd_meshes.cpp), each one
+// case the codec's cut and restore must carry exactly: bow-tie vertices, edges of 3 and 4
+// faces, a Mobius strip, inconsistent orientation, duplicate faces, faces of 0, 1 and 2
+// vertices and faces that repeat a vertex, lines and points, and a sphere with all of them.
+std::vector<NamedMesh> odd_meshes();
 
 }  // namespace pmc::io::synthetic

@@ -1,0 +1,311 @@
+#include "restore_chunk.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "byte_io.hpp"
+#include "symbol_io.hpp"
+
+namespace pmc::codec {
+namespace {
+
+constexpr std::uint32_t k_none = std::numeric_limits<std::uint32_t>::max();
+// A binary decision costs at least -log2(4095/4096) bits (range_coder.hpp), so a byte holds at
+// most about 22,700 of them, and every coded index takes one or more: a chunk claiming more
+// indices than this many per byte is forged, and the bound never refuses a valid one.
+constexpr std::uint64_t k_max_indices_per_byte = 32768;
+
+Error corrupt(const std::string& what) {
+    return make_error(ErrorCode::corrupt_stream, "restore LOD: " + what);
+}
+
+// Groups of two or more decoded vertices at bit-identical positions, in the order of the
+// positions' bits; members by decoded number.
+struct Coincidences {
+    std::vector<std::uint32_t> members;
+    std::vector<std::uint32_t> starts{0};  // group g is members[starts[g] .. starts[g + 1])
+};
+
+Coincidences coincident_vertices(std::span<const Vec3d> positions) {
+    using Bits = std::array<std::uint64_t, 3>;
+    auto bits = [&](std::uint32_t v) {
+        Bits b;
+        std::memcpy(b.data(), positions[v].data(), sizeof b);  // std::bit_cast: not in em++
+        return b;
+    };
+    std::vector<std::uint32_t> order(positions.size());
+    for (std::uint32_t v = 0; v < order.size(); ++v)
+        order[v] = v;
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        const Bits pa = bits(a), pb = bits(b);
+        return pa != pb ? pa < pb : a < b;
+    });
+    Coincidences out;
+    for (std::size_t i = 0; i < order.size();) {
+        std::size_t j = i + 1;
+        while (j < order.size() && bits(order[j]) == bits(order[i]))
+            ++j;
+        if (j - i >= 2) {
+            out.members.insert(out.members.end(), order.begin() + i, order.begin() + j);
+            out.starts.push_back(static_cast<std::uint32_t>(out.members.size()));
+        }
+        i = j;
+    }
+    return out;
+}
+
+struct RestoreModels {
+    BitModel own_vertex;    // 1: a coincident vertex is an input vertex of its own
+    UnsignedModel earlier;  // which of its group's earlier input vertices, when several
+    UnsignedModel count, degree;
+    SignedModel first_index, next_index;
+};
+
+// member_class[i]: the input vertex members[i] is, as the index of its first appearance in
+// its group (encoder: given; decoder: decoded).
+template <typename Coder>
+bool code_stitches(Coder& c, RestoreModels& m, const Coincidences& g,
+                   std::vector<std::uint32_t>& member_class) {
+    for (std::size_t group = 0; group + 1 < g.starts.size(); ++group) {
+        std::uint32_t classes = 1;
+        member_class[g.starts[group]] = 0;
+        for (std::uint32_t i = g.starts[group] + 1; i < g.starts[group + 1]; ++i) {
+            int own = Coder::k_decoding ? 0 : (member_class[i] == classes ? 1 : 0);
+            if (!c.bit(m.own_vertex, own))
+                return false;
+            if (own) {
+                member_class[i] = classes++;
+                continue;
+            }
+            std::uint32_t which = Coder::k_decoding ? 0 : member_class[i];
+            if (classes > 1 && !c.uint(m.earlier, which))
+                return false;
+            if (which >= classes)
+                return false;
+            member_class[i] = which;
+        }
+    }
+    return true;
+}
+
+// The output number of every decoded vertex: the first decoded vertex of each input vertex
+// gets the next number, the others their first's.
+std::vector<std::uint32_t> output_numbers(std::size_t decoded, const Coincidences& g,
+                                          const std::vector<std::uint32_t>& member_class,
+                                          std::uint32_t& outputs) {
+    std::vector<std::uint32_t> merged_into(decoded, k_none);
+    std::vector<std::uint32_t> first_of_class;
+    for (std::size_t group = 0; group + 1 < g.starts.size(); ++group) {
+        first_of_class.clear();
+        for (std::uint32_t i = g.starts[group]; i < g.starts[group + 1]; ++i) {
+            if (member_class[i] == first_of_class.size())
+                first_of_class.push_back(g.members[i]);
+            else
+                merged_into[g.members[i]] = first_of_class[member_class[i]];
+        }
+    }
+    std::vector<std::uint32_t> number(decoded);
+    outputs = 0;
+    for (std::size_t d = 0; d < decoded; ++d)  // members ascend: a first comes before the rest
+        number[d] = merged_into[d] == k_none ? outputs++ : number[merged_into[d]];
+    return number;
+}
+
+// One index, as a difference from `previous` (modulo 2^32, so any index round-trips).
+template <typename Coder>
+bool code_index(Coder& c, SignedModel& m, std::uint32_t& value, std::uint32_t previous,
+                std::uint32_t vertex_count) {
+    auto delta = static_cast<std::int32_t>(value - previous);
+    if (!c.sint(m, delta))
+        return false;
+    value = previous + static_cast<std::uint32_t>(delta);
+    return value < vertex_count;
+}
+
+// Compressed-row lists (loose faces, lines); `budget` bounds the decoded indices.
+template <typename Coder>
+bool code_lists(Coder& c, RestoreModels& m, std::vector<std::uint32_t>& offsets,
+                std::vector<std::uint32_t>& indices, std::uint32_t vertex_count,
+                std::uint64_t& budget) {
+    auto count = static_cast<std::uint32_t>(offsets.size() - 1);
+    if (!c.uint(m.count, count) || count > budget)
+        return false;
+    budget -= count;
+    std::uint32_t previous_first = 0;
+    for (std::uint32_t e = 0; e < count; ++e) {
+        std::uint32_t degree = Coder::k_decoding ? 0 : offsets[e + 1] - offsets[e];
+        if (!c.uint(m.degree, degree) || degree > budget)
+            return false;
+        budget -= degree;
+        const std::size_t begin = Coder::k_decoding ? indices.size() : offsets[e];
+        if constexpr (Coder::k_decoding) {
+            indices.resize(begin + degree);
+            offsets.push_back(static_cast<std::uint32_t>(begin + degree));
+        }
+        for (std::uint32_t i = 0; i < degree; ++i) {
+            SignedModel& model = i == 0 ? m.first_index : m.next_index;
+            const std::uint32_t previous = i == 0 ? previous_first : indices[begin + i - 1];
+            if (!code_index(c, model, indices[begin + i], previous, vertex_count))
+                return false;
+        }
+        if (degree > 0)
+            previous_first = indices[begin];
+    }
+    return true;
+}
+
+template <typename Coder>
+bool code_points(Coder& c, RestoreModels& m, std::vector<std::uint32_t>& points,
+                 std::uint32_t vertex_count, std::uint64_t& budget) {
+    auto count = static_cast<std::uint32_t>(points.size());
+    if (!c.uint(m.count, count) || count > budget)
+        return false;
+    budget -= count;
+    points.resize(count);
+    std::uint32_t previous = 0;
+    for (std::uint32_t& p : points) {
+        if (!code_index(c, m.next_index, p, previous, vertex_count))
+            return false;
+        previous = p;
+    }
+    return true;
+}
+
+// The loose faces, lines and points over output numbers.
+struct Elements {
+    std::vector<std::uint32_t> face_offsets{0}, face_indices;
+    std::vector<std::uint32_t> line_offsets{0}, line_indices;
+    std::vector<std::uint32_t> points;
+};
+
+template <typename Coder>
+bool code_elements(Coder& c, RestoreModels& m, Elements& e, std::uint32_t vertex_count,
+                   std::uint64_t budget) {
+    return code_lists(c, m, e.face_offsets, e.face_indices, vertex_count, budget) &&
+           code_lists(c, m, e.line_offsets, e.line_indices, vertex_count, budget) &&
+           code_points(c, m, e.points, vertex_count, budget);
+}
+
+Elements output_elements(const Mesh& input, std::span<const std::uint32_t> loose_faces,
+                         const std::vector<std::uint32_t>& output_of_input) {
+    Elements e;
+    for (const std::uint32_t f : loose_faces) {
+        for (const std::uint32_t v : input.face(f))
+            e.face_indices.push_back(output_of_input[v]);
+        e.face_offsets.push_back(static_cast<std::uint32_t>(e.face_indices.size()));
+    }
+    e.line_offsets = input.line_offsets;
+    for (const std::uint32_t v : input.line_indices)
+        e.line_indices.push_back(output_of_input[v]);
+    for (const std::uint32_t v : input.point_indices)
+        e.points.push_back(output_of_input[v]);
+    return e;
+}
+
+void append_faces(const Elements& e, Mesh& mesh) {
+    for (std::size_t f = 0; f + 1 < e.face_offsets.size(); ++f) {
+        mesh.add_face(std::span<const std::uint32_t>(e.face_indices)
+                          .subspan(e.face_offsets[f], e.face_offsets[f + 1] - e.face_offsets[f]));
+    }
+}
+
+}  // namespace
+
+Result<EncodedRestore> encode_restore(const Mesh& input, std::span<const Vec3d> decoded_positions,
+                                      std::span<const std::uint32_t> decoded_input,
+                                      std::span<const std::uint32_t> loose_faces) {
+    const Coincidences g = coincident_vertices(decoded_positions);
+    std::vector<std::uint32_t> member_class(g.members.size());
+    std::vector<std::uint32_t> class_of(input.vertex_count(), k_none);  // within a group
+    for (std::size_t group = 0; group + 1 < g.starts.size(); ++group) {
+        std::uint32_t classes = 0;
+        for (std::uint32_t i = g.starts[group]; i < g.starts[group + 1]; ++i) {
+            const std::uint32_t v = decoded_input[g.members[i]];
+            if (class_of[v] == k_none)
+                class_of[v] = classes++;
+            member_class[i] = class_of[v];
+        }
+        for (std::uint32_t i = g.starts[group]; i < g.starts[group + 1]; ++i)
+            class_of[decoded_input[g.members[i]]] = k_none;
+    }
+    EncodedRestore out;
+    std::uint32_t outputs = 0;
+    const std::vector<std::uint32_t> number =
+        output_numbers(decoded_positions.size(), g, member_class, outputs);
+    if (outputs != input.vertex_count()) {
+        return make_error(ErrorCode::internal,
+                          "the copies of a vertex the cut split decode to different positions");
+    }
+    out.output_order.assign(outputs, k_none);
+    std::vector<std::uint32_t> output_of_input(input.vertex_count(), k_none);
+    for (std::size_t d = 0; d < number.size(); ++d) {
+        out.output_order[number[d]] = decoded_input[d];
+        output_of_input[decoded_input[d]] = number[d];
+    }
+    out.stitched_vertices = decoded_positions.size() - outputs;
+
+    RestoreModels models;
+    SymbolWriter writer;
+    (void)code_stitches(writer, models, g, member_class);
+    {
+        RestoreModels alone;
+        SymbolWriter stitches;
+        (void)code_stitches(stitches, alone, g, member_class);
+        out.stitch_bytes = stitches.encoder().finish().size();
+    }
+    Elements elements = output_elements(input, loose_faces, output_of_input);
+    (void)code_elements(writer, models, elements, outputs,
+                        std::numeric_limits<std::uint64_t>::max());
+    const std::vector<std::uint8_t> coded = writer.encoder().finish();
+    ByteWriter chunk;
+    chunk.varint(coded.size());
+    chunk.bytes(coded);
+    out.bytes = std::move(chunk.data());
+    return out;
+}
+
+Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices,
+                     std::uint64_t faces, Mesh& mesh) {
+    ByteReader reader(chunk);
+    std::uint64_t coded_bytes = 0;
+    if (!reader.varint(coded_bytes) || coded_bytes > reader.remaining())
+        return corrupt("its coded part runs past the chunk");
+    if (coded_bytes != reader.remaining())
+        return corrupt("bytes after its coded part (exact coordinates are not known here)");
+    SymbolReader coder(chunk.last(static_cast<std::size_t>(coded_bytes)));
+    RestoreModels models;
+    const Coincidences g = coincident_vertices(mesh.positions);
+    std::vector<std::uint32_t> member_class(g.members.size());
+    if (!code_stitches(coder, models, g, member_class))
+        return corrupt("bad stitches");
+    std::uint32_t outputs = 0;
+    const std::vector<std::uint32_t> number =
+        output_numbers(mesh.vertex_count(), g, member_class, outputs);
+    if (outputs != vertices) {
+        return corrupt("stitching leaves " + std::to_string(outputs) +
+                       " vertices, the LOD table says " + std::to_string(vertices));
+    }
+    Elements elements;
+    if (!code_elements(coder, models, elements, outputs, k_max_indices_per_byte * chunk.size()))
+        return corrupt("bad loose faces, lines or points");
+    std::vector<Vec3d> positions(outputs);
+    for (std::size_t d = 0; d < number.size(); ++d)
+        positions[number[d]] = mesh.positions[d];
+    mesh.positions = std::move(positions);
+    for (std::uint32_t& v : mesh.face_indices)
+        v = number[v];
+    append_faces(elements, mesh);
+    if (mesh.face_count() != faces) {
+        return corrupt(std::to_string(mesh.face_count()) + " faces, the LOD table says " +
+                       std::to_string(faces));
+    }
+    mesh.line_offsets = std::move(elements.line_offsets);
+    mesh.line_indices = std::move(elements.line_indices);
+    mesh.point_indices = std::move(elements.points);
+    return {};
+}
+
+}  // namespace pmc::codec

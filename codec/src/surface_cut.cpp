@@ -1,0 +1,251 @@
+#include "surface_cut.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <span>
+#include <utility>
+
+namespace pmc::codec {
+namespace {
+
+constexpr std::uint32_t k_none = std::numeric_limits<std::uint32_t>::max();
+
+// The surface's corners: corner c runs from vertex[c] to vertex[next[c]] in face face_of[c].
+struct Corners {
+    std::vector<std::uint32_t> vertex;  // input vertex at first, then surface vertex
+    std::vector<std::uint32_t> next;
+    std::vector<std::uint32_t> face_of;
+    std::vector<std::uint32_t> twin;  // the joined corner of the other face, or k_none
+};
+
+bool is_surface_face(std::span<const std::uint32_t> face, std::vector<std::uint32_t>& seen,
+                     std::uint32_t stamp) {
+    if (face.size() < 3)
+        return false;
+    for (const std::uint32_t v : face) {
+        if (seen[v] == stamp)
+            return false;
+        seen[v] = stamp;
+    }
+    return true;
+}
+
+// A face's cycle up to rotation and orientation: rotated to start at its lowest vertex, then
+// read in the direction whose second vertex is lower.
+std::vector<std::uint32_t> unoriented_cycle(std::span<const std::uint32_t> face) {
+    const std::size_t d = face.size();
+    const std::size_t low =
+        static_cast<std::size_t>(std::min_element(face.begin(), face.end()) - face.begin());
+    const bool backwards = face[(low + d - 1) % d] < face[(low + 1) % d];
+    std::vector<std::uint32_t> cycle(d);
+    for (std::size_t i = 0; i < d; ++i)
+        cycle[i] = face[backwards ? (low + d - i) % d : (low + i) % d];
+    return cycle;
+}
+
+// The faces among `candidates` whose cycle (either way round) an earlier one already has: a
+// face given twice (a two-sided sheet's back, an exporter's repeat) is restored as a loose
+// face rather than cutting every edge around it.
+std::vector<std::uint32_t> repeated_faces(const Mesh& input,
+                                          const std::vector<std::uint32_t>& candidates) {
+    std::vector<std::pair<std::vector<std::uint32_t>, std::uint32_t>> keyed;
+    keyed.reserve(candidates.size());
+    for (const std::uint32_t f : candidates)
+        keyed.emplace_back(unoriented_cycle(input.face(f)), f);
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<std::uint32_t> repeats;
+    for (std::size_t i = 1; i < keyed.size(); ++i) {
+        if (keyed[i].first == keyed[i - 1].first)
+            repeats.push_back(keyed[i].second);  // sorted by face within equal cycles
+    }
+    return repeats;
+}
+
+// An edge use: the corner, keyed by its undirected edge.
+struct EdgeUse {
+    std::uint64_t key;  // lower vertex << 32 | higher vertex
+    std::uint32_t corner;
+    bool operator<(const EdgeUse& o) const {
+        return key != o.key ? key < o.key : corner < o.corner;
+    }
+};
+
+std::vector<EdgeUse> sorted_uses(const Corners& c) {
+    std::vector<EdgeUse> uses(c.vertex.size());
+    for (std::uint32_t i = 0; i < uses.size(); ++i) {
+        const std::uint64_t a = c.vertex[i], b = c.vertex[c.next[i]];
+        uses[i] = {a < b ? (a << 32 | b) : (b << 32 | a), i};
+    }
+    std::sort(uses.begin(), uses.end());
+    return uses;
+}
+
+bool forward(const Corners& c, std::uint32_t corner) {
+    return c.vertex[corner] < c.vertex[c.next[corner]];
+}
+
+// Calls visit(first, count) for each run of uses of one edge.
+template <typename Visit>
+void for_each_edge(const std::vector<EdgeUse>& uses, Visit visit) {
+    for (std::size_t i = 0; i < uses.size();) {
+        std::size_t j = i + 1;
+        while (j < uses.size() && uses[j].key == uses[i].key)
+            ++j;
+        visit(i, j - i);
+        i = j;
+    }
+}
+
+// Joins the two faces of every edge that exactly two faces use in opposite directions; counts
+// the other edges of two or more faces as cut.
+std::uint64_t join_manifold_edges(Corners& c) {
+    const std::vector<EdgeUse> uses = sorted_uses(c);
+    std::uint64_t cut = 0;
+    for_each_edge(uses, [&](std::size_t first, std::size_t count) {
+        if (count == 1)
+            return;
+        const std::uint32_t a = uses[first].corner, b = uses[first + 1].corner;
+        if (count == 2 && forward(c, a) != forward(c, b)) {
+            c.twin[a] = b;
+            c.twin[b] = a;
+        } else {
+            ++cut;
+        }
+    });
+    return cut;
+}
+
+std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+// Gives every corner the surface vertex of its fan: corners at one input vertex joined through
+// an edge are one fan. Returns copy_of for the copies.
+std::vector<std::uint32_t> number_fans(Corners& c, const std::vector<std::uint32_t>& input_vertex,
+                                       std::uint32_t input_vertices) {
+    const auto corners = static_cast<std::uint32_t>(c.vertex.size());
+    std::vector<std::uint32_t> parent(corners);
+    for (std::uint32_t i = 0; i < corners; ++i)
+        parent[i] = i;
+    auto unite = [&](std::uint32_t x, std::uint32_t y) {
+        x = find_root(parent, x);
+        y = find_root(parent, y);
+        if (x != y)
+            parent[std::max(x, y)] = std::min(x, y);
+    };
+    for (std::uint32_t i = 0; i < corners; ++i) {
+        const std::uint32_t t = c.twin[i];
+        if (t != k_none && i < t) {  // i runs u -> v, t runs v -> u
+            unite(i, c.next[t]);
+            unite(c.next[i], t);
+        }
+    }
+    std::vector<std::uint32_t> fan_vertex(corners, k_none);  // by root
+    std::vector<std::uint8_t> taken(input_vertices, 0);
+    std::vector<std::uint32_t> copy_of;
+    for (std::uint32_t i = 0; i < corners; ++i) {
+        const std::uint32_t root = find_root(parent, i);
+        if (fan_vertex[root] == k_none) {
+            const std::uint32_t v = input_vertex[i];
+            if (!taken[v]) {
+                taken[v] = 1;
+                fan_vertex[root] = v;
+            } else {
+                fan_vertex[root] = input_vertices + static_cast<std::uint32_t>(copy_of.size());
+                copy_of.push_back(v);
+            }
+        }
+        c.vertex[i] = fan_vertex[root];
+    }
+    return copy_of;
+}
+
+void detach_face(Corners& c, const Mesh& surface, std::uint32_t face) {
+    for (std::uint32_t i = surface.face_offsets[face]; i < surface.face_offsets[face + 1]; ++i) {
+        if (c.twin[i] != k_none) {
+            c.twin[c.twin[i]] = k_none;
+            c.twin[i] = k_none;
+        }
+    }
+}
+
+// Detaches the faces beyond the first of every edge that the fans still leave non-manifold;
+// returns how many.
+std::uint64_t detach_nonmanifold_edges(Corners& c, const Mesh& surface,
+                                       std::vector<std::uint8_t>& detached) {
+    const std::vector<EdgeUse> uses = sorted_uses(c);
+    std::uint64_t count_detached = 0;
+    for_each_edge(uses, [&](std::size_t first, std::size_t count) {
+        if (count == 1)
+            return;
+        if (count == 2 && forward(c, uses[first].corner) != forward(c, uses[first + 1].corner))
+            return;
+        for (std::size_t u = first + 1; u < first + count; ++u) {
+            const std::uint32_t f = c.face_of[uses[u].corner];
+            if (!detached[f]) {
+                detached[f] = 1;
+                ++count_detached;
+                detach_face(c, surface, f);
+            }
+        }
+    });
+    return count_detached;
+}
+
+}  // namespace
+
+SurfaceCut cut_surface(const Mesh& input) {
+    SurfaceCut out;
+    const auto n = static_cast<std::uint32_t>(input.vertex_count());
+    out.surface.positions = input.positions;
+    std::vector<std::uint8_t> loose(input.face_count(), 0);
+    std::vector<std::uint32_t> seen(n, 0);
+    std::vector<std::uint32_t> candidates;
+    for (std::uint32_t f = 0; f < input.face_count(); ++f) {
+        if (is_surface_face(input.face(f), seen, f + 1))
+            candidates.push_back(f);
+        else
+            loose[f] = 1;
+    }
+    for (const std::uint32_t f : repeated_faces(input, candidates))
+        loose[f] = 1;
+    for (std::uint32_t f = 0; f < input.face_count(); ++f) {
+        if (loose[f])
+            out.loose_faces.push_back(f);
+        else
+            out.surface.add_face(input.face(f));
+    }
+    Mesh& surface = out.surface;
+    const std::vector<std::uint32_t> input_vertex = surface.face_indices;
+    Corners c;
+    c.vertex = input_vertex;
+    c.next.assign(input_vertex.size(), 0);
+    c.face_of.assign(input_vertex.size(), 0);
+    c.twin.assign(input_vertex.size(), k_none);
+    for (std::uint32_t f = 0; f < surface.face_count(); ++f) {
+        const std::uint32_t begin = surface.face_offsets[f], end = surface.face_offsets[f + 1];
+        for (std::uint32_t i = begin; i < end; ++i) {
+            c.next[i] = i + 1 < end ? i + 1 : begin;
+            c.face_of[i] = f;
+        }
+    }
+    out.cut_edges = join_manifold_edges(c);
+    std::vector<std::uint8_t> detached(surface.face_count(), 0);
+    for (;;) {
+        out.copy_of = number_fans(c, input_vertex, n);
+        const std::uint64_t more = detach_nonmanifold_edges(c, surface, detached);
+        if (more == 0)
+            break;
+        out.detached_faces += more;
+    }
+    surface.face_indices = std::move(c.vertex);
+    for (const std::uint32_t v : out.copy_of)
+        surface.positions.push_back(input.positions[v]);
+    return out;
+}
+
+}  // namespace pmc::codec

@@ -1,0 +1,46 @@
+#pragma once
+// Cutting any polygon mesh into a 2-manifold surface the codec decimates, the cutting half of
+// Guéziec, Taubin, Lazarus and Horn, "Cutting and stitching: converting sets of polygons to
+// manifold surfaces" (IEEE TVCG 2001); restore_chunk.hpp is the stitching half.
+//
+// - Faces no surface can hold (fewer than 3 vertices, a vertex twice) stay out: loose faces,
+//   restored as they are; so do the repeats of a face (the same cycle, either way round,
+//   again: a two-sided sheet's back), which would otherwise cut every edge around them.
+// - An edge joins its two faces only when exactly two faces use it, in opposite directions.
+//   Every other edge (three or more faces, two in the same direction: a non-orientable or
+//   inconsistently oriented part) is cut: each of its faces gets a boundary there. No face is
+//   ever flipped, so every face keeps its input cycle.
+// - Each vertex becomes one surface vertex per fan of faces joined through its edges: the
+//   first fan (in face order) keeps the input vertex's number, every other fan gets a copy,
+//   numbered after the input's vertices.
+// - Where copies still meet on an edge more than twice or in the same direction (a fan that
+//   reaches the same neighbour through two cut edges), the faces beyond the first are detached
+//   from all their neighbours and the fans are made again, until the surface is a 2-manifold.
+//   Each round detaches at least one face for good, so the loop ends; one round is typical.
+//
+// The surface keeps every input vertex (a vertex only loose faces, lines or points use is an
+// isolated vertex there), so the codec carries every position; copies have their vertex's
+// position. Deterministic: depends on the input's order only.
+// Work: O(corners log corners) per round; memory: a few indices per corner (the repeat check
+// holds a copy of every face).
+
+#include <cstdint>
+#include <vector>
+
+#include "pmc/codec/mesh.hpp"
+
+namespace pmc::codec {
+
+struct SurfaceCut {
+    Mesh surface;  // the input's positions, then the copies'; surface faces only, no lines
+    // Surface vertex input_vertices + i is a copy of input vertex copy_of[i].
+    std::vector<std::uint32_t> copy_of;
+    std::vector<std::uint32_t> loose_faces;  // input faces left out, in input order
+    std::uint64_t cut_edges = 0;             // input edges whose faces were separated
+    std::uint64_t detached_faces = 0;        // faces cut from all their neighbours
+};
+
+// `input` must pass check_mesh_elements() (validate.hpp).
+SurfaceCut cut_surface(const Mesh& input);
+
+}  // namespace pmc::codec
