@@ -2,6 +2,7 @@
 // format detection, and atomic writes that leave nothing behind on failure.
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,69 @@ TEST_P(RoundTrip, LargeDegreesAndIndicesComeBackExactly) {
     const Result<Mesh> back = round_trip(mesh, GetParam());
     ASSERT_TRUE(back.ok()) << back.error().message;
     EXPECT_TRUE(same_mesh_bits(mesh, *back));
+}
+
+// Faces no manifold carries: of degree 0, 1 and 2, and repeating a vertex.
+Mesh degenerate_faces_mesh() {
+    Mesh mesh;
+    for (int v = 0; v < 5; ++v)
+        mesh.positions.push_back({v * 0.5, v * 0.25, -v * 1.0});
+    mesh.add_face({0, 1, 2});
+    mesh.add_face({3, 4});
+    mesh.add_face({2});
+    mesh.add_face(std::span<const std::uint32_t>{});
+    mesh.add_face({0, 1, 0, 3});
+    mesh.add_face({4, 4, 4});
+    return mesh;
+}
+
+TEST_P(RoundTrip, FacesOfAnyDegreeAndRepeatedVerticesComeBackAsWritten) {
+    const Mesh mesh = degenerate_faces_mesh();
+    EXPECT_TRUE(not_written(mesh, GetParam().format).empty());
+    const Result<Mesh> back = round_trip(mesh, GetParam());
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_TRUE(same_mesh_bits(mesh, *back));
+}
+
+TEST_P(RoundTrip, LinesAndPointsComeBackOrAreNamedAsNotWritten) {
+    Mesh mesh = degenerate_faces_mesh();
+    const std::uint32_t segment[] = {1, 3};
+    const std::uint32_t polyline[] = {0, 1, 2, 4};
+    mesh.add_line(segment);
+    mesh.add_line(polyline);
+    mesh.point_indices = {4, 2};
+    const Result<Mesh> back = round_trip(mesh, GetParam());
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_TRUE(same_mesh_bits(mesh, *back));  // faces and positions, whatever the format
+    const NotKept lost = not_written(mesh, GetParam().format);
+    switch (GetParam().format) {
+        case MeshFormat::obj:
+            EXPECT_TRUE(lost.empty());
+            EXPECT_EQ(back->line_offsets, mesh.line_offsets);
+            EXPECT_EQ(back->line_indices, mesh.line_indices);
+            EXPECT_EQ(back->point_indices, mesh.point_indices);
+            break;
+        case MeshFormat::ply:
+            // Segments: the polyline of 4 vertices comes back as its 3 segments.
+            EXPECT_EQ(back->line_indices, (std::vector<std::uint32_t>{1, 3, 0, 1, 1, 2, 2, 4}));
+            EXPECT_EQ(back->line_count(), 4u);
+            EXPECT_TRUE(back->point_indices.empty());
+            EXPECT_EQ(lost, (NotKept{"PLY edges hold only segments (1 polyline of more than 2 "
+                                     "vertices written as 4 segments)",
+                                     "PLY cannot hold points (2 points dropped)"}));
+            break;
+        case MeshFormat::off:
+            EXPECT_EQ(back->line_count(), 0u);
+            EXPECT_TRUE(back->point_indices.empty());
+            EXPECT_EQ(lost, (NotKept{"OFF cannot hold lines (2 lines dropped)",
+                                     "OFF cannot hold points (2 points dropped)"}));
+            break;
+    }
+}
+
+TEST(MeshFileWriter, PlyWithoutLinesHasNoEdgeElement) {
+    EXPECT_EQ(format_mesh(degenerate_faces_mesh(), MeshFormat::ply).find("element edge"),
+              std::string::npos);
 }
 
 TEST_P(RoundTrip, FloatOnlyCoordinatesComeBackExactly) {

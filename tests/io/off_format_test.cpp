@@ -1,4 +1,5 @@
-// OFF reading: the accepted variants, and every strictness rule with the file and line named.
+// OFF reading: the accepted variants (as common tools write them), faces of any degree, what is
+// reported as not kept, and every rule against garbage with the file and line named.
 
 #include <string>
 
@@ -53,7 +54,7 @@ TEST(OffReader, AcceptsCommentsBlankLinesCrlfAndPolygons) {
         "+0.5 .5 1e0\r\n"
         "4 0 1 2 3\r\n"
         "\r\n"
-        "3 0 1 4 255 0 0\r\n");  // a face colour, ignored
+        "3 0 1 4 255 0 0\r\n");  // a face colour, reported as not kept
     ASSERT_TRUE(mesh.ok()) << mesh.error().message;
     EXPECT_EQ(mesh->vertex_count(), 5u);
     EXPECT_EQ(mesh->face_count(), 2u);
@@ -120,16 +121,14 @@ TEST(OffReader, IndexOutOfRange) {
                    ErrorCode::invalid_mesh, {"bad.off", "line 6", "out of range"}));
 }
 
-TEST(OffReader, FaceWithFewerThanThreeVertices) {
-    EXPECT_TRUE(fails_with(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n"),
-                           ErrorCode::invalid_mesh, {"bad.off", "line 6", "face 0", "2 vertices"}));
-}
-
-TEST(OffReader, FaceRepeatingAVertex) {
-    EXPECT_TRUE(fails_with(parse_off("OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n"
-                                     "3 0 1 2\n4 0 1 3 1\n"),
-                           ErrorCode::invalid_mesh,
-                           {"bad.off", "line 8", "face 1", "vertex 1 twice"}));
+TEST(OffReader, KeepsFacesOfAnyDegreeAndRepeatedVertices) {
+    // "0" is a face without vertices: kept, as the file says (mesh_file.hpp).
+    const Result<Mesh> mesh =
+        parse_off("OFF\n4 5 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n2 0 1\n1 3\n0\n4 0 1 3 1\n0 255 0 0\n");
+    ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+    ASSERT_EQ(mesh->face_count(), 5u);
+    EXPECT_EQ(mesh->face_offsets, (std::vector<std::uint32_t>{0, 2, 3, 3, 7, 7}));
+    EXPECT_EQ(mesh->face_indices, (std::vector<std::uint32_t>{0, 1, 3, 0, 1, 3, 1}));
 }
 
 TEST(OffReader, NanAndInfiniteCoordinates) {
@@ -181,7 +180,47 @@ TEST(OffReader, HostileCountsFailFastWithoutAllocating) {
                            ErrorCode::parse_error, {"bad.off", "line 6", "found 3"}));
 }
 
+NotKept not_kept_of(const std::string& text) {
+    const Result<MeshContents> contents = parse_mesh_contents(text, MeshFormat::off, "a.off");
+    EXPECT_TRUE(contents.ok()) << contents.error().message;
+    return contents.ok() ? contents->not_kept : NotKept{};
+}
+
+TEST(OffReader, ReportsColoursNormalsAndTextureCoordinatesAsNotKept) {
+    EXPECT_EQ(not_kept_of("COFF\n3 1 0\n0 0 0 1 0 0 1\n1 0 0 0 1 0\n0 1 0 0 0 1 1\n3 0 1 2\n"),
+              NotKept{"OFF vertex colours (C, 3 vertices)"});
+    EXPECT_EQ(not_kept_of("NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n"),
+              NotKept{"OFF vertex normals (N, 3 vertices)"});
+    EXPECT_EQ(
+        not_kept_of("CNOFF\n2 0\n0 0 0 1 1 1 0 0 1\n1 0 0 1 1 1 1 0 0 1\n"),
+        (NotKept{"OFF vertex normals (N, 2 vertices)", "OFF vertex colours (C, 2 vertices)"}));
+    EXPECT_EQ(not_kept_of("STOFF\n3 1\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2 0.5 0.5 0.5\n"),
+              (NotKept{"OFF texture coordinates (ST, 3 vertices)", "OFF face colours (1 face)"}));
+    EXPECT_EQ(not_kept_of(k_tetrahedron), NotKept{});
+}
+
+TEST(OffReader, AcceptsFilesAsCommonToolsWriteThem) {
+    // A byte-order mark, CR-only line ends, tabs, trailing blanks, comments everywhere and the
+    // counts on the keyword line.
+    const Result<Mesh> mesh =
+        parse_off("\xEF\xBB\xBFOFF\t3 1 0 # counts\r# c\r0\t0 0  \r1 0 0# x\r\r0 1 0\r3\t0 1 2 \r");
+    ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+    EXPECT_EQ(mesh->vertex_count(), 3u);
+    EXPECT_EQ(mesh->face_count(), 1u);
+    // Lines still count right with CR alone: the bad index is on line 7.
+    EXPECT_TRUE(fails_with(parse_off("OFF\r3 1 0\r0 0 0\r1 0 0\r\r0 1 0\r3 0 1 3\r"),
+                           ErrorCode::invalid_mesh, {"bad.off", "line 7", "index 3"}));
+}
+
 class OffFileTest : public test::TempDirTest {};
+
+TEST_F(OffFileTest, AByteOrderMarkDoesNotUpsetTheHeadCheck) {
+    const auto path =
+        temp_dir().write_file("bom.off", "\xEF\xBB\xBFOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    const Result<MeshContents> contents = read_mesh_contents(path);
+    ASSERT_TRUE(contents.ok()) << contents.error().message;
+    EXPECT_EQ(contents->mesh.face_count(), 1u);
+}
 
 TEST_F(OffFileTest, ErrorsFromAFileNameItsPath) {
     const auto path =

@@ -1,7 +1,10 @@
-// PLY reading in all three encodings: property layouts, skipped elements, triangle strips, and
-// the strictness rules with the file and the line (ASCII) or record (binary) named.
+// PLY reading in all three encodings: property layouts, skipped elements (reported as not
+// kept), edges, triangle strips, faces of any degree, headers with CR or CRLF line ends, and
+// the rules against garbage with the file and the line (ASCII) or record (binary) named.
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -70,6 +73,48 @@ TEST(PlyAsciiReader, ReadsVerticesWithExtraPropertiesAndSkipsOtherElements) {
     ASSERT_EQ(mesh->face_count(), 2u);
     EXPECT_EQ(face_of(*mesh, 0), (std::vector<std::uint32_t>{0, 1, 2}));
     EXPECT_EQ(face_of(*mesh, 1), (std::vector<std::uint32_t>{0, 1, 2, 3}));
+    // The edge element is read as two-vertex lines.
+    EXPECT_EQ(mesh->line_offsets, (std::vector<std::uint32_t>{0, 2, 4}));
+    EXPECT_EQ(mesh->line_indices, (std::vector<std::uint32_t>{0, 1, 1, 2}));
+    const Result<MeshContents> contents = parse_mesh_contents(text, MeshFormat::ply, "a.ply");
+    ASSERT_TRUE(contents.ok()) << contents.error().message;
+    EXPECT_EQ(contents->not_kept, (NotKept{
+                                      "PLY comment lines (1 line)",
+                                      "PLY obj_info lines (1 line)",
+                                      "PLY vertex property red (uchar)",
+                                      "PLY vertex property extra (list uchar float)",
+                                      "PLY face property flags (uchar)",
+                                      "PLY face property texcoord (list uchar float)",
+                                  }));
+}
+
+TEST(PlyAsciiReader, ReportsOtherElementsAndEdgeProperties) {
+    const std::string text =
+        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+        "property float z\nelement edge 1\nproperty int vertex1\nproperty int vertex2\n"
+        "property uchar red\nelement material 2\nproperty float shine\nelement empty 0\n"
+        "property float nothing\nend_header\n0 0 0\n1 0 0\n1 0 9\n0.5\n0.25\n";
+    const Result<MeshContents> contents = parse_mesh_contents(text, MeshFormat::ply, "a.ply");
+    ASSERT_TRUE(contents.ok()) << contents.error().message;
+    EXPECT_EQ(contents->mesh.line_count(), 1u);
+    EXPECT_EQ(contents->not_kept,
+              (NotKept{"PLY edge property red (uchar)", "PLY element material (2 records)"}));
+    // An edge index is checked like a face's.
+    EXPECT_TRUE(fails_with(
+        parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                  "property float z\nelement edge 1\nproperty int vertex1\nproperty int vertex2\n"
+                  "end_header\n0 0 0\n0 1\n"),
+        ErrorCode::invalid_mesh, {"bad.ply", "line 12", "edge 0", "index 1 is out of range"}));
+}
+
+TEST(PlyAsciiReader, AcceptsHeadersWithCrOnlyLineEndsTabsAndAByteOrderMark) {
+    const std::string text =
+        "\xEF\xBB\xBFply \rformat\tascii 1.0\relement vertex 3\rproperty float x\r"
+        "property float y\rproperty float z \relement face 1\r"
+        "property list uchar int vertex_indices\rend_header\r0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r";
+    const Result<Mesh> mesh = parse_ply(text);
+    ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+    EXPECT_EQ(mesh->face_count(), 1u);
 }
 
 TEST(PlyAsciiReader, TooFewRecordsIsAnErrorNamingTheLine) {
@@ -94,16 +139,12 @@ TEST(PlyAsciiReader, IndexOutOfRange) {
                            ErrorCode::invalid_mesh, {"bad.ply", "line 14", "index -1"}));
 }
 
-TEST(PlyAsciiReader, FaceWithFewerThanThreeVertices) {
-    EXPECT_TRUE(fails_with(parse_ply(ascii_header(4, 1) + k_square_vertices + "2 0 1\n"),
-                           ErrorCode::invalid_mesh,
-                           {"bad.ply", "line 14", "face 0", "2 vertices"}));
-}
-
-TEST(PlyAsciiReader, FaceRepeatingAVertex) {
-    EXPECT_TRUE(
-        fails_with(parse_ply(ascii_header(4, 2) + k_square_vertices + "3 0 1 2\n4 0 1 3 0\n"),
-                   ErrorCode::invalid_mesh, {"bad.ply", "line 15", "face 1", "vertex 0 twice"}));
+TEST(PlyAsciiReader, KeepsFacesOfAnyDegreeAndRepeatedVertices) {
+    const Result<Mesh> mesh =
+        parse_ply(ascii_header(4, 4) + k_square_vertices + "2 0 1\n4 0 1 3 0\n0\n1 2\n");
+    ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+    EXPECT_EQ(mesh->face_offsets, (std::vector<std::uint32_t>{0, 2, 6, 6, 7}));
+    EXPECT_EQ(mesh->face_indices, (std::vector<std::uint32_t>{0, 1, 0, 1, 3, 0, 2}));
 }
 
 TEST(PlyAsciiReader, NanAndInfiniteCoordinates) {
@@ -307,19 +348,60 @@ TEST_P(PlyBinaryReader, IndexOutOfRange) {
                            {"bad.ply", "face 0 (binary body)", "index -7"}));
 }
 
-TEST_P(PlyBinaryReader, FaceWithFewerThanThreeVertices) {
+TEST_P(PlyBinaryReader, KeepsFacesOfAnyDegreeAndRepeatedVertices) {
     PlyBytes faces = body();
     faces.put<std::uint8_t>(2).put<std::int32_t>(0).put<std::int32_t>(1);
-    EXPECT_TRUE(fails_with(parse_ply(square(1, faces)), ErrorCode::invalid_mesh,
-                           {"bad.ply", "face 0 (binary body)", "2 vertices"}));
-}
-
-TEST_P(PlyBinaryReader, FaceRepeatingAVertex) {
-    PlyBytes faces = body();
+    faces.put<std::uint8_t>(0);
     faces.put<std::uint8_t>(4).put<std::int32_t>(0).put<std::int32_t>(1);
     faces.put<std::int32_t>(2).put<std::int32_t>(1);
-    EXPECT_TRUE(fails_with(parse_ply(square(1, faces)), ErrorCode::invalid_mesh,
-                           {"bad.ply", "face 0 (binary body)", "vertex 1 twice"}));
+    const Result<Mesh> mesh = parse_ply(square(3, faces));
+    ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+    EXPECT_EQ(mesh->face_offsets, (std::vector<std::uint32_t>{0, 2, 2, 6}));
+    EXPECT_EQ(mesh->face_indices, (std::vector<std::uint32_t>{0, 1, 0, 1, 2, 1}));
+}
+
+// A binary body right after an end_header ended by CR alone or by CRLF: the body's first byte
+// here is 0x0A (the float 0x0000000A read little-endian, or 0x0A000000 big-endian), which must
+// not be taken for the LF of a CRLF.
+TEST_P(PlyBinaryReader, HeaderLinesMayEndWithCrOrCrlf) {
+    for (const std::string_view line_end : {"\r", "\r\n"}) {
+        std::string converted;
+        for (const char c : binary_header(big(), k_float_xyz, 1, k_uchar_int_list, 0)) {
+            if (c == '\n')
+                converted += line_end;
+            else
+                converted += c;
+        }
+        PlyBytes bytes = body();
+        bytes.text(std::string("\x0A\0\0\0", 4)).put(1.0f).put(2.0f);
+        const Result<Mesh> mesh = parse_ply(converted + bytes.str());
+        ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+        ASSERT_EQ(mesh->vertex_count(), 1u);
+        float expected = 0;
+        const unsigned char raw[4] = {0x0A, 0, 0, 0};
+        std::memcpy(&expected, raw, 4);
+        if (big() != (std::endian::native == std::endian::big)) {
+            const unsigned char swapped[4] = {0, 0, 0, 0x0A};
+            std::memcpy(&expected, swapped, 4);
+        }
+        EXPECT_EQ(mesh->positions[0], (Vec3d{expected, 1.0, 2.0}));
+    }
+}
+
+TEST_P(PlyBinaryReader, ReadsEdgesOfAnyIntegerType) {
+    const std::string header = std::string("ply\nformat ") +
+                               (big() ? "binary_big_endian" : "binary_little_endian") +
+                               " 1.0\nelement vertex 4\n" + k_float_xyz +
+                               "element edge 2\nproperty uchar vertex2\nproperty float weight\n"
+                               "property ushort vertex1\nend_header\n";
+    PlyBytes bytes = square_vertices(big());
+    bytes.put<std::uint8_t>(1).put(0.5f).put<std::uint16_t>(0);
+    bytes.put<std::uint8_t>(3).put(0.5f).put<std::uint16_t>(2);
+    const Result<MeshContents> contents =
+        parse_mesh_contents(header + bytes.str(), MeshFormat::ply, "a.ply");
+    ASSERT_TRUE(contents.ok()) << contents.error().message;
+    EXPECT_EQ(contents->mesh.line_indices, (std::vector<std::uint32_t>{0, 1, 2, 3}));
+    EXPECT_EQ(contents->not_kept, NotKept{"PLY edge property weight (float)"});
 }
 
 TEST_P(PlyBinaryReader, NanAndInfiniteCoordinates) {

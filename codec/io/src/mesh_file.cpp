@@ -39,16 +39,44 @@ Result<MeshFormat> format_from_path(const std::filesystem::path& path) {
                           .append("': unknown mesh file extension (expected .off, .obj or .ply)"));
 }
 
-Result<Mesh> parse_mesh(std::string_view bytes, MeshFormat format, const std::string& name) {
+std::string not_kept_text(const NotKept& not_kept) {
+    std::string text;
+    for (const std::string& item : not_kept) {
+        if (!text.empty())
+            text += "; ";
+        text += item;
+    }
+    return text;
+}
+
+namespace {
+
+Result<Mesh> parse_format(std::string_view bytes, MeshFormat format, const std::string& name,
+                          detail::NotKeptTally& not_kept) {
+    bytes = detail::without_byte_order_mark(bytes);
     switch (format) {
         case MeshFormat::off:
-            return detail::parse_off(bytes, name);
+            return detail::parse_off(bytes, name, not_kept);
         case MeshFormat::obj:
-            return detail::parse_obj(bytes, name);
+            return detail::parse_obj(bytes, name, not_kept);
         case MeshFormat::ply:
-            return detail::parse_ply(bytes, name);
+            return detail::parse_ply(bytes, name, not_kept);
     }
     return make_error(ErrorCode::invalid_argument, "unknown mesh format");
+}
+
+}  // namespace
+
+Result<MeshContents> parse_mesh_contents(std::string_view bytes, MeshFormat format,
+                                         const std::string& name) {
+    detail::NotKeptTally not_kept;
+    PMC_TRY_ASSIGN(Mesh mesh, parse_format(bytes, format, name, not_kept));
+    return MeshContents{std::move(mesh), not_kept.items()};
+}
+
+Result<Mesh> parse_mesh(std::string_view bytes, MeshFormat format, const std::string& name) {
+    detail::NotKeptTally ignored;
+    return parse_format(bytes, format, name, ignored);
 }
 
 Result<MeshFileBytes> read_mesh_bytes(const std::filesystem::path& path,
@@ -59,15 +87,23 @@ Result<MeshFileBytes> read_mesh_bytes(const std::filesystem::path& path,
     HeadCheck check;
     if (format == MeshFormat::off) {
         check = [&](std::string_view head, std::uint64_t size) {
-            return detail::check_off_head(head, size, name);
+            const std::string_view text = detail::without_byte_order_mark(head);
+            return detail::check_off_head(text, size - (head.size() - text.size()), name);
         };
     } else if (format == MeshFormat::ply) {
         check = [&](std::string_view head, std::uint64_t size) {
-            return detail::check_ply_head(head, size, name);
+            const std::string_view text = detail::without_byte_order_mark(head);
+            return detail::check_ply_head(text, size - (head.size() - text.size()), name);
         };
     }
     PMC_TRY_ASSIGN(FileBytes bytes, file.read_all(options.max_bytes, check));
     return MeshFileBytes{format, std::move(bytes), file.info()};
+}
+
+Result<MeshContents> read_mesh_contents(const std::filesystem::path& path,
+                                        const ReadMeshOptions& options) {
+    PMC_TRY_ASSIGN(const MeshFileBytes file, read_mesh_bytes(path, options));
+    return parse_mesh_contents(file.bytes.view(), file.format, path.string());
 }
 
 Result<Mesh> read_mesh_file(const std::filesystem::path& path, const ReadMeshOptions& options) {
@@ -85,6 +121,18 @@ std::string format_mesh(const Mesh& mesh, MeshFormat format, const WriteOptions&
             return detail::format_obj(mesh);
         case MeshFormat::ply:
             return detail::format_ply(mesh, options.ply_encoding);
+    }
+    return {};
+}
+
+NotKept not_written(const Mesh& mesh, MeshFormat format) {
+    switch (format) {
+        case MeshFormat::off:
+            return detail::not_written_off(mesh);
+        case MeshFormat::obj:
+            return {};
+        case MeshFormat::ply:
+            return detail::not_written_ply(mesh);
     }
     return {};
 }

@@ -1,21 +1,25 @@
-// Wavefront OBJ, positions and polygon faces only, read strictly.
+// Wavefront OBJ: positions, polygon faces, polylines and points.
 //
 // Read: "v x y z" (also "v x y z w" with w = 1, and the common "v x y z r g b" whose colour is
-// ignored), "f" with corners "i", "i/t", "i//n", "i/t/n" (and "i/" as some writers emit).
+// reported as not kept), "f" with corners "i", "i/t", "i//n", "i/t/n" (and "i/" as some writers
+// emit), "l" (a polyline of two or more corners "i" or "i/t") and "p" (one or more points).
 // Indices count from 1; negative indices are relative to the vertices read so far; 0 is an
-// error. A face may name a vertex defined further down (checked once the file is read).
-// Texture coordinates, normals and the grouping/material statements (vt vn vp g o s usemtl
-// mtllib, ...) are accepted and ignored: positions and faces are what pmc archives. Geometry
-// pmc cannot store (points "p", lines "l", free-form curves and surfaces) is refused rather
-// than dropped, and so is any unknown statement.
+// error. An element may name a vertex defined further down (checked once the file is read). A
+// face has any number of corners (none included) and may repeat a vertex: kept as written.
+// A backslash at a line's end continues the statement on the next line; '#' starts a comment.
+// Texture coordinates, normals, the corners' texture and normal indices and the grouping and
+// material statements (vt vn vp g o s usemtl mtllib, ...) are accepted and reported as not
+// kept (not_kept_tally.hpp). Free-form geometry (curves, surfaces) is refused rather than
+// dropped, and so is any unknown statement.
 
 #include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
-#include "face_rules.hpp"
+#include "coordinate_rules.hpp"
 #include "formats.hpp"
 #include "number_format.hpp"
 #include "scan_errors.hpp"
@@ -25,24 +29,54 @@ namespace pmc::io::detail {
 
 namespace {
 
-constexpr std::array<std::string_view, 16> k_ignored_statements = {
-    "vt",  "vn",    "vp",       "g",        "o",          "s",         "usemtl", "mtllib",
-    "lod", "bevel", "c_interp", "d_interp", "shadow_obj", "trace_obj", "maplib", "usemap"};
+// The statements read but not kept, with the words their not-kept item uses.
+struct IgnoredStatement {
+    std::string_view keyword;
+    std::string_view what;
+};
 
-constexpr std::array<std::string_view, 16> k_unsupported_statements = {
-    "p",    "l",    "curv", "curv2", "surf", "cstype", "deg", "bmat",
-    "step", "parm", "trim", "hole",  "scrv", "sp",     "con", "call"};
+constexpr std::array<IgnoredStatement, 16> k_ignored_statements = {{
+    {"vt", "OBJ texture coordinates"},
+    {"vn", "OBJ normals"},
+    {"vp", "OBJ parameter-space vertices"},
+    {"g", "OBJ groups"},
+    {"o", "OBJ object names"},
+    {"s", "OBJ smoothing groups"},
+    {"usemtl", "OBJ material assignments"},
+    {"mtllib", "OBJ material libraries"},
+    {"lod", "OBJ level-of-detail statements"},
+    {"bevel", "OBJ render attributes"},
+    {"c_interp", "OBJ render attributes"},
+    {"d_interp", "OBJ render attributes"},
+    {"shadow_obj", "OBJ shadow objects"},
+    {"trace_obj", "OBJ ray-tracing objects"},
+    {"maplib", "OBJ texture map libraries"},
+    {"usemap", "OBJ texture map assignments"},
+}};
 
-template <std::size_t N>
-bool contains(const std::array<std::string_view, N>& list, std::string_view word) {
-    for (const std::string_view entry : list) {
-        if (entry == word)
-            return true;
+constexpr std::array<std::string_view, 14> k_unsupported_statements = {
+    "curv", "curv2", "surf", "cstype", "deg", "bmat", "step",
+    "parm", "trim",  "hole", "scrv",   "sp",  "con",  "call"};
+
+constexpr std::size_t k_not_found = k_ignored_statements.size();
+
+std::size_t ignored_index(std::string_view keyword) {
+    for (std::size_t i = 0; i < k_ignored_statements.size(); ++i) {
+        if (k_ignored_statements[i].keyword == keyword)
+            return i;
     }
-    return false;
+    return k_not_found;
 }
 
-// A face may name a vertex defined further down. Such forward references cannot be checked
+bool is_unsupported(std::string_view keyword) {
+    return std::find(k_unsupported_statements.begin(), k_unsupported_statements.end(), keyword) !=
+           k_unsupported_statements.end();
+}
+
+// Which element a statement builds, for messages ("face 7", "line 2", "point 0").
+enum class ObjElement { face, line, point };
+
+// An element may name a vertex defined further down. Such forward references cannot be checked
 // until the end; rather than remembering each one (memory proportional to the file), the
 // reader keeps their maximum, and when that turns out to be out of range the file is read a
 // second time knowing the final vertex count, which finds the first offending line.
@@ -51,18 +85,26 @@ class ObjReader {
     // `final_vertex_count`: known from a first pass, or nullopt.
     ObjReader(std::string_view bytes, const std::string& name,
               std::optional<std::uint64_t> final_vertex_count)
-        : m_scanner(bytes, '#'), m_name(name), m_final_vertex_count(final_vertex_count) {}
+        : m_scanner(bytes, '#', 1, LineContinuation::backslash),
+          m_name(name),
+          m_final_vertex_count(final_vertex_count) {}
 
     Result<Mesh> read();
-    // After read(): whether a face names a vertex the file never defines.
+    // After read(): whether an element names a vertex the file never defines.
     bool has_dangling_reference() const { return m_max_forward > m_vertices_read; }
     std::uint64_t vertices_read() const { return m_vertices_read; }
+    // After a successful read(): what the file held that the mesh does not keep.
+    void note_not_kept(NotKeptTally& not_kept) const;
 
   private:
     Status read_statement();
     Status read_vertex();
     Status read_vertex_extras();
     Status read_face();
+    Status read_line();
+    Status read_points();
+    // Appends the corners of the rest of the line to `indices`; returns how many.
+    Result<std::size_t> read_corners(std::vector<std::uint32_t>& indices);
     Status read_corner(std::uint32_t& vertex);
     Status resolve_index(std::int64_t index, std::uint32_t& vertex);
     Status skip_corner_references();
@@ -72,18 +114,21 @@ class ObjReader {
     std::string vertex_context() const {
         return "vertex " + std::to_string(m_mesh.positions.size() - 1);
     }
-    std::string face_context() const { return "face " + std::to_string(m_mesh.face_count()); }
-    Error face_error(ErrorCode code, std::string_view problem) {
-        return element_error(code, m_scanner, m_name, face_context(), problem);
+    std::string element_context() const;
+    Error corner_error(ErrorCode code, std::string_view problem) {
+        return element_error(code, m_scanner, m_name, element_context(), problem);
     }
 
     TextScanner m_scanner;
     const std::string& m_name;
     Mesh m_mesh;
-    FaceRules m_rules;
+    ObjElement m_element = ObjElement::face;
     std::optional<std::uint64_t> m_final_vertex_count;
     std::uint64_t m_vertices_read = 0;
     std::uint64_t m_max_forward = 0;  // largest 1-based index beyond the vertices read so far
+    std::array<std::uint64_t, k_ignored_statements.size()> m_ignored{};  // lines of each
+    std::uint64_t m_coloured_vertices = 0;
+    std::uint64_t m_referencing_corners = 0;  // with a texture or normal index
 };
 
 Result<Mesh> ObjReader::read() {
@@ -95,21 +140,49 @@ Result<Mesh> ObjReader::read() {
     return std::move(m_mesh);
 }
 
+void ObjReader::note_not_kept(NotKeptTally& not_kept) const {
+    not_kept.note("OBJ vertex colours", "v x y z r g b", m_coloured_vertices, CountUnit::vertices);
+    for (std::size_t i = 0; i < k_ignored_statements.size(); ++i) {
+        not_kept.note(k_ignored_statements[i].what, k_ignored_statements[i].keyword, m_ignored[i],
+                      CountUnit::lines);
+    }
+    not_kept.note("OBJ texture and normal indices of corners", "f v/vt/vn", m_referencing_corners,
+                  CountUnit::corners);
+}
+
+std::string ObjReader::element_context() const {
+    switch (m_element) {
+        case ObjElement::face:
+            return "face " + std::to_string(m_mesh.face_count());
+        case ObjElement::line:
+            return "line " + std::to_string(m_mesh.line_count());
+        case ObjElement::point:
+            return "point " + std::to_string(m_mesh.point_indices.size());
+    }
+    return {};
+}
+
 Status ObjReader::read_statement() {
     const std::string_view keyword = m_scanner.read_token();
     if (keyword == "v")
         return read_vertex();
     if (keyword == "f")
         return read_face();
-    if (contains(k_ignored_statements, keyword))
+    if (keyword == "l")
+        return read_line();
+    if (keyword == "p")
+        return read_points();
+    if (const std::size_t ignored = ignored_index(keyword); ignored != k_not_found) {
+        ++m_ignored[ignored];
         return {};
+    }
     std::string quoted = "'";
     quoted.append(keyword.substr(0, 32)).append("'");
-    if (contains(k_unsupported_statements, keyword)) {
+    if (is_unsupported(keyword)) {
         return line_error(ErrorCode::parse_error, m_name, m_scanner.line(),
                           "statement " + quoted +
-                              " holds geometry pmc does not store (points, lines or "
-                              "free-form); refusing rather than dropping it");
+                              " holds free-form geometry (curves or surfaces) pmc does not store; "
+                              "refusing rather than dropping it");
     }
     return line_error(ErrorCode::parse_error, m_name, m_scanner.line(),
                       "unknown statement " + quoted);
@@ -137,7 +210,7 @@ Status ObjReader::read_vertex() {
     return read_vertex_extras();
 }
 
-// After x y z: w (one value, must be 1) or a colour (three values, ignored).
+// After x y z: w (one value, must be 1) or a colour (three values, not kept).
 Status ObjReader::read_vertex_extras() {
     std::array<double, 3> extra{};
     int extras = 0;
@@ -160,26 +233,49 @@ Status ObjReader::read_vertex_extras() {
         return element_error(ErrorCode::invalid_mesh, m_scanner, m_name, vertex_context(),
                              "homogeneous w must be 1 (pmc stores x y z exactly)");
     }
+    if (extras == 3)
+        ++m_coloured_vertices;
     return {};
 }
 
-Status ObjReader::read_face() {
-    const std::size_t start = m_mesh.face_indices.size();
+Result<std::size_t> ObjReader::read_corners(std::vector<std::uint32_t>& indices) {
+    const std::size_t start = indices.size();
     while (!m_scanner.at_line_end()) {
         std::uint32_t vertex = 0;
         PMC_TRY(read_corner(vertex));
-        if (m_mesh.face_indices.size() >= k_max_face_indices) {
-            return face_error(ErrorCode::limit_exceeded,
-                              "more face indices than pmc supports (2^32 - 1)");
+        if (indices.size() >= k_max_face_indices) {
+            return corner_error(ErrorCode::limit_exceeded,
+                                "more indices than pmc supports (2^32 - 1)");
         }
-        m_mesh.face_indices.push_back(vertex);
+        indices.push_back(vertex);
     }
-    const std::span<const std::uint32_t> face(m_mesh.face_indices.data() + start,
-                                              m_mesh.face_indices.size() - start);
-    const std::string problem = m_rules.problem(face, 1);
-    if (!problem.empty())
-        return face_error(ErrorCode::invalid_mesh, problem);
+    return indices.size() - start;
+}
+
+Status ObjReader::read_face() {
+    m_element = ObjElement::face;
+    PMC_TRY(read_corners(m_mesh.face_indices));
     m_mesh.face_offsets.push_back(static_cast<std::uint32_t>(m_mesh.face_indices.size()));
+    return {};
+}
+
+Status ObjReader::read_line() {
+    m_element = ObjElement::line;
+    PMC_TRY_ASSIGN(const std::size_t corners, read_corners(m_mesh.line_indices));
+    if (corners < 2) {
+        return corner_error(ErrorCode::invalid_mesh,
+                            "'l' names " + std::to_string(corners) +
+                                " vertices; a line needs at least 2 (a single vertex is 'p')");
+    }
+    m_mesh.line_offsets.push_back(static_cast<std::uint32_t>(m_mesh.line_indices.size()));
+    return {};
+}
+
+Status ObjReader::read_points() {
+    m_element = ObjElement::point;
+    PMC_TRY_ASSIGN(const std::size_t corners, read_corners(m_mesh.point_indices));
+    if (corners == 0)
+        return corner_error(ErrorCode::parse_error, "'p' names no vertex");
     return {};
 }
 
@@ -188,32 +284,33 @@ Status ObjReader::read_corner(std::uint32_t& vertex) {
     std::int64_t index = 0;
     const Scan result = m_scanner.read_index(index);
     if (result == Scan::malformed) {
-        return scan_error(result, m_scanner, m_name, face_context(), "a vertex index");
+        return scan_error(result, m_scanner, m_name, element_context(), "a vertex index");
     }
     if (result == Scan::out_of_range) {
-        return face_error(ErrorCode::invalid_mesh,
-                          "vertex index " + m_scanner.quote_token() + " is out of range");
+        return corner_error(ErrorCode::invalid_mesh,
+                            "vertex index " + m_scanner.quote_token() + " is out of range");
     }
     PMC_TRY(resolve_index(index, vertex));
-    if (m_scanner.peek_char() == '/')
-        return skip_corner_references();
-    return {};
+    if (m_scanner.peek_char() != '/')
+        return {};
+    ++m_referencing_corners;
+    return skip_corner_references();
 }
 
 // 1-based or (negative) relative index as written -> 0-based vertex.
 Status ObjReader::resolve_index(std::int64_t index, std::uint32_t& vertex) {
     const std::uint64_t count = m_mesh.positions.size();
     if (index == 0) {
-        return face_error(ErrorCode::invalid_mesh,
-                          "vertex index 0 is invalid (OBJ indices start at 1)");
+        return corner_error(ErrorCode::invalid_mesh,
+                            "vertex index 0 is invalid (OBJ indices start at 1)");
     }
     if (index < 0) {
         const std::uint64_t back = static_cast<std::uint64_t>(-(index + 1)) + 1;
         if (back > count) {
-            return face_error(ErrorCode::invalid_mesh,
-                              "relative vertex index " + std::to_string(index) +
-                                  " reaches before the first vertex (" + std::to_string(count) +
-                                  " vertices so far)");
+            return corner_error(ErrorCode::invalid_mesh,
+                                "relative vertex index " + std::to_string(index) +
+                                    " reaches before the first vertex (" + std::to_string(count) +
+                                    " vertices so far)");
         }
         vertex = static_cast<std::uint32_t>(count - back);
         return {};
@@ -222,7 +319,7 @@ Status ObjReader::resolve_index(std::int64_t index, std::uint32_t& vertex) {
     if (zero_based >= count) {
         const std::uint64_t limit = m_final_vertex_count.value_or(k_max_vertices);
         if (zero_based >= limit) {
-            return face_error(
+            return corner_error(
                 ErrorCode::invalid_mesh,
                 "vertex index " + std::to_string(index) + " is out of range (" +
                     std::to_string(limit) +
@@ -246,22 +343,25 @@ Status ObjReader::skip_corner_references() {
         std::int64_t ignored = 0;
         const Scan result = m_scanner.read_index(ignored);
         if (result != Scan::ok) {
-            return scan_error(result, m_scanner, m_name, face_context(),
+            return scan_error(result, m_scanner, m_name, element_context(),
                               "a texture or normal index", ErrorCode::parse_error);
         }
     }
     if (m_scanner.peek_char() == '/') {
-        return face_error(ErrorCode::parse_error, "face corner has more than three parts");
+        return corner_error(ErrorCode::parse_error, "face corner has more than three parts");
     }
     return {};
 }
 
 }  // namespace
 
-Result<Mesh> parse_obj(std::string_view bytes, const std::string& name) {
+Result<Mesh> parse_obj(std::string_view bytes, const std::string& name, NotKeptTally& not_kept) {
     ObjReader reader(bytes, name, std::nullopt);
     Result<Mesh> mesh = reader.read();
-    if (!mesh.ok() || !reader.has_dangling_reference()) {
+    if (!mesh.ok())
+        return mesh;
+    if (!reader.has_dangling_reference()) {
+        reader.note_not_kept(not_kept);
         return mesh;
     }
     ObjReader second_pass(bytes, name, reader.vertices_read());
@@ -284,6 +384,19 @@ std::string format_obj(const Mesh& mesh) {
             out += ' ';
             append_uint(out, std::uint64_t{v} + 1);
         }
+        out += '\n';
+    }
+    for (std::size_t l = 0; l < mesh.line_count(); ++l) {
+        out += 'l';
+        for (const std::uint32_t v : mesh.line(l)) {
+            out += ' ';
+            append_uint(out, std::uint64_t{v} + 1);
+        }
+        out += '\n';
+    }
+    for (const std::uint32_t v : mesh.point_indices) {
+        out += "p ";
+        append_uint(out, std::uint64_t{v} + 1);
         out += '\n';
     }
     return out;

@@ -1,17 +1,20 @@
 // OFF (Geomview's Object File Format), read strictly and written plainly.
 //
-// Accepted: an optional keyword line "[ST][C][N][4][n]OFF" (the counts may follow it on the same
-// line), '#' comments anywhere, the counts line "V F [E]" (E, the edge count, is ignored: real
-// files put anything there), then one vertex per line and one face per line. The per-vertex
-// extras the keyword announces (normals, colours, texture coordinates) are checked to be numbers
-// and ignored; a face line may end with 0 to 4 colour values, also ignored. "4OFF" adds a
-// homogeneous w, which must be 1 (anything else would change the positions), and "nOFF" is
-// accepted only for dimension 3. Binary OFF is refused.
+// Accepted: an optional keyword line "[ST][C][N][4][n]OFF" (OFF, COFF, NOFF, CNOFF, STOFF, ...;
+// the counts may follow it on the same line), '#' comments anywhere (also at a line's end), the
+// counts line "V F [E]" (E, the edge count, is ignored: real files put anything there), then one
+// vertex per line and one face per line. A face has any number of vertices (0, 1 and 2
+// included) and may repeat one: kept as the file says. The per-vertex extras the keyword
+// announces (normals, colours, texture coordinates) are checked to be numbers and reported as
+// not kept; so are the 0 to 4 colour values a face line may end with. "4OFF" adds a homogeneous
+// w, which must be 1 (anything else would change the positions), and "nOFF" is accepted only
+// for dimension 3. Binary OFF is refused. OFF holds no lines or points: not_written_off names
+// them when a mesh with some is written.
 
 #include <string>
 #include <string_view>
 
-#include "face_rules.hpp"
+#include "coordinate_rules.hpp"
 #include "formats.hpp"
 #include "number_format.hpp"
 #include "scan_errors.hpp"
@@ -28,6 +31,10 @@ struct OffLayout {
     int min_vertex_extras = 0;  // numbers after the coordinates, ignored
     int max_vertex_extras = 0;
     bool dimension_follows = false;  // "n": the dimension comes before the counts
+    // What the extras hold, for the not-kept report.
+    bool texture_coordinates = false;  // "ST"
+    bool colours = false;              // "C"
+    bool normals = false;              // "N"
 };
 
 constexpr int k_max_face_colour_values = 4;
@@ -49,14 +56,17 @@ bool parse_keyword(std::string_view token, OffLayout& layout) {
         return true;
     };
     if (take("ST")) {
+        layout.texture_coordinates = true;
         layout.min_vertex_extras += 2;
         layout.max_vertex_extras += 2;
     }
     if (take("C")) {  // RGB or RGBA
+        layout.colours = true;
         layout.min_vertex_extras += 3;
         layout.max_vertex_extras += 4;
     }
     if (take("N")) {
+        layout.normals = true;
         layout.min_vertex_extras += 3;
         layout.max_vertex_extras += 3;
     }
@@ -245,8 +255,9 @@ Status read_face_colour(TextScanner& scanner, const std::string& name, const std
     return {};
 }
 
-Status read_face(TextScanner& scanner, const std::string& name, std::uint64_t index,
-                 FaceRules& rules, Mesh& mesh) {
+// `coloured` counts the faces whose line ends with a colour.
+Status read_face(TextScanner& scanner, const std::string& name, std::uint64_t index, Mesh& mesh,
+                 std::uint64_t& coloured) {
     // Built only on error: this function runs once per face.
     const auto context = [index] { return "face " + std::to_string(index); };
     std::uint64_t degree = 0;
@@ -254,12 +265,6 @@ Status read_face(TextScanner& scanner, const std::string& name, std::uint64_t in
     if (degree_result != Scan::ok) {
         return scan_error(degree_result, scanner, name, context(), "the face's vertex count");
     }
-    if (degree < 3) {
-        return element_error(
-            ErrorCode::invalid_mesh, scanner, name, context(),
-            "face has " + std::to_string(degree) + " vertices; at least 3 are needed");
-    }
-    const std::size_t start = mesh.face_indices.size();
     const std::uint64_t vertex_count = mesh.positions.size();
     for (std::uint64_t i = 0; i < degree; ++i) {
         std::int64_t vertex = 0;  // signed, so "-1" reads as out of range, not as garbage
@@ -286,19 +291,25 @@ Status read_face(TextScanner& scanner, const std::string& name, std::uint64_t in
         }
         mesh.face_indices.push_back(static_cast<std::uint32_t>(vertex));
     }
-    const std::string problem =
-        rules.problem(std::span<const std::uint32_t>(mesh.face_indices.data() + start, degree));
-    if (!problem.empty()) {
-        return element_error(ErrorCode::invalid_mesh, scanner, name, context(), problem);
-    }
     mesh.face_offsets.push_back(static_cast<std::uint32_t>(mesh.face_indices.size()));
-    if (!scanner.at_line_end())
-        return read_face_colour(scanner, name, context());
-    return {};
+    if (scanner.at_line_end())
+        return {};
+    ++coloured;
+    return read_face_colour(scanner, name, context());
 }
 
-Status read_body(TextScanner& scanner, const std::string& name, const OffLayout& layout,
-                 Mesh& mesh) {
+void note_vertex_extras(const OffLayout& layout, NotKeptTally& not_kept) {
+    const std::uint64_t count = layout.vertex_count;
+    if (layout.normals)
+        not_kept.note("OFF vertex normals", "N", count, CountUnit::vertices);
+    if (layout.colours)
+        not_kept.note("OFF vertex colours", "C", count, CountUnit::vertices);
+    if (layout.texture_coordinates)
+        not_kept.note("OFF texture coordinates", "ST", count, CountUnit::vertices);
+}
+
+Status read_body(TextScanner& scanner, const std::string& name, const OffLayout& layout, Mesh& mesh,
+                 NotKeptTally& not_kept) {
     for (std::uint64_t v = 0; v < layout.vertex_count; ++v) {
         if (!scanner.skip_empty_lines()) {
             return line_error(ErrorCode::parse_error, name, scanner.line(),
@@ -309,16 +320,18 @@ Status read_body(TextScanner& scanner, const std::string& name, const OffLayout&
         PMC_TRY(read_vertex(scanner, name, layout, v, mesh));
         scanner.next_line();
     }
-    FaceRules rules;
+    note_vertex_extras(layout, not_kept);
+    std::uint64_t coloured = 0;
     for (std::uint64_t f = 0; f < layout.face_count; ++f) {
         if (!scanner.skip_empty_lines()) {
             return line_error(ErrorCode::parse_error, name, scanner.line(),
                               "file ends after " + std::to_string(f) + " of the " +
                                   std::to_string(layout.face_count) + " faces the header declares");
         }
-        PMC_TRY(read_face(scanner, name, f, rules, mesh));
+        PMC_TRY(read_face(scanner, name, f, mesh, coloured));
         scanner.next_line();
     }
+    not_kept.note("OFF face colours", "", coloured, CountUnit::faces);
     if (scanner.skip_empty_lines()) {
         return line_error(ErrorCode::parse_error, name, scanner.line(),
                           "unexpected " + scanner.quote_token() + " after the " +
@@ -330,7 +343,7 @@ Status read_body(TextScanner& scanner, const std::string& name, const OffLayout&
 
 }  // namespace
 
-Result<Mesh> parse_off(std::string_view bytes, const std::string& name) {
+Result<Mesh> parse_off(std::string_view bytes, const std::string& name, NotKeptTally& not_kept) {
     TextScanner scanner(bytes, '#');
     PMC_TRY_ASSIGN(const OffLayout layout, read_header(scanner, name));
     Mesh mesh;
@@ -338,7 +351,7 @@ Result<Mesh> parse_off(std::string_view bytes, const std::string& name) {
     mesh.positions.reserve(layout.vertex_count);
     mesh.face_offsets.reserve(layout.face_count + 1);
     mesh.face_indices.reserve(bounded_reserve(layout.face_count * 3, scanner.remaining_bytes(), 2));
-    PMC_TRY(read_body(scanner, name, layout, mesh));
+    PMC_TRY(read_body(scanner, name, layout, mesh, not_kept));
     return mesh;
 }
 
@@ -363,6 +376,19 @@ std::string format_off(const Mesh& mesh) {
     out += " 0\n";
     append_ascii_body(out, mesh);
     return out;
+}
+
+NotKept not_written_off(const Mesh& mesh) {
+    NotKept dropped;
+    if (mesh.line_count() != 0) {
+        dropped.push_back("OFF cannot hold lines (" + grouped_count(mesh.line_count()) +
+                          (mesh.line_count() == 1 ? " line" : " lines") + " dropped)");
+    }
+    if (!mesh.point_indices.empty()) {
+        dropped.push_back("OFF cannot hold points (" + grouped_count(mesh.point_indices.size()) +
+                          (mesh.point_indices.size() == 1 ? " point" : " points") + " dropped)");
+    }
+    return dropped;
 }
 
 }  // namespace pmc::io::detail

@@ -48,16 +48,40 @@ std::vector<std::string_view> split_words(std::string_view line) {
     return words;
 }
 
-// Reads one header line starting at `offset`; returns the line without its "\n" or "\r\n" and
-// moves `offset` past it. nullopt at the end of the bytes (a header must end with a newline).
-std::optional<std::string_view> next_header_line(std::string_view bytes, std::size_t& offset) {
-    const std::size_t newline = bytes.find('\n', offset);
-    if (newline == std::string_view::npos)
+// How the header's lines end. Fixed by the first line ("ply"): a binary body may begin with a
+// 0x0A byte, so a header whose lines end with a lone CR must not take the byte after its
+// end_header's CR as part of that line end.
+enum class LineEnd { lf, crlf, cr };
+
+std::optional<LineEnd> line_end_after_magic(std::string_view bytes) {
+    if (bytes.substr(0, 3) != "ply")
         return std::nullopt;
-    std::string_view line = bytes.substr(offset, newline - offset);
-    if (!line.empty() && line.back() == '\r')
+    std::size_t i = 3;
+    while (i < bytes.size() && (bytes[i] == ' ' || bytes[i] == '\t'))
+        ++i;  // trailing blanks, as some writers leave them
+    const std::string_view end = bytes.substr(i, 2);
+    if (end.starts_with("\r\n"))
+        return LineEnd::crlf;
+    if (end.starts_with("\r"))
+        return LineEnd::cr;
+    if (end.starts_with("\n"))
+        return LineEnd::lf;
+    return std::nullopt;
+}
+
+// Reads one header line starting at `offset`; returns the line without its line end and moves
+// `offset` past it. nullopt at the end of the bytes (a header must end with a line end). A line
+// ending in "\r\n" in an LF header reads as the line without its CR (trailing blank).
+std::optional<std::string_view> next_header_line(std::string_view bytes, LineEnd style,
+                                                 std::size_t& offset) {
+    const char terminator = style == LineEnd::cr ? '\r' : '\n';
+    const std::size_t end = bytes.find(terminator, offset);
+    if (end == std::string_view::npos)
+        return std::nullopt;
+    std::string_view line = bytes.substr(offset, end - offset);
+    if (style != LineEnd::cr && !line.empty() && line.back() == '\r')
         line.remove_suffix(1);
-    offset = newline + 1;
+    offset = end + 1;
     return line;
 }
 
@@ -94,14 +118,15 @@ class HeaderParser {
 };
 
 Result<PlyHeader> HeaderParser::parse() {
-    std::size_t offset = 0;
-    const auto magic = next_header_line(m_bytes, offset);
     m_line = 1;
-    if (!magic || *magic != "ply") {
+    const std::optional<LineEnd> style = line_end_after_magic(m_bytes);
+    if (!style) {
         return error("not a PLY file (the first line must be \"ply\")");
     }
+    std::size_t offset = 0;
+    next_header_line(m_bytes, *style, offset);
     while (!m_done) {
-        const auto line = next_header_line(m_bytes, offset);
+        const auto line = next_header_line(m_bytes, *style, offset);
         ++m_line;
         if (!line) {
             m_ran_out = true;
@@ -121,8 +146,14 @@ Status HeaderParser::parse_line(const std::vector<std::string_view>& words) {
     if (words.empty())
         return {};  // tolerated: some writers leave blank header lines
     const std::string_view keyword = words[0];
-    if (keyword == "comment" || keyword == "obj_info")
+    if (keyword == "comment") {
+        ++m_header.comment_lines;
         return {};
+    }
+    if (keyword == "obj_info") {
+        ++m_header.obj_info_lines;
+        return {};
+    }
     if (keyword == "format")
         return parse_format(words);
     if (keyword == "element")

@@ -1,6 +1,7 @@
 #pragma once
 // The PLY header: "ply", a format line, then elements with their properties, up to
-// "end_header". The header is parsed completely (and sanity-checked against the size of the
+// "end_header". Its lines end as the first one does: "\n", "\r\n" or a lone "\r"; blanks are
+// spaces or tabs. The header is parsed completely (and sanity-checked against the size of the
 // body) before any of the body is touched.
 
 #include <cstdint>
@@ -50,6 +51,8 @@ struct PlyHeader {
     std::vector<PlyElement> elements;
     std::size_t body_offset = 0;        // first byte after "end_header\n"
     std::uint64_t body_first_line = 0;  // line number of that byte (ASCII bodies)
+    std::uint64_t comment_lines = 0;    // "comment ..." (not kept)
+    std::uint64_t obj_info_lines = 0;   // "obj_info ..." (not kept)
 
     const PlyElement* find(std::string_view element_name) const;
 };

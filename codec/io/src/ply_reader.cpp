@@ -1,11 +1,15 @@
-// PLY bodies: the vertex, face and tristrips elements, in whatever order the header gives them;
-// every other element is skipped record by record (or in one step when its records have a
+// PLY bodies: the vertex, face, edge and tristrips elements, in whatever order the header gives
+// them; every other element is skipped record by record (or in one step when its records have a
 // fixed size). The element logic is a template over the value source (ply_sources.hpp), so
-// ASCII and both binary encodings obey exactly the same rules.
+// ASCII and both binary encodings obey exactly the same rules. Whatever is skipped is reported
+// as not kept (note_not_kept), by name and type.
 //
 // Vertices: scalar properties x, y, z of any numeric type, in any position; other properties
 // (normals, colours, even lists) are skipped. Faces: a list called vertex_indices (or
-// vertex_index) with any integer count and index types; other face properties are skipped.
+// vertex_index) with any integer count and index types, of any length (0, 1, 2 included) and
+// possibly repeating a vertex: kept as the file says; other face properties are skipped.
+// Edges: an element `edge` with integer scalars vertex1 and vertex2 gives one two-vertex line
+// per record (an `edge` element without them is skipped like any other).
 //
 // Triangle strips (the one deliberate conversion): a `tristrips` element holds lists in which
 // -1 (for unsigned index types, the type's largest value) ends a strip. Strip s0 s1 s2 s3 ...
@@ -14,15 +18,17 @@
 // how strips encode swaps and restarts, not geometry, and are skipped; position parity still
 // counts them.
 
+#include <algorithm>
 #include <array>
 #include <initializer_list>
 #include <string>
 #include <type_traits>
 
-#include "face_rules.hpp"
+#include "coordinate_rules.hpp"
 #include "formats.hpp"
 #include "ply_header.hpp"
 #include "ply_sources.hpp"
+#include "pmc/io/printable.hpp"
 
 namespace pmc::io::detail {
 
@@ -34,8 +40,10 @@ constexpr int k_no_property = -1;
 struct PlyRoles {
     const PlyElement* vertex = nullptr;
     std::array<int, 3> xyz{k_no_property, k_no_property, k_no_property};
-    int face_list = k_no_property;   // in the element named "face"
-    int strip_list = k_no_property;  // in the element named "tristrips"
+    int face_list = k_no_property;     // in the element named "face"
+    int strip_list = k_no_property;    // in the element named "tristrips"
+    const PlyElement* edge = nullptr;  // the element "edge", when it has vertex1 and vertex2
+    std::array<int, 2> edge_ends{k_no_property, k_no_property};
 };
 
 Error header_error(const std::string& name, const PlyElement& element, std::string_view problem) {
@@ -59,6 +67,23 @@ Result<int> find_index_list(const PlyElement& element, const std::string& name,
         return index;
     }
     return header_error(name, element, "has no 'vertex_indices' list");
+}
+
+// The edge element's vertex1 and vertex2, when both are integer scalars.
+void find_edge_ends(const PlyHeader& header, PlyRoles& roles) {
+    const PlyElement* edge = header.find("edge");
+    if (edge == nullptr)
+        return;
+    std::array<int, 2> ends{edge->find("vertex1"), edge->find("vertex2")};
+    for (const int end : ends) {
+        if (end == k_no_property)
+            return;
+        const PlyProperty& property = edge->properties[static_cast<std::size_t>(end)];
+        if (property.is_list || !ply_type_is_integer(property.type))
+            return;
+    }
+    roles.edge = edge;
+    roles.edge_ends = ends;
 }
 
 Result<PlyRoles> find_roles(const PlyHeader& header, const std::string& name) {
@@ -87,11 +112,59 @@ Result<PlyRoles> find_roles(const PlyHeader& header, const std::string& name) {
     if (const PlyElement* strips = header.find("tristrips")) {
         PMC_TRY_ASSIGN(roles.strip_list, find_index_list(*strips, name, {"vertex_indices"}));
     }
+    find_edge_ends(header, roles);
     if (roles.vertex->count > k_max_vertices) {
         return Error(line_error(ErrorCode::limit_exceeded, name, roles.vertex->header_line,
                                 "more vertices than pmc supports (2^32 - 1)"));
     }
     return roles;
+}
+
+// Whether property `index` of `element` is one the reader keeps.
+bool is_kept(const PlyElement& element, int index, const PlyRoles& roles) {
+    if (&element == roles.vertex) {
+        return std::find(roles.xyz.begin(), roles.xyz.end(), index) != roles.xyz.end();
+    }
+    if (element.name == "face")
+        return index == roles.face_list;
+    if (element.name == "tristrips")
+        return index == roles.strip_list;
+    if (&element == roles.edge) {
+        return index == roles.edge_ends[0] || index == roles.edge_ends[1];
+    }
+    return false;
+}
+
+std::string type_text(const PlyProperty& property) {
+    if (!property.is_list)
+        return ply_type_name(property.type);
+    return std::string("list ") + ply_type_name(property.count_type) + " " +
+           ply_type_name(property.type);
+}
+
+void note_not_kept(const PlyHeader& header, const PlyRoles& roles, NotKeptTally& not_kept) {
+    not_kept.note("PLY comment lines", "", header.comment_lines, CountUnit::lines);
+    not_kept.note("PLY obj_info lines", "", header.obj_info_lines, CountUnit::lines);
+    for (const PlyElement& element : header.elements) {
+        if (element.count == 0)
+            continue;  // holds nothing
+        const bool read = &element == roles.vertex || element.name == "face" ||
+                          element.name == "tristrips" || &element == roles.edge;
+        if (!read) {
+            not_kept.note("PLY element " + printable(element.name), "", element.count,
+                          CountUnit::records);
+            continue;
+        }
+        for (std::size_t j = 0; j < element.properties.size(); ++j) {
+            const PlyProperty& property = element.properties[j];
+            if (is_kept(element, static_cast<int>(j), roles))
+                continue;
+            // Names are escaped: an item is one line wherever it is shown or stored.
+            not_kept.note(
+                "PLY " + printable(element.name) + " property " + printable(property.name),
+                type_text(property), 0, CountUnit::none);
+        }
+    }
 }
 
 template <class Source>
@@ -108,6 +181,8 @@ class PlyBodyReader {
                 PMC_TRY(read_polygons(element, m_roles.face_list));
             } else if (element.name == "tristrips") {
                 PMC_TRY(read_polygons(element, m_roles.strip_list));
+            } else if (&element == m_roles.edge) {
+                PMC_TRY(read_edges(element));
             } else {
                 PMC_TRY(skip_element(element));
             }
@@ -214,24 +289,44 @@ class PlyBodyReader {
     Status read_face(const RecordRef& record, const PlyProperty& list) {
         std::uint64_t degree = 0;
         PMC_TRY(read_count(record, list, degree));
-        if (degree < 3) {
-            return m_source.error(
-                ErrorCode::invalid_mesh, record,
-                "face has " + std::to_string(degree) + " vertices; at least 3 are needed");
-        }
         PMC_TRY(reserve_indices(record, degree));
-        const std::size_t start = m_mesh.face_indices.size();
         for (std::uint64_t k = 0; k < degree; ++k) {
             std::int64_t index = 0;
             PMC_TRY(read_index(record, list.type, index));
             PMC_TRY(check_index(record, index));
             m_mesh.face_indices.push_back(static_cast<std::uint32_t>(index));
         }
-        const std::string problem = m_rules.problem(
-            std::span<const std::uint32_t>(m_mesh.face_indices.data() + start, degree));
-        if (!problem.empty())
-            return m_source.error(ErrorCode::invalid_mesh, record, problem);
         m_mesh.face_offsets.push_back(static_cast<std::uint32_t>(m_mesh.face_indices.size()));
+        return {};
+    }
+
+    // One two-vertex line per record: vertex1, vertex2 (integer scalars, find_edge_ends).
+    Status read_edges(const PlyElement& element) {
+        for (std::uint64_t i = 0; i < element.count; ++i) {
+            const RecordRef record{&element, i};
+            PMC_TRY(m_source.begin_record(record));
+            std::array<std::uint32_t, 2> ends{};
+            for (std::size_t j = 0; j < element.properties.size(); ++j) {
+                const PlyProperty& property = element.properties[j];
+                const int end = static_cast<int>(j) == m_roles.edge_ends[0]   ? 0
+                                : static_cast<int>(j) == m_roles.edge_ends[1] ? 1
+                                                                              : k_no_property;
+                if (end == k_no_property) {
+                    PMC_TRY(skip_property(record, property));
+                    continue;
+                }
+                std::int64_t index = 0;
+                PMC_TRY(m_source.read_integer(record, property.type, "a vertex index", index));
+                PMC_TRY(check_index(record, index));
+                ends[static_cast<std::size_t>(end)] = static_cast<std::uint32_t>(index);
+            }
+            PMC_TRY(m_source.end_record(record));
+            if (m_mesh.line_indices.size() > k_max_face_indices - 2) {
+                return m_source.error(ErrorCode::limit_exceeded, record,
+                                      "more line indices than pmc supports (2^32 - 1)");
+            }
+            m_mesh.add_line(ends);
+        }
         return {};
     }
 
@@ -311,7 +406,6 @@ class PlyBodyReader {
     const PlyHeader& m_header;
     const PlyRoles& m_roles;
     Mesh& m_mesh;
-    FaceRules m_rules;
 };
 
 template <class Source>
@@ -322,7 +416,7 @@ Status read_body(Source& source, const PlyHeader& header, const PlyRoles& roles,
 
 }  // namespace
 
-Result<Mesh> parse_ply(std::string_view bytes, const std::string& name) {
+Result<Mesh> parse_ply(std::string_view bytes, const std::string& name, NotKeptTally& not_kept) {
     PMC_TRY_ASSIGN(const PlyHeader header, parse_ply_header(bytes, name));
     PMC_TRY_ASSIGN(const PlyRoles roles, find_roles(header, name));
     const std::string_view body = bytes.substr(header.body_offset);
@@ -340,6 +434,7 @@ Result<Mesh> parse_ply(std::string_view bytes, const std::string& name) {
         BinaryPlySource source(body, header.encoding == PlyEncoding::binary_big_endian, name);
         PMC_TRY(read_body(source, header, roles, mesh));
     }
+    note_not_kept(header, roles, not_kept);
     return mesh;
 }
 

@@ -3,13 +3,19 @@
 //   and back unchanged (meshes that came from float files), else as double.
 // - ASCII positions are declared double and written in shortest round-trip form.
 // - Index and list-count types are the smallest unsigned types that hold the mesh's vertex
-//   indices and face degrees (no limit on degree or vertex count).
+//   indices and face degrees (no limit on degree or vertex count). Faces are written as they
+//   are: any degree, repeated vertices.
+// - Lines become an `edge` element (vertex1, vertex2), the one PLY convention for them that
+//   common tools read: a polyline of n > 2 vertices is written as its n - 1 segments, which
+//   not_written_ply() reports, and so are points, which PLY cannot hold. Without lines the
+//   element is left out, so the files of line-free meshes stay as they were.
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <string>
 #include <utility>
 
@@ -43,6 +49,15 @@ PlyType smallest_unsigned_for(std::uint64_t max_value) {
     if (max_value <= 0xffff)
         return PlyType::uint16;
     return PlyType::uint32;
+}
+
+std::size_t segment_count(const Mesh& mesh) {
+    std::size_t segments = 0;
+    for (std::size_t l = 0; l < mesh.line_count(); ++l) {
+        const std::size_t length = mesh.line(l).size();
+        segments += length == 0 ? 0 : length - 1;
+    }
+    return segments;
 }
 
 struct PlyLayout {
@@ -95,7 +110,38 @@ void append_header(std::string& out, const Mesh& mesh, PlyEncoding encoding,
     out += ply_type_name(layout.count);
     out += ' ';
     out += ply_type_name(layout.index);
-    out += " vertex_indices\nend_header\n";
+    out += " vertex_indices\n";
+    if (const std::size_t segments = segment_count(mesh); segments != 0) {
+        out += "element edge ";
+        append_uint(out, segments);
+        for (const char* end : {"vertex1", "vertex2"}) {
+            out += "\nproperty ";
+            out += ply_type_name(layout.index);
+            out += ' ';
+            out += end;
+        }
+        out += '\n';
+    }
+    out += "end_header\n";
+}
+
+// Calls emit(a, b) for every segment of every line, in order.
+template <class Emit>
+void for_each_segment(const Mesh& mesh, Emit&& emit) {
+    for (std::size_t l = 0; l < mesh.line_count(); ++l) {
+        const std::span<const std::uint32_t> line = mesh.line(l);
+        for (std::size_t k = 1; k < line.size(); ++k)
+            emit(line[k - 1], line[k]);
+    }
+}
+
+void append_ascii_segments(std::string& out, const Mesh& mesh) {
+    for_each_segment(mesh, [&out](std::uint32_t a, std::uint32_t b) {
+        append_uint(out, a);
+        out += ' ';
+        append_uint(out, b);
+        out += '\n';
+    });
 }
 
 class BinaryWriter {
@@ -152,6 +198,10 @@ void append_binary_body(std::string& out, const Mesh& mesh, const PlyLayout& lay
         for (const std::uint32_t v : mesh.face(f))
             writer.put_unsigned(layout.index, v);
     }
+    for_each_segment(mesh, [&](std::uint32_t a, std::uint32_t b) {
+        writer.put_unsigned(layout.index, a);
+        writer.put_unsigned(layout.index, b);
+    });
 }
 
 }  // namespace
@@ -162,13 +212,33 @@ std::string format_ply(const Mesh& mesh, PlyEncoding encoding) {
     append_header(out, mesh, encoding, layout);
     if (encoding == PlyEncoding::ascii) {
         append_ascii_body(out, mesh);
+        append_ascii_segments(out, mesh);
     } else {
         out.reserve(out.size() + mesh.vertex_count() * 3 * ply_type_size(layout.position) +
                     mesh.face_count() * ply_type_size(layout.count) +
-                    mesh.face_indices.size() * ply_type_size(layout.index));
+                    (mesh.face_indices.size() + 2 * segment_count(mesh)) *
+                        ply_type_size(layout.index));
         append_binary_body(out, mesh, layout, encoding == PlyEncoding::binary_big_endian);
     }
     return out;
+}
+
+NotKept not_written_ply(const Mesh& mesh) {
+    NotKept changed;
+    std::size_t long_lines = 0;
+    for (std::size_t l = 0; l < mesh.line_count(); ++l)
+        long_lines += mesh.line(l).size() > 2 ? 1 : 0;
+    if (long_lines != 0) {
+        changed.push_back("PLY edges hold only segments (" + grouped_count(long_lines) +
+                          (long_lines == 1 ? " polyline" : " polylines") +
+                          " of more than 2 vertices written as " +
+                          grouped_count(segment_count(mesh)) + " segments)");
+    }
+    if (!mesh.point_indices.empty()) {
+        changed.push_back("PLY cannot hold points (" + grouped_count(mesh.point_indices.size()) +
+                          (mesh.point_indices.size() == 1 ? " point" : " points") + " dropped)");
+    }
+    return changed;
 }
 
 }  // namespace pmc::io::detail

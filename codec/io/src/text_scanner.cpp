@@ -2,18 +2,42 @@
 
 namespace pmc::io::detail {
 
+namespace {
+
+// Past the line end at `pos` ("\n", "\r\n" or "\r"), which must be one.
+const char* after_line_end(const char* pos, const char* end) {
+    if (*pos == '\r') {
+        ++pos;
+        if (pos != end && *pos == '\n')
+            ++pos;
+        return pos;
+    }
+    return pos + 1;
+}
+
+}  // namespace
+
 void TextScanner::next_line() {
-    while (m_pos != m_end && *m_pos != '\n' && *m_pos != '\r')
-        ++m_pos;
+    for (;;) {
+        const char* start = m_pos;
+        while (m_pos != m_end && *m_pos != '\n' && *m_pos != '\r')
+            ++m_pos;
+        if (m_pos == m_end)
+            return;
+        // A continued line goes on: the rest of a statement being skipped is skipped too.
+        const bool continued = m_continuation && m_pos != start && m_pos[-1] == '\\';
+        m_pos = after_line_end(m_pos, m_end);
+        ++m_line;
+        if (!continued)
+            return;
+    }
+}
+
+void TextScanner::skip_continuation() {
+    ++m_pos;  // the backslash
     if (m_pos == m_end)
         return;
-    if (*m_pos == '\r') {
-        ++m_pos;
-        if (m_pos != m_end && *m_pos == '\n')
-            ++m_pos;
-    } else {
-        ++m_pos;
-    }
+    m_pos = after_line_end(m_pos, m_end);
     ++m_line;
 }
 

@@ -2,9 +2,11 @@
 // A forward-only scanner over ASCII mesh text (OFF, OBJ, the body of an ASCII PLY). It works on
 // lines because every format here is line-oriented and errors must name a line: tokens are
 // separated by spaces or tabs, a line ends at "\n", "\r\n" or a lone "\r", and an optional
-// comment character ends a line early. Numbers go through std::from_chars (no locale, no
-// iostreams); every number must end at a separator, so "1.5abc" or "0x10" is malformed rather
-// than silently read as a prefix.
+// comment character ends a line early. With LineContinuation::backslash (OBJ), a backslash right
+// before a line end joins the next line to this one: it reads as a blank, and line() still
+// counts the physical lines, so errors point where an editor shows them. Numbers go through
+// std::from_chars (no locale, no iostreams); every number must end at a separator, so "1.5abc" or
+// "0x10" is malformed rather than silently read as a prefix.
 //
 // The hot functions are inline: a 1M-face OBJ is ~40 MB of text, and the scanner is the loop.
 
@@ -15,6 +17,8 @@
 #include <system_error>
 
 namespace pmc::io::detail {
+
+enum class LineContinuation { none, backslash };
 
 enum class Scan {
     ok,
@@ -27,19 +31,28 @@ class TextScanner {
   public:
     // `comment` is the character that starts a comment running to the end of the line, or 0.
     // `first_line` is the number of the line `text` starts on (1 for a whole file).
-    explicit TextScanner(std::string_view text, char comment = '#', std::uint64_t first_line = 1)
+    explicit TextScanner(std::string_view text, char comment = '#', std::uint64_t first_line = 1,
+                         LineContinuation continuation = LineContinuation::none)
         : m_pos(text.data()),
           m_end(text.data() + text.size()),
           m_line(first_line),
-          m_comment(comment) {}
+          m_comment(comment),
+          m_continuation(continuation == LineContinuation::backslash) {}
 
     bool at_end() const { return m_pos == m_end; }
     std::uint64_t line() const { return m_line; }
     std::size_t remaining_bytes() const { return static_cast<std::size_t>(m_end - m_pos); }
 
     void skip_blanks() {
-        while (m_pos != m_end && (*m_pos == ' ' || *m_pos == '\t'))
-            ++m_pos;
+        while (m_pos != m_end) {
+            if (*m_pos == ' ' || *m_pos == '\t') {
+                ++m_pos;
+            } else if (*m_pos == '\\' && continues_line(m_pos)) {
+                skip_continuation();
+            } else {
+                return;
+            }
+        }
     }
 
     // True when nothing but blanks (and perhaps a comment) is left on the current line.
@@ -119,8 +132,15 @@ class TextScanner {
 
     bool is_separator(const char* p) const {
         return p == m_end || *p == ' ' || *p == '\t' || *p == '\n' || *p == '\r' ||
-               (m_comment != 0 && *p == m_comment);
+               (m_comment != 0 && *p == m_comment) || (*p == '\\' && continues_line(p));
     }
+
+    // A backslash at `p` that joins the next line (or ends the text).
+    bool continues_line(const char* p) const {
+        return m_continuation && (p + 1 == m_end || p[1] == '\n' || p[1] == '\r');
+    }
+    // Past the backslash and the line end that follows it.
+    void skip_continuation();
 
     Scan finish_number(const char* ptr, std::errc ec) {
         if (ec == std::errc::invalid_argument || !is_separator(ptr))
@@ -135,6 +155,7 @@ class TextScanner {
     const char* m_end;
     std::uint64_t m_line;
     char m_comment;
+    bool m_continuation;
 };
 
 }  // namespace pmc::io::detail
