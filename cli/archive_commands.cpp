@@ -15,6 +15,7 @@
 #include "catalog_json.hpp"
 #include "commands.hpp"
 #include "distortion_format.hpp"
+#include "file_warnings.hpp"
 #include "json_writer.hpp"
 #include "pmc/codec/codec.hpp"
 #include "pmc/io/byte_size.hpp"
@@ -98,6 +99,7 @@ bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_fil
     }
     const storage::PreparedArchive prepared = storage::prepare_archive(request);
     const storage::ArchiveOutcome outcome = value_or_fail(archiver.commit(prepared));
+    warn_loss(std::cerr, file, Loss::not_kept, outcome.not_kept);
     print_outcome(outcome);
     return outcome.status == storage::EntryStatus::archived;
 }
@@ -147,6 +149,27 @@ struct ListArgs {
     bool json = false;
 };
 
+// Entries whose source holds what the stream does not keep, listed under the table.
+void print_not_kept_notes(const std::vector<CatalogEntry>& entries) {
+    bool any = false;
+    for (const CatalogEntry& entry : entries) {
+        if (entry.not_kept.empty())
+            continue;
+        if (!any) {
+            std::cout << "\nnot kept from the source (+; the source is not safe to delete):\n";
+            any = true;
+        }
+        std::cout << "  " << io::printable(entry.name) << ": "
+                  << io::printable(io::not_kept_text(entry.not_kept)) << '\n';
+    }
+}
+
+std::string status_cell(const CatalogEntry& entry) {
+    const bool kept = entry.status == storage::EntryStatus::failed && entry.has_stream();
+    return std::string(storage::status_name(entry.status)) + (kept ? "*" : "") +
+           (entry.not_kept.empty() ? "" : "+");
+}
+
 void print_list_text(const std::vector<CatalogEntry>& entries) {
     std::cout << std::left << std::setw(32) << "NAME" << std::setw(10) << "STATUS" << std::right
               << std::setw(10) << "VERTICES" << std::setw(10) << "FACES" << std::setw(12)
@@ -154,16 +177,15 @@ void print_list_text(const std::vector<CatalogEntry>& entries) {
               << "DRACO" << std::setw(9) << "VS-DRACO" << '\n';
     bool any_failed = false;
     for (const CatalogEntry& entry : entries) {
-        const bool kept = entry.status == storage::EntryStatus::failed && entry.has_stream();
         any_failed |= entry.status == storage::EntryStatus::failed;
         const auto ratio = ratio_of(entry);
         const auto vs = versus_draco(entry);
         std::cout << std::left << std::setw(32) << io::printable(entry.name) << std::setw(10)
-                  << (std::string(storage::status_name(entry.status)) + (kept ? "*" : ""))
-                  << std::right << std::setw(10) << entry.vertices << std::setw(10) << entry.faces
-                  << std::setw(12) << (entry.stream ? entry.stream->source_bytes : entry.stamp.size)
-                  << std::setw(10) << (entry.stream ? std::to_string(entry.stream->bytes) : "-")
-                  << std::setw(8) << (ratio ? fixed(*ratio, 2) : "-") << std::setw(10)
+                  << status_cell(entry) << std::right << std::setw(10) << entry.vertices
+                  << std::setw(10) << entry.faces << std::setw(12)
+                  << (entry.stream ? entry.stream->source_bytes : entry.stamp.size) << std::setw(10)
+                  << (entry.stream ? std::to_string(entry.stream->bytes) : "-") << std::setw(8)
+                  << (ratio ? fixed(*ratio, 2) : "-") << std::setw(10)
                   << (entry.draco_bytes ? std::to_string(*entry.draco_bytes) : "-") << std::setw(9)
                   << (vs ? fixed(*vs, 3) : "-") << '\n';
     }
@@ -176,6 +198,7 @@ void print_list_text(const std::vector<CatalogEntry>& entries) {
             }
         }
     }
+    print_not_kept_notes(entries);
 }
 
 void run_list(const ListArgs& args) {
@@ -220,8 +243,12 @@ void print_show_text(const CatalogEntry& entry) {
               << storage::hash_to_hex(entry.stamp.content_hash) << ")\n"
               << "mesh:             " << entry.vertices << " vertices, " << entry.faces
               << " faces, degrees " << entry.degree_histogram << '\n'
-              << "options:          " << entry.encoder_options << '\n'
-              << "stream:           "
+              << "options:          " << entry.encoder_options << '\n';
+    for (std::size_t i = 0; i < entry.not_kept.size(); ++i) {
+        std::cout << (i == 0 ? "not kept:         " : "                  ")
+                  << io::printable(entry.not_kept[i]) << '\n';
+    }
+    std::cout << "stream:           "
               << (entry.stream
                       ? entry.stream->location + " (" + std::to_string(entry.stream->bytes) +
                             " bytes" + (ratio ? ", " + fixed(*ratio, 2) + "x" : "") + ")"

@@ -55,6 +55,11 @@ void write_entry_fields(JsonWriter& json, const CatalogEntry& entry) {
     optional_field(json, "draco_bytes", entry.draco_bytes);
     optional_field(json, "ratio", ratio_of(entry));
     optional_field(json, "vs_draco", versus_draco(entry));
+    json.key("not_kept");
+    json.begin_array();
+    for (const std::string& item : entry.not_kept)
+        json.value(item);
+    json.end_array();
 }
 
 void write_entry_array(JsonWriter& json, const std::vector<CatalogEntry>& entries) {

@@ -18,7 +18,8 @@ std::optional<double> ratio_of(const storage::CatalogEntry& entry);
 // pmc's stream size over Draco's (below 1: pmc is smaller); nullopt without both sizes.
 std::optional<double> versus_draco(const storage::CatalogEntry& entry);
 
-// The fields of one `pmc list --json` element.
+// The fields of one `pmc list --json` element; `not_kept` is an array of strings, what the
+// source holds that the stream does not keep (storage::CatalogEntry::not_kept).
 void write_entry_fields(JsonWriter& json, const storage::CatalogEntry& entry);
 
 // The array `pmc list --json` prints, one object per entry.

@@ -19,6 +19,7 @@
 
 #include "commands.hpp"
 #include "distortion_format.hpp"
+#include "file_warnings.hpp"
 #include "json_writer.hpp"
 #include "lod_choice.hpp"
 #include "pmc/codec/codec.hpp"
@@ -125,7 +126,9 @@ struct EncodeArgs {
 void run_encode(const EncodeArgs& args) {
     const fs::path input = args.input;
     const fs::path output = args.output;
-    const Mesh mesh = value_or_fail(io::read_mesh_file(input), input);
+    const io::MeshContents contents = value_or_fail(io::read_mesh_contents(input), input);
+    warn_loss(std::cerr, input.string(), Loss::not_kept, contents.not_kept);
+    const Mesh& mesh = contents.mesh;
     codec::EncodeOptions options;
     options.bits = args.bits;
     options.lifting = !args.no_lifting;
@@ -237,6 +240,9 @@ void run_decode(const DecodeArgs& args) {
     const Mesh mesh = args.triangulate
                           ? codec::triangulate(decoded.mesh, codec::Triangulation::surface)
                           : decoded.mesh;
+    const Result<io::MeshFormat> format = io::format_from_path(output);
+    if (format.ok())
+        warn_loss(std::cerr, output.string(), Loss::not_written, io::not_written(mesh, *format));
     check_or_fail(io::write_mesh_file(mesh, output), output);
 
     std::cerr << io::printable(input.string()) << ": decoded LOD " << decoded.lod << " of "

@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "file_warnings.hpp"
 #include "lod_choice.hpp"
 #include "pmc/codec/triangulate.hpp"
 #include "pmc/io/byte_size.hpp"
@@ -85,6 +86,12 @@ pmc::cli::LodCriterion criterion_of(const GetArgs& args) {
 }
 
 void write_mesh(const pmc::Mesh& mesh, const std::string& output) {
+    const auto format = output == "-" ? pmc::Result<pmc::io::MeshFormat>(pmc::io::MeshFormat::off)
+                                      : pmc::io::format_from_path(output);
+    if (format.ok()) {
+        pmc::cli::warn_loss(std::cerr, output, pmc::cli::Loss::not_written,
+                            pmc::io::not_written(mesh, *format));
+    }
     if (output == "-") {
         const std::string text = pmc::io::format_mesh(mesh, pmc::io::MeshFormat::off);
         std::cout.write(text.data(), static_cast<std::streamsize>(text.size()));

@@ -79,9 +79,16 @@ void log_outcome(const storage::ArchiveOutcome& outcome) {
     if (outcome.draco_bytes) {
         draco = fmt::format("Draco {}", human_bytes(*outcome.draco_bytes));
     }
-    spdlog::info("archived {}: {} -> {} ({:.1f}:1 to the source), {}, {:.2f} s",
-                 shown(outcome.name), human_bytes(outcome.source_bytes),
-                 human_bytes(outcome.stream_bytes), ratio, draco, outcome.seconds);
+    const std::string line =
+        fmt::format("archived {}: {} -> {} ({:.1f}:1 to the source), {}, {:.2f} s",
+                    shown(outcome.name), human_bytes(outcome.source_bytes),
+                    human_bytes(outcome.stream_bytes), ratio, draco, outcome.seconds);
+    if (outcome.not_kept.empty()) {
+        spdlog::info("{}", line);
+        return;
+    }
+    // A warning: the source holds what the archive does not, so it is not safe to delete.
+    spdlog::warn("{}; not kept: {}", line, shown(io::not_kept_text(outcome.not_kept)));
 }
 
 // An eventfd the writer thread bumps when an in-flight slot frees up.

@@ -40,6 +40,7 @@ CatalogEntry entry_for(const PreparedArchive& prepared) {
     entry.vertices = prepared.vertices;
     entry.faces = prepared.faces;
     entry.degree_histogram = format_degree_histogram(prepared.degree_histogram);
+    entry.not_kept = prepared.not_kept;
     entry.encoder_options = options_text(prepared.request.options);
     entry.status = prepared.failed() ? EntryStatus::failed : EntryStatus::archived;
     entry.error = prepared.error ? prepared.error->message : std::string();
@@ -68,6 +69,7 @@ Result<ArchiveOutcome> Archiver::commit(const PreparedArchive& prepared) {
     outcome.name = prepared.request.name;
     outcome.source_bytes = prepared.stamp.size;
     outcome.draco_bytes = prepared.draco_bytes;
+    outcome.not_kept = prepared.not_kept;
     CatalogEntry entry = entry_for(prepared);
     if (prepared.failed() || !prepared.encoded) {
         entry.status = EntryStatus::failed;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "name_match.hpp"
+#include "pmc/io/mesh_file.hpp"
 #include "pmc/io/printable.hpp"
 #include "pmc/storage/schema.hpp"
 #include "pmc/storage/statement.hpp"
@@ -19,15 +20,26 @@ constexpr std::string_view k_entry_columns =
     "id, name, source_path, source_size, source_mtime_ns, content_hash, input_format, vertices, "
     "faces, degree_histogram, encoder_options, status, error, stream_location, stream_bytes, "
     "draco_bytes, draco_encode_seconds, draco_decode_seconds, encode_seconds, total_seconds, "
-    "updated_at, stream_source_size";
+    "updated_at, stream_source_size, not_kept";
 
-// The assignable columns (all but id), bound as ?1..?21 by bind_entry().
+// The assignable columns (all but id), bound as ?1..?22 by bind_entry().
 constexpr std::string_view k_assign_columns =
     "name = ?1, source_path = ?2, source_size = ?3, source_mtime_ns = ?4, content_hash = ?5, "
     "input_format = ?6, vertices = ?7, faces = ?8, degree_histogram = ?9, encoder_options = ?10, "
     "status = ?11, error = ?12, stream_location = ?13, stream_bytes = ?14, draco_bytes = ?15, "
     "draco_encode_seconds = ?16, draco_decode_seconds = ?17, encode_seconds = ?18, "
-    "total_seconds = ?19, updated_at = ?20, stream_source_size = ?21";
+    "total_seconds = ?19, updated_at = ?20, stream_source_size = ?21, not_kept = ?22";
+
+// not_kept items are stored one per line (they hold no newline: CatalogEntry::not_kept).
+std::vector<std::string> split_lines(std::string_view text) {
+    std::vector<std::string> items;
+    while (!text.empty()) {
+        const std::size_t end = std::min(text.find('\n'), text.size());
+        items.emplace_back(text.substr(0, end));
+        text.remove_prefix(std::min(end + 1, text.size()));
+    }
+    return items;
+}
 
 std::int64_t now_seconds() {
     return static_cast<std::int64_t>(std::time(nullptr));
@@ -59,6 +71,7 @@ Result<CatalogEntry> read_entry(const Statement& row) {
     entry.encode_seconds = row.column_double(18);
     entry.total_seconds = row.column_double(19);
     entry.updated_at = row.column_int(20);
+    entry.not_kept = split_lines(row.column_text(22));
     return entry;
 }
 
@@ -91,6 +104,7 @@ void bind_entry(Statement& statement, const CatalogEntry& entry, std::int64_t up
     } else {
         statement.bind_null(21);
     }
+    statement.bind(22, io::not_kept_text(entry.not_kept, "\n"));
 }
 
 // The invariants the catalog promises its readers: an archived entry has a stream and a LOD
@@ -303,16 +317,16 @@ Result<std::optional<std::string>> Catalog::upsert(const CatalogEntry& entry) {
         id = existing->id;
         PMC_TRY_ASSIGN(
             Statement update,
-            m_db.prepare("UPDATE meshes SET " + std::string(k_assign_columns) + " WHERE id = ?22"));
+            m_db.prepare("UPDATE meshes SET " + std::string(k_assign_columns) + " WHERE id = ?23"));
         bind_entry(update, entry, now_seconds());
-        update.bind(22, id);
+        update.bind(23, id);
         PMC_TRY(update.run());
     } else {
         PMC_TRY_ASSIGN(
             Statement insert,
             m_db.prepare("INSERT INTO meshes (" + std::string(k_entry_columns.substr(4)) +
                          ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
-                         "?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)"));
+                         "?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)"));
         bind_entry(insert, entry, now_seconds());
         PMC_TRY(insert.run());
         id = m_db.last_insert_rowid();

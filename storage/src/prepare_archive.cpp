@@ -44,17 +44,19 @@ void measure_draco(const Mesh& mesh, int bits, PreparedArchive& prepared) {
 // Reads the whole file once: the stamp (fstat of the open file + XXH3 of these very bytes) and
 // the parse then describe the same content even if the file changes meanwhile. The bytes are
 // released before the encode.
-Result<Mesh> read_source(const ArchiveRequest& request, PreparedArchive& prepared) {
+Result<io::MeshContents> read_source(const ArchiveRequest& request, PreparedArchive& prepared) {
     PMC_TRY_ASSIGN(const io::MeshFormat format, io::format_from_path(request.source));
     prepared.input_format = io::format_name(format);
     PMC_TRY_ASSIGN(const io::MeshFileBytes file,
                    io::read_mesh_bytes(request.source, {request.open, request.max_file_bytes}));
     prepared.stamp = stamp_of(file.bytes.view(), file.info);
-    return io::parse_mesh(file.bytes.view(), format, request.source.string());
+    return io::parse_mesh_contents(file.bytes.view(), format, request.source.string());
 }
 
 Status prepare_steps(const ArchiveRequest& request, PreparedArchive& prepared) {
-    PMC_TRY_ASSIGN(const Mesh mesh, read_source(request, prepared));
+    PMC_TRY_ASSIGN(io::MeshContents contents, read_source(request, prepared));
+    prepared.not_kept = std::move(contents.not_kept);
+    const Mesh& mesh = contents.mesh;
     prepared.vertices = mesh.vertex_count();
     prepared.faces = mesh.face_count();
     prepared.degree_histogram = degree_histogram(mesh);

@@ -67,6 +67,12 @@ CREATE TABLE meta (
 ALTER TABLE lods ADD COLUMN rms REAL;
 ALTER TABLE lods ADD COLUMN hausdorff REAL;
 )sql",
+    // 4: what the source held that the stream does not keep (CatalogEntry::not_kept), one item
+    // per line; '' for entries archived before it was recorded, which is "not known", not
+    // "nothing".
+    R"sql(
+ALTER TABLE meshes ADD COLUMN not_kept TEXT NOT NULL DEFAULT '';
+)sql",
 };
 
 Error newer_than_known(const Database& db, std::int64_t version) {

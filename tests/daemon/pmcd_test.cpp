@@ -61,6 +61,32 @@ TEST_F(PmcdTest, OnceArchivesGoodMeshesRecordsBadOnesAndExitsTwo) {
     EXPECT_NE(log_text().find("failed truncated:"), std::string::npos);
 }
 
+// The per-mesh log line names what the source holds that the archive does not keep, and the
+// catalog records it (issue #16, item 5).
+TEST_F(PmcdTest, LogLineAndCatalogNameWhatIsNotKept) {
+    write_bad("cup.obj", io::format_mesh(synthetic::tetrahedron(), io::MeshFormat::obj) +
+                             "vn 0 0 1\nvn 1 0 0\no cup\n");
+    write_mesh(synthetic::tetrahedron(), root() / "plain.off");
+    ASSERT_EQ(run_pmcd(args({"--once", "--settle-ms", "0"}), log(), k_batch_timeout), 0)
+        << log_text();
+    EXPECT_NE(
+        log_text().find("; not kept: OBJ normals (vn, 2 lines); OBJ object names (o, 1 line)"),
+        std::string::npos)
+        << log_text();
+    const auto entries = catalog_entries(db());
+    ASSERT_TRUE(entries.count("cup"));
+    EXPECT_EQ(
+        entries.at("cup").not_kept,
+        (std::vector<std::string>{"OBJ normals (vn, 2 lines)", "OBJ object names (o, 1 line)"}));
+    ASSERT_TRUE(entries.count("plain"));
+    EXPECT_TRUE(entries.at("plain").not_kept.empty());
+    const std::string text = log_text();
+    const std::size_t plain = text.find("archived plain:");
+    ASSERT_NE(plain, std::string::npos);
+    EXPECT_EQ(text.substr(plain, text.find('\n', plain) - plain).find("not kept"),
+              std::string::npos);
+}
+
 TEST_F(PmcdTest, OnceSkipsUnchangedFilesOnASecondRun) {
     write_mesh(synthetic::quad_torus(10, 6), root() / "torus.obj");
     ASSERT_EQ(run_pmcd(args({"--once", "--settle-ms", "0"}), log(), k_batch_timeout), 0)

@@ -1,11 +1,12 @@
 // libFuzzer target: the OFF, OBJ and PLY readers on hostile bytes (every input is tried as all
-// three). What a reader accepts must be a well-formed Mesh (indices in range, faces of 3+
-// distinct vertices, finite coordinates), must come back identical when written in the same
-// format and read again (the writers' promise), and must pass the format's head check (the
-// check that refuses a file before its body is read must never refuse one the reader takes).
+// three). What a reader accepts must be a well-formed Mesh (offsets that never decrease, faces
+// of any degree, lines of 2+ vertices, every index in range, finite coordinates), must come
+// back identical, lines and points included, when written in the same format and read again
+// (the writers' promise: what one format's reader gives, its writer holds), and must pass the
+// format's head check (the check that refuses a file before its body is read must never refuse
+// one the reader takes).
 #include <cmath>
 #include <cstdint>
-#include <set>
 #include <string>
 #include <string_view>
 
@@ -20,13 +21,14 @@ using pmc::fuzz::check;
 void check_well_formed(const pmc::Mesh& mesh) {
     check(!mesh.face_offsets.empty() && mesh.face_offsets.front() == 0, "offsets start at 0");
     check(mesh.face_offsets.back() == mesh.face_indices.size(), "offsets end at the indices");
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        check(mesh.face_offsets[f] < mesh.face_offsets[f + 1], "offsets increase");
-        const auto face = mesh.face(f);
-        check(face.size() >= 3, "faces have 3 or more vertices");
-        const std::set<std::uint32_t> distinct(face.begin(), face.end());
-        check(distinct.size() == face.size(), "a face repeats no vertex");
-        for (const std::uint32_t v : face)
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+        check(mesh.face_offsets[f] <= mesh.face_offsets[f + 1], "offsets never decrease");
+    check(!mesh.line_offsets.empty() && mesh.line_offsets.front() == 0, "line offsets start at 0");
+    check(mesh.line_offsets.back() == mesh.line_indices.size(), "line offsets end at the indices");
+    for (std::size_t l = 0; l < mesh.line_count(); ++l)
+        check(mesh.line_offsets[l] + 2 <= mesh.line_offsets[l + 1], "lines have 2+ vertices");
+    for (const auto* indices : {&mesh.face_indices, &mesh.line_indices, &mesh.point_indices}) {
+        for (const std::uint32_t v : *indices)
             check(v < mesh.vertex_count(), "indices in range");
     }
     for (const pmc::Vec3d& p : mesh.positions)
@@ -35,7 +37,8 @@ void check_well_formed(const pmc::Mesh& mesh) {
 
 bool same_mesh(const pmc::Mesh& a, const pmc::Mesh& b) {
     if (a.face_offsets != b.face_offsets || a.face_indices != b.face_indices ||
-        a.positions.size() != b.positions.size())
+        a.line_offsets != b.line_offsets || a.line_indices != b.line_indices ||
+        a.point_indices != b.point_indices || a.positions.size() != b.positions.size())
         return false;
     for (std::size_t v = 0; v < a.positions.size(); ++v) {
         for (int axis = 0; axis < 3; ++axis) {
@@ -65,7 +68,7 @@ void parse_and_check(std::string_view bytes, pmc::io::MeshFormat format) {
         return;
     check_well_formed(*mesh);
     if (format != pmc::io::MeshFormat::obj)
-        check_head(format, bytes);
+        check_head(format, pmc::io::detail::without_byte_order_mark(bytes));  // as the facade
     const std::string written = pmc::io::format_mesh(*mesh, format);
     const auto again = pmc::io::parse_mesh(written, format, "fuzz again");
     check(again.ok(), "what a writer writes, its reader reads");

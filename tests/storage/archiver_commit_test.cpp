@@ -8,6 +8,7 @@
 
 #include "entry_builders.hpp"
 #include "pmc/codec/codec.hpp"
+#include "pmc/io/mesh_file.hpp"
 #include "pmc/io/synthetic.hpp"
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/stream_store.hpp"
@@ -55,6 +56,27 @@ TEST_F(ArchiverCommit, StoresTheStreamThenTheRow) {
     ASSERT_EQ(lion.lods.size(), 2u);
     EXPECT_EQ(lion.lods[0], (LodRow{0, 4, 4, 4, std::nullopt}));
     EXPECT_EQ(*m_store->read_prefix(lion.stream->location, 10), bytes);
+}
+
+// The whole path from a source file: what the reader reports as not kept reaches the outcome
+// (pmc add's warning, pmcd's log line) and the catalog entry.
+TEST_F(ArchiverCommit, WhatTheSourceHoldsButTheStreamDoesNotReachesOutcomeAndCatalog) {
+    std::string text = io::format_mesh(io::synthetic::tetrahedron(), io::MeshFormat::obj);
+    text += "vn 0 0 1\nusemtl red\n";
+    const auto source = temp_dir().write_file("cup.obj", text);
+    ArchiveRequest request;
+    request.source = source;
+    request.name = "cup";
+    request.draco_baseline = false;
+    const PreparedArchive prepared = prepare_archive(request);
+    ASSERT_FALSE(prepared.failed()) << prepared.error->message;
+    const std::vector<std::string> expected = {"OBJ normals (vn, 1 line)",
+                                               "OBJ material assignments (usemtl, 1 line)"};
+    EXPECT_EQ(prepared.not_kept, expected);
+    const ArchiveOutcome outcome = commit(prepared);
+    EXPECT_EQ(outcome.status, EntryStatus::archived);
+    EXPECT_EQ(outcome.not_kept, expected);
+    EXPECT_EQ(entry("cup").not_kept, expected);
 }
 
 TEST_F(ArchiverCommit, ReArchiveReplacesAndRemovesTheOldStream) {

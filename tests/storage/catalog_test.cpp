@@ -59,6 +59,27 @@ TEST_F(CatalogTest, UpsertStoresEveryField) {
     EXPECT_EQ(back.lods, entry.lods);
 }
 
+TEST_F(CatalogTest, NotKeptItemsRoundTripAndFollowTheStream) {
+    CatalogEntry entry = archived_entry("cup", {100, 900}, fake_location(1));
+    entry.not_kept = {"OBJ normals (vn, 1,234 lines)", "OBJ groups (g, 1 line)",
+                      "PLY vertex property red (uchar)"};
+    add(entry);
+    EXPECT_EQ(get("cup").not_kept, entry.not_kept);
+    // A failed re-archive keeps the previous stream, and with it what that stream lacks.
+    CatalogEntry failed;
+    failed.name = "cup";
+    failed.source_path = "/archive/cup.obj";
+    failed.status = EntryStatus::failed;
+    failed.error = "/archive/cup.obj: line 3: bad";
+    failed.not_kept = {"OBJ texture coordinates (vt, 2 lines)"};
+    ASSERT_TRUE(catalog().record_failure(failed).ok());
+    EXPECT_EQ(get("cup").not_kept, entry.not_kept);
+    // A re-archive of a source that now holds everything clears the list.
+    add(archived_entry("cup", {100, 900}, fake_location(1)));
+    EXPECT_TRUE(get("cup").not_kept.empty());
+    ASSERT_EQ(catalog().list()->size(), 1u);
+}
+
 TEST_F(CatalogTest, ReplaceKeepsTheIdAndReturnsTheOldLocation) {
     add(archived_entry("lion", {100, 900}, fake_location(1)));
     const std::int64_t id = get("lion").id;

@@ -78,6 +78,8 @@ INSERT INTO lods VALUES (1, 0, 30, 4, 4), (1, 1, 40, 8, 6);
     EXPECT_EQ(lion.stream->source_bytes, 100u);  // from the stamp: v1 did not record it
     ASSERT_EQ(lion.lods.size(), 2u);
     EXPECT_EQ(lion.lods[1], (LodRow{1, 40, 8, 6, std::nullopt}));  // no distortion before v3
+    EXPECT_TRUE(lion.not_kept.empty());                            // not recorded before v4
+    EXPECT_TRUE(has_column(catalog->database(), "meshes", "not_kept"));
     EXPECT_EQ(*catalog->database().query_int(
                   "SELECT count(*) FROM sqlite_schema WHERE name = 'meshes_by_stream'"),
               1);

@@ -39,11 +39,11 @@ Result<MeshFormat> format_from_path(const std::filesystem::path& path) {
                           .append("': unknown mesh file extension (expected .off, .obj or .ply)"));
 }
 
-std::string not_kept_text(const NotKept& not_kept) {
+std::string not_kept_text(const NotKept& not_kept, std::string_view separator) {
     std::string text;
     for (const std::string& item : not_kept) {
         if (!text.empty())
-            text += "; ";
+            text += separator;
         text += item;
     }
     return text;

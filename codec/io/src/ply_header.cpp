@@ -121,6 +121,13 @@ Result<PlyHeader> HeaderParser::parse() {
     m_line = 1;
     const std::optional<LineEnd> style = line_end_after_magic(m_bytes);
     if (!style) {
+        // A head cut inside the first line proves nothing yet (check_ply_head).
+        const std::string_view magic = "ply";
+        m_ran_out =
+            m_bytes.size() < magic.size()
+                ? magic.starts_with(m_bytes)
+                : m_bytes.starts_with(magic) &&
+                      m_bytes.find_first_not_of(" \t", magic.size()) == std::string_view::npos;
         return error("not a PLY file (the first line must be \"ply\")");
     }
     std::size_t offset = 0;

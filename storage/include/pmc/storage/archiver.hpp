@@ -17,6 +17,7 @@
 #include "pmc/codec/codec.hpp"
 #include "pmc/codec/status.hpp"
 #include "pmc/io/file.hpp"
+#include "pmc/io/mesh_file.hpp"
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/source_stamp.hpp"
 
@@ -44,6 +45,7 @@ struct PreparedArchive {
     std::string input_format;  // "off", "obj", "ply"
     std::uint64_t vertices = 0, faces = 0;
     std::vector<std::uint64_t> degree_histogram;  // [d] = faces of degree d
+    io::NotKept not_kept;                         // what the source holds that is not kept
     std::optional<codec::Encoded> encoded;        // empty when failed
     std::optional<std::uint64_t> draco_bytes;     // when measured
     double draco_encode_seconds = 0, draco_decode_seconds = 0;
@@ -72,6 +74,7 @@ struct ArchiveOutcome {
     double seconds = 0;
     bool kept_previous_stream = false;  // failed, but an older good stream is still served
     bool unchanged_stream = false;      // archived, identical stream bytes were already stored
+    io::NotKept not_kept;  // what the source holds that the stream does not keep (read or not)
 };
 
 class Archiver {

@@ -77,6 +77,12 @@ struct CatalogEntry {
     double encode_seconds = 0, total_seconds = 0;
     std::int64_t updated_at = 0;  // unix seconds of the last attempt; set by the catalog
     std::vector<LodRow> lods;     // coarsest first; empty without a stream
+    // What the source held that the stream does not keep (io::NotKept: "OBJ normals (vn, 8
+    // lines)", ...), as the reader reported it for the stream's source; empty when nothing was
+    // dropped (or, for entries of catalogs before schema version 4, when it is not known). A
+    // failed re-archive keeps the previous stream's list, like its counts. Items hold no
+    // newline (the reader escapes names).
+    std::vector<std::string> not_kept;
 
     bool has_stream() const { return stream.has_value(); }
 };

@@ -7,6 +7,8 @@
 // Version 2: Draco encode/decode timings and the stream's source size on meshes, an index on
 //            meshes.stream_location, and the meta table (key/value; records the stream store
 //            directory).
+// Version 3: each LOD's stored distance to the input (rms, hausdorff) on lods.
+// Version 4: meshes.not_kept, what the source held that the stream does not keep (#16).
 
 #include "pmc/codec/status.hpp"
 
@@ -14,7 +16,7 @@ namespace pmc::storage {
 
 class Database;
 
-inline constexpr int k_schema_version = 3;
+inline constexpr int k_schema_version = 4;
 
 Result<int> schema_version(Database& db);
 

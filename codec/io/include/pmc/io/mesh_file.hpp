@@ -50,8 +50,8 @@ Result<MeshFormat> format_from_path(const std::filesystem::path& path);
 // "PLY comment lines (2 lines)". Empty when the Mesh holds everything the file says.
 using NotKept = std::vector<std::string>;
 
-// "item; item; item", for one-line warnings and logs.
-std::string not_kept_text(const NotKept& not_kept);
+// "item; item; item", for one-line warnings and logs (or joined by another `separator`).
+std::string not_kept_text(const NotKept& not_kept, std::string_view separator = "; ");
 
 struct MeshContents {
     Mesh mesh;
