@@ -27,6 +27,10 @@ class SymbolWriter {
         m_enc.encode_raw_bits(static_cast<std::uint32_t>(value), 1);
         return true;
     }
+    bool raw_bits(int count, std::uint32_t& value) {  // count <= 32
+        m_enc.encode_raw_bits(value, count);
+        return true;
+    }
     bool sint(SignedModel& m, std::int32_t& value) {
         m.encode(m_enc, value);
         return true;
@@ -74,6 +78,10 @@ class SymbolReader {
     }
     bool raw_bit(int& value) {
         value = static_cast<int>(m_dec.decode_raw_bits(1));
+        return !m_dec.overran();
+    }
+    bool raw_bits(int count, std::uint32_t& value) {
+        value = m_dec.decode_raw_bits(count);
         return !m_dec.overran();
     }
     bool sint(SignedModel& m, std::int32_t& value) {
