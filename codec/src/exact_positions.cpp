@@ -401,13 +401,18 @@ bool all_float32(std::span<const Vec3d> exact) {
 
 // Float32 residuals count float32 steps, float64 ones double steps (2^29 times finer), so
 // float32 is always the smaller of the two where it applies; a decimal coding with half its
-// coordinates escaped (coded as float64) is not worth trying beside it.
+// coordinates escaped (coded as float64) is not worth trying beside it. Where every
+// coordinate is a decimal of at most 15 digits, float64 is not worth trying either: such a
+// count steps at least 4 times coarser than a double's last bit.
 std::vector<Layout> automatic_layouts(std::span<const Vec3d> exact, const DecimalForms& forms,
                                       std::array<Layout, 2> decimal) {
-    if (!all_float32(exact))
-        return {Layout{ExactCoding::float64, 0}, decimal[0], decimal[1]};
     const auto escaped = static_cast<std::size_t>(
         std::count(forms.coarsest.begin(), forms.coarsest.end(), k_no_form));
+    if (!all_float32(exact)) {
+        if (escaped == 0)
+            return {decimal[0], decimal[1]};
+        return {Layout{ExactCoding::float64, 0}, decimal[0], decimal[1]};
+    }
     if (2 * escaped >= forms.coarsest.size())
         return {Layout{ExactCoding::float32, 0}};
     return {Layout{ExactCoding::float32, 0}, decimal[0], decimal[1]};
