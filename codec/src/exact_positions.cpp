@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -70,7 +71,8 @@ float from_ordered32(std::uint32_t o) {
 }
 
 bool is_float32(double v) {
-    return same_bits(static_cast<double>(static_cast<float>(v)), v);
+    constexpr double k_largest = std::numeric_limits<float>::max();
+    return std::abs(v) <= k_largest && same_bits(static_cast<double>(static_cast<float>(v)), v);
 }
 
 // k * 10^e, the nearest double: k (|k| <= 2^53) and 10^|e| (|e| <= 22) are exact doubles, so
@@ -190,8 +192,15 @@ bool code_wide(Coder& coder, WideModel& model, std::uint64_t& value) {
     return true;
 }
 
+// The float nearest a prediction; beyond the floats' range, the largest float of its sign
+// (converting a double outside that range to float is undefined in C++).
+float float32_prediction(double predicted) {
+    constexpr double k_largest = std::numeric_limits<float>::max();
+    return static_cast<float>(std::clamp(predicted, -k_largest, k_largest));
+}
+
 std::uint64_t float32_residual(double v, double predicted) {
-    const auto from = static_cast<std::int64_t>(ordered32(static_cast<float>(predicted)));
+    const auto from = static_cast<std::int64_t>(ordered32(float32_prediction(predicted)));
     return static_cast<std::uint64_t>(static_cast<std::int64_t>(ordered32(static_cast<float>(v))) -
                                       from);
 }
@@ -287,7 +296,7 @@ Result<double> decode_coordinate(SymbolReader& reader, AxisModels& models, const
         case ExactCoding::float32: {
             if (!code_wide(reader, models.pattern, residual))
                 return corrupt("payload ends early");
-            const std::uint64_t o = ordered32(static_cast<float>(predicted)) + residual;
+            const std::uint64_t o = ordered32(float32_prediction(predicted)) + residual;
             if (o > 0xFFFFFFFFu)
                 return corrupt("float32 pattern out of range");
             return static_cast<double>(from_ordered32(static_cast<std::uint32_t>(o)));
