@@ -257,35 +257,40 @@ Error corrupt(const std::string& problem) {
     return make_error(ErrorCode::corrupt_stream, "exact positions: " + problem);
 }
 
+// A coordinate's problem; decode_exact_positions() names the coordinate.
+Error bad_coordinate(const char* problem) {
+    return make_error(ErrorCode::corrupt_stream, problem);
+}
+
 Result<double> decode_decimal(SymbolReader& reader, AxisModels& models, const Layout& layout,
                               double predicted) {
     int escaped = 0;
     std::int32_t shift = 0;
     std::uint64_t residual = 0;
     if (!reader.bit(models.escaped, escaped))
-        return corrupt("payload ends early");
+        return bad_coordinate("payload ends early");
     if (escaped != 0) {
         if (!code_wide(reader, models.pattern, residual))
-            return corrupt("payload ends early");
+            return bad_coordinate("payload ends early");
         return from_ordered64(ordered64(predicted) + residual);
     }
     if (!reader.sint(models.exponent_shift, shift) || !code_wide(reader, models.count, residual))
-        return corrupt("payload ends early");
+        return bad_coordinate("payload ends early");
     const std::int64_t exponent = std::int64_t{expected_exponent(layout, predicted)} + shift;
     if (exponent < -k_max_exponent || exponent > k_max_exponent)
-        return corrupt("decimal exponent out of range");
+        return bad_coordinate("decimal exponent out of range");
     const int e = static_cast<int>(exponent);
     const auto offset = static_cast<std::int64_t>(residual);
     const std::int64_t from = nearest_count(predicted, e);  // |from| <= 2^53: no overflow
     if (offset < -2 * k_max_count || offset > 2 * k_max_count ||
         std::abs(from + offset) > k_max_count)
-        return corrupt("decimal count out of range");
+        return bad_coordinate("decimal count out of range");
     const std::int64_t k = from + offset;
     if (k != 0)
         return decimal_value(k, e);
     int negative = 0;
     if (!reader.bit(models.negative_zero, negative))
-        return corrupt("payload ends early");
+        return bad_coordinate("payload ends early");
     return negative != 0 ? -0.0 : 0.0;
 }
 
@@ -295,15 +300,15 @@ Result<double> decode_coordinate(SymbolReader& reader, AxisModels& models, const
     switch (layout.coding) {
         case ExactCoding::float32: {
             if (!code_wide(reader, models.pattern, residual))
-                return corrupt("payload ends early");
+                return bad_coordinate("payload ends early");
             const std::uint64_t o = ordered32(float32_prediction(predicted)) + residual;
             if (o > 0xFFFFFFFFu)
-                return corrupt("float32 pattern out of range");
+                return bad_coordinate("float32 pattern out of range");
             return static_cast<double>(from_ordered32(static_cast<std::uint32_t>(o)));
         }
         case ExactCoding::float64:
             if (!code_wide(reader, models.pattern, residual))
-                return corrupt("payload ends early");
+                return bad_coordinate("payload ends early");
             return from_ordered64(ordered64(predicted) + residual);
         default:
             return decode_decimal(reader, models, layout, predicted);
@@ -485,11 +490,14 @@ Result<std::vector<Vec3d>> decode_exact_positions(std::span<const std::uint8_t> 
     std::vector<Vec3d> exact(predicted.size());
     for (std::size_t i = 0; i < predicted.size(); ++i) {
         for (int a = 0; a < 3; ++a) {
-            PMC_TRY_ASSIGN(const double v,
-                           decode_coordinate(reader, models[a], layout, predicted[i][a]));
-            if (!std::isfinite(v))
-                return corrupt("vertex " + std::to_string(i) + " is not finite");
-            exact[i][a] = v;
+            const Result<double> v = decode_coordinate(reader, models[a], layout, predicted[i][a]);
+            const char* problem = !v.ok()              ? v.error().message.c_str()
+                                  : !std::isfinite(*v) ? "not finite"
+                                                       : nullptr;
+            if (problem != nullptr)
+                return corrupt("vertex " + std::to_string(i) + " axis " + "xyz"[a] + ": " +
+                               problem);
+            exact[i][a] = *v;
         }
     }
     return exact;
