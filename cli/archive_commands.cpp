@@ -54,6 +54,7 @@ struct AddArgs {
     std::string max_file_bytes;
     bool no_draco_baseline = false;
     bool force = false;
+    bool exact_positions = false;
 };
 
 void print_outcome(const storage::ArchiveOutcome& outcome) {
@@ -91,6 +92,7 @@ bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_fil
     request.source = file;
     request.name = *name;
     request.options.bits = args.bits;
+    request.options.exact_positions = args.exact_positions;
     request.draco_baseline = !args.no_draco_baseline;
     request.max_file_bytes = max_file_bytes;
     if (!args.force && value_or_fail(archiver.is_unchanged(request.source, request.name))) {
@@ -139,6 +141,8 @@ void add_add(CLI::App& app) {
     command->add_flag("--no-draco-baseline", args->no_draco_baseline,
                       "Do not measure Draco's size for comparison");
     command->add_flag("--force", args->force, "Archive again even when the source is unchanged");
+    command->add_flag("--exact-positions", args->exact_positions,
+                      "Keep every coordinate bit for bit (default: quantized to --bits)");
     command->callback([args] { run_add(*args); });
 }
 

@@ -121,6 +121,7 @@ struct EncodeArgs {
     bool adaptive_quantization = false;
     bool no_distortion = false;
     bool plain_decimation = false;
+    bool exact_positions = false;
 };
 
 void run_encode(const EncodeArgs& args) {
@@ -137,6 +138,7 @@ void run_encode(const EncodeArgs& args) {
     options.adaptive_quantization = args.adaptive_quantization;
     options.measure_distortion = !args.no_distortion;
     options.error_driven_decimation = !args.plain_decimation;
+    options.exact_positions = args.exact_positions;
     const codec::Encoded encoded = value_or_fail(codec::encode(mesh, options), input);
     check_or_fail(io::write_file_atomically(output, encoded.bytes), output);
 
@@ -169,6 +171,9 @@ void add_encode(CLI::App& app) {
     command->add_flag("--plain-decimation", args->plain_decimation,
                       "Decimate in the conquest's order alone, without keeping the vertices "
                       "whose removal costs most for coarser LODs");
+    command->add_flag("--exact-positions", args->exact_positions,
+                      "The full stream restores every coordinate bit for bit (the LODs before it "
+                      "stay on the grid)");
     command->callback([args] { run_encode(*args); });
 }
 

@@ -247,8 +247,11 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     out.mesh = decoder.output(grid);
     if (restore) {
         const std::size_t k = reachable - 1;
+        const Coordinates coordinates = (header.flags & k_flag_exact_positions) != 0
+                                            ? Coordinates::exact
+                                            : Coordinates::quantized;
         if (Status s = apply_restore(chunk_bytes(k), header.chunks[k].vertices,
-                                     header.chunks[k].faces, out.mesh);
+                                     header.chunks[k].faces, coordinates, out.mesh);
             !s.ok()) {
             return s.error().with_context("LOD " + std::to_string(k));
         }

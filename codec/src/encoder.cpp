@@ -49,10 +49,14 @@ struct LodRecord {
     std::optional<SurfaceDistance> distortion;
 };
 
-// An input that is not a 2-manifold surface, and the surface it was cut into.
+// What the restore LOD restores (restore_chunk.hpp): an input that is not a 2-manifold
+// surface and the surface it was cut into, or an input whose coordinates are kept exactly
+// (its surface is itself, uncut).
 struct RestoreSource {
     const Mesh& input;
-    const SurfaceCut& cut;
+    const Mesh& surface;
+    const SurfaceCut* cut = nullptr;  // null: the input is its own surface
+    Coordinates coordinates = Coordinates::quantized;
 };
 
 struct StepChunk {
@@ -233,8 +237,7 @@ class Encoder {
     // the surface vertex of every decoded vertex, and gets the input vertex of every output
     // vertex.
     Status code_restore(const RestoreSource& restore, Encoded& out) {
-        const Mesh& surface = restore.cut.surface;
-        const std::vector<IVec3> cells = quantize(surface.positions, m_grid);
+        const std::vector<IVec3> cells = quantize(restore.surface.positions, m_grid);
         const std::size_t decoded = out.vertex_order.size();
         const std::size_t n = restore.input.vertex_count();
         std::vector<Vec3d> positions(decoded);
@@ -242,20 +245,28 @@ class Encoder {
         for (std::size_t i = 0; i < decoded; ++i) {
             const Index s = out.vertex_order[i];
             positions[i] = m_grid.position(cells[s]);
-            input[i] = s < n ? s : restore.cut.copy_of[s - n];
+            input[i] = s < n ? s : restore.cut->copy_of[s - n];
         }
+        const std::span<const std::uint32_t> loose =
+            restore.cut ? std::span<const std::uint32_t>(restore.cut->loose_faces)
+                        : std::span<const std::uint32_t>();
         PMC_TRY_ASSIGN(EncodedRestore coded,
-                       encode_restore(restore.input, positions, input, restore.cut.loose_faces));
+                       encode_restore(restore.input, positions, input, loose, restore.coordinates));
         m_restore_chunk = std::move(coded.bytes);
-        m_restore_record =
-            LodRecord{n, restore.input.face_count(), false, m_lods.front().distortion};
+        std::optional<SurfaceDistance> distortion = m_lods.front().distortion;
+        if (distortion && restore.coordinates == Coordinates::exact)
+            distortion = SurfaceDistance{0, 0};  // the input itself
+        m_restore_record = LodRecord{n, restore.input.face_count(), false, distortion};
         out.vertex_order = std::move(coded.output_order);
-        out.stats.cut_edges = restore.cut.cut_edges;
-        out.stats.detached_faces = restore.cut.detached_faces;
+        if (restore.cut != nullptr) {
+            out.stats.cut_edges = restore.cut->cut_edges;
+            out.stats.detached_faces = restore.cut->detached_faces;
+            out.stats.loose_faces = restore.cut->loose_faces.size();
+        }
         out.stats.stitched_vertices = coded.stitched_vertices;
-        out.stats.loose_faces = restore.cut.loose_faces.size();
         out.stats.restore_bytes = m_restore_chunk.size();
         out.stats.stitch_bytes = coded.stitch_bytes;
+        out.stats.exact_bytes = coded.exact_bytes;
         return {};
     }
 
@@ -436,6 +447,8 @@ class Encoder {
             f |= k_flag_lifting;
         if (m_options.adaptive_quantization)
             f |= k_flag_adaptive_quantization;
+        if (m_options.exact_positions)
+            f |= k_flag_exact_positions;
         return f;
     }
 
@@ -531,17 +544,22 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
                               std::to_string(k_max_bits) + ", got " + std::to_string(options.bits));
     }
     PMC_TRY(check_mesh_elements(mesh));
+    const Coordinates coordinates =
+        options.exact_positions ? Coordinates::exact : Coordinates::quantized;
     LargeVector<Index> twins;
     if (mesh.line_count() == 0 && mesh.point_indices.empty() &&
         validate_mesh_with_twins(mesh, twins).ok()) {
-        return encode_surface(mesh, twins, options, nullptr);
+        if (coordinates == Coordinates::quantized)
+            return encode_surface(mesh, twins, options, nullptr);
+        const RestoreSource restore{mesh, mesh, nullptr, coordinates};
+        return encode_surface(mesh, twins, options, &restore);
     }
     const SurfaceCut cut = cut_surface(mesh);
     if (Status s = validate_mesh_with_twins(cut.surface, twins); !s.ok()) {
         return make_error(ErrorCode::internal,
                           "the cut left no 2-manifold surface: " + s.error().message);
     }
-    const RestoreSource restore{mesh, cut};
+    const RestoreSource restore{mesh, cut.surface, &cut, coordinates};
     return encode_surface(cut.surface, twins, options, &restore);
 }
 

@@ -92,6 +92,8 @@ Status check_counts(const Header& h) {
     const ChunkEntry& last = h.chunks.back();
     if (last.vertices != h.vertices || last.faces != h.faces)
         return corrupt_table("last LOD does not match the mesh counts");
+    if ((h.flags & k_flag_exact_positions) != 0 && (last.flags & k_lod_restore) == 0)
+        return corrupt_table("exact positions without a restore LOD");
     for (std::size_t k = 1; k < h.chunks.size(); ++k) {
         const bool restore = (h.chunks[k].flags & k_lod_restore) != 0;
         if (restore && k + 1 != h.chunks.size())
@@ -259,6 +261,8 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
         return corrupt("no LODs");
     if (h.refinements >= static_cast<std::uint64_t>(h.bits) || h.refinements >= h.lod_count)
         return corrupt("impossible refinement LODs");
+    if ((h.flags & k_flag_exact_positions) != 0 && h.lod_count < 2)
+        return corrupt("exact positions without a restore LOD");
     if ((base.flags & (k_lod_refinement | k_lod_restore)) != 0)
         return corrupt("the base mesh cannot be a refinement or restore LOD");
     PMC_TRY(check_entry(base, 0));
@@ -291,6 +295,7 @@ StreamInfo stream_info(const Header& header) {
     info.options.curvature_prediction = (header.flags & k_flag_curvature_prediction) != 0;
     info.options.lifting = (header.flags & k_flag_lifting) != 0;
     info.options.adaptive_quantization = (header.flags & k_flag_adaptive_quantization) != 0;
+    info.options.exact_positions = (header.flags & k_flag_exact_positions) != 0;
     info.options.measure_distortion = header.chunks[0].distortion.has_value();
     info.bbox_min = {header.min[0], header.min[1], header.min[2]};
     info.step = header.step;

@@ -17,7 +17,8 @@
 //                  bit 1: this LOD refines precision by one bit (adaptive quantization)
 //                  bit 2: this LOD restores the input (the last LOD only; see below)
 //   flags       := bit 0: connectivity prediction allowed, bit 1: curvature prediction,
-//                  bit 2: lifting, bit 3: adaptive quantization
+//                  bit 2: lifting, bit 3: adaptive quantization, bit 4: exact positions (the
+//                  restore LOD carries the input's coordinates bit for bit)
 //
 // Layout: LOD 0 is the header and the base mesh alone, so the coarsest mesh costs no more than
 // itself; the table that says where every finer LOD ends (and what it is) comes next, and is
@@ -46,10 +47,12 @@
 // and refined as any other, and the last LOD's chunk stitches the surface's copies of a
 // vertex back together and adds the loose faces, lines and points: its mesh is the input,
 // with the input's counts, the only LOD that may be non-manifold. It may have fewer vertices
-// than the LOD before it (the copies). Its distortion is the surface's before it. A 2-manifold
-// input has no restore LOD. The decimation chunks share one set of adaptive models: each starts
-// from the state the previous decimation chunk left (lod_models.hpp; refinement chunks have their
-// own), so a chunk decodes given the LODs before it, which a decoder always has.
+// than the LOD before it (the copies). Its distortion is the surface's before it. With exact
+// positions (flags bit 4) the restore LOD also gives every vertex its input coordinates
+// (exact_positions.hpp), and every stream has one; otherwise a 2-manifold input has none. The
+// decimation chunks share one set of adaptive models: each starts from the state the previous
+// decimation chunk left (lod_models.hpp; refinement chunks have their own), so a chunk decodes
+// given the LODs before it, which a decoder always has.
 //
 // Positions: the grid's nodes (quantize.hpp): cell index i on an axis is min + i * step.
 //
@@ -73,7 +76,7 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // (lod_models.hpp) and edge contexts by patch degree.
 // 4: edge symbols in the face conquest's order, without an edge conquest (lod_chunk.hpp).
 // 5: the table after the base mesh, sections (per-LOD distortion), positions on grid nodes.
-// 6: the restore LOD (non-manifold input, loose faces, lines and points).
+// 6: the restore LOD (non-manifold input, loose faces, lines and points, exact positions).
 // An older stream would decode to different symbols, so it is refused.
 inline constexpr std::uint16_t k_format_version = 6;
 
@@ -81,7 +84,8 @@ inline constexpr std::uint16_t k_flag_connectivity_prediction = 1u << 0;
 inline constexpr std::uint16_t k_flag_curvature_prediction = 1u << 1;
 inline constexpr std::uint16_t k_flag_lifting = 1u << 2;
 inline constexpr std::uint16_t k_flag_adaptive_quantization = 1u << 3;
-inline constexpr std::uint16_t k_known_flags = 0x0f;
+inline constexpr std::uint16_t k_flag_exact_positions = 1u << 4;
+inline constexpr std::uint16_t k_known_flags = 0x1f;
 
 inline constexpr std::uint8_t k_lod_convex = 1u << 0;
 inline constexpr std::uint8_t k_lod_refinement = 1u << 1;

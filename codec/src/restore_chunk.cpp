@@ -7,6 +7,7 @@
 #include <string>
 
 #include "byte_io.hpp"
+#include "exact_positions.hpp"
 #include "symbol_io.hpp"
 
 namespace pmc::codec {
@@ -216,7 +217,8 @@ void append_faces(const Elements& e, Mesh& mesh) {
 
 Result<EncodedRestore> encode_restore(const Mesh& input, std::span<const Vec3d> decoded_positions,
                                       std::span<const std::uint32_t> decoded_input,
-                                      std::span<const std::uint32_t> loose_faces) {
+                                      std::span<const std::uint32_t> loose_faces,
+                                      Coordinates coordinates) {
     const Coincidences g = coincident_vertices(decoded_positions);
     std::vector<std::uint32_t> member_class(g.members.size());
     std::vector<std::uint32_t> class_of(input.vertex_count(), k_none);  // within a group
@@ -263,19 +265,32 @@ Result<EncodedRestore> encode_restore(const Mesh& input, std::span<const Vec3d> 
     ByteWriter chunk;
     chunk.varint(coded.size());
     chunk.bytes(coded);
+    if (coordinates == Coordinates::exact) {
+        std::vector<Vec3d> exact(outputs), predicted(outputs);
+        for (std::size_t d = 0; d < number.size(); ++d) {
+            exact[number[d]] = input.positions[decoded_input[d]];
+            predicted[number[d]] = decoded_positions[d];  // copies share it
+        }
+        const std::size_t before = chunk.size();
+        PMC_TRY(encode_exact_positions(exact, predicted, ExactCoding::automatic, chunk));
+        out.exact_bytes = chunk.size() - before;
+    }
     out.bytes = std::move(chunk.data());
     return out;
 }
 
 Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices,
-                     std::uint64_t faces, Mesh& mesh) {
+                     std::uint64_t faces, Coordinates coordinates, Mesh& mesh) {
     ByteReader reader(chunk);
     std::uint64_t coded_bytes = 0;
     if (!reader.varint(coded_bytes) || coded_bytes > reader.remaining())
         return corrupt("its coded part runs past the chunk");
-    if (coded_bytes != reader.remaining())
-        return corrupt("bytes after its coded part (exact coordinates are not known here)");
-    SymbolReader coder(chunk.last(static_cast<std::size_t>(coded_bytes)));
+    const std::size_t coded_start = chunk.size() - reader.remaining();
+    const std::span<const std::uint8_t> exact_part =
+        chunk.subspan(coded_start + static_cast<std::size_t>(coded_bytes));
+    if (coordinates == Coordinates::quantized && !exact_part.empty())
+        return corrupt("exact coordinates in a stream that says it has none");
+    SymbolReader coder(chunk.subspan(coded_start, static_cast<std::size_t>(coded_bytes)));
     RestoreModels models;
     const Coincidences g = coincident_vertices(mesh.positions);
     std::vector<std::uint32_t> member_class(g.members.size());
@@ -294,6 +309,12 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
     std::vector<Vec3d> positions(outputs);
     for (std::size_t d = 0; d < number.size(); ++d)
         positions[number[d]] = mesh.positions[d];
+    if (coordinates == Coordinates::exact) {
+        Result<std::vector<Vec3d>> exact = decode_exact_positions(exact_part, positions);
+        if (!exact.ok())
+            return exact.error().with_context("restore LOD");
+        positions = std::move(exact).value();
+    }
     mesh.positions = std::move(positions);
     for (std::uint32_t& v : mesh.face_indices)
         v = number[v];

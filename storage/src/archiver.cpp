@@ -28,7 +28,8 @@ std::string options_text(const codec::EncodeOptions& options) {
            " cp=" + std::to_string(int{options.connectivity_prediction}) +
            " curv=" + std::to_string(int{options.curvature_prediction}) +
            " lift=" + std::to_string(int{options.lifting}) +
-           " aq=" + std::to_string(int{options.adaptive_quantization});
+           " aq=" + std::to_string(int{options.adaptive_quantization}) +
+           (options.exact_positions ? " positions=exact" : " positions=quantized");
 }
 
 CatalogEntry entry_for(const PreparedArchive& prepared) {

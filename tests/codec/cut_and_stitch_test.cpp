@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "mesh_compare.hpp"
@@ -214,6 +215,53 @@ TEST(CutAndStitch, GarbageIsStillRefused) {
     auto not_finite = encode(nan);
     ASSERT_FALSE(not_finite.ok());
     EXPECT_EQ(not_finite.error().code, ErrorCode::invalid_mesh);
+}
+
+// Exact positions (EncodeOptions::exact_positions): the full stream gives every input
+// coordinate bit for bit, on surfaces (which then get a restore LOD of their own) and on odd
+// meshes alike; the LODs before it stay on the grid, and the stored error of the last is 0.
+TEST(CutAndStitch, ExactPositionsRestoreEveryCoordinateBitForBit) {
+    std::vector<NamedMesh> meshes = io::synthetic::odd_meshes();
+    for (NamedMesh& m : io::synthetic::test_families())
+        meshes.push_back(std::move(m));
+    EncodeOptions options;
+    options.exact_positions = true;
+    for (const NamedMesh& m : meshes) {
+        SCOPED_TRACE(m.name);
+        auto encoded = encode(m.mesh, options);
+        ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+        const StreamInfo& info = encoded->info;
+        EXPECT_TRUE(info.options.exact_positions);
+        ASSERT_GE(info.lods.size(), 2u);
+        EXPECT_TRUE(info.lods.back().restores_input);
+        EXPECT_GT(encoded->stats.exact_bytes, 0u);
+        auto full = decode(encoded->bytes);
+        ASSERT_TRUE(full.ok()) << full.error().message;
+        EXPECT_TRUE(test::same_mesh_exactly(m.mesh, full->mesh, encoded->vertex_order, info.step));
+        for (std::size_t v = 0; v < full->mesh.vertex_count(); ++v) {
+            const Vec3d& got = full->mesh.positions[v];
+            const Vec3d& want = m.mesh.positions[encoded->vertex_order[v]];
+            ASSERT_EQ(std::memcmp(got.data(), want.data(), sizeof got), 0) << "vertex " << v;
+        }
+        if (info.lods.back().distortion) {
+            EXPECT_EQ(info.lods.back().distortion->rms, 0.0);
+        }
+        auto surface =
+            decode(std::span(encoded->bytes).first(info.lods[info.lods.size() - 2].byte_end));
+        ASSERT_TRUE(surface.ok()) << surface.error().message;
+        EXPECT_TRUE(test::is_valid_manifold(surface->mesh));
+    }
+}
+
+// The same mesh without the option has the stream it always had: no restore LOD on a surface.
+TEST(CutAndStitch, ExactPositionsAreRecordedOnlyWhenAsked) {
+    auto plain = encode(io::synthetic::quad_torus(8, 6));
+    ASSERT_TRUE(plain.ok());
+    EXPECT_FALSE(plain->info.options.exact_positions);
+    EXPECT_FALSE(plain->info.lods.back().restores_input);
+    auto full = decode(plain->bytes);
+    ASSERT_TRUE(full.ok());
+    EXPECT_FALSE(full->info.options.exact_positions);
 }
 
 }  // namespace

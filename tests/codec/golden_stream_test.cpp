@@ -131,12 +131,15 @@ std::vector<GoldenCase> golden_cases() {
     ten.bits = 10;
     EncodeOptions all;
     all.adaptive_quantization = false;
+    EncodeOptions exact;
+    exact.exact_positions = true;
     EncodeOptions plain;
     plain.connectivity_prediction = plain.curvature_prediction = plain.lifting = false;
     return {{"terrain-12.pmc", golden_terrain(16), all},
             {"box-10.pmc", golden_box(6), ten},
             {"box-plain-12.pmc", golden_box(5), plain},
-            {"odd-box-12.pmc", golden_odd_box(5), {}}};
+            {"odd-box-12.pmc", golden_odd_box(5), {}},
+            {"terrain-exact-12.pmc", golden_terrain(8), exact}};
 }
 
 std::vector<std::uint8_t> read_file(const std::filesystem::path& path) {

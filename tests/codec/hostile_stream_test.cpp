@@ -41,6 +41,14 @@ std::vector<std::vector<std::uint8_t>> sample_streams() {
         if (e.ok())
             streams.push_back(e->bytes);
     }
+    EncodeOptions exact;
+    exact.exact_positions = true;
+    for (const Mesh& m : {io::synthetic::quad_torus(5, 4), meshes.back()}) {
+        auto e = encode(m, exact);
+        EXPECT_TRUE(e.ok()) << e.error().message;
+        if (e.ok())
+            streams.push_back(e->bytes);
+    }
     return streams;
 }
 

@@ -3,7 +3,7 @@
 // LOD prefix must decode to a valid mesh. The input:
 //   byte 0     quantization bits: 4 + byte % 21
 //   byte 1     bit 0 lifting, 1 curvature prediction, 2 connectivity prediction, 3 adaptive
-//              quantization; bit 7 picks the mesh source:
+//              quantization, 4 exact positions; bit 7 picks the mesh source:
 //     clear:   bytes 2.. are an OFF file (mutations explore what the reader and the encoder take)
 //     set:     byte 2 a synthetic family (from 128: an odd mesh, synthetic.hpp), bytes 3-4 its
 //              size, bytes 5.. move its vertices (three bytes a vertex): fixed connectivity
@@ -95,6 +95,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.curvature_prediction = (data[1] & 2) != 0;
     options.connectivity_prediction = (data[1] & 4) != 0;
     options.adaptive_quantization = (data[1] & 8) != 0;
+    options.exact_positions = (data[1] & 16) != 0;
     const std::optional<pmc::Mesh> mesh =
         mesh_of(std::span(data + 2, size - 2), (data[1] & 0x80) != 0);
     if (!mesh || mesh->vertex_count() > k_max_vertices)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "checksum.hpp"
 #include "format.hpp"
@@ -108,6 +109,10 @@ void check_round_trip(const Mesh& original, const codec::Encoded& encoded, const
             // Half a cell, plus rounding: a cell is only a few ulps wide at 24 bits.
             const double slack = 1e-9 * step + 8 * std::fabs(std::nextafter(in, INFINITY) - in);
             check(std::fabs(out - in) <= step / 2 + slack, "every vertex within half a cell");
+            if (encoded.info.options.exact_positions) {
+                check(std::memcmp(&in, &out, sizeof in) == 0,
+                      "exact positions restore every coordinate bit for bit");
+            }
         }
     }
     std::vector<std::vector<std::uint32_t>> want, got;

@@ -52,7 +52,7 @@ TEST_F(ArchiverCommit, StoresTheStreamThenTheRow) {
     EXPECT_EQ(lion.status, EntryStatus::archived);
     EXPECT_EQ(lion.source_path, (temp_path() / "lion.off").string());
     EXPECT_EQ(lion.degree_histogram, "3:4");
-    EXPECT_EQ(lion.encoder_options, "bits=12 cp=1 curv=1 lift=1 aq=0");
+    EXPECT_EQ(lion.encoder_options, "bits=12 cp=1 curv=1 lift=1 aq=0 positions=quantized");
     ASSERT_EQ(lion.lods.size(), 2u);
     EXPECT_EQ(lion.lods[0], (LodRow{0, 4, 4, 4, std::nullopt}));
     EXPECT_EQ(*m_store->read_prefix(lion.stream->location, 10), bytes);

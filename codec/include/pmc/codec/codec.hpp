@@ -36,6 +36,10 @@ struct EncodeOptions {
     // the LOD table; distortion_samples area samples per surface and LOD.
     bool measure_distortion = true;
     std::uint32_t distortion_samples = k_default_distortion_samples;
+    // The full stream restores the input's coordinates bit for bit (exact_positions.hpp), at
+    // the cost of a restore LOD that codes how far each lies from its grid position; every LOD
+    // before it stays on the grid. Recorded in the stream.
+    bool exact_positions = false;
 };
 
 struct LodInfo {
@@ -77,13 +81,15 @@ struct EncodeStats {
     // An input that is not a 2-manifold surface (surface_cut.hpp, restore_chunk.hpp): the
     // edges cut, the faces detached from all their neighbours, the copies of vertices the cut
     // made (each stitched back by the restore LOD), the faces no surface holds, and the
-    // restore LOD's size, of which the stitches take stitch_bytes.
+    // restore LOD's size, of which the stitches take stitch_bytes and the exact coordinates
+    // exact_bytes.
     std::uint64_t cut_edges = 0;
     std::uint64_t detached_faces = 0;
     std::uint64_t stitched_vertices = 0;
     std::uint64_t loose_faces = 0;
     std::uint64_t restore_bytes = 0;
     std::uint64_t stitch_bytes = 0;
+    std::uint64_t exact_bytes = 0;  // of the restore LOD, with exact_positions
 };
 
 struct Encoded {
@@ -112,7 +118,7 @@ struct DecodeLimits {
 };
 
 struct Decoded {
-    Mesh mesh;                    // positions at cell centres of the quantization grid
+    Mesh mesh;  // positions on the quantization grid (the input's own at an exact restore LOD)
     std::uint32_t lod = 0;        // index of the LOD reached
     std::uint32_t lod_count = 0;  // LODs the header announces
     bool complete = false;        // true when lod is the last LOD

@@ -68,7 +68,7 @@ struct CatalogEntry {
     std::string input_format;               // "off", "obj", "ply"
     std::uint64_t vertices = 0, faces = 0;  // of the archived mesh (full resolution)
     std::string degree_histogram;           // "3:120;4:800" (see format_degree_histogram)
-    std::string encoder_options;            // "bits=12 cp=1 curv=1 lift=1 aq=0"
+    std::string encoder_options;            // "bits=12 cp=1 curv=1 lift=1 aq=0 positions=quantized"
     EntryStatus status = EntryStatus::archived;
     std::string error;                // empty when archived
     std::optional<StreamRef> stream;  // empty only for a failed entry that never archived
