@@ -322,6 +322,7 @@ void write_info_json(const codec::StreamInfo& info, const fs::path& input,
     json.field("connectivity_prediction", info.options.connectivity_prediction);
     json.field("adaptive_quantization", info.options.adaptive_quantization);
     json.field("distortion", info.options.measure_distortion);
+    json.field("exact_positions", info.options.exact_positions);
     json.end_object();
     json.key("bbox_min");
     json.begin_array();
@@ -343,6 +344,7 @@ void write_info_json(const codec::StreamInfo& info, const fs::path& input,
         json.field("vertices", lod.vertices);
         json.field("faces", lod.faces);
         json.field("all_convex", lod.all_convex);
+        json.field("restores_input", lod.restores_input);
         write_distortion_fields(json, lod.distortion);
         json.end_object();
     }
@@ -363,7 +365,8 @@ void write_info_text(const codec::StreamInfo& info, const fs::path& input,
     out << "  options: lifting " << yes_no(options.lifting) << ", curvature prediction "
         << yes_no(options.curvature_prediction) << ", connectivity prediction "
         << yes_no(options.connectivity_prediction) << ", adaptive quantization "
-        << yes_no(options.adaptive_quantization) << '\n';
+        << yes_no(options.adaptive_quantization) << ", exact positions "
+        << yes_no(options.exact_positions) << '\n';
     out << "  full resolution: " << info.vertices << " vertices, " << info.faces << " faces\n";
     out << "  first all-convex LOD: " << info.first_convex_lod << '\n';
     out << "  " << std::setw(5) << "LOD" << std::setw(14) << "byte end" << std::setw(12)
@@ -373,7 +376,10 @@ void write_info_text(const codec::StreamInfo& info, const fs::path& input,
         const codec::LodInfo& lod = info.lods[k];
         out << "  " << std::setw(5) << k << std::setw(14) << lod.byte_end << std::setw(12)
             << lod.vertices << std::setw(12) << lod.faces << std::setw(8) << yes_no(lod.all_convex)
-            << distortion_cells(lod.distortion, 10) << '\n';
+            << distortion_cells(lod.distortion, 10)
+            << (lod.restores_input ? "  restores the input (stitches, loose faces, lines, points)"
+                                   : "")
+            << '\n';
     }
     out << "  rms, max: each LOD's distance to the input, relative to its bounding-box diagonal"
         << (info.options.measure_distortion ? "" : " (not measured: encoded with --no-distortion)")

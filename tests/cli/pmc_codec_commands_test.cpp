@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -346,6 +347,62 @@ TEST_F(PmcCommand, TriangulateWritesTheLodAsTriangles) {
 }
 
 // --- Failures: a message on stderr naming the file, a non-zero exit, no output -------------
+
+// Two tetrahedra sharing an edge (four faces on it), a two-vertex face, a face with a vertex
+// twice, a polyline and points: archived and restored through the files as written.
+constexpr const char* k_odd_obj =
+    "v 1 1 1\nv 1 -1 -1\nv -1 1 -1\nv -1 -1 1\nv 2 2 2\nv 2 -2 0\nv 0.125 3 3\n"
+    "f 1 2 3\nf 2 1 4\nf 1 3 4\nf 3 2 4\n"
+    "f 1 2 5\nf 2 1 6\nf 1 5 6\nf 5 2 6\n"
+    "f 4 7\nf 3 7 3 6\nl 1 7 4\np 7 6\n";
+
+TEST_F(PmcCommand, NonManifoldFileRoundTripsThroughTheFiles) {
+    const fs::path input = temp_dir().write_file("odd.obj", k_odd_obj);
+    const CommandRun encode = pmc({"encode", input.string(), "-o", path("odd.pmc")});
+    ASSERT_EQ(encode.exit_code, 0) << encode.err;
+    const CommandRun info = pmc({"info", path("odd.pmc"), "--json"});
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    const JsonParse parsed = parse_json(info.out);
+    ASSERT_TRUE(parsed.value) << parsed.error;
+    const auto& lods = (*parsed.value)["lods"].as_array();
+    ASSERT_GE(lods.size(), 2u);
+    EXPECT_TRUE(lods.back()["restores_input"].as_bool());
+    EXPECT_FALSE(lods.front()["restores_input"].as_bool());
+    const CommandRun decode = pmc({"decode", path("odd.pmc"), "-o", path("back.obj")});
+    ASSERT_EQ(decode.exit_code, 0) << decode.err;
+    auto original = io::read_mesh_file(input);
+    auto back = io::read_mesh_file(path("back.obj"));
+    ASSERT_TRUE(original.ok() && back.ok());
+    EXPECT_TRUE(test::same_mesh_by_position(*original, *back, (*parsed.value)["step"].as_double()));
+}
+
+TEST_F(PmcCommand, ExactPositionsComeBackAsTheFileWroteThem) {
+    const fs::path input =
+        temp_dir().write_file("exact.obj",
+                              "v 0.1 0.2 0.3\nv 1.000001 -0.7 0.333\nv -2.5 1e-05 0.1234567\n"
+                              "v 0.5 0.5 -1.75\nf 1 2 3\nf 2 1 4\nf 1 3 4\nf 3 2 4\n");
+    const CommandRun encode =
+        pmc({"encode", input.string(), "-o", path("exact.pmc"), "--exact-positions"});
+    ASSERT_EQ(encode.exit_code, 0) << encode.err;
+    const CommandRun info = pmc({"info", path("exact.pmc")});
+    EXPECT_NE(info.out.find("exact positions yes"), std::string::npos) << info.out;
+    ASSERT_EQ(pmc({"decode", path("exact.pmc"), "-o", path("exact-back.obj")}).exit_code, 0);
+    auto original = io::read_mesh_file(input);
+    auto back = io::read_mesh_file(path("exact-back.obj"));
+    ASSERT_TRUE(original.ok() && back.ok());
+    std::vector<Vec3d> want = original->positions, got = back->positions;
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, want);  // every double equal, not within a cell
+    const CommandRun plain = pmc({"encode", input.string(), "-o", path("plain.pmc")});
+    ASSERT_EQ(plain.exit_code, 0) << plain.err;
+    ASSERT_EQ(pmc({"decode", path("plain.pmc"), "-o", path("plain-back.obj")}).exit_code, 0);
+    auto quantized = io::read_mesh_file(path("plain-back.obj"));
+    ASSERT_TRUE(quantized.ok());
+    std::vector<Vec3d> near = quantized->positions;
+    std::sort(near.begin(), near.end());
+    EXPECT_NE(near, want) << "the grid alone would not give these numbers back";
+}
 
 TEST_F(PmcCommand, MissingInputFailsAndNamesIt) {
     const std::string missing = path("no-such-mesh.off");
