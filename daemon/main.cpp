@@ -60,6 +60,9 @@ void define_flags(CLI::App& app, Flags& flags) {
     app.add_flag_callback(
         "--no-draco-baseline", [&s] { s.draco_baseline = false; },
         "Do not measure Draco's size for each mesh");
+    app.add_flag_callback(
+        "--exact-positions", [&s] { s.exact_positions = true; },
+        "Keep every coordinate bit for bit (default: quantized to --bits)");
 }
 
 void set_up_logging() {

@@ -126,7 +126,9 @@ bool code_index(Coder& c, SignedModel& m, std::uint32_t& value, std::uint32_t pr
     return value < vertex_count;
 }
 
-// Compressed-row lists (loose faces, lines); `budget` bounds the decoded indices.
+// Compressed-row lists (loose faces, lines); `budget` bounds the decoded indices. The decoder
+// grows its lists one decoded index at a time, never by a count the stream claims, so memory
+// follows the bytes actually decoded.
 template <typename Coder>
 bool code_lists(Coder& c, RestoreModels& m, std::vector<std::uint32_t>& offsets,
                 std::vector<std::uint32_t>& indices, std::uint32_t vertex_count,
@@ -142,16 +144,17 @@ bool code_lists(Coder& c, RestoreModels& m, std::vector<std::uint32_t>& offsets,
             return false;
         budget -= degree;
         const std::size_t begin = Coder::k_decoding ? indices.size() : offsets[e];
-        if constexpr (Coder::k_decoding) {
-            indices.resize(begin + degree);
-            offsets.push_back(static_cast<std::uint32_t>(begin + degree));
-        }
         for (std::uint32_t i = 0; i < degree; ++i) {
             SignedModel& model = i == 0 ? m.first_index : m.next_index;
             const std::uint32_t previous = i == 0 ? previous_first : indices[begin + i - 1];
-            if (!code_index(c, model, indices[begin + i], previous, vertex_count))
+            std::uint32_t value = Coder::k_decoding ? 0 : indices[begin + i];
+            if (!code_index(c, model, value, previous, vertex_count))
                 return false;
+            if constexpr (Coder::k_decoding)
+                indices.push_back(value);
         }
+        if constexpr (Coder::k_decoding)
+            offsets.push_back(static_cast<std::uint32_t>(indices.size()));
         if (degree > 0)
             previous_first = indices[begin];
     }
@@ -165,12 +168,14 @@ bool code_points(Coder& c, RestoreModels& m, std::vector<std::uint32_t>& points,
     if (!c.uint(m.count, count) || count > budget)
         return false;
     budget -= count;
-    points.resize(count);
     std::uint32_t previous = 0;
-    for (std::uint32_t& p : points) {
-        if (!code_index(c, m.next_index, p, previous, vertex_count))
+    for (std::uint32_t i = 0; i < count; ++i) {
+        std::uint32_t value = Coder::k_decoding ? 0 : points[i];
+        if (!code_index(c, m.next_index, value, previous, vertex_count))
             return false;
-        previous = p;
+        if constexpr (Coder::k_decoding)
+            points.push_back(value);
+        previous = value;
     }
     return true;
 }

@@ -88,6 +88,8 @@ void apply_setting(Settings& settings, std::string_view key, std::string_view va
         set_once(settings.bits, static_cast<int>(parse_integer(value, key, where)), key, where);
     } else if (key == "draco_baseline") {
         set_once(settings.draco_baseline, parse_boolean(value, key, where), key, where);
+    } else if (key == "exact_positions") {
+        set_once(settings.exact_positions, parse_boolean(value, key, where), key, where);
     } else if (key == "settle_ms") {
         set_once(settings.settle_ms, parse_integer(value, key, where), key, where);
     } else if (key == "max_file_bytes") {
@@ -99,8 +101,8 @@ void apply_setting(Settings& settings, std::string_view key, std::string_view va
         set_once(settings.log_level, std::string(value), key, where);
     } else {
         throw ConfigError(where.prefix() + "unknown key `" + std::string(key) +
-                          "` (known: watch, db, store, threads, bits, draco_baseline, settle_ms, "
-                          "max_file_bytes, log_level)");
+                          "` (known: watch, db, store, threads, bits, draco_baseline, "
+                          "exact_positions, settle_ms, max_file_bytes, log_level)");
     }
 }
 
@@ -265,6 +267,7 @@ Config resolve_config(const Settings& file, const Settings& flags, RunMode mode,
     }
     const bool draco = prefer(flags.draco_baseline, file.draco_baseline).value_or(true);
     config.draco_baseline = draco ? DracoBaseline::yes : DracoBaseline::no;
+    config.exact_positions = prefer(flags.exact_positions, file.exact_positions).value_or(false);
 
     const long long settle =
         prefer(flags.settle_ms, file.settle_ms).value_or(k_default_settle.count());

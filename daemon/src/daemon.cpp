@@ -334,6 +334,7 @@ void Daemon::Impl::submit(const fs::path& source) {
     request.name = *name;
     warn_on_name_clash(request.name, source);
     request.options.bits = config.bits;
+    request.options.exact_positions = config.exact_positions;
     request.draco_baseline = config.draco_baseline == DracoBaseline::yes;
     // Opened beneath its root: no link on the way is followed, even one renamed in meanwhile.
     request.open.beneath = *root;
@@ -566,6 +567,7 @@ void Daemon::Impl::reload() {
     apply_watch_dirs(next.watch_dirs);
     config.bits = next.bits;
     config.draco_baseline = next.draco_baseline;
+    config.exact_positions = next.exact_positions;
     config.settle = next.settle;
     config.max_file_bytes = next.max_file_bytes;
     config.log_level = next.log_level;

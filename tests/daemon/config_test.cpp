@@ -43,7 +43,7 @@ TEST_F(ConfigTest, ParsesKeysCommentsAndBlankLines) {
     const Settings settings = parse_config_text(
         "# pmcd\n\nwatch = /a\nwatch=/b   # the second\n  threads = 3\nbits = 14\n"
         "draco_baseline = no\nsettle_ms = 250\nlog_level = debug\ndb = /var/x.sqlite\n"
-        "store = /var/streams\nmax_file_bytes = 3Mi\n",
+        "store = /var/streams\nmax_file_bytes = 3Mi\nexact_positions = yes\n",
         "test.conf", "/etc/pmc");
     EXPECT_EQ(settings.watch_dirs, (std::vector<fs::path>{"/a", "/b"}));
     EXPECT_EQ(settings.threads, 3);
@@ -54,6 +54,7 @@ TEST_F(ConfigTest, ParsesKeysCommentsAndBlankLines) {
     EXPECT_EQ(settings.db_path, fs::path("/var/x.sqlite"));
     EXPECT_EQ(settings.store_dir, fs::path("/var/streams"));
     EXPECT_EQ(settings.max_file_bytes, 3u << 20);
+    EXPECT_EQ(settings.exact_positions, true);
 }
 
 TEST_F(ConfigTest, RelativePathsAreRelativeToTheConfigFile) {
@@ -115,6 +116,7 @@ TEST_F(ConfigTest, DefaultsApplyWhenNothingIsGiven) {
     EXPECT_EQ(config.bits, 12);
     EXPECT_EQ(config.settle, k_default_settle);
     EXPECT_EQ(config.draco_baseline, DracoBaseline::yes);
+    EXPECT_FALSE(config.exact_positions);
     EXPECT_EQ(config.log_level, "info");
     EXPECT_EQ(config.db_path, fs::canonical(temp_path()) / "state" / "catalog.sqlite");
 }

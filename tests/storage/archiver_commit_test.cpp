@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "entry_builders.hpp"
@@ -77,6 +78,36 @@ TEST_F(ArchiverCommit, WhatTheSourceHoldsButTheStreamDoesNotReachesOutcomeAndCat
     EXPECT_EQ(outcome.status, EntryStatus::archived);
     EXPECT_EQ(outcome.not_kept, expected);
     EXPECT_EQ(entry("cup").not_kept, expected);
+}
+
+// A source that is not a 2-manifold, archived with exact positions: the catalog says so, and
+// its whole stream gives back the source's own numbers.
+TEST_F(ArchiverCommit, ExactPositionsOfANonManifoldSourceAreRecordedAndRestored) {
+    const auto source =
+        temp_dir().write_file("fins.off",
+                              "OFF\n5 3 0\n0.1 0 0\n1 0.2 0\n0 1 0.3\n0 -1 0.7\n0 0.01 1\n"
+                              "3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+    ArchiveRequest request;
+    request.source = source;
+    request.name = "fins";
+    request.draco_baseline = false;
+    request.options.exact_positions = true;
+    const PreparedArchive prepared = prepare_archive(request);
+    ASSERT_FALSE(prepared.failed()) << prepared.error->message;
+    EXPECT_EQ(commit(prepared).status, EntryStatus::archived);
+    const CatalogEntry fins = entry("fins");
+    EXPECT_EQ(fins.encoder_options, "bits=12 cp=1 curv=1 lift=1 aq=0 positions=exact");
+    auto bytes = m_store->read_prefix(fins.stream->location, fins.stream->bytes);
+    ASSERT_TRUE(bytes.ok());
+    auto decoded = codec::decode(*bytes);
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    auto original = io::read_mesh_file(source);
+    ASSERT_TRUE(original.ok());
+    std::vector<Vec3d> want = original->positions, got = decoded->mesh.positions;
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, want);
+    EXPECT_EQ(decoded->mesh.face_count(), 3u);
 }
 
 TEST_F(ArchiverCommit, ReArchiveReplacesAndRemovesTheOldStream) {

@@ -45,6 +45,7 @@ struct Settings {
     std::optional<int> threads;
     std::optional<int> bits;
     std::optional<bool> draco_baseline;
+    std::optional<bool> exact_positions;
     std::optional<long long> settle_ms;
     std::optional<std::uint64_t> max_file_bytes;
     std::optional<std::string> log_level;
@@ -58,6 +59,8 @@ struct Config {
     int threads = 1;                                // encode tasks running at once
     int bits = 12;                                  // quantization bits per axis
     DracoBaseline draco_baseline = DracoBaseline::yes;
+    // Streams restore every coordinate bit for bit (codec::EncodeOptions::exact_positions).
+    bool exact_positions = false;
     std::chrono::milliseconds settle = k_default_settle;
     // Mesh files larger than this are refused unread (pmc/io/file.hpp).
     std::uint64_t max_file_bytes = io::k_default_max_file_bytes;

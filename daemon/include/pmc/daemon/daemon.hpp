@@ -10,8 +10,9 @@
 //   shutdown:   STOPPING=1, scheduler.stop(k_shutdown_grace)
 //
 // SIGHUP re-reads the config file and applies: watched directories (added ones are watched and
-// scanned, removed ones forgotten), bits, draco_baseline, settle_ms, log_level, and threads (the
-// scheduler is rebuilt once its in-flight work has drained). db and store need a restart.
+// scanned, removed ones forgotten), bits, draco_baseline, exact_positions, settle_ms, log_level,
+// and threads (the scheduler is rebuilt once its in-flight work has drained). db and store need
+// a restart.
 
 #include <chrono>
 #include <memory>
