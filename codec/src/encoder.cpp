@@ -247,11 +247,13 @@ class Encoder {
             positions[i] = m_grid.position(cells[s]);
             input[i] = s < n ? s : restore.cut->copy_of[s - n];
         }
-        const std::span<const std::uint32_t> loose =
-            restore.cut ? std::span<const std::uint32_t>(restore.cut->loose_faces)
-                        : std::span<const std::uint32_t>();
-        PMC_TRY_ASSIGN(EncodedRestore coded,
-                       encode_restore(restore.input, positions, input, loose, restore.coordinates));
+        RestoreInput coding{restore.input, positions, input, {}, {}, {}, restore.coordinates};
+        if (restore.cut != nullptr) {
+            coding.surface_faces = restore.cut->surface_faces;
+            coding.loose_faces = restore.cut->loose_faces;
+            coding.repeated_faces = restore.cut->repeated_faces;
+        }
+        PMC_TRY_ASSIGN(EncodedRestore coded, encode_restore(coding));
         m_restore_chunk = std::move(coded.bytes);
         std::optional<SurfaceDistance> distortion = m_lods.front().distortion;
         if (distortion && restore.coordinates == Coordinates::exact)
@@ -261,7 +263,8 @@ class Encoder {
         if (restore.cut != nullptr) {
             out.stats.cut_edges = restore.cut->cut_edges;
             out.stats.detached_faces = restore.cut->detached_faces;
-            out.stats.loose_faces = restore.cut->loose_faces.size();
+            out.stats.loose_faces =
+                restore.cut->loose_faces.size() + restore.cut->repeated_faces.size();
         }
         out.stats.stitched_vertices = coded.stitched_vertices;
         out.stats.restore_bytes = m_restore_chunk.size();

@@ -8,6 +8,7 @@
 
 #include "byte_io.hpp"
 #include "exact_positions.hpp"
+#include "face_cycles.hpp"
 #include "symbol_io.hpp"
 
 namespace pmc::codec {
@@ -63,6 +64,8 @@ struct RestoreModels {
     UnsignedModel earlier;  // which of its group's earlier input vertices, when several
     UnsignedModel count, degree;
     SignedModel first_index, next_index;
+    UnsignedModel repeats;  // of one surface face
+    BitModel reversed;      // a repeat runs the other way round
 };
 
 // member_class[i]: the input vertex members[i] is, as the index of its first appearance in
@@ -180,6 +183,101 @@ bool code_points(Coder& c, RestoreModels& m, std::vector<std::uint32_t>& points,
     return true;
 }
 
+// The repeated faces: for each surface face in cycle order (face_cycles.hpp), how many
+// repeats it has (count), and for each, in that order, whether it runs the other way round.
+struct Repeats {
+    std::vector<std::uint32_t> count;  // by position in cycle order
+    std::vector<std::uint8_t> reversed;
+};
+
+template <typename Coder>
+bool code_repeats(Coder& c, RestoreModels& m, std::size_t surface_faces, Repeats& r,
+                  std::uint64_t& budget) {
+    auto total = static_cast<std::uint32_t>(r.reversed.size());
+    if (!c.uint(m.count, total) || total > budget)
+        return false;
+    budget -= total;
+    if (total == 0)
+        return true;
+    if constexpr (Coder::k_decoding)
+        r.count.assign(surface_faces, 0);
+    std::uint64_t left = total;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < surface_faces; ++i) {
+        std::uint32_t n = r.count[i];
+        if (!c.uint(m.repeats, n) || n > left)
+            return false;
+        left -= n;
+        r.count[i] = n;
+        for (std::uint32_t k = 0; k < n; ++k, ++at) {
+            int reversed = Coder::k_decoding ? 0 : r.reversed[at];
+            if (!c.bit(m.reversed, reversed))
+                return false;
+            if constexpr (Coder::k_decoding)
+                r.reversed.push_back(static_cast<std::uint8_t>(reversed));
+        }
+    }
+    return left == 0;
+}
+
+// The surface's faces 0 .. surface_faces - 1 of `mesh`, in cycle order.
+std::vector<std::uint32_t> cycle_order(const Mesh& mesh, std::size_t surface_faces) {
+    std::vector<std::uint32_t> order(surface_faces);
+    for (std::uint32_t f = 0; f < order.size(); ++f)
+        order[f] = f;
+    sort_by_cycle(mesh, order);
+    return order;
+}
+
+// The encoder's side: `surface` holds the surface faces over output numbers, surface face s
+// being input face surface_faces[s].
+Repeats input_repeats(const Mesh& input, const Mesh& surface,
+                      std::span<const std::uint32_t> surface_faces,
+                      std::span<const std::pair<std::uint32_t, std::uint32_t>> repeated,
+                      const std::vector<std::uint32_t>& output_of_input) {
+    Repeats r;
+    if (repeated.empty())
+        return r;
+    std::vector<std::uint32_t> start(input.face_count() + 1, 0);  // repeats by their first
+    for (const auto& [face, first] : repeated)
+        ++start[first + 1];
+    for (std::size_t f = 0; f < input.face_count(); ++f)
+        start[f + 1] += start[f];
+    std::vector<std::uint32_t> by_first(repeated.size());
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& [face, first] : repeated)
+        by_first[fill[first]++] = face;
+    const std::vector<std::uint32_t> order = cycle_order(surface, surface.face_count());
+    std::vector<std::uint32_t> cycle;
+    for (const std::uint32_t s : order) {
+        const std::uint32_t first = surface_faces[s];
+        r.count.push_back(start[first + 1] - start[first]);
+        const bool first_backwards = unoriented_reading(surface.face(s)).backwards;
+        for (std::uint32_t k = start[first]; k < start[first + 1]; ++k) {
+            cycle.clear();
+            for (const std::uint32_t v : input.face(by_first[k]))
+                cycle.push_back(output_of_input[v]);
+            r.reversed.push_back(unoriented_reading(cycle).backwards != first_backwards ? 1 : 0);
+        }
+    }
+    return r;
+}
+
+// The decoder's side: appends the repeats of `mesh`'s first surface_faces faces.
+void append_repeats(const Repeats& r, std::span<const std::uint32_t> order, Mesh& mesh) {
+    std::vector<std::uint32_t> face;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < r.count.size(); ++i) {
+        const auto source = mesh.face(order[i]);
+        for (std::uint32_t k = 0; k < r.count[i]; ++k, ++at) {
+            face.assign(source.begin(), source.end());
+            if (r.reversed[at])
+                std::reverse(face.begin(), face.end());
+            mesh.add_face(face);
+        }
+    }
+}
+
 // The loose faces, lines and points over output numbers.
 struct Elements {
     std::vector<std::uint32_t> face_offsets{0}, face_indices;
@@ -189,7 +287,7 @@ struct Elements {
 
 template <typename Coder>
 bool code_elements(Coder& c, RestoreModels& m, Elements& e, std::uint32_t vertex_count,
-                   std::uint64_t budget) {
+                   std::uint64_t& budget) {
     return code_lists(c, m, e.face_offsets, e.face_indices, vertex_count, budget) &&
            code_lists(c, m, e.line_offsets, e.line_indices, vertex_count, budget) &&
            code_points(c, m, e.points, vertex_count, budget);
@@ -220,10 +318,10 @@ void append_faces(const Elements& e, Mesh& mesh) {
 
 }  // namespace
 
-Result<EncodedRestore> encode_restore(const Mesh& input, std::span<const Vec3d> decoded_positions,
-                                      std::span<const std::uint32_t> decoded_input,
-                                      std::span<const std::uint32_t> loose_faces,
-                                      Coordinates coordinates) {
+Result<EncodedRestore> encode_restore(const RestoreInput& r) {
+    const Mesh& input = r.input;
+    const std::span<const Vec3d> decoded_positions = r.decoded_positions;
+    const std::span<const std::uint32_t> decoded_input = r.decoded_input;
     const Coincidences g = coincident_vertices(decoded_positions);
     std::vector<std::uint32_t> member_class(g.members.size());
     std::vector<std::uint32_t> class_of(input.vertex_count(), k_none);  // within a group
@@ -263,14 +361,26 @@ Result<EncodedRestore> encode_restore(const Mesh& input, std::span<const Vec3d> 
         (void)code_stitches(stitches, alone, g, member_class);
         out.stitch_bytes = stitches.encoder().finish().size();
     }
-    Elements elements = output_elements(input, loose_faces, output_of_input);
-    (void)code_elements(writer, models, elements, outputs,
-                        std::numeric_limits<std::uint64_t>::max());
+    Elements elements = output_elements(input, r.loose_faces, output_of_input);
+    std::uint64_t budget = std::numeric_limits<std::uint64_t>::max();
+    (void)code_elements(writer, models, elements, outputs, budget);
+    Mesh surface;  // over output numbers, for the repeats' order
+    if (!r.repeated_faces.empty()) {
+        for (const std::uint32_t f : r.surface_faces) {
+            std::vector<std::uint32_t> face;
+            for (const std::uint32_t v : input.face(f))
+                face.push_back(output_of_input[v]);
+            surface.add_face(face);
+        }
+    }
+    Repeats repeats =
+        input_repeats(input, surface, r.surface_faces, r.repeated_faces, output_of_input);
+    (void)code_repeats(writer, models, surface.face_count(), repeats, budget);
     const std::vector<std::uint8_t> coded = writer.encoder().finish();
     ByteWriter chunk;
     chunk.varint(coded.size());
     chunk.bytes(coded);
-    if (coordinates == Coordinates::exact) {
+    if (r.coordinates == Coordinates::exact) {
         std::vector<Vec3d> exact(outputs), predicted(outputs);
         for (std::size_t d = 0; d < number.size(); ++d) {
             exact[number[d]] = input.positions[decoded_input[d]];
@@ -309,8 +419,10 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
                        " vertices, the LOD table says " + std::to_string(vertices));
     }
     Elements elements;
-    if (!code_elements(coder, models, elements, outputs, k_max_indices_per_byte * chunk.size()))
+    std::uint64_t budget = k_max_indices_per_byte * chunk.size();
+    if (!code_elements(coder, models, elements, outputs, budget))
         return corrupt("bad loose faces, lines or points");
+    const std::size_t surface_faces = mesh.face_count();
     std::vector<Vec3d> positions(outputs);
     for (std::size_t d = 0; d < number.size(); ++d)
         positions[number[d]] = mesh.positions[d];
@@ -323,7 +435,12 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
     mesh.positions = std::move(positions);
     for (std::uint32_t& v : mesh.face_indices)
         v = number[v];
+    Repeats repeats;
+    const std::vector<std::uint32_t> order = cycle_order(mesh, surface_faces);
+    if (!code_repeats(coder, models, surface_faces, repeats, budget))
+        return corrupt("bad repeated faces");
     append_faces(elements, mesh);
+    append_repeats(repeats, order, mesh);
     if (mesh.face_count() != faces) {
         return corrupt(std::to_string(mesh.face_count()) + " faces, the LOD table says " +
                        std::to_string(faces));

@@ -15,16 +15,22 @@
 // decoded order, the others merged into it. The surface's faces come first, in decoded
 // order, then the loose faces in input order; then the lines and the points as the input
 // lists them. Faces, lines and points are coded over output numbers, each index as a
-// difference from the previous one.
+// difference from the previous one. A repeated face (the cycle of a surface face again, either
+// way round) is coded by the face it repeats: the surface's faces in the order of their cycles
+// (face_cycles.hpp, over output numbers, so both sides sort the same cycles), and for each
+// its number of repeats and which way each runs, a fraction of a bit a face when every face
+// of a two-sided sheet has its back.
 //
 // chunk := coded_bytes:varint coded[coded_bytes] exact[...]
 //   coded: one range-coder session: the stitches, then counts and elements of the loose
-//          faces, the lines and the points.
+//          faces, the lines and the points, then the repeats (their count; with any, one
+//          count per surface face in cycle order and a direction bit per repeat).
 //   exact: with exact positions (the header's flag), the input's coordinates of every output
 //          vertex, predicted by its grid position (exact_positions.hpp); otherwise empty.
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "pmc/codec/mesh.hpp"
@@ -42,13 +48,22 @@ struct EncodedRestore {
 
 enum class Coordinates { quantized, exact };
 
-// `decoded_positions`: the full-resolution surface's positions as the decoder outputs them, in
-// decoded order; `decoded_input`: the input vertex each of them is (a copy: its vertex). Copies
-// of one vertex must share a position. `loose_faces` index the input's faces.
-Result<EncodedRestore> encode_restore(const Mesh& input, std::span<const Vec3d> decoded_positions,
-                                      std::span<const std::uint32_t> decoded_input,
-                                      std::span<const std::uint32_t> loose_faces,
-                                      Coordinates coordinates);
+struct RestoreInput {
+    const Mesh& input;
+    // The full-resolution surface's positions as the decoder outputs them, in decoded order,
+    // and the input vertex each of them is (a copy: its vertex). Copies of one vertex must
+    // share a position.
+    std::span<const Vec3d> decoded_positions;
+    std::span<const std::uint32_t> decoded_input;
+    // Input faces: of every surface face (needed with repeats only), left out, and repeated
+    // (repeat, first) as surface_cut.hpp gives them.
+    std::span<const std::uint32_t> surface_faces;
+    std::span<const std::uint32_t> loose_faces;
+    std::span<const std::pair<std::uint32_t, std::uint32_t>> repeated_faces;
+    Coordinates coordinates = Coordinates::quantized;
+};
+
+Result<EncodedRestore> encode_restore(const RestoreInput& restore);
 
 // Turns `mesh`, the decoded surface, into the input: `vertices` and `faces` are the restore
 // LOD's counts (the LOD table's), which the result must have. corrupt_stream on anything a

@@ -1,5 +1,7 @@
 #include "surface_cut.hpp"
 
+#include "face_cycles.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <span>
@@ -30,33 +32,22 @@ bool is_surface_face(std::span<const std::uint32_t> face, std::vector<std::uint3
     return true;
 }
 
-// A face's cycle up to rotation and orientation: rotated to start at its lowest vertex, then
-// read in the direction whose second vertex is lower.
-std::vector<std::uint32_t> unoriented_cycle(std::span<const std::uint32_t> face) {
-    const std::size_t d = face.size();
-    const std::size_t low =
-        static_cast<std::size_t>(std::min_element(face.begin(), face.end()) - face.begin());
-    const bool backwards = face[(low + d - 1) % d] < face[(low + 1) % d];
-    std::vector<std::uint32_t> cycle(d);
-    for (std::size_t i = 0; i < d; ++i)
-        cycle[i] = face[backwards ? (low + d - i) % d : (low + i) % d];
-    return cycle;
-}
-
-// The faces among `candidates` whose cycle (either way round) an earlier one already has: a
-// face given twice (a two-sided sheet's back, an exporter's repeat) is restored as a loose
-// face rather than cutting every edge around it.
-std::vector<std::uint32_t> repeated_faces(const Mesh& input,
-                                          const std::vector<std::uint32_t>& candidates) {
-    std::vector<std::pair<std::vector<std::uint32_t>, std::uint32_t>> keyed;
-    keyed.reserve(candidates.size());
-    for (const std::uint32_t f : candidates)
-        keyed.emplace_back(unoriented_cycle(input.face(f)), f);
-    std::sort(keyed.begin(), keyed.end());
-    std::vector<std::uint32_t> repeats;
-    for (std::size_t i = 1; i < keyed.size(); ++i) {
-        if (keyed[i].first == keyed[i - 1].first)
-            repeats.push_back(keyed[i].second);  // sorted by face within equal cycles
+// The faces among `candidates` whose cycle (either way round, face_cycles.hpp) an earlier one
+// already has, each with the first that has it: a face given twice (a two-sided sheet's back,
+// an exporter's repeat) is restored from that first one rather than cutting every edge around
+// it.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> repeated_faces(
+    const Mesh& input, std::vector<std::uint32_t> candidates) {
+    sort_by_cycle(input, candidates);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> repeats;
+    std::uint32_t first = 0;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+        const std::uint32_t f = candidates[i];
+        if (i > 0 && compare_cycles(input.face(f), unoriented_reading(input.face(f)),
+                                    input.face(first), unoriented_reading(input.face(first))) == 0)
+            repeats.emplace_back(f, first);  // equal readings come by face: first is lowest
+        else
+            first = f;
     }
     return repeats;
 }
@@ -211,13 +202,18 @@ SurfaceCut cut_surface(const Mesh& input) {
         else
             loose[f] = 1;
     }
-    for (const std::uint32_t f : repeated_faces(input, candidates))
-        loose[f] = 1;
+    std::vector<std::uint8_t> repeat(input.face_count(), 0);
+    out.repeated_faces = repeated_faces(input, std::move(candidates));
+    std::sort(out.repeated_faces.begin(), out.repeated_faces.end());
+    for (const auto& [f, first] : out.repeated_faces)
+        repeat[f] = 1;
     for (std::uint32_t f = 0; f < input.face_count(); ++f) {
-        if (loose[f])
+        if (loose[f]) {
             out.loose_faces.push_back(f);
-        else
+        } else if (!repeat[f]) {
+            out.surface_faces.push_back(f);
             out.surface.add_face(input.face(f));
+        }
     }
     Mesh& surface = out.surface;
     const std::vector<std::uint32_t> input_vertex = surface.face_indices;

@@ -4,8 +4,9 @@
 // manifold surfaces" (IEEE TVCG 2001); restore_chunk.hpp is the stitching half.
 //
 // - Faces no surface can hold (fewer than 3 vertices, a vertex twice) stay out: loose faces,
-//   restored as they are; so do the repeats of a face (the same cycle, either way round,
-//   again: a two-sided sheet's back), which would otherwise cut every edge around them.
+//   restored as they are. So do the repeats of a face (the same cycle, either way round,
+//   again: a two-sided sheet's back), which would otherwise cut every edge around them: each
+//   is restored from the first face with its cycle, which stays in the surface.
 // - An edge joins its two faces only when exactly two faces use it, in opposite directions.
 //   Every other edge (three or more faces, two in the same direction: a non-orientable or
 //   inconsistently oriented part) is cut: each of its faces gets a boundary there. No face is
@@ -25,6 +26,7 @@
 // holds a copy of every face).
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "pmc/codec/mesh.hpp"
@@ -35,9 +37,12 @@ struct SurfaceCut {
     Mesh surface;  // the input's positions, then the copies'; surface faces only, no lines
     // Surface vertex input_vertices + i is a copy of input vertex copy_of[i].
     std::vector<std::uint32_t> copy_of;
-    std::vector<std::uint32_t> loose_faces;  // input faces left out, in input order
-    std::uint64_t cut_edges = 0;             // input edges whose faces were separated
-    std::uint64_t detached_faces = 0;        // faces cut from all their neighbours
+    std::vector<std::uint32_t> surface_faces;  // the input face of every surface face
+    std::vector<std::uint32_t> loose_faces;    // input faces left out, in input order
+    // (repeat, first): input faces whose cycle the surface face `first` already has.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> repeated_faces;
+    std::uint64_t cut_edges = 0;       // input edges whose faces were separated
+    std::uint64_t detached_faces = 0;  // faces cut from all their neighbours
 };
 
 // `input` must pass check_mesh_elements() (validate.hpp).

@@ -167,13 +167,16 @@ TEST(CutAndStitch, FacesNoSurfaceHoldsStayOutOfIt) {
     EXPECT_TRUE(cut.copy_of.empty());
 }
 
-TEST(CutAndStitch, RepeatedFacesAreLooseAndLeaveTheSurfaceWhole) {
+TEST(CutAndStitch, RepeatedFacesStayOutAndLeaveTheSurfaceWhole) {
     const Mesh& input = odd_mesh("duplicate_faces");
     const SurfaceCut cut = cut_surface(input);
     EXPECT_TRUE(test::is_valid_manifold(cut.surface));
-    const auto first_repeat = static_cast<std::uint32_t>(input.face_count() - 4);
-    EXPECT_EQ(cut.loose_faces, (std::vector<std::uint32_t>{first_repeat, first_repeat + 1,
-                                                           first_repeat + 2, first_repeat + 3}));
+    const auto r = static_cast<std::uint32_t>(input.face_count() - 4);  // the first repeat
+    using Pair = std::pair<std::uint32_t, std::uint32_t>;
+    EXPECT_EQ(cut.repeated_faces,
+              (std::vector<Pair>{{r, 3}, {r + 1, 7}, {r + 2, 11}, {r + 3, 11}}));
+    EXPECT_TRUE(cut.loose_faces.empty());
+    EXPECT_EQ(cut.surface_faces.size(), input.face_count() - 4);
     EXPECT_EQ(cut.cut_edges, 0u);
     EXPECT_TRUE(cut.copy_of.empty());
 }
@@ -188,6 +191,26 @@ TEST(CutAndStitch, StitchesCostLittle) {
     // 2% of the stream.
     EXPECT_LE(s.stitch_bytes, s.stitched_vertices);
     EXPECT_LT(50 * s.restore_bytes, encoded->bytes.size());
+}
+
+// A two-sided sheet (every face given again, reversed, as exporters of double-sided
+// geometry write it): the surface is the sheet once, and each back costs well under a byte.
+TEST(CutAndStitch, TwoSidedSheetCostsAFractionOfAByteABack) {
+    Mesh sheet = io::synthetic::quad_grid(12, 10);
+    const std::size_t faces = sheet.face_count();
+    for (std::size_t f = 0; f < faces; ++f) {
+        std::vector<std::uint32_t> back(sheet.face(f).rbegin(), sheet.face(f).rend());
+        sheet.add_face(back);
+    }
+    auto encoded = encode(sheet);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    EXPECT_EQ(encoded->stats.loose_faces, faces);
+    EXPECT_EQ(encoded->stats.cut_edges, 0u);
+    EXPECT_LT(encoded->stats.restore_bytes, faces / 4);
+    auto full = decode(encoded->bytes);
+    ASSERT_TRUE(full.ok()) << full.error().message;
+    EXPECT_TRUE(
+        test::same_mesh_exactly(sheet, full->mesh, encoded->vertex_order, encoded->info.step));
 }
 
 TEST(CutAndStitch, GarbageIsStillRefused) {
