@@ -200,6 +200,9 @@ void register_bench_command(CLI::App& app) {
         ->check(CLI::Range(1, 1000))
         ->capture_default_str();
     command->add_flag("--json", args->json, "Write {\"meshes\": [...], \"summary\": {...}}");
+    command->add_flag("--exact-positions", args->options.exact_positions,
+                      "Encode with pmc encode --exact-positions (its cost: the JSON's "
+                      "pmc.restore.exact_bytes)");
     command->add_flag("--rd", args->rd,
                       "Rate against distortion: every LOD's RMS and maximum distance beside a "
                       "ladder of quadric-simplified Draco files");

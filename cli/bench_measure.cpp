@@ -39,6 +39,7 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
                                        PmcMeasure& out) {
     codec::EncodeOptions encode_options;
     encode_options.bits = options.bits;
+    encode_options.exact_positions = options.exact_positions;
     std::optional<codec::Encoded> encoded;
     std::vector<double> encode_times, decode_times;
     for (int run = 0; run < options.runs; ++run) {
@@ -70,6 +71,13 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
     out.base_mesh_bytes = encoded->stats.base_mesh_bytes;
     out.connectivity_bits = encoded->stats.connectivity_bits;
     out.geometry_bits = encoded->stats.geometry_bits;
+    const codec::EncodeStats& stats = encoded->stats;
+    out.restore_bytes = stats.restore_bytes;
+    out.stitch_bytes = stats.stitch_bytes;
+    out.exact_bytes = stats.exact_bytes;
+    out.stitched_vertices = stats.stitched_vertices;
+    out.cut_edges = stats.cut_edges;
+    out.loose_faces = stats.loose_faces;
     out.encode_seconds = median(std::move(encode_times));
     out.decode_seconds = median(std::move(decode_times));
     return std::nullopt;

@@ -19,6 +19,7 @@ namespace pmc::cli {
 struct BenchOptions {
     int bits = codec::k_default_bits;  // quantization bits per axis, for pmc and Draco alike
     int runs = 3;                      // repetitions of every timed call
+    bool exact_positions = false;      // pmc keeps every coordinate bit for bit
 };
 
 // The Draco levels every row reports; the last is the one pmc is compared with.
@@ -32,6 +33,10 @@ struct PmcMeasure {
     std::uint64_t base_mesh_bytes = 0;  // the coarsest LOD, coded single-rate
     std::uint64_t connectivity_bits = 0;
     std::uint64_t geometry_bits = 0;
+    // The restore LOD (a mesh that is not a 2-manifold, or exact positions): its size, the
+    // stitches' and the exact coordinates' shares, what the cut did.
+    std::uint64_t restore_bytes = 0, stitch_bytes = 0, exact_bytes = 0;
+    std::uint64_t stitched_vertices = 0, cut_edges = 0, loose_faces = 0;
     double encode_seconds = 0;
     double decode_seconds = 0;
 };

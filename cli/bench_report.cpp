@@ -166,6 +166,18 @@ void write_json_pmc(JsonWriter& json, const BenchRow& row) {
     json.end_object();
     json.field("encode_seconds", row.pmc.encode_seconds);
     json.field("decode_seconds", row.pmc.decode_seconds);
+    json.key("restore");
+    json.begin_object();
+    json.field("bytes", row.pmc.restore_bytes);
+    json.field("stitch_bytes", row.pmc.stitch_bytes);
+    json.field("exact_bytes", row.pmc.exact_bytes);
+    json.field("stitched_vertices", row.pmc.stitched_vertices);
+    json.field("cut_edges", row.pmc.cut_edges);
+    json.field("loose_faces", row.pmc.loose_faces);
+    json.field("share", row.pmc.bytes == 0 ? 0.0
+                                           : static_cast<double>(row.pmc.restore_bytes) /
+                                                 static_cast<double>(row.pmc.bytes));
+    json.end_object();
     json.end_object();
 }
 

@@ -224,6 +224,29 @@ TEST_F(PmcBench, PrintsATableWithTheErrorRowAndTheSummary) {
     EXPECT_NE(run.out.find("triangle meshes"), std::string::npos) << run.out;
 }
 
+// A mesh that is not a 2-manifold (three faces on an edge): measured like any other, with
+// what its restore LOD costs; --exact-positions adds the exact coordinates' share.
+TEST_F(PmcBench, ReportsTheRestoreLodOfANonManifoldMesh) {
+    const auto fins = temp_dir().write_file("fins.off",
+                                            "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n"
+                                            "3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+    const BenchRun run = pmc_bench({fins.string(), "--json", "--runs", "1"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const JsonValue report = parse_or_fail(run.out);
+    const JsonValue& restore = report["meshes"][0]["pmc"]["restore"];
+    EXPECT_GT(restore["bytes"].as_uint(), 0u);
+    EXPECT_EQ(restore["cut_edges"].as_uint(), 1u);
+    EXPECT_EQ(restore["stitched_vertices"].as_uint(), 4u);  // both ends, for two of the pages
+    EXPECT_EQ(restore["exact_bytes"].as_uint(), 0u);
+
+    const BenchRun exact = pmc_bench({fins.string(), "--json", "--runs", "1", "--exact-positions"});
+    ASSERT_EQ(exact.exit_code, 0) << exact.err;
+    const JsonValue exact_report = parse_or_fail(exact.out);
+    const JsonValue& with_exact = exact_report["meshes"][0]["pmc"]["restore"];
+    EXPECT_GT(with_exact["exact_bytes"].as_uint(), 0u);
+    EXPECT_GT(with_exact["bytes"].as_uint(), restore["bytes"].as_uint());
+}
+
 TEST_F(PmcBench, FailsOnlyWhenNoMeshCanBeRead) {
     const auto garbage = temp_dir().write_file("garbage.off", "this is not OFF\n");
     const auto missing = temp_dir().file("missing.ply");
