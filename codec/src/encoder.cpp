@@ -247,9 +247,10 @@ class Encoder {
             positions[i] = m_grid.position(cells[s]);
             input[i] = s < n ? s : restore.cut->copy_of[s - n];
         }
-        RestoreInput coding{restore.input, positions, input, {}, {}, {}, restore.coordinates};
+        RestoreInput coding{restore.input, positions, input, {}, {}, {}, {}, restore.coordinates};
         if (restore.cut != nullptr) {
             coding.surface_faces = restore.cut->surface_faces;
+            coding.flipped_faces = restore.cut->flipped_faces;
             coding.loose_faces = restore.cut->loose_faces;
             coding.repeated_faces = restore.cut->repeated_faces;
         }
@@ -262,6 +263,7 @@ class Encoder {
         out.vertex_order = std::move(coded.output_order);
         if (restore.cut != nullptr) {
             out.stats.cut_edges = restore.cut->cut_edges;
+            out.stats.flipped_faces = restore.cut->flipped_faces.size();
             out.stats.detached_faces = restore.cut->detached_faces;
             out.stats.loose_faces =
                 restore.cut->loose_faces.size() + restore.cut->repeated_faces.size();

@@ -66,6 +66,7 @@ struct RestoreModels {
     SignedModel first_index, next_index;
     UnsignedModel repeats;  // of one surface face
     BitModel reversed;      // a repeat runs the other way round
+    BitModel flipped;       // a surface face runs against the input
 };
 
 // member_class[i]: the input vertex members[i] is, as the index of its first appearance in
@@ -220,6 +221,35 @@ bool code_repeats(Coder& c, RestoreModels& m, std::size_t surface_faces, Repeats
     return left == 0;
 }
 
+// Which surface faces the cut flipped, by position in cycle order (flipped[i]).
+template <typename Coder>
+bool code_flips(Coder& c, RestoreModels& m, std::vector<std::uint8_t>& flipped,
+                std::size_t surface_faces, std::uint64_t& budget) {
+    std::uint32_t total = 0;
+    if constexpr (!Coder::k_decoding) {
+        for (const std::uint8_t f : flipped)
+            total += f;
+    }
+    if (!c.uint(m.count, total) || total > surface_faces)
+        return false;
+    if constexpr (Coder::k_decoding)
+        flipped.assign(total == 0 ? 0 : surface_faces, 0);
+    if (total == 0)
+        return true;
+    if (surface_faces > budget)
+        return false;
+    budget -= surface_faces;
+    std::uint32_t seen = 0;
+    for (std::size_t i = 0; i < surface_faces; ++i) {
+        int bit = flipped[i];
+        if (!c.bit(m.flipped, bit))
+            return false;
+        flipped[i] = static_cast<std::uint8_t>(bit);
+        seen += static_cast<std::uint32_t>(bit);
+    }
+    return seen == total;
+}
+
 // The surface's faces 0 .. surface_faces - 1 of `mesh`, in cycle order.
 std::vector<std::uint32_t> cycle_order(const Mesh& mesh, std::size_t surface_faces) {
     std::vector<std::uint32_t> order(surface_faces);
@@ -364,8 +394,8 @@ Result<EncodedRestore> encode_restore(const RestoreInput& r) {
     Elements elements = output_elements(input, r.loose_faces, output_of_input);
     std::uint64_t budget = std::numeric_limits<std::uint64_t>::max();
     (void)code_elements(writer, models, elements, outputs, budget);
-    Mesh surface;  // over output numbers, for the repeats' order
-    if (!r.repeated_faces.empty()) {
+    Mesh surface;  // over output numbers, in the input's orientation, for the cycle order
+    if (!r.repeated_faces.empty() || !r.flipped_faces.empty()) {
         for (const std::uint32_t f : r.surface_faces) {
             std::vector<std::uint32_t> face;
             for (const std::uint32_t v : input.face(f))
@@ -373,6 +403,15 @@ Result<EncodedRestore> encode_restore(const RestoreInput& r) {
             surface.add_face(face);
         }
     }
+    std::vector<std::uint8_t> flipped;
+    if (!r.flipped_faces.empty()) {
+        std::vector<std::uint8_t> is_flipped(surface.face_count(), 0);
+        for (const std::uint32_t s : r.flipped_faces)
+            is_flipped[s] = 1;
+        for (const std::uint32_t s : cycle_order(surface, surface.face_count()))
+            flipped.push_back(is_flipped[s]);
+    }
+    (void)code_flips(writer, models, flipped, surface.face_count(), budget);
     Repeats repeats =
         input_repeats(input, surface, r.surface_faces, r.repeated_faces, output_of_input);
     (void)code_repeats(writer, models, surface.face_count(), repeats, budget);
@@ -435,8 +474,17 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
     mesh.positions = std::move(positions);
     for (std::uint32_t& v : mesh.face_indices)
         v = number[v];
-    Repeats repeats;
     const std::vector<std::uint32_t> order = cycle_order(mesh, surface_faces);
+    std::vector<std::uint8_t> flipped;
+    if (!code_flips(coder, models, flipped, surface_faces, budget))
+        return corrupt("bad flipped faces");
+    for (std::size_t i = 0; i < flipped.size(); ++i) {
+        if (flipped[i]) {
+            auto begin = mesh.face_indices.begin() + mesh.face_offsets[order[i]];
+            std::reverse(begin, mesh.face_indices.begin() + mesh.face_offsets[order[i] + 1]);
+        }
+    }
+    Repeats repeats;
     if (!code_repeats(coder, models, surface_faces, repeats, budget))
         return corrupt("bad repeated faces");
     append_faces(elements, mesh);

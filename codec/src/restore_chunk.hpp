@@ -15,15 +15,17 @@
 // decoded order, the others merged into it. The surface's faces come first, in decoded
 // order, then the loose faces in input order; then the lines and the points as the input
 // lists them. Faces, lines and points are coded over output numbers, each index as a
-// difference from the previous one. A repeated face (the cycle of a surface face again, either
-// way round) is coded by the face it repeats: the surface's faces in the order of their cycles
-// (face_cycles.hpp, over output numbers, so both sides sort the same cycles), and for each
-// its number of repeats and which way each runs, a fraction of a bit a face when every face
-// of a two-sided sheet has its back.
+// difference from the previous one. The faces the cut flipped to orient the surface are
+// reversed back, a bit per surface face in cycle order (below). A repeated face (the cycle of a
+// surface face again, either way round) is coded by the face it repeats: the surface's faces in the
+// order of their cycles (face_cycles.hpp, over output numbers, so both sides sort the same cycles),
+// and for each its number of repeats and which way each runs, a fraction of a bit a face when every
+// face of a two-sided sheet has its back.
 //
 // chunk := coded_bytes:varint coded[coded_bytes] exact[...]
 //   coded: one range-coder session: the stitches, then counts and elements of the loose
-//          faces, the lines and the points, then the repeats (their count; with any, one
+//          faces, the lines and the points, then the flips (their count; with any, a bit
+//          per surface face in cycle order), then the repeats (their count; with any, one
 //          count per surface face in cycle order and a direction bit per repeat).
 //   exact: with exact positions (the header's flag), the input's coordinates of every output
 //          vertex, predicted by its grid position (exact_positions.hpp); otherwise empty.
@@ -58,6 +60,7 @@ struct RestoreInput {
     // Input faces: of every surface face (needed with repeats only), left out, and repeated
     // (repeat, first) as surface_cut.hpp gives them.
     std::span<const std::uint32_t> surface_faces;
+    std::span<const std::uint32_t> flipped_faces;  // surface faces, as surface_cut.hpp gives
     std::span<const std::uint32_t> loose_faces;
     std::span<const std::pair<std::uint32_t, std::uint32_t>> repeated_faces;
     Coordinates coordinates = Coordinates::quantized;

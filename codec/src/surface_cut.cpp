@@ -3,6 +3,7 @@
 #include "face_cycles.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <span>
 #include <utility>
@@ -104,6 +105,74 @@ std::uint64_t join_manifold_edges(Corners& c) {
         }
     });
     return cut;
+}
+
+// Orients the faces consistently where their edges allow (Gueziec et al.'s orientation step):
+// faces meeting on an edge that exactly two faces use are given opposite directions along it,
+// breadth first from each component's lowest face; an edge that a cycle of such constraints
+// contradicts (a Mobius strip) is left for the cut. Each component then flips whichever side
+// is smaller. Returns the faces flipped, ascending; `c.vertex` and `surface` are updated.
+std::vector<std::uint32_t> orient_faces(Corners& c, Mesh& surface) {
+    const std::vector<EdgeUse> uses = sorted_uses(c);
+    const std::size_t faces = surface.face_count();
+    // Per face, its neighbours through two-use edges and whether they run the same way.
+    std::vector<std::uint32_t> start(faces + 1, 0);
+    std::vector<std::pair<std::uint32_t, std::uint8_t>> links;
+    std::vector<std::array<std::uint32_t, 3>> pairs;  // face, face, same direction
+    for_each_edge(uses, [&](std::size_t first, std::size_t count) {
+        if (count != 2)
+            return;
+        const std::uint32_t a = uses[first].corner, b = uses[first + 1].corner;
+        const std::uint32_t same = forward(c, a) == forward(c, b) ? 1 : 0;
+        pairs.push_back({c.face_of[a], c.face_of[b], same});
+    });
+    for (const auto& p : pairs) {
+        ++start[p[0] + 1];
+        ++start[p[1] + 1];
+    }
+    for (std::size_t f = 0; f < faces; ++f)
+        start[f + 1] += start[f];
+    links.resize(start[faces]);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& p : pairs) {
+        links[fill[p[0]]++] = {p[1], static_cast<std::uint8_t>(p[2])};
+        links[fill[p[1]]++] = {p[0], static_cast<std::uint8_t>(p[2])};
+    }
+    constexpr std::uint8_t k_unseen = 2;
+    std::vector<std::uint8_t> flip(faces, k_unseen);
+    std::vector<std::uint32_t> component;
+    for (std::uint32_t root = 0; root < faces; ++root) {
+        if (flip[root] != k_unseen)
+            continue;
+        component.assign(1, root);
+        flip[root] = 0;
+        std::size_t flipped = 0;
+        for (std::size_t at = 0; at < component.size(); ++at) {
+            const std::uint32_t f = component[at];
+            for (std::uint32_t l = start[f]; l < start[f + 1]; ++l) {
+                const auto [g, same] = links[l];
+                if (flip[g] != k_unseen)
+                    continue;
+                flip[g] = static_cast<std::uint8_t>(flip[f] ^ same);
+                flipped += flip[g];
+                component.push_back(g);
+            }
+        }
+        if (2 * flipped > component.size()) {
+            for (const std::uint32_t f : component)
+                flip[f] ^= 1;
+        }
+    }
+    std::vector<std::uint32_t> flipped_faces;
+    for (std::uint32_t f = 0; f < faces; ++f) {
+        if (flip[f] != 1)
+            continue;
+        flipped_faces.push_back(f);
+        auto begin = surface.face_indices.begin() + surface.face_offsets[f];
+        std::reverse(begin, surface.face_indices.begin() + surface.face_offsets[f + 1]);
+    }
+    c.vertex = surface.face_indices;
+    return flipped_faces;
 }
 
 std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
@@ -216,12 +285,12 @@ SurfaceCut cut_surface(const Mesh& input) {
         }
     }
     Mesh& surface = out.surface;
-    const std::vector<std::uint32_t> input_vertex = surface.face_indices;
+    const std::size_t corners = surface.face_indices.size();
     Corners c;
-    c.vertex = input_vertex;
-    c.next.assign(input_vertex.size(), 0);
-    c.face_of.assign(input_vertex.size(), 0);
-    c.twin.assign(input_vertex.size(), k_none);
+    c.vertex = surface.face_indices;
+    c.next.assign(corners, 0);
+    c.face_of.assign(corners, 0);
+    c.twin.assign(corners, k_none);
     for (std::uint32_t f = 0; f < surface.face_count(); ++f) {
         const std::uint32_t begin = surface.face_offsets[f], end = surface.face_offsets[f + 1];
         for (std::uint32_t i = begin; i < end; ++i) {
@@ -229,6 +298,8 @@ SurfaceCut cut_surface(const Mesh& input) {
             c.face_of[i] = f;
         }
     }
+    out.flipped_faces = orient_faces(c, surface);
+    const std::vector<std::uint32_t> input_vertex = c.vertex;
     out.cut_edges = join_manifold_edges(c);
     std::vector<std::uint8_t> detached(surface.face_count(), 0);
     for (;;) {

@@ -7,10 +7,12 @@
 //   restored as they are. So do the repeats of a face (the same cycle, either way round,
 //   again: a two-sided sheet's back), which would otherwise cut every edge around them: each
 //   is restored from the first face with its cycle, which stays in the surface.
+// - Faces are oriented consistently where they can be: across every edge that exactly two
+//   faces use, breadth first, each component flipping its smaller side; the flipped faces are
+//   recorded and restored. A Mobius strip's contradiction is left for the cut.
 // - An edge joins its two faces only when exactly two faces use it, in opposite directions.
-//   Every other edge (three or more faces, two in the same direction: a non-orientable or
-//   inconsistently oriented part) is cut: each of its faces gets a boundary there. No face is
-//   ever flipped, so every face keeps its input cycle.
+//   Every other edge (three or more faces, two in the same direction where no flip could
+//   help) is cut: each of its faces gets a boundary there.
 // - Each vertex becomes one surface vertex per fan of faces joined through its edges: the
 //   first fan (in face order) keeps the input vertex's number, every other fan gets a copy,
 //   numbered after the input's vertices.
@@ -38,6 +40,7 @@ struct SurfaceCut {
     // Surface vertex input_vertices + i is a copy of input vertex copy_of[i].
     std::vector<std::uint32_t> copy_of;
     std::vector<std::uint32_t> surface_faces;  // the input face of every surface face
+    std::vector<std::uint32_t> flipped_faces;  // surface faces reversed against the input
     std::vector<std::uint32_t> loose_faces;    // input faces left out, in input order
     // (repeat, first): input faces whose cycle the surface face `first` already has.
     std::vector<std::pair<std::uint32_t, std::uint32_t>> repeated_faces;

@@ -146,9 +146,13 @@ TEST(CutAndStitch, MobiusStripIsCutAlongOneEdgeAndKeepsItsFaceCycles) {
     EXPECT_EQ(cut.cut_edges, 1u);
     EXPECT_EQ(cut.copy_of.size(), 2u);
     ASSERT_EQ(cut.surface.face_count(), input.face_count());
-    for (std::size_t f = 0; f < input.face_count(); ++f) {  // no face is flipped
+    for (std::size_t f = 0; f < input.face_count(); ++f) {  // each as given, or reversed
+        const bool flipped =
+            std::binary_search(cut.flipped_faces.begin(), cut.flipped_faces.end(), f);
         const auto got = cut.surface.face(f);
-        const auto want = input.face(f);
+        std::vector<std::uint32_t> want(input.face(f).begin(), input.face(f).end());
+        if (flipped)
+            std::reverse(want.begin(), want.end());
         ASSERT_EQ(got.size(), want.size());
         for (std::size_t i = 0; i < got.size(); ++i) {
             const std::uint32_t v =
@@ -156,6 +160,24 @@ TEST(CutAndStitch, MobiusStripIsCutAlongOneEdgeAndKeepsItsFaceCycles) {
             EXPECT_EQ(v, want[i]) << "face " << f;
         }
     }
+}
+
+// Faces given the wrong way round inside a consistent surface are flipped back, not cut:
+// the grid stays one piece, and the restore LOD turns exactly those faces round again.
+TEST(CutAndStitch, FlippedFacesAreTurnedRoundNotCut) {
+    const Mesh& input = odd_mesh("flipped_grid");
+    const SurfaceCut cut = cut_surface(input);
+    EXPECT_TRUE(test::is_valid_manifold(cut.surface));
+    EXPECT_EQ(cut.cut_edges, 0u);
+    EXPECT_TRUE(cut.copy_of.empty());
+    std::vector<std::uint32_t> reversed;  // odd_meshes.cpp: every seventh from face 3
+    for (std::uint32_t f = 3; f < input.face_count(); f += 7)
+        reversed.push_back(f);
+    EXPECT_EQ(cut.flipped_faces, reversed);
+    auto encoded = encode(input);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    EXPECT_EQ(encoded->stats.flipped_faces, reversed.size());
+    EXPECT_EQ(encoded->stats.stitched_vertices, 0u);
 }
 
 TEST(CutAndStitch, FacesNoSurfaceHoldsStayOutOfIt) {

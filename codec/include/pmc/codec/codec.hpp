@@ -84,6 +84,7 @@ struct EncodeStats {
     // restore LOD's size, of which the stitches take stitch_bytes and the exact coordinates
     // exact_bytes.
     std::uint64_t cut_edges = 0;
+    std::uint64_t flipped_faces = 0;  // faces the cut reversed to orient the surface
     std::uint64_t detached_faces = 0;
     std::uint64_t stitched_vertices = 0;
     std::uint64_t loose_faces = 0;
