@@ -12,8 +12,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <set>
+#include <string>
 #include <thread>
 
 namespace pmc::test {
@@ -85,6 +88,48 @@ TEST_F(PmcdTest, LogLineAndCatalogNameWhatIsNotKept) {
     ASSERT_NE(plain, std::string::npos);
     EXPECT_EQ(text.substr(plain, text.find('\n', plain) - plain).find("not kept"),
               std::string::npos);
+}
+
+// Meshes that are not 2-manifolds (synthetic::odd_meshes(), written as OBJ, lines and points
+// included) are archived like any other, and their full streams restore them.
+TEST_F(PmcdTest, OnceArchivesMeshesThatAreNotSurfaces) {
+    const std::vector<synthetic::NamedMesh> odd = synthetic::odd_meshes();
+    for (const synthetic::NamedMesh& m : odd)
+        write_mesh(m.mesh, root() / (m.name + ".obj"));
+    ASSERT_EQ(run_pmcd(args({"--once", "--settle-ms", "0"}), log(), k_batch_timeout), 0)
+        << log_text();
+    const auto entries = catalog_entries(db());
+    ASSERT_EQ(entries.size(), odd.size()) << log_text();
+    for (const synthetic::NamedMesh& m : odd) {
+        ASSERT_TRUE(entries.count(m.name)) << m.name;
+        EXPECT_EQ(entries.at(m.name).status, storage::EntryStatus::archived) << m.name;
+        EXPECT_EQ(entries.at(m.name).faces, m.mesh.face_count()) << m.name;
+    }
+}
+
+// The attribute corpus ($PMC_CORPUS_ATTRIBUTES_DIR; skipped without it): every mesh file is
+// archived, non-manifold ones included, and pmcd --once exits 0.
+TEST_F(PmcdTest, OnceArchivesTheWholeAttributeCorpus) {
+    const char* dir = std::getenv("PMC_CORPUS_ATTRIBUTES_DIR");
+    if (dir == nullptr || !fs::exists(fs::path(dir) / "MANIFEST.tsv"))
+        GTEST_SKIP() << "PMC_CORPUS_ATTRIBUTES_DIR is not set or has no MANIFEST.tsv";
+    std::set<std::string> names;
+    fs::create_directories(root());
+    for (const auto& file : fs::directory_iterator(dir)) {
+        const std::string ext = file.path().extension().string();
+        if (ext != ".obj" && ext != ".off" && ext != ".ply")
+            continue;
+        fs::copy_file(file.path(), root() / file.path().filename());
+        names.insert(file.path().stem().string());
+    }
+    ASSERT_EQ(run_pmcd(args({"--once", "--settle-ms", "0"}), log(), k_batch_timeout), 0)
+        << log_text();
+    const auto entries = catalog_entries(db());
+    EXPECT_EQ(entries.size(), names.size());  // fuze.obj and fuze.ply share a name
+    for (const std::string& name : names) {
+        ASSERT_TRUE(entries.count(name)) << name;
+        EXPECT_EQ(entries.at(name).status, storage::EntryStatus::archived) << name;
+    }
 }
 
 TEST_F(PmcdTest, OnceSkipsUnchangedFilesOnASecondRun) {
