@@ -297,10 +297,12 @@ Repeats input_repeats(const Mesh& input, const Mesh& surface,
 void append_repeats(const Repeats& r, std::span<const std::uint32_t> order, Mesh& mesh) {
     std::vector<std::uint32_t> face;
     std::size_t at = 0;
+    std::vector<std::uint32_t> source;  // a copy: adding faces moves the mesh's indices
     for (std::size_t i = 0; i < r.count.size(); ++i) {
-        const auto source = mesh.face(order[i]);
+        if (r.count[i] > 0)
+            source.assign(mesh.face(order[i]).begin(), mesh.face(order[i]).end());
         for (std::uint32_t k = 0; k < r.count[i]; ++k, ++at) {
-            face.assign(source.begin(), source.end());
+            face = source;
             if (r.reversed[at])
                 std::reverse(face.begin(), face.end());
             mesh.add_face(face);
@@ -474,19 +476,23 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
     mesh.positions = std::move(positions);
     for (std::uint32_t& v : mesh.face_indices)
         v = number[v];
-    const std::vector<std::uint32_t> order = cycle_order(mesh, surface_faces);
     std::vector<std::uint8_t> flipped;
     if (!code_flips(coder, models, flipped, surface_faces, budget))
         return corrupt("bad flipped faces");
+    Repeats repeats;
+    if (!code_repeats(coder, models, surface_faces, repeats, budget))
+        return corrupt("bad repeated faces");
+    // The cycle order is sorted only when flips or repeats need it (the faces' unoriented
+    // cycles do not depend on the flips).
+    std::vector<std::uint32_t> order;
+    if (!flipped.empty() || !repeats.count.empty())
+        order = cycle_order(mesh, surface_faces);
     for (std::size_t i = 0; i < flipped.size(); ++i) {
         if (flipped[i]) {
             auto begin = mesh.face_indices.begin() + mesh.face_offsets[order[i]];
             std::reverse(begin, mesh.face_indices.begin() + mesh.face_offsets[order[i] + 1]);
         }
     }
-    Repeats repeats;
-    if (!code_repeats(coder, models, surface_faces, repeats, budget))
-        return corrupt("bad repeated faces");
     append_faces(elements, mesh);
     append_repeats(repeats, order, mesh);
     if (mesh.face_count() != faces) {
