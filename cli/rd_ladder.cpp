@@ -10,6 +10,7 @@
 #include <string>
 
 #include "pmc/codec/triangulate.hpp"
+#include "pmc/codec/validate.hpp"
 #include "pmc/storage/draco_baseline.hpp"
 
 namespace pmc::cli {
@@ -139,6 +140,13 @@ Result<std::vector<LadderRung>> build_ladder(const Mesh& input, int bits, int dr
                                              const codec::DistanceOptions& distance) {
     if (input.face_count() == 0)
         return make_error(ErrorCode::invalid_argument, "a ladder of a mesh without faces");
+    // OpenMesh's halfedge mesh cannot hold such a mesh (it refuses some faces and complains on
+    // stderr), so the ladder is not tried: pmc itself archives it through its restore LOD.
+    if (Status surface = validate_mesh(input); !surface.ok()) {
+        return make_error(ErrorCode::non_manifold,
+                          "the ladder's decimater (OpenMesh) takes 2-manifold surfaces only: " +
+                              surface.error().message);
+    }
     const Mesh polygons = used_polygons(input);
     std::vector<LadderRung> rungs;
     for (const double fraction : k_ladder_fractions) {

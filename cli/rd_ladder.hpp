@@ -25,7 +25,9 @@ struct LadderRung {
     codec::SurfaceDistance distance;
 };
 
-// invalid_argument for a mesh without faces; internal when OpenMesh or Draco fail. Polygons
+// invalid_argument for a mesh without faces; non_manifold (the validator's message) for a mesh
+// that is not a 2-manifold surface, which OpenMesh cannot hold; internal when OpenMesh or
+// Draco fail. Polygons
 // are triangulated along the surface (Triangulation::surface; where a diagonal would repeat an
 // edge, as a fan from a corner where none does) before simplification; vertices no face uses
 // are left out. Rungs that would have fewer than 4 vertices are skipped.

@@ -89,5 +89,19 @@ TEST_F(BenchRd, RecordsAnUnreadableFileAsAnError) {
     EXPECT_NE(row.error->find("read"), std::string::npos);
 }
 
+// The ladder needs a 2-manifold (OpenMesh's halfedge mesh): a mesh that is not one gets an
+// error naming why, not OpenMesh's complaints and an internal error.
+TEST_F(BenchRd, SaysTheLadderNeedsASurfaceForAMeshThatIsNotOne) {
+    const auto path = temp_dir().write_file("fins.off",
+                                            "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n"
+                                            "3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+    cli::RdOptions options;
+    options.samples = 1000;
+    const cli::RdRow row = cli::measure_rd(path, "fins.off", options);
+    ASSERT_TRUE(row.error);
+    EXPECT_NE(row.error->find("2-manifold surfaces only"), std::string::npos) << *row.error;
+    EXPECT_EQ(row.error->find("internal"), std::string::npos) << *row.error;
+}
+
 }  // namespace
 }  // namespace pmc::test
