@@ -31,7 +31,11 @@ struct Coincidences {
     std::vector<std::uint32_t> starts{0};  // group g is members[starts[g] .. starts[g + 1])
 };
 
-Coincidences coincident_vertices(std::span<const Vec3d> positions) {
+// Only a surface with copies has stitches (each merges a decoded vertex into another), so with
+// as many outputs as decoded vertices there are no groups: nothing is sorted or coded.
+Coincidences coincident_vertices(std::span<const Vec3d> positions, std::uint64_t outputs) {
+    if (outputs >= positions.size())
+        return {};
     using Bits = std::array<std::uint64_t, 3>;
     auto bits = [&](std::uint32_t v) {
         Bits b;
@@ -354,7 +358,7 @@ Result<EncodedRestore> encode_restore(const RestoreInput& r) {
     const Mesh& input = r.input;
     const std::span<const Vec3d> decoded_positions = r.decoded_positions;
     const std::span<const std::uint32_t> decoded_input = r.decoded_input;
-    const Coincidences g = coincident_vertices(decoded_positions);
+    const Coincidences g = coincident_vertices(decoded_positions, input.vertex_count());
     std::vector<std::uint32_t> member_class(g.members.size());
     std::vector<std::uint32_t> class_of(input.vertex_count(), k_none);  // within a group
     for (std::size_t group = 0; group + 1 < g.starts.size(); ++group) {
@@ -448,7 +452,7 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
         return corrupt("exact coordinates in a stream that says it has none");
     SymbolReader coder(chunk.subspan(coded_start, static_cast<std::size_t>(coded_bytes)));
     RestoreModels models;
-    const Coincidences g = coincident_vertices(mesh.positions);
+    const Coincidences g = coincident_vertices(mesh.positions, vertices);
     std::vector<std::uint32_t> member_class(g.members.size());
     if (!code_stitches(coder, models, g, member_class))
         return corrupt("bad stitches");

@@ -9,7 +9,9 @@
 // members by decoded number) the chunk says, for every member after the first, whether it is
 // an input vertex of its own or one of the group's earlier ones (which, when there are
 // several). A vertex alone at its position costs nothing; a stitch costs a fraction of a bit
-// when stitches are the rule, coincident but distinct input vertices about a bit each.
+// when stitches are the rule, coincident but distinct input vertices about a bit each. A
+// restore LOD with as many vertices as the LOD before it (a surface without copies) has no
+// stitches: nothing is coded for them, and the decoder groups nothing.
 //
 // Output numbering: each input vertex is numbered where its first decoded vertex comes in
 // decoded order, the others merged into it. The surface's faces come first, in decoded
