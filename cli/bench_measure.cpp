@@ -67,17 +67,7 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
     }
     out.lods = static_cast<std::uint32_t>(encoded->info.lods.size());
     out.bytes = encoded->bytes.size();
-    out.header_bytes = encoded->stats.header_bytes;
-    out.base_mesh_bytes = encoded->stats.base_mesh_bytes;
-    out.connectivity_bits = encoded->stats.connectivity_bits;
-    out.geometry_bits = encoded->stats.geometry_bits;
-    const codec::EncodeStats& stats = encoded->stats;
-    out.restore_bytes = stats.restore_bytes;
-    out.stitch_bytes = stats.stitch_bytes;
-    out.exact_bytes = stats.exact_bytes;
-    out.stitched_vertices = stats.stitched_vertices;
-    out.cut_edges = stats.cut_edges;
-    out.loose_faces = stats.loose_faces;
+    out.stats = encoded->stats;
     out.encode_seconds = median(std::move(encode_times));
     out.decode_seconds = median(std::move(decode_times));
     return std::nullopt;

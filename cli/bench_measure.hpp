@@ -29,14 +29,9 @@ inline constexpr int k_bench_reference_draco_level = 10;
 struct PmcMeasure {
     std::uint32_t lods = 0;
     std::uint64_t bytes = 0;
-    std::uint64_t header_bytes = 0;     // stream header with its LOD table
-    std::uint64_t base_mesh_bytes = 0;  // the coarsest LOD, coded single-rate
-    std::uint64_t connectivity_bits = 0;
-    std::uint64_t geometry_bits = 0;
-    // The restore LOD (a mesh that is not a 2-manifold, or exact positions): its size, the
-    // stitches' and the exact coordinates' shares, what the cut did.
-    std::uint64_t restore_bytes = 0, stitch_bytes = 0, exact_bytes = 0;
-    std::uint64_t stitched_vertices = 0, cut_edges = 0, loose_faces = 0;
+    // The encoder's: header and base mesh bytes, symbol and residual bits, and the restore
+    // LOD's figures (a mesh that is not a 2-manifold, or exact positions).
+    codec::EncodeStats stats;
     double encode_seconds = 0;
     double decode_seconds = 0;
 };

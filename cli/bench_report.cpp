@@ -21,7 +21,8 @@ double bytes_per_vertex_in_bits(std::uint64_t bytes, std::uint64_t vertices) {
 }
 
 double base_bits_per_vertex(const BenchRow& row) {
-    return bytes_per_vertex_in_bits(row.pmc.header_bytes + row.pmc.base_mesh_bytes, row.vertices);
+    return bytes_per_vertex_in_bits(row.pmc.stats.header_bytes + row.pmc.stats.base_mesh_bytes,
+                                    row.vertices);
 }
 
 std::string fixed(double value, int decimals) {
@@ -90,8 +91,9 @@ std::vector<std::string> text_cells(const BenchRow& row) {
     std::vector<std::string> cells = {row.label, std::to_string(v), std::to_string(row.faces),
                                       std::to_string(row.pmc.lods)};
     cells.push_back(std::to_string(row.pmc.bytes));
-    cells.push_back(fixed(bits_per_vertex(static_cast<double>(row.pmc.connectivity_bits), v), 2));
-    cells.push_back(fixed(bits_per_vertex(static_cast<double>(row.pmc.geometry_bits), v), 2));
+    cells.push_back(
+        fixed(bits_per_vertex(static_cast<double>(row.pmc.stats.connectivity_bits), v), 2));
+    cells.push_back(fixed(bits_per_vertex(static_cast<double>(row.pmc.stats.geometry_bits), v), 2));
     cells.push_back(fixed(base_bits_per_vertex(row), 2));
     cells.push_back(fixed(bytes_per_vertex_in_bits(row.pmc.bytes, v), 2));
     cells.push_back(milliseconds(row.pmc.encode_seconds));
@@ -153,14 +155,15 @@ void write_json_pmc(JsonWriter& json, const BenchRow& row) {
     json.begin_object();
     json.field("lods", row.pmc.lods);
     json.field("bytes", row.pmc.bytes);
-    json.field("header_bytes", row.pmc.header_bytes);
-    json.field("base_mesh_bytes", row.pmc.base_mesh_bytes);
-    json.field("connectivity_bits", row.pmc.connectivity_bits);
-    json.field("geometry_bits", row.pmc.geometry_bits);
+    json.field("header_bytes", row.pmc.stats.header_bytes);
+    json.field("base_mesh_bytes", row.pmc.stats.base_mesh_bytes);
+    json.field("connectivity_bits", row.pmc.stats.connectivity_bits);
+    json.field("geometry_bits", row.pmc.stats.geometry_bits);
     json.key("bpv");
     json.begin_object();
-    json.field("connectivity", bits_per_vertex(static_cast<double>(row.pmc.connectivity_bits), v));
-    json.field("geometry", bits_per_vertex(static_cast<double>(row.pmc.geometry_bits), v));
+    json.field("connectivity",
+               bits_per_vertex(static_cast<double>(row.pmc.stats.connectivity_bits), v));
+    json.field("geometry", bits_per_vertex(static_cast<double>(row.pmc.stats.geometry_bits), v));
     json.field("base", base_bits_per_vertex(row));
     json.field("total", bytes_per_vertex_in_bits(row.pmc.bytes, v));
     json.end_object();
@@ -168,14 +171,14 @@ void write_json_pmc(JsonWriter& json, const BenchRow& row) {
     json.field("decode_seconds", row.pmc.decode_seconds);
     json.key("restore");
     json.begin_object();
-    json.field("bytes", row.pmc.restore_bytes);
-    json.field("stitch_bytes", row.pmc.stitch_bytes);
-    json.field("exact_bytes", row.pmc.exact_bytes);
-    json.field("stitched_vertices", row.pmc.stitched_vertices);
-    json.field("cut_edges", row.pmc.cut_edges);
-    json.field("loose_faces", row.pmc.loose_faces);
+    json.field("bytes", row.pmc.stats.restore_bytes);
+    json.field("stitch_bytes", row.pmc.stats.stitch_bytes);
+    json.field("exact_bytes", row.pmc.stats.exact_bytes);
+    json.field("stitched_vertices", row.pmc.stats.stitched_vertices);
+    json.field("cut_edges", row.pmc.stats.cut_edges);
+    json.field("loose_faces", row.pmc.stats.loose_faces);
     json.field("share", row.pmc.bytes == 0 ? 0.0
-                                           : static_cast<double>(row.pmc.restore_bytes) /
+                                           : static_cast<double>(row.pmc.stats.restore_bytes) /
                                                  static_cast<double>(row.pmc.bytes));
     json.end_object();
     json.end_object();

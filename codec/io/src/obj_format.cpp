@@ -372,28 +372,30 @@ Result<Mesh> parse_obj(std::string_view bytes, const std::string& name, NotKeptT
     return checked;
 }
 
+namespace {
+
+// One statement of 1-based vertex numbers: "f 1 2 3", "l 4 5".
+void append_element(std::string& out, char keyword, std::span<const std::uint32_t> vertices) {
+    out += keyword;
+    for (const std::uint32_t v : vertices) {
+        out += ' ';
+        append_uint(out, std::uint64_t{v} + 1);
+    }
+    out += '\n';
+}
+
+}  // namespace
+
 std::string format_obj(const Mesh& mesh) {
     std::string out = "# pmc\n";
     for (const Vec3d& p : mesh.positions) {
         out += "v ";
         append_point_line(out, p);
     }
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        out += 'f';
-        for (const std::uint32_t v : mesh.face(f)) {
-            out += ' ';
-            append_uint(out, std::uint64_t{v} + 1);
-        }
-        out += '\n';
-    }
-    for (std::size_t l = 0; l < mesh.line_count(); ++l) {
-        out += 'l';
-        for (const std::uint32_t v : mesh.line(l)) {
-            out += ' ';
-            append_uint(out, std::uint64_t{v} + 1);
-        }
-        out += '\n';
-    }
+    for (std::size_t f = 0; f < mesh.face_count(); ++f)
+        append_element(out, 'f', mesh.face(f));
+    for (std::size_t l = 0; l < mesh.line_count(); ++l)
+        append_element(out, 'l', mesh.line(l));
     for (const std::uint32_t v : mesh.point_indices) {
         out += "p ";
         append_uint(out, std::uint64_t{v} + 1);

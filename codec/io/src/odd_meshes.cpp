@@ -10,27 +10,13 @@
 #include <vector>
 
 #include "pmc/io/synthetic.hpp"
+#include "synthetic_parts.hpp"
 
 namespace pmc::io::synthetic {
 namespace {
 
-std::uint32_t add_point(Mesh& mesh, const Vec3d& p) {
-    mesh.positions.push_back(p);
-    return static_cast<std::uint32_t>(mesh.positions.size() - 1);
-}
-
-// Appends `part` (its own numbering) to `mesh`, its positions moved by `offset`.
-void append(Mesh& mesh, const Mesh& part, const Vec3d& offset) {
-    const auto base = static_cast<std::uint32_t>(mesh.vertex_count());
-    for (const Vec3d& p : part.positions)
-        mesh.positions.push_back({p[0] + offset[0], p[1] + offset[1], p[2] + offset[2]});
-    for (std::size_t f = 0; f < part.face_count(); ++f) {
-        std::vector<std::uint32_t> face;
-        for (const std::uint32_t v : part.face(f))
-            face.push_back(v + base);
-        mesh.add_face(face);
-    }
-}
+using detail::add_vertex;
+using detail::append;
 
 // Two closed tetrahedra that share one vertex (a bow-tie vertex between two fans).
 Mesh bowtie_tetrahedra() {
@@ -49,10 +35,10 @@ Mesh bowtie_tetrahedra() {
 // `pages` quads around one edge, alternately oriented so that every pair could be a surface.
 Mesh book(int pages) {
     Mesh mesh;
-    const std::uint32_t a = add_point(mesh, {0, 0, 0}), b = add_point(mesh, {0, 0, 1});
+    const std::uint32_t a = add_vertex(mesh, {0, 0, 0}), b = add_vertex(mesh, {0, 0, 1});
     for (int k = 0; k < pages; ++k) {
         const double c = std::cos(0.5 + 6.0 * k / pages), s = std::sin(0.5 + 6.0 * k / pages);
-        const std::uint32_t p = add_point(mesh, {c, s, 0}), q = add_point(mesh, {c, s, 1});
+        const std::uint32_t p = add_vertex(mesh, {c, s, 0}), q = add_vertex(mesh, {c, s, 1});
         if (k % 2 == 0)
             mesh.add_face({a, p, q, b});
         else
@@ -64,7 +50,7 @@ Mesh book(int pages) {
 // Two tetrahedra sharing an edge: four faces on it.
 Mesh joined_tetrahedra() {
     Mesh mesh = tetrahedron();
-    const std::uint32_t e = add_point(mesh, {2, 2, 2}), f = add_point(mesh, {2, -2, 0});
+    const std::uint32_t e = add_vertex(mesh, {2, 2, 2}), f = add_vertex(mesh, {2, -2, 0});
     mesh.add_face({0, 1, e});
     mesh.add_face({1, 0, f});
     mesh.add_face({0, e, f});
@@ -78,8 +64,8 @@ Mesh mobius_strip(int n) {
     for (int i = 0; i < n; ++i) {
         const double t = 6.283185307179586 * i / n;
         const double w = 0.3 * std::cos(t / 2), h = 0.3 * std::sin(t / 2);
-        add_point(mesh, {(1 + w) * std::cos(t), (1 + w) * std::sin(t), h});
-        add_point(mesh, {(1 - w) * std::cos(t), (1 - w) * std::sin(t), -h});
+        add_vertex(mesh, {(1 + w) * std::cos(t), (1 + w) * std::sin(t), h});
+        add_vertex(mesh, {(1 - w) * std::cos(t), (1 - w) * std::sin(t), -h});
     }
     const auto top = [](int i) { return static_cast<std::uint32_t>(2 * i); };
     const auto bottom = [](int i) { return static_cast<std::uint32_t>(2 * i + 1); };
@@ -119,7 +105,7 @@ Mesh duplicate_faces() {
 // Faces no surface holds: a vertex twice (adjacent and not), two vertices, one, none.
 Mesh degenerate_faces() {
     Mesh mesh = tetrahedron();
-    const std::uint32_t e = add_point(mesh, {0, 0, 3});
+    const std::uint32_t e = add_vertex(mesh, {0, 0, 3});
     mesh.add_face({0, 1, 1, 2});
     mesh.add_face({0, e, 1, e, 2});
     mesh.add_face({3, e});
@@ -133,8 +119,8 @@ Mesh degenerate_faces() {
 // them a vertex that only the point uses.
 Mesh points_and_lines() {
     Mesh mesh = quad_grid(4, 3);
-    const std::uint32_t far = add_point(mesh, {9, 9, 9});
-    const std::uint32_t other = add_point(mesh, {-3, 2, 1});
+    const std::uint32_t far = add_vertex(mesh, {9, 9, 9});
+    const std::uint32_t other = add_vertex(mesh, {-3, 2, 1});
     mesh.add_line(std::vector<std::uint32_t>{0, 1, 2, 3, 4});
     mesh.add_line(std::vector<std::uint32_t>{far, other});
     mesh.add_line(std::vector<std::uint32_t>{4, far, 4});
@@ -151,7 +137,7 @@ Mesh odd_sphere() {
         const auto face = mesh.face(f);
         const std::uint32_t a = face[0], b = face[1];
         const Vec3d& p = mesh.positions[a];
-        const std::uint32_t tip = add_point(mesh, {p[0] * 1.3, p[1] * 1.3, p[2] * 1.3});
+        const std::uint32_t tip = add_vertex(mesh, {p[0] * 1.3, p[1] * 1.3, p[2] * 1.3});
         mesh.add_face({a, b, tip});
     }
     for (std::size_t f = 50; f < faces; f += 211) {  // flipped
@@ -161,9 +147,9 @@ Mesh odd_sphere() {
     }
     {  // a cone touching the sphere at vertex 0 only
         const Vec3d& p = mesh.positions[0];
-        const std::uint32_t c1 = add_point(mesh, {p[0] * 1.5 + 0.1, p[1] * 1.5, p[2] * 1.5});
-        const std::uint32_t c2 = add_point(mesh, {p[0] * 1.5, p[1] * 1.5 + 0.1, p[2] * 1.5});
-        const std::uint32_t c3 = add_point(mesh, {p[0] * 1.5, p[1] * 1.5, p[2] * 1.5 + 0.1});
+        const std::uint32_t c1 = add_vertex(mesh, {p[0] * 1.5 + 0.1, p[1] * 1.5, p[2] * 1.5});
+        const std::uint32_t c2 = add_vertex(mesh, {p[0] * 1.5, p[1] * 1.5 + 0.1, p[2] * 1.5});
+        const std::uint32_t c3 = add_vertex(mesh, {p[0] * 1.5, p[1] * 1.5, p[2] * 1.5 + 0.1});
         mesh.add_face({0, c1, c2});
         mesh.add_face({0, c2, c3});
         mesh.add_face({0, c3, c1});

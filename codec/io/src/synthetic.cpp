@@ -1,5 +1,7 @@
 #include "pmc/io/synthetic.hpp"
 
+#include "synthetic_parts.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -12,6 +14,9 @@
 namespace pmc::io::synthetic {
 
 namespace {
+
+using detail::add_vertex;
+using detail::append;
 
 // --- Portable helpers --------------------------------------------------------------------
 // The families are built from +, -, *, / and sqrt only (all correctly rounded in IEEE-754), so
@@ -86,29 +91,9 @@ double signed_noise(std::uint32_t key, std::uint32_t seed) {
     return static_cast<double>(hash2(key, seed)) / 2147483648.0 - 1.0;
 }
 
-std::uint32_t add_vertex(Mesh& mesh, const Vec3d& p) {
-    mesh.positions.push_back(p);
-    return static_cast<std::uint32_t>(mesh.positions.size() - 1);
-}
-
 Vec3d normalized(const Vec3d& p) {
     const double length = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     return {p[0] / length, p[1] / length, p[2] / length};
-}
-
-// Appends `part` to `mesh`, moved by `offset`.
-void append(Mesh& mesh, const Mesh& part, const Vec3d& offset) {
-    const auto base = static_cast<std::uint32_t>(mesh.positions.size());
-    for (const Vec3d& p : part.positions) {
-        mesh.positions.push_back({p[0] + offset[0], p[1] + offset[1], p[2] + offset[2]});
-    }
-    std::vector<std::uint32_t> face;
-    for (std::size_t f = 0; f < part.face_count(); ++f) {
-        face.clear();
-        for (std::uint32_t v : part.face(f))
-            face.push_back(v + base);
-        mesh.add_face(face);
-    }
 }
 
 // Removes the vertices no face uses, keeping the others in their order.
