@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "pmc/codec/distance.hpp"
@@ -21,6 +22,13 @@ inline constexpr int k_min_bits = 4;
 inline constexpr int k_max_bits = 24;
 inline constexpr int k_default_bits = 12;
 inline constexpr std::uint32_t k_default_distortion_samples = 2000;
+// Attribute precision (Mesh::attributes): float texture coordinates, float colours and float
+// scalar properties on a grid of 2^bits nodes over each component's range; unit normals in an
+// octahedral map of 2^bits nodes per axis (10 bits: within 0.2 degrees). Integers are exact.
+inline constexpr int k_min_attribute_bits = 4;
+inline constexpr int k_max_attribute_bits = 24;
+inline constexpr int k_default_attribute_bits = 12;
+inline constexpr int k_default_normal_bits = 10;
 
 struct EncodeOptions {
     int bits = k_default_bits;            // quantization bits per axis, k_min_bits..k_max_bits
@@ -40,6 +48,33 @@ struct EncodeOptions {
     // the cost of a restore LOD that codes how far each lies from its grid position; every LOD
     // before it stays on the grid. Recorded in the stream.
     bool exact_positions = false;
+    // Attributes (format.hpp, attribute_coding.hpp): float attributes on grids of these bits
+    // (k_min_attribute_bits..k_max_attribute_bits), or bit for bit with exact_attributes.
+    // Recorded in the stream, per attribute.
+    int attribute_bits = k_default_attribute_bits;
+    int normal_bits = k_default_normal_bits;
+    bool exact_attributes = false;
+};
+
+// How a stream codes one attribute (recorded in the stream, so decoding needs no option).
+enum class AttributeCoding : std::uint8_t {
+    integer = 0,     // integer types: exact
+    quantized = 1,   // floats on a grid of `bits` per component over its range
+    octahedral = 2,  // unit normals, `bits` per octahedral axis
+    exact = 3,       // floats bit for bit
+};
+
+struct AttributeInfo {
+    std::string name;
+    AttributeMeaning meaning = AttributeMeaning::scalar;
+    AttributeScope scope = AttributeScope::vertex;
+    ScalarType type = ScalarType::f32;
+    std::uint32_t components = 1;
+    AttributeCoding coding = AttributeCoding::integer;
+    int bits = 0;  // quantized and octahedral codings
+    // Whether every LOD carries it (coded with the vertices, its seams cut into the surface);
+    // otherwise only the last LOD (per-face data that changes on most edges, say).
+    bool progressive = true;
 };
 
 struct LodInfo {
@@ -56,6 +91,7 @@ struct LodInfo {
     // The last LOD of an input that is not a 2-manifold surface: it stitches the surface every
     // other LOD is back into the input, with its loose faces, lines and points (format.hpp).
     bool restores_input = false;
+    std::uint64_t attribute_bytes = 0;  // of this LOD's chunk, the attributes' share
 };
 
 struct StreamInfo {
@@ -67,6 +103,8 @@ struct StreamInfo {
     std::uint64_t faces = 0;
     std::uint32_t first_convex_lod = 0;  // coarsest LOD whose faces are all convex (else the last)
     std::vector<LodInfo> lods;           // coarsest (index 0, the base mesh) first
+    std::vector<AttributeInfo> attributes;  // in Mesh::attributes order
+    std::size_t metadata_lines = 0;         // Mesh::metadata lines the stream keeps
     std::uint64_t total_bytes() const { return lods.empty() ? 0 : lods.back().byte_end; }
 };
 
@@ -91,6 +129,10 @@ struct EncodeStats {
     std::uint64_t restore_bytes = 0;
     std::uint64_t stitch_bytes = 0;
     std::uint64_t exact_bytes = 0;  // of the restore LOD, with exact_positions
+    // Attributes: their share of all chunks, and the edges cut only because an attribute
+    // changes across them (seams, material borders), which cut_edges includes.
+    std::uint64_t attribute_bytes = 0;
+    std::uint64_t seam_edges = 0;
 };
 
 struct Encoded {
@@ -116,6 +158,9 @@ struct DecodeLimits {
     std::uint32_t max_lod = UINT32_MAX;       // stop after this LOD index
     std::uint64_t max_vertices = 1ull << 31;  // refuse streams that claim more
     std::uint64_t max_faces = 1ull << 31;
+    // Whether the decoded mesh gets the stream's attributes and metadata lines; false decodes
+    // the geometry alone (the attributes' bytes are still part of every LOD's prefix).
+    bool attributes = true;
 };
 
 struct Decoded {
