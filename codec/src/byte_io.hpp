@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace pmc::codec {
@@ -27,6 +29,11 @@ class ByteWriter {
             v >>= 7;
         }
         m_bytes.push_back(static_cast<std::uint8_t>(v));
+    }
+    // A length-prefixed byte string (varint length, then the bytes).
+    void text(std::string_view t) {
+        varint(t.size());
+        m_bytes.insert(m_bytes.end(), t.begin(), t.end());
     }
     void bytes(std::span<const std::uint8_t> b) {
         m_bytes.insert(m_bytes.end(), b.begin(), b.end());
@@ -72,6 +79,18 @@ class ByteReader {
                 return true;
         }
         return false;
+    }
+
+    // A length-prefixed byte string (ByteWriter::text); false when it runs past the bytes or is
+    // longer than max_length.
+    bool text(std::string& t, std::size_t max_length) {
+        std::uint64_t length;
+        if (!varint(length) || length > remaining() || length > max_length)
+            return false;
+        t.assign(reinterpret_cast<const char*>(m_bytes.data() + m_pos),
+                 static_cast<std::size_t>(length));
+        m_pos += static_cast<std::size_t>(length);
+        return true;
     }
 
     // Passes over n bytes; false (and nothing passed) when fewer remain.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "adaptive_quantization.hpp"
+#include "attribute_layout.hpp"
 #include "base_mesh.hpp"
 #include "checksum.hpp"
 #include "format.hpp"
@@ -38,7 +39,9 @@ class Decoder {
         }
     }
 
-    Status apply_chunk(std::size_t k, std::span<const std::uint8_t> chunk) {
+    // With `rings`, also gives each inserted vertex's ring (the creation numbers of its patch
+    // face's vertices), in insertion order, for its attributes (attribute_chunk.hpp).
+    Status apply_chunk(std::size_t k, std::span<const std::uint8_t> chunk, PatchRings* rings) {
         const ChunkEntry& entry = m_header.chunks[k];
         const ChunkEntry& coarser = m_header.chunks[k - 1];
         const std::uint64_t new_vertices = entry.vertices - coarser.vertices;
@@ -58,6 +61,12 @@ class Decoder {
                                       std::to_string(new_vertices));
         }
         renumber(content);
+        if (rings != nullptr) {
+            *rings = PatchRings{};
+            append_patch_rings(m_mesh, content.patches,
+                               std::span<const Index>(m_creation.data(), m_creation.size()),
+                               *rings);
+        }
         if ((m_header.flags & k_flag_lifting) != 0) {
             apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_sums);
         }
@@ -205,13 +214,31 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     auto chunk_bytes = [&](std::size_t k) {
         return prefix.subspan(starts[k], header.chunks[k].bytes);
     };
+    // A chunk without its attributes' part, and that part (format.hpp).
+    auto geometry_bytes = [&](std::size_t k) {
+        return chunk_bytes(k).first(header.chunks[k].bytes - header.chunks[k].attribute_bytes);
+    };
+    auto attribute_bytes = [&](std::size_t k) {
+        return chunk_bytes(k).last(header.chunks[k].attribute_bytes);
+    };
     for (std::size_t k = 0; k < reachable; ++k) {
         if (crc32(chunk_bytes(k)) != header.chunks[k].crc) {
             return corrupt_lod(k, "checksum mismatch");
         }
     }
-    PMC_TRY_ASSIGN(DecodedBaseMesh base, decode_base_mesh(chunk_bytes(0), header.chunks[0].vertices,
-                                                          header.chunks[0].faces));
+    PMC_TRY_ASSIGN(
+        DecodedBaseMesh base,
+        decode_base_mesh(geometry_bytes(0), header.chunks[0].vertices, header.chunks[0].faces));
+    // The progressive attributes' rows of every decoded vertex, in creation order.
+    const bool attributes = limits.attributes && (header.flags & k_flag_attributes) != 0;
+    CodeRows rows;
+    rows.channels = attributes ? surface_channels(header.attributes) : 0;
+    if (rows.channels > 0) {
+        if (Status s = decode_code_sequence(attribute_bytes(0), header.chunks[0].vertices, rows);
+            !s.ok())
+            return s.error().with_context("LOD 0");
+    }
+    PatchRings rings;
     // With adaptive quantization the base mesh is on a coarser grid: one bit per refinement
     // LOD in the whole stream (read_header() checked the count against the table).
     int precision = header.bits - static_cast<int>(header.refinements);
@@ -235,7 +262,14 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
             PMC_TRY(decoder.apply_refinement(k, chunk_bytes(k)));
             ++precision;
         } else {
-            PMC_TRY(decoder.apply_chunk(k, chunk_bytes(k)));
+            PMC_TRY(
+                decoder.apply_chunk(k, geometry_bytes(k), rows.channels > 0 ? &rings : nullptr));
+            if (rows.channels > 0) {
+                if (Status s =
+                        decode_ring_codes(attribute_bytes(k), rings.offsets, rings.ids, rows);
+                    !s.ok())
+                    return s.error().with_context("LOD " + std::to_string(k));
+            }
         }
     }
     Grid grid;
@@ -250,12 +284,24 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
         const Coordinates coordinates = (header.flags & k_flag_exact_positions) != 0
                                             ? Coordinates::exact
                                             : Coordinates::quantized;
-        if (Status s = apply_restore(chunk_bytes(k), header.chunks[k].vertices,
-                                     header.chunks[k].faces, coordinates, out.mesh);
+        RestoredSurface restored;
+        if (Status s = apply_restore(geometry_bytes(k), header.chunks[k].vertices,
+                                     header.chunks[k].faces, coordinates, out.mesh, &restored);
             !s.ok()) {
             return s.error().with_context("LOD " + std::to_string(k));
         }
+        if (attributes) {
+            if (Status s = attach_restored_attributes(attribute_bytes(k), header.attributes, rows,
+                                                      restored, out.mesh);
+                !s.ok())
+                return s.error().with_context("LOD " + std::to_string(k));
+        }
+    } else if (attributes) {
+        if (Status s = attach_surface_attributes(header.attributes, rows, out.mesh); !s.ok())
+            return s.error().with_context("LOD " + std::to_string(reachable - 1));
     }
+    if (attributes)
+        out.mesh.metadata = header.metadata;
     out.lod = static_cast<std::uint32_t>(reachable - 1);
     out.lod_count = static_cast<std::uint32_t>(header.lod_count);
     out.complete = reachable == header.lod_count;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "adaptive_quantization.hpp"
+#include "attribute_layout.hpp"
 #include "base_mesh.hpp"
 #include "checksum.hpp"
 #include "corner_twins.hpp"
@@ -59,6 +60,14 @@ struct RestoreSource {
     Coordinates coordinates = Coordinates::quantized;
 };
 
+// The input's attributes and metadata lines (attribute_layout.hpp): the plans, and the rows of
+// the progressive ones at every surface vertex.
+struct SurfaceAttributes {
+    const Mesh& input;
+    std::span<const AttributePlan> plans;
+    CodeRows rows;
+};
+
 struct StepChunk {
     explicit StepChunk(const LodModels& layout) : log(layout) {}
     std::vector<std::uint8_t> bytes;  // refinement chunks at once, the others by code_logs()
@@ -66,6 +75,10 @@ struct StepChunk {
     DecisionLog log;                  // a decimation chunk until it is coded
     LargeVector<Index> inserted_vertices;  // input vertex ids, in decoder insertion order
     std::uint64_t connectivity_bits = 0, geometry_bits = 0;
+    // With attributes: each inserted vertex's ring (its patch face's vertices, input ids), and
+    // the size of the attributes' part appended to `bytes`.
+    PatchRings rings;
+    std::uint64_t attribute_bytes = 0;
 };
 
 class Encoder {
@@ -103,6 +116,9 @@ class Encoder {
                 m_isolated.push_back(v);
         }
     }
+
+    // The stream carries these attributes (set before decimate_all()).
+    void set_attributes(const SurfaceAttributes* attributes) { m_attributes = attributes; }
 
     void decimate_all() {
         ConvexOnly phase = ConvexOnly::yes;
@@ -209,6 +225,8 @@ class Encoder {
             const auto& v = m_chunks[i].inserted_vertices;
             out.vertex_order.insert(out.vertex_order.end(), v.begin(), v.end());
         }
+        if (m_attributes != nullptr)
+            out.stats.attribute_bytes = code_attributes(out.vertex_order, base);
         if (restore != nullptr)
             PMC_TRY(code_restore(*restore, out));
         Header header = stream_header(base.bytes);
@@ -230,6 +248,38 @@ class Encoder {
             out.stats.geometry_bits += c.geometry_bits;
         }
         return out;
+    }
+
+    // Appends the attributes' parts of the base mesh and of every decimation chunk
+    // (attribute_chunk.hpp); `decoded` is the surface vertex of every decoded vertex. Returns
+    // their size.
+    std::uint64_t code_attributes(std::span<const std::uint32_t> decoded, EncodedBaseMesh& base) {
+        const CodeRows& rows = m_attributes->rows;
+        if (rows.channels == 0)
+            return 0;
+        CodeRows base_rows;
+        base_rows.channels = rows.channels;
+        for (std::size_t d = 0; d < m_lods.back().vertices; ++d) {
+            const std::span<const std::uint32_t> row = rows.row(decoded[d]);
+            base_rows.codes.insert(base_rows.codes.end(), row.begin(), row.end());
+        }
+        const std::vector<std::uint8_t> base_part = encode_code_sequence(base_rows);
+        base.bytes.insert(base.bytes.end(), base_part.begin(), base_part.end());
+        m_base_attribute_bytes = base_part.size();
+        std::uint64_t total = base_part.size();
+        for (StepChunk& chunk : m_chunks) {
+            if (chunk.refinement)
+                continue;
+            const std::vector<std::uint8_t> part =
+                encode_ring_codes(rows,
+                                  std::span<const std::uint32_t>(chunk.inserted_vertices.data(),
+                                                                 chunk.inserted_vertices.size()),
+                                  chunk.rings.offsets, chunk.rings.ids);
+            chunk.bytes.insert(chunk.bytes.end(), part.begin(), part.end());
+            chunk.attribute_bytes = part.size();
+            total += part.size();
+        }
+        return total;
     }
 
   private:
@@ -256,6 +306,29 @@ class Encoder {
         }
         PMC_TRY_ASSIGN(EncodedRestore coded, encode_restore(coding));
         m_restore_chunk = std::move(coded.bytes);
+        if (m_attributes != nullptr) {
+            std::vector<std::uint32_t> output_of_input(n);
+            for (std::uint32_t o = 0; o < coded.output_order.size(); ++o)
+                output_of_input[coded.output_order[o]] = o;
+            std::vector<std::uint32_t> all_faces;
+            if (restore.cut == nullptr) {
+                all_faces.resize(restore.input.face_count());
+                for (std::uint32_t f = 0; f < all_faces.size(); ++f)
+                    all_faces[f] = f;
+            }
+            const SurfaceCut* cut = restore.cut;
+            const std::vector<std::uint8_t> part = encode_restore_attributes(
+                restore.input, m_attributes->plans, output_of_input,
+                cut != nullptr ? std::span<const std::uint32_t>(cut->surface_faces) : all_faces,
+                cut != nullptr ? std::span<const std::uint32_t>(cut->loose_faces)
+                               : std::span<const std::uint32_t>(),
+                cut != nullptr
+                    ? std::span<const std::pair<std::uint32_t, std::uint32_t>>(cut->repeated_faces)
+                    : std::span<const std::pair<std::uint32_t, std::uint32_t>>());
+            m_restore_chunk.insert(m_restore_chunk.end(), part.begin(), part.end());
+            m_restore_attribute_bytes = part.size();
+            out.stats.attribute_bytes += part.size();
+        }
         std::optional<SurfaceDistance> distortion = m_lods.front().distortion;
         if (distortion && restore.coordinates == Coordinates::exact)
             distortion = SurfaceDistance{0, 0};  // the input itself
@@ -263,6 +336,7 @@ class Encoder {
         out.vertex_order = std::move(coded.output_order);
         if (restore.cut != nullptr) {
             out.stats.cut_edges = restore.cut->cut_edges;
+            out.stats.seam_edges = restore.cut->seam_edges;
             out.stats.flipped_faces = restore.cut->flipped_faces.size();
             out.stats.detached_faces = restore.cut->detached_faces;
             out.stats.loose_faces =
@@ -305,6 +379,8 @@ class Encoder {
             }
             e.crc = crc32(payload);
             e.distortion = lod.distortion;
+            e.attribute_bytes =
+                k == 0 ? m_base_attribute_bytes : m_chunks[lod_count - 1 - k].attribute_bytes;
             header.chunks.push_back(e);
         }
         if (m_restore_record) {
@@ -315,10 +391,16 @@ class Encoder {
             e.flags = k_lod_restore;
             e.crc = crc32(m_restore_chunk);
             e.distortion = m_restore_record->distortion;
+            e.attribute_bytes = m_restore_attribute_bytes;
             header.chunks.push_back(e);
         }
         // The first LOD worth showing (Section 3.1.1): the coarsest whose faces are all convex,
         // or the full mesh when none is (its own faces may be concave).
+        if (m_attributes != nullptr) {
+            header.flags |= k_flag_attributes;
+            header.attributes.assign(m_attributes->plans.begin(), m_attributes->plans.end());
+            header.metadata = m_attributes->input.metadata;
+        }
         header.first_convex_lod = header.lod_count - 1;
         for (std::size_t k = 0; k < lod_count; ++k) {
             if (header.chunks[k].flags & k_lod_convex) {
@@ -477,6 +559,11 @@ class Encoder {
         for (const Index i : content.patch_truth_index) {
             chunk.inserted_vertices.push_back(m_original[step.patches[i].centre]);
         }
+        if (m_attributes != nullptr && m_attributes->rows.channels > 0) {
+            append_patch_rings(m_mesh, content.patches,
+                               std::span<const Index>(m_original.data(), m_original.size()),
+                               chunk.rings);
+        }
         return chunk;
     }
 
@@ -508,12 +595,15 @@ class Encoder {
     Quadrics m_quadrics, m_renumbered_quadrics;  // the error gate's (decimation.hpp)
     bool m_open_gate = false;                    // see set_error_gate()
     bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
+    const SurfaceAttributes* m_attributes = nullptr;
+    std::uint64_t m_base_attribute_bytes = 0, m_restore_attribute_bytes = 0;
 };
 
 // `mesh` is a 2-manifold surface (the input, or the surface cut from it); `twins` its corner
 // twins from validate_mesh_with_twins().
 Result<Encoded> encode_surface(const Mesh& mesh, LargeVector<Index>& twins,
-                               const EncodeOptions& options, const RestoreSource* restore) {
+                               const EncodeOptions& options, const RestoreSource* restore,
+                               const SurfaceAttributes* attributes) {
     const BoundingBox box = bounding_box(mesh.positions);
     const Grid grid = make_grid(box, options.bits);
     // Built in the input's conquest order, so the first LOD's passes walk memory forwards.
@@ -535,6 +625,7 @@ Result<Encoded> encode_surface(const Mesh& mesh, LargeVector<Index>& twins,
     }
     Encoder encoder(std::move(hm), mesh, grid, options, volume, order.component_starts,
                     std::move(original));
+    encoder.set_attributes(attributes);
     encoder.decimate_all();
     encoder.code_logs();
     return encoder.assemble(restore);
@@ -549,23 +640,31 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
                               std::to_string(k_max_bits) + ", got " + std::to_string(options.bits));
     }
     PMC_TRY(check_mesh_elements(mesh));
+    PMC_TRY_ASSIGN(const AttributeLayout layout, lay_out_attributes(mesh, options));
+    const bool carries = !mesh.attributes.empty() || !mesh.metadata.empty();
     const Coordinates coordinates =
         options.exact_positions ? Coordinates::exact : Coordinates::quantized;
     LargeVector<Index> twins;
-    if (mesh.line_count() == 0 && mesh.point_indices.empty() &&
+    if (mesh.line_count() == 0 && mesh.point_indices.empty() && layout.corner_keys.empty() &&
         validate_mesh_with_twins(mesh, twins).ok()) {
-        if (coordinates == Coordinates::quantized)
-            return encode_surface(mesh, twins, options, nullptr);
+        const SurfaceAttributes attributes{mesh, layout.plans,
+                                           surface_codes(mesh, layout.plans, mesh, {}, {})};
+        const SurfaceAttributes* carried = carries ? &attributes : nullptr;
+        if (coordinates == Coordinates::quantized && !layout.needs_restore)
+            return encode_surface(mesh, twins, options, nullptr, carried);
         const RestoreSource restore{mesh, mesh, nullptr, coordinates};
-        return encode_surface(mesh, twins, options, &restore);
+        return encode_surface(mesh, twins, options, &restore, carried);
     }
-    const SurfaceCut cut = cut_surface(mesh);
+    const SurfaceCut cut = cut_surface(mesh, layout.corner_keys);
     if (Status s = validate_mesh_with_twins(cut.surface, twins); !s.ok()) {
         return make_error(ErrorCode::internal,
                           "the cut left no 2-manifold surface: " + s.error().message);
     }
+    const SurfaceAttributes attributes{
+        mesh, layout.plans,
+        surface_codes(mesh, layout.plans, cut.surface, cut.surface_corners, cut.copy_of)};
     const RestoreSource restore{mesh, cut.surface, &cut, coordinates};
-    return encode_surface(cut.surface, twins, options, &restore);
+    return encode_surface(cut.surface, twins, options, &restore, carries ? &attributes : nullptr);
 }
 
 }  // namespace pmc::codec

@@ -55,12 +55,16 @@ Status check_entry(const ChunkEntry& c, std::size_t k) {
 
 Status read_sections(ByteReader& r, Header& h) {
     std::uint64_t previous = 0;
+    bool has_attribute_bytes = false;
     for (;;) {
         std::uint64_t tag;
         if (!r.varint(tag))
             return corrupt_table("sections run past the table");
-        if (tag == 0)
+        if (tag == 0) {
+            if ((h.flags & k_flag_attributes) != 0 && h.lod_count > 1 && !has_attribute_bytes)
+                return corrupt_table("attributes without their bytes section");
             return {};
+        }
         if (tag <= previous)
             return corrupt_table("sections out of order");
         previous = tag;
@@ -75,6 +79,20 @@ Status read_sections(ByteReader& r, Header& h) {
                 (void)(r.u16(rms) && r.u16(hausdorff));  // length checked above
                 c.distortion = SurfaceDistance{decode_distance(rms), decode_distance(hausdorff)};
             }
+            continue;
+        }
+        if (tag == k_section_attribute_bytes && (h.flags & k_flag_attributes) != 0) {
+            const std::size_t end = r.position() + static_cast<std::size_t>(length);
+            for (std::size_t k = 1; k < h.chunks.size(); ++k) {
+                ChunkEntry& c = h.chunks[k];
+                if (!r.varint(c.attribute_bytes) || r.position() > end ||
+                    c.attribute_bytes > c.bytes ||
+                    ((c.flags & k_lod_refinement) != 0 && c.attribute_bytes != 0))
+                    return corrupt_table("bad attribute bytes for LOD " + std::to_string(k));
+            }
+            if (r.position() != end)
+                return corrupt_table("attribute bytes section of the wrong size");
+            has_attribute_bytes = true;
             continue;
         }
         if ((tag & 1) != 0) {
@@ -135,6 +153,22 @@ Status read_table(std::span<const std::uint8_t> table, Header& h) {
     return check_counts(h);
 }
 
+// The header's attribute fields (flags bit 5): the base mesh's attribute bytes and where the
+// description lies in the prefix (parsed once the header's checksum holds).
+Status read_attribute_fields(ByteReader& r, std::span<const std::uint8_t> prefix, ChunkEntry& base,
+                             std::span<const std::uint8_t>& description) {
+    std::uint64_t description_bytes = 0;
+    if (!r.varint(base.attribute_bytes) || !r.varint(description_bytes))
+        return truncated("attributes");
+    if (base.attribute_bytes > base.bytes)
+        return corrupt("the base mesh's attributes exceed its chunk");
+    if (description_bytes > r.remaining())
+        return truncated("attribute description");
+    description = prefix.subspan(r.position(), static_cast<std::size_t>(description_bytes));
+    (void)r.skip(static_cast<std::size_t>(description_bytes));
+    return {};
+}
+
 }  // namespace
 
 std::uint16_t encode_distance(double distance) {
@@ -191,6 +225,13 @@ std::vector<std::uint8_t> write_header(const Header& header) {
     w.varint(header.refinements);
     write_entry(w, header.chunks[0]);
     w.varint(header.table_bytes);
+    if ((header.flags & k_flag_attributes) != 0) {
+        w.varint(header.chunks[0].attribute_bytes);
+        ByteWriter description;
+        write_attribute_description(header.attributes, header.metadata, description);
+        w.varint(description.data().size());
+        w.bytes(description.data());
+    }
     w.u32(crc32(w.data()));
     return std::move(w.data());
 }
@@ -208,6 +249,14 @@ std::vector<std::uint8_t> write_table(const Header& header) {
             w.u16(encode_distance(c.distortion->rms));
             w.u16(encode_distance(c.distortion->hausdorff));
         }
+    }
+    if ((header.flags & k_flag_attributes) != 0 && header.chunks.size() > 1) {
+        ByteWriter counts;
+        for (std::size_t k = 1; k < header.chunks.size(); ++k)
+            counts.varint(header.chunks[k].attribute_bytes);
+        w.varint(k_section_attribute_bytes);
+        w.varint(counts.data().size());
+        w.bytes(counts.data());
     }
     w.varint(0);
     w.u32(crc32(w.data()));
@@ -271,12 +320,21 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
         return corrupt("LOD table size out of range");
     if (h.lod_count - 1 > h.table_bytes / k_min_entry_bytes)
         return corrupt("LOD count exceeds the table");
+    std::span<const std::uint8_t> description;
+    if ((h.flags & k_flag_attributes) != 0)
+        PMC_TRY(read_attribute_fields(r, prefix, base, description));
     const std::size_t crc_end = r.position();
     std::uint32_t crc;
     if (!r.u32(crc))
         return truncated("header checksum");
     if (crc != crc32(prefix.first(crc_end)))
         return corrupt("header checksum mismatch");
+    if ((h.flags & k_flag_attributes) != 0) {
+        ByteReader d(description);
+        PMC_TRY(read_attribute_description(d, h.attributes, h.metadata));
+        if (d.remaining() != 0)
+            return corrupt("bytes after the attribute description");
+    }
     h.size = r.position();
     h.chunks.push_back(base);
     if (h.lod_count == 1 && (base.vertices != h.vertices || base.faces != h.faces))
@@ -296,6 +354,14 @@ StreamInfo stream_info(const Header& header) {
     info.options.lifting = (header.flags & k_flag_lifting) != 0;
     info.options.adaptive_quantization = (header.flags & k_flag_adaptive_quantization) != 0;
     info.options.exact_positions = (header.flags & k_flag_exact_positions) != 0;
+    for (const AttributePlan& p : header.attributes) {
+        if (p.info.coding == AttributeCoding::exact)
+            info.options.exact_attributes = true;
+        else if (p.info.coding == AttributeCoding::octahedral)
+            info.options.normal_bits = p.info.bits;
+        else if (p.info.coding == AttributeCoding::quantized)
+            info.options.attribute_bits = p.info.bits;
+    }
     info.options.measure_distortion = header.chunks[0].distortion.has_value();
     info.bbox_min = {header.min[0], header.min[1], header.min[2]};
     info.step = header.step;
@@ -316,8 +382,12 @@ StreamInfo stream_info(const Header& header) {
         lod.refinement = (c.flags & k_lod_refinement) != 0;
         lod.restores_input = (c.flags & k_lod_restore) != 0;
         lod.distortion = c.distortion;
+        lod.attribute_bytes = c.attribute_bytes;
         info.lods.push_back(lod);
     }
+    for (const AttributePlan& p : header.attributes)
+        info.attributes.push_back(p.info);
+    info.metadata_lines = header.metadata.size();
     return info;
 }
 

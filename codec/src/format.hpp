@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 6. All integers little-endian; varint = LEB128 (7 bits a byte).
+// The pmc stream, version 7. All integers little-endian; varint = LEB128 (7 bits a byte).
 //
 //   stream      := header base_chunk table lod_chunk{lod_count - 1}
 //   header      := magic:"PMC\x1a" version:u16 flags:u16 bits:u8
@@ -7,7 +7,10 @@
 //                  vertices:varint faces:varint             (full-resolution counts)
 //                  lod_count:varint refinements:varint          (refinement LODs, < bits)
 //                  base_entry table_bytes:varint
+//                  [attributes]                             (flags bit 5 only)
 //                  header_crc:u32                           (CRC-32 of every byte above)
+//   attributes  := base_attribute_bytes:varint description_bytes:varint
+//                  description[description_bytes]            (attribute_plan.hpp)
 //   base_entry  := lod_entry                                 (LOD 0, the base mesh)
 //   table       := first_convex_lod:varint lod_entry{lod_count - 1} section* 0:varint
 //                  table_crc:u32                            (CRC-32 of the table above)
@@ -18,7 +21,7 @@
 //                  bit 2: this LOD restores the input (the last LOD only; see below)
 //   flags       := bit 0: connectivity prediction allowed, bit 1: curvature prediction,
 //                  bit 2: lifting, bit 3: adaptive quantization, bit 4: exact positions (the
-//                  restore LOD carries the input's coordinates bit for bit)
+//                  restore LOD carries the input's coordinates bit for bit), bit 5: attributes
 //
 // Layout: LOD 0 is the header and the base mesh alone, so the coarsest mesh costs no more than
 // itself; the table that says where every finer LOD ends (and what it is) comes next, and is
@@ -37,6 +40,19 @@
 //        Triangulation::surface), relative to the input's bounding-box diagonal, as a
 //        distance code (encode_distance() below; rounded up, so a stored figure is never
 //        below the measured one).
+// Version 7 adds:
+//   tag 3, attribute bytes (required; with flags bit 5 only): attribute_bytes:varint{lod_count -
+//   1},
+//        LOD 1 first: how many of each chunk's last bytes are its attributes' part.
+//
+// Attributes (flags bit 5; Mesh::attributes and Mesh::metadata): the header's description says
+// what each attribute is and how it is coded (attribute_plan.hpp), and holds the metadata lines;
+// every chunk then ends with its attributes' part (base_attribute_bytes for the base mesh, tag 3
+// for the others; a refinement LOD's is empty): the base mesh's vertices and each LOD's inserted
+// vertices carry the progressive attributes, the restore LOD the rest (attribute_layout.hpp,
+// attribute_chunk.hpp). A decoder that wants the geometry alone reads each chunk without its
+// attributes' part. A stream without attributes is byte for byte what version 6 wrote, but for
+// its version.
 //
 // LOD 0's chunk is the base mesh (base_mesh.hpp); chunk k > 0 turns LOD k-1 into LOD k
 // (lod_chunk.hpp), but for a restore LOD's (restore_chunk.hpp).
@@ -64,6 +80,7 @@
 #include <span>
 #include <vector>
 
+#include "attribute_plan.hpp"
 #include "pmc/codec/codec.hpp"
 #include "pmc/codec/distance.hpp"
 #include "pmc/codec/status.hpp"
@@ -77,21 +94,24 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // 4: edge symbols in the face conquest's order, without an edge conquest (lod_chunk.hpp).
 // 5: the table after the base mesh, sections (per-LOD distortion), positions on grid nodes.
 // 6: the restore LOD (non-manifold input, loose faces, lines and points, exact positions).
+// 7: attributes and metadata lines (flags bit 5, the header's description, section 3).
 // An older stream would decode to different symbols, so it is refused.
-inline constexpr std::uint16_t k_format_version = 6;
+inline constexpr std::uint16_t k_format_version = 7;
 
 inline constexpr std::uint16_t k_flag_connectivity_prediction = 1u << 0;
 inline constexpr std::uint16_t k_flag_curvature_prediction = 1u << 1;
 inline constexpr std::uint16_t k_flag_lifting = 1u << 2;
 inline constexpr std::uint16_t k_flag_adaptive_quantization = 1u << 3;
 inline constexpr std::uint16_t k_flag_exact_positions = 1u << 4;
-inline constexpr std::uint16_t k_known_flags = 0x1f;
+inline constexpr std::uint16_t k_flag_attributes = 1u << 5;
+inline constexpr std::uint16_t k_known_flags = 0x3f;
 
 inline constexpr std::uint8_t k_lod_convex = 1u << 0;
 inline constexpr std::uint8_t k_lod_refinement = 1u << 1;
 inline constexpr std::uint8_t k_lod_restore = 1u << 2;
 
 inline constexpr std::uint64_t k_section_distortion = 2;
+inline constexpr std::uint64_t k_section_attribute_bytes = 3;
 
 // Distances as 16-bit codes: 0 is zero, 0xffff infinity (a LOD with no surface where the
 // input has one), and c in 1..64512 is (1024 + m) * 2^(e - 60) with e * 1024 + m = c - 1:
@@ -106,6 +126,7 @@ struct ChunkEntry {
     std::uint8_t flags = 0;
     std::uint32_t crc = 0;
     std::optional<SurfaceDistance> distortion;  // from the distortion section
+    std::uint64_t attribute_bytes = 0;          // the chunk's last bytes that are attributes
 };
 
 struct Header {
@@ -124,6 +145,9 @@ struct Header {
     bool has_table = false;
     std::uint64_t size = 0;         // header bytes, when read
     std::uint64_t table_bytes = 0;  // the table's size, checksum included
+    // With flags bit 5: what each attribute is, and the metadata lines.
+    std::vector<AttributePlan> attributes;
+    std::vector<MetadataLine> metadata;
 
     // Where LOD k's chunk starts and where its prefix ends (k > 0 needs the table's offset only).
     std::uint64_t table_offset() const { return size + chunks[0].bytes; }

@@ -340,4 +340,17 @@ template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
                                              const LodCodingOptions&, std::uint64_t, LodModels&,
                                              LodContent&, LodScratch&);
 
+void append_patch_rings(const HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
+                        std::span<const Index> names, PatchRings& rings) {
+    for (const PatchResidual& p : patches) {
+        const Index first = mesh.face_halfedge(p.face);
+        Index h = first;
+        do {
+            rings.ids.push_back(names[mesh.to(h)]);
+            h = mesh.next(h);
+        } while (h != first);
+        rings.offsets.push_back(static_cast<std::uint32_t>(rings.ids.size()));
+    }
+}
+
 }  // namespace pmc::codec

@@ -102,6 +102,15 @@ extern template Status code_lod_chunk<SymbolReader>(SymbolReader&, const Halfedg
                                                     const LodCodingOptions&, std::uint64_t,
                                                     LodModels&, LodContent&, LodScratch&);
 
+// The ring of every patch in `patches` (the vertices of its face in `mesh`, each named by
+// names[vertex id]), as attribute_chunk.hpp predicts an inserted vertex's attributes from:
+// ring i is ids[offsets[i] .. offsets[i + 1]). Both sides call it before the centres go in.
+struct PatchRings {
+    std::vector<std::uint32_t> offsets{0}, ids;
+};
+void append_patch_rings(const HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
+                        std::span<const Index> names, PatchRings& rings);
+
 // Largest residual or position magnitude a valid stream can hold; larger ones are corrupt.
 inline constexpr std::int64_t k_max_coordinate = 1ll << 28;
 

@@ -440,7 +440,8 @@ Result<EncodedRestore> encode_restore(const RestoreInput& r) {
 }
 
 Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices,
-                     std::uint64_t faces, Coordinates coordinates, Mesh& mesh) {
+                     std::uint64_t faces, Coordinates coordinates, Mesh& mesh,
+                     RestoredSurface* restored) {
     ByteReader reader(chunk);
     std::uint64_t coded_bytes = 0;
     if (!reader.varint(coded_bytes) || coded_bytes > reader.remaining())
@@ -478,6 +479,8 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
         positions = std::move(exact).value();
     }
     mesh.positions = std::move(positions);
+    if (restored != nullptr)
+        restored->decoded_corners = mesh.face_indices;
     for (std::uint32_t& v : mesh.face_indices)
         v = number[v];
     std::vector<std::uint8_t> flipped;
@@ -495,6 +498,11 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
         if (flipped[i]) {
             auto begin = mesh.face_indices.begin() + mesh.face_offsets[order[i]];
             std::reverse(begin, mesh.face_indices.begin() + mesh.face_offsets[order[i] + 1]);
+            if (restored != nullptr) {
+                auto corners = restored->decoded_corners.begin();
+                std::reverse(corners + mesh.face_offsets[order[i]],
+                             corners + mesh.face_offsets[order[i] + 1]);
+            }
         }
     }
     append_faces(elements, mesh);
@@ -502,6 +510,11 @@ Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices
     if (mesh.face_count() != faces) {
         return corrupt(std::to_string(mesh.face_count()) + " faces, the LOD table says " +
                        std::to_string(faces));
+    }
+    if (restored != nullptr) {
+        restored->output_of_decoded = number;
+        restored->surface_faces = surface_faces;
+        restored->loose_faces = elements.face_offsets.size() - 1;
     }
     mesh.line_offsets = std::move(elements.line_offsets);
     mesh.line_indices = std::move(elements.line_indices);

@@ -70,11 +70,23 @@ struct RestoreInput {
 
 Result<EncodedRestore> encode_restore(const RestoreInput& restore);
 
+// What apply_restore() did to the decoded surface (restore_chunk.hpp): the output vertex of
+// every decoded vertex, the decoded vertex of every corner of the surface's faces (the first
+// surface_faces faces of the output, flipped back), and how many loose faces follow them.
+struct RestoredSurface {
+    std::vector<std::uint32_t> output_of_decoded;
+    std::vector<std::uint32_t> decoded_corners;
+    std::size_t surface_faces = 0;
+    std::size_t loose_faces = 0;
+};
+
 // Turns `mesh`, the decoded surface, into the input: `vertices` and `faces` are the restore
 // LOD's counts (the LOD table's), which the result must have. corrupt_stream on anything a
 // valid chunk cannot hold (an index out of range, more elements than the chunk's size
 // allows, bytes left over).
+// With `restored`, also says what it did there (for the attributes).
 Status apply_restore(std::span<const std::uint8_t> chunk, std::uint64_t vertices,
-                     std::uint64_t faces, Coordinates coordinates, Mesh& mesh);
+                     std::uint64_t faces, Coordinates coordinates, Mesh& mesh,
+                     RestoredSurface* restored = nullptr);
 
 }  // namespace pmc::codec

@@ -112,7 +112,8 @@ std::uint64_t join_manifold_edges(Corners& c) {
 // breadth first from each component's lowest face; an edge that a cycle of such constraints
 // contradicts (a Mobius strip) is left for the cut. Each component then flips whichever side
 // is smaller. Returns the faces flipped, ascending; `c.vertex` and `surface` are updated.
-std::vector<std::uint32_t> orient_faces(Corners& c, Mesh& surface) {
+std::vector<std::uint32_t> orient_faces(Corners& c, Mesh& surface,
+                                        std::vector<std::uint32_t>& surface_corners) {
     const std::vector<EdgeUse> uses = sorted_uses(c);
     const std::size_t faces = surface.face_count();
     // Per face, its neighbours through two-use edges and whether they run the same way.
@@ -170,9 +171,31 @@ std::vector<std::uint32_t> orient_faces(Corners& c, Mesh& surface) {
         flipped_faces.push_back(f);
         auto begin = surface.face_indices.begin() + surface.face_offsets[f];
         std::reverse(begin, surface.face_indices.begin() + surface.face_offsets[f + 1]);
+        std::reverse(surface_corners.begin() + surface.face_offsets[f],
+                     surface_corners.begin() + surface.face_offsets[f + 1]);
     }
     c.vertex = surface.face_indices;
     return flipped_faces;
+}
+
+// Separates the joined corners whose faces disagree on a key at either end of their edge;
+// returns how many edges that cut.
+std::uint64_t cut_seams(Corners& c, std::span<const std::uint32_t> surface_corners,
+                        std::span<const std::uint32_t> corner_keys) {
+    std::uint64_t seams = 0;
+    auto key = [&](std::uint32_t corner) { return corner_keys[surface_corners[corner]]; };
+    for (std::uint32_t a = 0; a < c.twin.size(); ++a) {
+        const std::uint32_t b = c.twin[a];
+        if (b == k_none || b < a)
+            continue;
+        // a runs u -> v, b runs v -> u: u is at a and next(b), v at next(a) and b.
+        if (key(a) != key(c.next[b]) || key(c.next[a]) != key(b)) {
+            c.twin[a] = k_none;
+            c.twin[b] = k_none;
+            ++seams;
+        }
+    }
+    return seams;
 }
 
 std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
@@ -258,7 +281,7 @@ std::uint64_t detach_nonmanifold_edges(Corners& c, const Mesh& surface,
 
 }  // namespace
 
-SurfaceCut cut_surface(const Mesh& input) {
+SurfaceCut cut_surface(const Mesh& input, std::span<const std::uint32_t> corner_keys) {
     SurfaceCut out;
     const auto n = static_cast<std::uint32_t>(input.vertex_count());
     out.surface.positions = input.positions;
@@ -282,6 +305,8 @@ SurfaceCut cut_surface(const Mesh& input) {
         } else if (!repeat[f]) {
             out.surface_faces.push_back(f);
             out.surface.add_face(input.face(f));
+            for (std::uint32_t i = input.face_offsets[f]; i < input.face_offsets[f + 1]; ++i)
+                out.surface_corners.push_back(i);
         }
     }
     Mesh& surface = out.surface;
@@ -298,9 +323,13 @@ SurfaceCut cut_surface(const Mesh& input) {
             c.face_of[i] = f;
         }
     }
-    out.flipped_faces = orient_faces(c, surface);
+    out.flipped_faces = orient_faces(c, surface, out.surface_corners);
     const std::vector<std::uint32_t> input_vertex = c.vertex;
     out.cut_edges = join_manifold_edges(c);
+    if (!corner_keys.empty()) {
+        out.seam_edges = cut_seams(c, out.surface_corners, corner_keys);
+        out.cut_edges += out.seam_edges;
+    }
     std::vector<std::uint8_t> detached(surface.face_count(), 0);
     for (;;) {
         out.copy_of = number_fans(c, input_vertex, n);

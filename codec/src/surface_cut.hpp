@@ -28,6 +28,7 @@
 // holds a copy of every face).
 
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -44,11 +45,16 @@ struct SurfaceCut {
     std::vector<std::uint32_t> loose_faces;    // input faces left out, in input order
     // (repeat, first): input faces whose cycle the surface face `first` already has.
     std::vector<std::pair<std::uint32_t, std::uint32_t>> repeated_faces;
+    // The input corner (index into input.face_indices) of every surface corner.
+    std::vector<std::uint32_t> surface_corners;
     std::uint64_t cut_edges = 0;       // input edges whose faces were separated
+    std::uint64_t seam_edges = 0;      // of those, the ones cut only for their corner keys
     std::uint64_t detached_faces = 0;  // faces cut from all their neighbours
 };
 
-// `input` must pass check_mesh_elements() (validate.hpp).
-SurfaceCut cut_surface(const Mesh& input);
+// `input` must pass check_mesh_elements() (validate.hpp). `corner_keys`, when given, holds one
+// key per input corner: an edge whose two faces disagree on the key at either end is cut too
+// (an attribute seam, attribute_layout.hpp), so every surface vertex has one key.
+SurfaceCut cut_surface(const Mesh& input, std::span<const std::uint32_t> corner_keys = {});
 
 }  // namespace pmc::codec

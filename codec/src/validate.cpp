@@ -17,6 +17,8 @@
 
 #include "pmc/codec/validate.hpp"
 
+#include "attribute_plan.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -575,7 +577,8 @@ Status validate(const Mesh& mesh, const std::string& name, ManifoldReport* repor
 
 Status check_mesh_elements(const Mesh& mesh, const std::string& name) {
     PMC_TRY(check_elements(mesh, name, FaceRules::indices));
-    return check_lines_and_points(mesh, name);
+    PMC_TRY(check_lines_and_points(mesh, name));
+    return codec::check_attributes(mesh, name);
 }
 
 Status validate_mesh(const Mesh& mesh, const std::string& name, ManifoldReport* report) {

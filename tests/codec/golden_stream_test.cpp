@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -120,6 +121,51 @@ Mesh golden_odd_box(int n) {
     return mesh;
 }
 
+// golden_box with attributes of each kind (format.hpp, version 7): vertex colours, a float
+// vertex property, texture coordinates per corner (each side its own chart: seams on the box's
+// edges), a label per side, and metadata lines.
+Mesh golden_attributed_box(int n) {
+    Mesh mesh = golden_box(n);
+    MeshAttribute colour;
+    colour.name = "colour";
+    colour.meaning = AttributeMeaning::colour;
+    colour.type = ScalarType::u8;
+    colour.components = 3;
+    MeshAttribute height;
+    height.name = "height";
+    height.components = 1;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        for (int c = 0; c < 3; ++c)
+            colour.values.push_back(
+                std::fmod(std::floor(std::fabs(mesh.positions[v][c]) * 40), 256));
+        height.values.push_back(static_cast<float>(mesh.positions[v][2] / n));
+    }
+    MeshAttribute uv;
+    uv.name = "vt";
+    uv.meaning = AttributeMeaning::texcoord;
+    uv.scope = AttributeScope::corner;
+    uv.components = 2;
+    MeshAttribute side;
+    side.name = "usemtl";
+    side.meaning = AttributeMeaning::label;
+    side.scope = AttributeScope::face;
+    side.type = ScalarType::i32;
+    side.labels = {"z0", "zn", "y0", "yn", "x0", "xn"};
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        const int s = static_cast<int>(f % 6);  // golden_box adds the six sides in turn
+        side.values.push_back(s);
+        const int axis = 2 - s / 2;  // the axis the side is flat in
+        for (const std::uint32_t v : mesh.face(f)) {
+            uv.corners.push_back(static_cast<std::uint32_t>(uv.rows()));
+            uv.values.push_back(static_cast<float>(mesh.positions[v][(axis + 1) % 3] / n));
+            uv.values.push_back(static_cast<float>(mesh.positions[v][(axis + 2) % 3] / n + s));
+        }
+    }
+    mesh.attributes = {colour, height, uv, side};
+    mesh.metadata = {{"mtllib", "box.mtl"}, {"comment", "golden"}};
+    return mesh;
+}
+
 struct GoldenCase {
     const char* file;
     Mesh mesh;
@@ -139,7 +185,8 @@ std::vector<GoldenCase> golden_cases() {
             {"box-10.pmc", golden_box(6), ten},
             {"box-plain-12.pmc", golden_box(5), plain},
             {"odd-box-12.pmc", golden_odd_box(5), {}},
-            {"terrain-exact-12.pmc", golden_terrain(8), exact}};
+            {"terrain-exact-12.pmc", golden_terrain(8), exact},
+            {"box-attributes-12.pmc", golden_attributed_box(4), {}}};
 }
 
 std::vector<std::uint8_t> read_file(const std::filesystem::path& path) {
@@ -167,6 +214,8 @@ TEST(GoldenStream, EncoderReproducesAndDecoderReadsTheGoldenBytes) {
         EXPECT_TRUE(decoded->complete);
         EXPECT_TRUE(test::same_mesh_exactly(c.mesh, decoded->mesh, encoded->vertex_order,
                                             decoded->info.step));
+        EXPECT_EQ(decoded->mesh.attributes.size(), c.mesh.attributes.size());
+        EXPECT_EQ(decoded->mesh.metadata, c.mesh.metadata);
     }
 }
 

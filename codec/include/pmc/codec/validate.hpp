@@ -24,7 +24,8 @@ struct ManifoldReport {
 };
 
 // What every mesh the codec archives must satisfy, surface or not: face and line offsets well
-// formed, every face, line and point index in range, every coordinate finite. Faces of any
+// formed, every face, line and point index in range, every coordinate finite, every attribute
+// whole and representable (attribute_plan.hpp's check_attributes()). Faces of any
 // degree, repeated vertices, non-manifold edges and vertices are fine here (the encoder cuts
 // such a mesh into a surface and restores it, surface_cut.hpp). invalid_mesh otherwise, naming
 // the first offender, prefixed by `name`.

@@ -1,0 +1,433 @@
+// Attributes through the codec (attribute_layout.hpp): every kind round-trips at the full LOD
+// (integers exactly, quantized values within half a grid step, normals within a fraction of a
+// degree, exact values bit for bit), every LOD before it carries the progressive ones with valid
+// rows, last-LOD-only attributes appear at the last LOD alone, a geometry-only decode gives the
+// same geometry without them, and a damaged stream gives an error or a valid mesh.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "mesh_compare.hpp"
+#include "pmc/codec/codec.hpp"
+#include "pmc/codec/validate.hpp"
+#include "pmc/io/synthetic.hpp"
+
+namespace pmc::codec {
+namespace {
+
+constexpr double k_pi = 3.14159265358979323846;
+
+MeshAttribute attribute(std::string name, AttributeMeaning meaning, AttributeScope scope,
+                        ScalarType type, std::uint32_t components) {
+    MeshAttribute a;
+    a.name = std::move(name);
+    a.meaning = meaning;
+    a.scope = scope;
+    a.type = type;
+    a.components = components;
+    return a;
+}
+
+Vec3d unit(const Vec3d& p) {
+    const double l = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    return {p[0] / l, p[1] / l, p[2] / l};
+}
+
+// Per-vertex attributes of every kind a file has.
+void add_vertex_attributes(Mesh& mesh) {
+    MeshAttribute colour =
+        attribute("colour", AttributeMeaning::colour, AttributeScope::vertex, ScalarType::u8, 4);
+    colour.component_names = {"red", "green", "blue", "alpha"};
+    MeshAttribute normal =
+        attribute("normal", AttributeMeaning::normal, AttributeScope::vertex, ScalarType::f32, 3);
+    MeshAttribute confidence = attribute("confidence", AttributeMeaning::scalar,
+                                         AttributeScope::vertex, ScalarType::f32, 1);
+    MeshAttribute index =
+        attribute("index", AttributeMeaning::scalar, AttributeScope::vertex, ScalarType::i16, 1);
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        const Vec3d& p = mesh.positions[v];
+        const Vec3d n = unit(p);
+        for (int c = 0; c < 3; ++c)
+            colour.values.push_back(std::floor((n[c] + 1) * 127.5));
+        colour.values.push_back(v % 3 == 0 ? 255 : 128);
+        for (int c = 0; c < 3; ++c)
+            normal.values.push_back(static_cast<float>(n[c]));
+        confidence.values.push_back(static_cast<float>(0.5 * n[2] + 0.001 * (v % 7)));
+        index.values.push_back(static_cast<double>(static_cast<int>(v * 37 % 2000) - 1000));
+    }
+    mesh.attributes.push_back(std::move(colour));
+    mesh.attributes.push_back(std::move(normal));
+    mesh.attributes.push_back(std::move(confidence));
+    mesh.attributes.push_back(std::move(index));
+}
+
+// Texture coordinates per corner with a seam where the longitude wraps, and three labelled
+// regions of faces.
+void add_face_attributes(Mesh& mesh) {
+    MeshAttribute uv =
+        attribute("vt", AttributeMeaning::texcoord, AttributeScope::corner, ScalarType::f32, 2);
+    MeshAttribute region =
+        attribute("usemtl", AttributeMeaning::label, AttributeScope::face, ScalarType::i32, 1);
+    region.labels = {"middle", "top", "bottom"};
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        const std::span<const std::uint32_t> face = mesh.face(f);
+        std::vector<double> u;
+        double z = 0;
+        for (const std::uint32_t v : face) {
+            const Vec3d n = unit(mesh.positions[v]);
+            u.push_back(std::atan2(n[1], n[0]) / (2 * k_pi) + 0.5);
+            z += n[2] / static_cast<double>(face.size());
+        }
+        const double lo = *std::min_element(u.begin(), u.end());
+        const double hi = *std::max_element(u.begin(), u.end());
+        for (std::size_t j = 0; j < face.size(); ++j) {
+            const Vec3d n = unit(mesh.positions[face[j]]);
+            uv.corners.push_back(static_cast<std::uint32_t>(uv.rows()));
+            uv.values.push_back(static_cast<float>(hi - lo > 0.5 && u[j] < 0.5 ? u[j] + 1 : u[j]));
+            uv.values.push_back(static_cast<float>(0.5 * n[2] + 0.5));
+        }
+        region.values.push_back(z > 0.3 ? 1 : z < -0.3 ? 2 : 0);
+    }
+    mesh.attributes.push_back(std::move(uv));
+    mesh.attributes.push_back(std::move(region));
+}
+
+// Flat shading: every corner has its face's normal (a last-LOD-only attribute).
+void add_flat_normals(Mesh& mesh) {
+    MeshAttribute vn =
+        attribute("vn", AttributeMeaning::normal, AttributeScope::corner, ScalarType::f32, 3);
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        const std::span<const std::uint32_t> face = mesh.face(f);
+        const Vec3d& a = mesh.positions[face[0]];
+        const Vec3d& b = mesh.positions[face[1]];
+        const Vec3d& c = mesh.positions[face[2]];
+        const Vec3d e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        const Vec3d e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        const Vec3d n = unit({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                              e1[0] * e2[1] - e1[1] * e2[0]});
+        const auto row = static_cast<std::uint32_t>(vn.rows());
+        for (int k = 0; k < 3; ++k)
+            vn.values.push_back(static_cast<float>(n[k]));
+        for (std::size_t j = 0; j < face.size(); ++j)
+            vn.corners.push_back(row);
+    }
+    mesh.attributes.push_back(std::move(vn));
+}
+
+Mesh attributed_sphere() {
+    Mesh mesh = io::synthetic::bumpy_sphere(3, 7);
+    add_vertex_attributes(mesh);
+    add_face_attributes(mesh);
+    mesh.metadata = {{"mtllib", "sphere.mtl"}, {"comment", "made by the attribute test"}};
+    return mesh;
+}
+
+// How far a decoded component may be from the input's: 0 for exact codings.
+double tolerance(const MeshAttribute& a, const AttributeInfo& info, std::uint32_t component) {
+    switch (info.coding) {
+        case AttributeCoding::integer:
+        case AttributeCoding::exact:
+            return 0;
+        case AttributeCoding::octahedral:
+            return std::sin(0.25 * k_pi / 180);  // a quarter of a degree
+        case AttributeCoding::quantized: {
+            double lo = INFINITY, hi = -INFINITY;
+            for (std::size_t r = 0; r < a.rows(); ++r) {
+                lo = std::min(lo, a.row(r)[component]);
+                hi = std::max(hi, a.row(r)[component]);
+            }
+            const double step = (hi - lo) / ((1u << info.bits) - 1);
+            return 0.5 * step * (1 + 1e-9) + 1e-7 * std::max(std::fabs(lo), std::fabs(hi));
+        }
+    }
+    return 0;
+}
+
+bool rows_match(const MeshAttribute& original, const AttributeInfo& info,
+                std::span<const double> expected, std::span<const double> actual) {
+    if (expected.size() != actual.size())
+        return false;
+    for (std::uint32_t c = 0; c < expected.size(); ++c) {
+        if (!(std::fabs(expected[c] - actual[c]) <= tolerance(original, info, c)))
+            return false;
+    }
+    return true;
+}
+
+std::span<const double> corner_row(const MeshAttribute& a, std::size_t corner) {
+    const std::uint32_t r = a.corners[corner];
+    return r == MeshAttribute::k_no_row ? std::span<const double>() : a.row(r);
+}
+
+// Whether output face `g` of `decoded` (vertices mapped to the input's by vertex_order) is
+// input face `f` with its attributes, corners aligned from `offset`.
+bool face_matches(const Mesh& input, std::size_t f, const Mesh& decoded, std::size_t g,
+                  std::span<const std::uint32_t> order, std::span<const AttributeInfo> infos,
+                  std::size_t offset) {
+    const std::size_t degree = input.face_degree(f);
+    for (std::size_t j = 0; j < degree; ++j) {
+        if (order[decoded.face(g)[j]] != input.face(f)[(j + offset) % degree])
+            return false;
+    }
+    for (std::size_t i = 0; i < input.attributes.size(); ++i) {
+        const MeshAttribute& a = input.attributes[i];
+        const MeshAttribute& b = decoded.attributes[i];
+        if (a.scope == AttributeScope::face && !rows_match(a, infos[i], a.row(f), b.row(g)))
+            return false;
+        for (std::size_t j = 0; a.scope == AttributeScope::corner && j < degree; ++j) {
+            const std::size_t ca = input.face_offsets[f] + (j + offset) % degree;
+            const std::size_t cb = decoded.face_offsets[g] + j;
+            if (!rows_match(a, infos[i], corner_row(a, ca), corner_row(b, cb)))
+                return false;
+        }
+    }
+    return true;
+}
+
+// The full LOD against the input: every vertex, face and corner value, faces matched by their
+// vertices (any order, any rotation; repeated faces by their values).
+::testing::AssertionResult same_attributes(const Mesh& input, const Mesh& decoded,
+                                           std::span<const std::uint32_t> order,
+                                           std::span<const AttributeInfo> infos) {
+    if (decoded.attributes.size() != input.attributes.size())
+        return ::testing::AssertionFailure()
+               << decoded.attributes.size() << " attributes, not " << input.attributes.size();
+    if (decoded.metadata != input.metadata)
+        return ::testing::AssertionFailure() << "metadata lines differ";
+    for (std::size_t i = 0; i < input.attributes.size(); ++i) {
+        const MeshAttribute& a = input.attributes[i];
+        const MeshAttribute& b = decoded.attributes[i];
+        if (b.name != a.name || b.scope != a.scope || b.meaning != a.meaning || b.type != a.type ||
+            b.components != a.components || b.labels != a.labels ||
+            b.component_names != a.component_names)
+            return ::testing::AssertionFailure() << "attribute " << a.name << " changed its kind";
+        if (a.scope != AttributeScope::vertex)
+            continue;
+        for (std::size_t v = 0; v < decoded.vertex_count(); ++v) {
+            if (!rows_match(a, infos[i], a.row(order[v]), b.row(v)))
+                return ::testing::AssertionFailure()
+                       << "attribute " << a.name << " differs at input vertex " << order[v];
+        }
+    }
+    std::multimap<std::uint32_t, std::size_t> by_lowest;  // input faces by their lowest vertex
+    for (std::size_t f = 0; f < input.face_count(); ++f) {
+        const std::span<const std::uint32_t> face = input.face(f);
+        by_lowest.emplace(face.empty() ? 0 : *std::min_element(face.begin(), face.end()), f);
+    }
+    for (std::size_t g = 0; g < decoded.face_count(); ++g) {
+        std::uint32_t lowest = 0;
+        for (std::size_t j = 0; j < decoded.face_degree(g); ++j)
+            lowest =
+                j == 0 ? order[decoded.face(g)[0]] : std::min(lowest, order[decoded.face(g)[j]]);
+        bool found = false;
+        const auto [begin, end] = by_lowest.equal_range(lowest);
+        for (auto it = begin; it != end && !found; ++it) {
+            const std::size_t f = it->second;
+            if (input.face_degree(f) != decoded.face_degree(g))
+                continue;
+            for (std::size_t offset = 0; offset < std::max<std::size_t>(1, input.face_degree(f));
+                 ++offset) {
+                if (face_matches(input, f, decoded, g, order, infos, offset)) {
+                    found = true;
+                    by_lowest.erase(it);
+                    break;
+                }
+            }
+        }
+        if (!found)
+            return ::testing::AssertionFailure()
+                   << "output face " << g << " matches no input face with its attributes";
+    }
+    return ::testing::AssertionSuccess();
+}
+
+// Every LOD before the last: the progressive attributes, in order, with a row for every element.
+void expect_valid_lod_attributes(const Mesh& lod, const StreamInfo& info) {
+    std::vector<const AttributeInfo*> progressive;
+    for (const AttributeInfo& a : info.attributes) {
+        if (a.progressive)
+            progressive.push_back(&a);
+    }
+    ASSERT_EQ(lod.attributes.size(), progressive.size());
+    for (std::size_t i = 0; i < lod.attributes.size(); ++i) {
+        const MeshAttribute& a = lod.attributes[i];
+        EXPECT_EQ(a.name, progressive[i]->name);
+        switch (a.scope) {
+            case AttributeScope::vertex:
+                EXPECT_EQ(a.rows(), lod.vertex_count());
+                break;
+            case AttributeScope::face:
+                EXPECT_EQ(a.rows(), lod.face_count());
+                break;
+            case AttributeScope::corner:
+                ASSERT_EQ(a.corners.size(), lod.face_indices.size());
+                for (const std::uint32_t r : a.corners)
+                    EXPECT_TRUE(r == MeshAttribute::k_no_row || r < a.rows());
+                break;
+        }
+        for (const double v : a.values)
+            EXPECT_TRUE(std::isfinite(v));
+    }
+}
+
+void expect_round_trip(const Mesh& mesh, const EncodeOptions& options) {
+    auto encoded = encode(mesh, options);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    const StreamInfo& info = encoded->info;
+    ASSERT_EQ(info.attributes.size(), mesh.attributes.size());
+    EXPECT_EQ(info.metadata_lines, mesh.metadata.size());
+    auto full = decode(encoded->bytes);
+    ASSERT_TRUE(full.ok()) << full.error().message;
+    EXPECT_TRUE(test::same_mesh_exactly(mesh, full->mesh, encoded->vertex_order, info.step));
+    EXPECT_TRUE(same_attributes(mesh, full->mesh, encoded->vertex_order, info.attributes));
+    for (std::size_t k = 0; k + 1 < info.lods.size(); ++k) {
+        SCOPED_TRACE("LOD " + std::to_string(k));
+        auto lod = decode(std::span(encoded->bytes).first(info.lods[k].byte_end));
+        ASSERT_TRUE(lod.ok()) << lod.error().message;
+        expect_valid_lod_attributes(lod->mesh, info);
+    }
+}
+
+TEST(Attributes, EveryKindRoundTripsAtEveryLod) {
+    expect_round_trip(attributed_sphere(), {});
+}
+
+TEST(Attributes, ExactAttributesRoundTripBitForBit) {
+    EncodeOptions options;
+    options.exact_attributes = true;
+    const Mesh mesh = attributed_sphere();
+    auto encoded = encode(mesh, options);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    for (const AttributeInfo& a : encoded->info.attributes) {
+        EXPECT_TRUE(a.coding == AttributeCoding::exact || a.coding == AttributeCoding::integer)
+            << a.name;
+    }
+    expect_round_trip(mesh, options);
+}
+
+TEST(Attributes, CodingsFollowTheOptions) {
+    EncodeOptions options;
+    options.attribute_bits = 14;
+    options.normal_bits = 8;
+    auto encoded = encode(attributed_sphere(), options);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    const auto& a = encoded->info.attributes;
+    ASSERT_EQ(a.size(), 6u);
+    EXPECT_EQ(a[0].coding, AttributeCoding::integer);  // u8 colour
+    EXPECT_EQ(a[1].coding, AttributeCoding::octahedral);
+    EXPECT_EQ(a[1].bits, 8);
+    EXPECT_EQ(a[2].coding, AttributeCoding::quantized);
+    EXPECT_EQ(a[2].bits, 14);
+    EXPECT_EQ(a[3].coding, AttributeCoding::integer);  // i16
+    EXPECT_EQ(a[4].coding, AttributeCoding::quantized);
+    for (const AttributeInfo& i : a)
+        EXPECT_TRUE(i.progressive) << i.name;
+    EXPECT_GT(encoded->stats.seam_edges, 0u);  // the texture seam and the region borders
+    EXPECT_GT(encoded->stats.attribute_bytes, 0u);
+    options.attribute_bits = 3;
+    EXPECT_EQ(encode(attributed_sphere(), options).error().code, ErrorCode::invalid_argument);
+}
+
+TEST(Attributes, FlatNormalsAreCodedForTheLastLodOnly) {
+    Mesh mesh = io::synthetic::triangle_sphere(3);
+    add_flat_normals(mesh);
+    auto encoded = encode(mesh);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    ASSERT_EQ(encoded->info.attributes.size(), 1u);
+    EXPECT_FALSE(encoded->info.attributes[0].progressive);
+    EXPECT_TRUE(encoded->info.lods.back().restores_input);
+    EXPECT_EQ(encoded->stats.seam_edges, 0u);  // nothing is cut for it
+    expect_round_trip(mesh, {});
+}
+
+TEST(Attributes, GeometryOnlyDecodeDropsThemAndKeepsTheGeometry) {
+    const Mesh mesh = attributed_sphere();
+    auto encoded = encode(mesh);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    DecodeLimits geometry;
+    geometry.attributes = false;
+    for (const LodInfo& lod : encoded->info.lods) {
+        auto with = decode(std::span(encoded->bytes).first(lod.byte_end));
+        auto without = decode(std::span(encoded->bytes).first(lod.byte_end), geometry);
+        ASSERT_TRUE(with.ok() && without.ok());
+        EXPECT_FALSE(with->mesh.attributes.empty());
+        EXPECT_TRUE(without->mesh.attributes.empty());
+        EXPECT_TRUE(without->mesh.metadata.empty());
+        EXPECT_EQ(without->mesh.positions, with->mesh.positions);
+        EXPECT_EQ(without->mesh.face_indices, with->mesh.face_indices);
+    }
+}
+
+TEST(Attributes, PositionsOnlyStreamsCarryNone) {
+    auto encoded = encode(io::synthetic::triangle_sphere(3));
+    ASSERT_TRUE(encoded.ok());
+    EXPECT_TRUE(encoded->info.attributes.empty());
+    EXPECT_EQ(encoded->stats.attribute_bytes, 0u);
+    for (const LodInfo& lod : encoded->info.lods)
+        EXPECT_EQ(lod.attribute_bytes, 0u);
+    Mesh with_metadata = io::synthetic::triangle_sphere(3);
+    with_metadata.metadata = {{"comment", "only a comment"}};
+    auto commented = encode(with_metadata);
+    ASSERT_TRUE(commented.ok());
+    auto decoded = decode(commented->bytes);
+    ASSERT_TRUE(decoded.ok());
+    EXPECT_EQ(decoded->mesh.metadata, with_metadata.metadata);
+}
+
+TEST(Attributes, NonManifoldMeshesKeepThemThroughTheCut) {
+    for (io::synthetic::NamedMesh odd : io::synthetic::odd_meshes()) {
+        SCOPED_TRACE(odd.name);
+        Mesh& mesh = odd.mesh;
+        MeshAttribute colour = attribute("colour", AttributeMeaning::colour, AttributeScope::vertex,
+                                         ScalarType::u8, 3);
+        for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+            for (int c = 0; c < 3; ++c)
+                colour.values.push_back(static_cast<double>((v * (c + 3)) % 256));
+        }
+        MeshAttribute label =
+            attribute("g", AttributeMeaning::label, AttributeScope::face, ScalarType::i32, 1);
+        label.labels = {"even", "odd"};
+        MeshAttribute corner =
+            attribute("vt", AttributeMeaning::texcoord, AttributeScope::corner, ScalarType::f32, 2);
+        for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+            label.values.push_back(f % 5 == 4 ? -1 : static_cast<double>(f % 2));
+            for (std::size_t j = 0; j < mesh.face_degree(f); ++j) {
+                corner.corners.push_back(j == 1 && f % 3 == 0
+                                             ? MeshAttribute::k_no_row
+                                             : static_cast<std::uint32_t>(corner.rows()));
+                if (corner.corners.back() != MeshAttribute::k_no_row) {
+                    corner.values.push_back(static_cast<float>(0.1 * j));
+                    corner.values.push_back(static_cast<float>(0.01 * (f % 10)));
+                }
+            }
+        }
+        mesh.attributes = {colour, label, corner};
+        expect_round_trip(mesh, {});
+    }
+}
+
+TEST(Attributes, DamagedStreamsGiveAnErrorOrAValidMesh) {
+    Mesh mesh = io::synthetic::triangle_sphere(2);
+    add_vertex_attributes(mesh);
+    add_face_attributes(mesh);
+    auto encoded = encode(mesh);
+    ASSERT_TRUE(encoded.ok());
+    const std::vector<std::uint8_t>& bytes = encoded->bytes;
+    for (std::size_t cut = 0; cut < bytes.size(); cut += 7)
+        (void)decode(std::span(bytes).first(cut));
+    for (std::size_t at = 0; at < bytes.size(); ++at) {
+        std::vector<std::uint8_t> damaged = bytes;
+        damaged[at] ^= static_cast<std::uint8_t>(1u << (at % 8));
+        auto decoded = decode(damaged);
+        if (decoded.ok()) {
+            EXPECT_TRUE(check_mesh_elements(decoded->mesh).ok()) << "byte " << at;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace pmc::codec
