@@ -29,7 +29,10 @@ std::string options_text(const codec::EncodeOptions& options) {
            " curv=" + std::to_string(int{options.curvature_prediction}) +
            " lift=" + std::to_string(int{options.lifting}) +
            " aq=" + std::to_string(int{options.adaptive_quantization}) +
-           (options.exact_positions ? " positions=exact" : " positions=quantized");
+           (options.exact_positions ? " positions=exact" : " positions=quantized") +
+           (options.exact_attributes ? std::string(" attributes=exact")
+                                     : " attribute-bits=" + std::to_string(options.attribute_bits) +
+                                           " normal-bits=" + std::to_string(options.normal_bits));
 }
 
 CatalogEntry entry_for(const PreparedArchive& prepared) {
