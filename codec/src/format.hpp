@@ -10,7 +10,16 @@
 //                  [attributes]                             (flags bit 5 only)
 //                  header_crc:u32                           (CRC-32 of every byte above)
 //   attributes  := base_attribute_bytes:varint description_bytes:varint
-//                  description[description_bytes]            (attribute_plan.hpp)
+//                  description[description_bytes]
+//   description := attribute_count:varint attribute{attribute_count}
+//                  metadata_count:varint (keyword:text text:text){metadata_count}
+//   attribute   := name:text meaning:u8 scope:u8 type:u8 components:varint coding:u8 bits:u8
+//                  attribute_flags:u8 component_names:texts labels:texts
+//                  (min:f64 step:f64){components}            (quantized coding only)
+//   attribute_flags := bit 0: progressive (every LOD carries it), bit 1: a presence channel
+//   texts       := count:varint text{count};  text := length:varint byte{length}
+//   (meaning, scope, type: mesh.hpp's AttributeMeaning, AttributeScope, ScalarType; coding:
+//   codec.hpp's AttributeCoding; the channels each coding makes: attribute_plan.hpp)
 //   base_entry  := lod_entry                                 (LOD 0, the base mesh)
 //   table       := first_convex_lod:varint lod_entry{lod_count - 1} section* 0:varint
 //                  table_crc:u32                            (CRC-32 of the table above)
@@ -48,9 +57,14 @@
 // Attributes (flags bit 5; Mesh::attributes and Mesh::metadata): the header's description says
 // what each attribute is and how it is coded (attribute_plan.hpp), and holds the metadata lines;
 // every chunk then ends with its attributes' part (base_attribute_bytes for the base mesh, tag 3
-// for the others; a refinement LOD's is empty): the base mesh's vertices and each LOD's inserted
-// vertices carry the progressive attributes, the restore LOD the rest (attribute_layout.hpp,
-// attribute_chunk.hpp). A decoder that wants the geometry alone reads each chunk without its
+// for the others; a refinement LOD's is empty), each one range-coder session but the restore LOD's:
+//   base part:    a sequence of the progressive attributes' rows of the base mesh's vertices, in
+//                 decoded order (empty when no attribute is progressive);
+//   LOD part:     the rows of the LOD's inserted vertices, predicted by their rings;
+//   restore part: (length:varint sequence[length]) for each attribute that has rows there, in
+//                 order: a last-LOD-only attribute's for every face, a progressive corner or face
+//                 attribute's for the loose and repeated faces (attribute_layout.hpp).
+// Sequences and ring predictions: attribute_chunk.hpp. A decoder that wants the geometry alone reads each chunk without its
 // attributes' part. A stream without attributes is byte for byte what version 6 wrote, but for
 // its version.
 //
