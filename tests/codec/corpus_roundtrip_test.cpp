@@ -13,8 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "attribute_compare.hpp"
 #include "mesh_compare.hpp"
 #include "pmc/codec/codec.hpp"
+#include "pmc/codec/validate.hpp"
 #include "pmc/io/mesh_file.hpp"
 
 namespace pmc::codec {
@@ -66,6 +68,8 @@ void expect_round_trip(const Mesh& mesh, const EncodeOptions& options, Lods lods
     ASSERT_TRUE(full->complete);
     EXPECT_TRUE(
         test::same_mesh_exactly(mesh, full->mesh, encoded->vertex_order, encoded->info.step));
+    EXPECT_TRUE(
+        test::same_attributes(mesh, full->mesh, encoded->vertex_order, encoded->info.attributes));
     if (lods_check == Lods::skipped)
         return;
     const auto& lods = encoded->info.lods;
@@ -76,14 +80,25 @@ void expect_round_trip(const Mesh& mesh, const EncodeOptions& options, Lods lods
         EXPECT_EQ(lod->mesh.vertex_count(), lods[k].vertices) << "LOD " << k;
         EXPECT_EQ(lod->mesh.face_count(), lods[k].faces) << "LOD " << k;
         EXPECT_TRUE(test::is_valid_manifold(lod->mesh)) << "LOD " << k;
+        EXPECT_TRUE(check_mesh_elements(lod->mesh).ok()) << "LOD " << k << "'s attributes";
     }
 }
 
-void expect_restored(const std::filesystem::path& file) {
+enum class Exactness { quantized, also_exact };
+
+// The file with everything it holds: nothing of it may be left unkept (mesh_file.hpp).
+void expect_restored(const std::filesystem::path& file,
+                     Exactness exactness = Exactness::quantized) {
     SCOPED_TRACE(file.string());
-    auto mesh = io::read_mesh_file(file);
-    ASSERT_TRUE(mesh.ok()) << mesh.error().message;
-    expect_round_trip(*mesh, {}, Lods::checked);
+    auto contents = io::read_mesh_contents(file);
+    ASSERT_TRUE(contents.ok()) << contents.error().message;
+    expect_round_trip(contents->mesh, {}, Lods::checked);
+    if (exactness == Exactness::also_exact) {
+        EXPECT_TRUE(contents->not_kept.empty()) << io::not_kept_text(contents->not_kept);
+        EncodeOptions exact;
+        exact.exact_positions = exact.exact_attributes = true;
+        expect_round_trip(contents->mesh, exact, Lods::skipped);
+    }
 }
 
 TEST(CorpusRoundTrip, EveryManifoldMeshAtTenAndTwelveBits) {
@@ -129,8 +144,8 @@ TEST(CorpusRoundTrip, EveryOtherCorpusMeshIsRestored) {
 }
 
 // Every mesh file of the attribute corpus (PMC_CORPUS_ATTRIBUTES_DIR; material libraries
-// aside), manifold or not, restored exactly: positions and connectivity (its attributes are
-// #17's).
+// aside), manifold or not, restored with all its attributes: quantized, and bit for bit with
+// exact positions and attributes.
 TEST(CorpusRoundTrip, EveryAttributeCorpusMeshIsRestored) {
     std::filesystem::path dir;
     const auto rows = manifest_rows("PMC_CORPUS_ATTRIBUTES_DIR", dir);
@@ -140,7 +155,7 @@ TEST(CorpusRoundTrip, EveryAttributeCorpusMeshIsRestored) {
     for (const auto& cols : rows) {
         if (cols.size() < 3 || cols[2] == "-")  // a material library
             continue;
-        expect_restored(dir / cols[0]);
+        expect_restored(dir / cols[0], Exactness::also_exact);
         ++meshes;
     }
     EXPECT_GT(meshes, 0u);
