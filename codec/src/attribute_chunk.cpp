@@ -31,12 +31,14 @@ std::uint32_t ring_mean(const CodeRows& known, std::span<const std::uint32_t> ri
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_code_sequence(const CodeRows& rows) {
+std::vector<std::uint8_t> encode_code_sequence(const CodeRows& rows, const CodeRows* predictions) {
     SymbolWriter writer;
     std::vector<UnsignedModel> models(rows.channels);
     for (std::size_t r = 0; r < rows.rows(); ++r) {
         for (std::uint32_t c = 0; c < rows.channels; ++c) {
-            const std::uint32_t previous = r == 0 ? 0 : rows.row(r - 1)[c];
+            const std::uint32_t previous = predictions != nullptr ? predictions->row(r)[c]
+                                           : r == 0               ? 0
+                                                                  : rows.row(r - 1)[c];
             std::uint32_t z = zigzag(rows.row(r)[c] - previous);
             (void)writer.uint(models[c], z);
         }
@@ -44,8 +46,8 @@ std::vector<std::uint8_t> encode_code_sequence(const CodeRows& rows) {
     return writer.encoder().finish();
 }
 
-Status decode_code_sequence(std::span<const std::uint8_t> bytes, std::size_t count,
-                            CodeRows& rows) {
+Status decode_code_sequence(std::span<const std::uint8_t> bytes, std::size_t count, CodeRows& rows,
+                            const CodeRows* predictions) {
     SymbolReader reader(bytes);
     std::vector<UnsignedModel> models(rows.channels);
     const std::size_t first = rows.rows();
@@ -55,7 +57,10 @@ Status decode_code_sequence(std::span<const std::uint8_t> bytes, std::size_t cou
             std::uint32_t z = 0;
             if (!reader.uint(models[c], z))
                 return ran_out("the rows run past their bytes");
-            const std::uint32_t previous = r == first ? 0 : rows.codes[(r - 1) * rows.channels + c];
+            const std::uint32_t previous = predictions != nullptr
+                                               ? predictions->codes[(r - first) * rows.channels + c]
+                                           : r == first ? 0
+                                                        : rows.codes[(r - 1) * rows.channels + c];
             rows.codes.push_back(previous + unzigzag(z));
         }
     }

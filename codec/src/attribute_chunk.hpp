@@ -2,8 +2,9 @@
 // The attributes' part of a chunk (format.hpp): rows of codes (attribute_plan.hpp), one range-coder
 // session, every channel residual-coded with an adaptive model of its own (UnsignedModel over the
 // zigzag of the residual, taken modulo 2^32 so that any code round-trips).
-//   sequence: rows in order, each predicted by the row before it (the first by zeros): the base
-//             mesh's vertices and the restore LOD's explicit rows.
+//   sequence: rows in order, each predicted by the row before it (the first by zeros), or by the
+//             matching row of `predictions` when given: the base mesh's vertices and the restore
+//             LOD's explicit rows.
 //   rings:    a LOD's inserted vertices in insertion order, each predicted by the rounded mean of
 //             its ring (the vertices of the patch face it is inserted into, which the decoder has
 //             already decoded), as the position is predicted by the patch's barycentre.
@@ -26,10 +27,12 @@ struct CodeRows {
     }
 };
 
-std::vector<std::uint8_t> encode_code_sequence(const CodeRows& rows);
-// Appends `count` rows to `rows` (whose channels are set). corrupt_stream when the session runs
-// out before they are all read.
-Status decode_code_sequence(std::span<const std::uint8_t> bytes, std::size_t count, CodeRows& rows);
+std::vector<std::uint8_t> encode_code_sequence(const CodeRows& rows,
+                                               const CodeRows* predictions = nullptr);
+// Appends `count` rows to `rows` (whose channels are set; `predictions`, when given, has `count`
+// rows of as many channels). corrupt_stream when the session runs out before they are all read.
+Status decode_code_sequence(std::span<const std::uint8_t> bytes, std::size_t count, CodeRows& rows,
+                            const CodeRows* predictions = nullptr);
 
 // Ring i is ring_ids[ring_offsets[i] .. ring_offsets[i + 1]), rows of `known`; the row coded for
 // it is known.row(centres[i]).

@@ -159,6 +159,28 @@ std::uint32_t first_corner(std::span<const std::uint32_t> face, bool rotate,
     return best;
 }
 
+// A normal's explicit rows are predicted by their face's own normal (Newell's, over the positions
+// the decoder outputs, from the face's first corner in the chunk's order, so both sides add the
+// same terms in the same order); other attributes' by the row before.
+bool predicted_by_geometry(const AttributePlan& p) {
+    return p.info.coding == AttributeCoding::octahedral;
+}
+
+template <typename Position>
+void face_normal_codes(const AttributePlan& p, std::span<const std::uint32_t> face,
+                       std::uint32_t start, Position position, std::vector<std::uint32_t>& codes) {
+    double n[3] = {0, 0, 0};
+    const std::size_t degree = face.size();
+    for (std::size_t j = 0; j < degree; ++j) {
+        const Vec3d& a = position(face[(start + j) % degree]);
+        const Vec3d& b = position(face[(start + j + 1) % degree]);
+        n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+        n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+        n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+    }
+    row_codes(p, n, true, codes);
+}
+
 // The progressive attributes' first channel in a surface row, per plan.
 std::vector<std::uint32_t> channel_offsets(std::span<const AttributePlan> plans) {
     std::vector<std::uint32_t> offsets;
@@ -302,8 +324,8 @@ CodeRows surface_codes(const Mesh& input, std::span<const AttributePlan> plans, 
 
 std::vector<std::uint8_t> encode_restore_attributes(
     const Mesh& input, std::span<const AttributePlan> plans,
-    std::span<const std::uint32_t> output_of_input, std::span<const std::uint32_t> surface_faces,
-    std::span<const std::uint32_t> loose_faces,
+    std::span<const std::uint32_t> output_of_input, std::span<const Vec3d> output_positions,
+    std::span<const std::uint32_t> surface_faces, std::span<const std::uint32_t> loose_faces,
     std::span<const std::pair<std::uint32_t, std::uint32_t>> repeated_faces) {
     bool any_surface = false, any_other = false;
     for (const AttributePlan& p : plans) {
@@ -348,23 +370,28 @@ std::vector<std::uint8_t> encode_restore_attributes(
         if (!codes_surface_faces(p) && !codes_other_faces(p))
             continue;
         const MeshAttribute& a = input.attributes[i];
-        CodeRows rows;
-        rows.channels = p.channels();
+        CodeRows rows, predictions;
+        rows.channels = predictions.channels = p.channels();
+        const auto position = [&](std::uint32_t v) -> const Vec3d& { return output_positions[v]; };
         for (std::size_t k = codes_surface_faces(p) ? 0 : surface_count; k < faces.size(); ++k) {
             const std::uint32_t f = faces[k].face;
             const std::span<const std::uint32_t> face = input.face(f);
+            const std::uint32_t start = first_corner(face, faces[k].rotate, output_of_input);
+            const std::size_t face_rows = a.scope == AttributeScope::face ? 1 : face.size();
+            for (std::size_t j = 0; j < face_rows && predicted_by_geometry(p); ++j)
+                face_normal_codes(p, face, start, position, predictions.codes);
             if (a.scope == AttributeScope::face) {
                 row_codes(p, a.row(f), true, rows.codes);
                 continue;
             }
-            const std::uint32_t start = first_corner(face, faces[k].rotate, output_of_input);
             for (std::uint32_t j = 0; j < face.size(); ++j) {
                 const std::uint32_t corner =
                     input.face_offsets[f] + (start + j) % static_cast<std::uint32_t>(face.size());
                 corner_codes(a, p, input, frame, corner, rows.codes);
             }
         }
-        const std::vector<std::uint8_t> bytes = encode_code_sequence(rows);
+        const std::vector<std::uint8_t> bytes =
+            encode_code_sequence(rows, predicted_by_geometry(p) ? &predictions : nullptr);
         part.varint(bytes.size());
         part.bytes(bytes);
     }
@@ -435,15 +462,24 @@ Status attach_restored_attributes(std::span<const std::uint8_t> part,
     std::vector<MeshAttribute> attributes;
     for (std::size_t i = 0; i < plans.size(); ++i) {
         const AttributePlan& p = plans[i];
-        CodeRows explicit_rows;
-        explicit_rows.channels = p.channels();
+        CodeRows explicit_rows, predictions;
+        explicit_rows.channels = predictions.channels = p.channels();
         // Explicit rows of face k, by output face (k_none: from the surface).
         std::vector<std::uint32_t> explicit_at(mesh.face_count(), k_none);
         if (codes_surface_faces(p) || codes_other_faces(p)) {
             std::size_t count = 0;
+            const auto position = [&](std::uint32_t v) -> const Vec3d& {
+                return mesh.positions[v];
+            };
             for (std::size_t k = codes_surface_faces(p) ? 0 : other_start; k < faces.size(); ++k) {
-                explicit_at[faces[k].face] = static_cast<std::uint32_t>(count);
-                count += p.info.scope == AttributeScope::face ? 1 : mesh.face_degree(faces[k].face);
+                const std::uint32_t f = faces[k].face;
+                explicit_at[f] = static_cast<std::uint32_t>(count);
+                const std::size_t face_rows =
+                    p.info.scope == AttributeScope::face ? 1 : mesh.face_degree(f);
+                count += face_rows;
+                const std::uint32_t start = first_corner(mesh.face(f), faces[k].rotate, identity);
+                for (std::size_t j = 0; j < face_rows && predicted_by_geometry(p); ++j)
+                    face_normal_codes(p, mesh.face(f), start, position, predictions.codes);
             }
             std::uint64_t length;
             if (!reader.varint(length) || length > reader.remaining())
@@ -451,7 +487,8 @@ Status attach_restored_attributes(std::span<const std::uint8_t> part,
             const std::span<const std::uint8_t> bytes =
                 part.subspan(reader.position(), static_cast<std::size_t>(length));
             (void)reader.skip(static_cast<std::size_t>(length));
-            PMC_TRY(decode_code_sequence(bytes, count, explicit_rows));
+            PMC_TRY(decode_code_sequence(bytes, count, explicit_rows,
+                                         predicted_by_geometry(p) ? &predictions : nullptr));
         }
         AttributeBuilder builder(p);
         if (p.info.scope == AttributeScope::vertex) {

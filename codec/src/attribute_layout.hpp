@@ -13,7 +13,8 @@
 // the restore LOD, and coarser LODs do not carry it.
 //
 // The restore LOD's attribute part: for each attribute, in order, a sequence (varint length, then
-// attribute_chunk.hpp's sequence) of its rows for the faces the surface does not give: all faces
+// attribute_chunk.hpp's sequence; a normal's rows predicted by their face's own normal, the others
+// by the row before) of its rows for the faces the surface does not give: all faces
 // of a last-LOD-only attribute, the loose and repeated faces of a progressive corner or face
 // attribute; none for a vertex attribute. Faces come in one order both sides know: the surface's
 // faces in cycle order (face_cycles.hpp, over output numbers), the loose faces, the repeats; a
@@ -54,11 +55,12 @@ CodeRows surface_codes(const Mesh& input, std::span<const AttributePlan> plans, 
                        std::span<const std::uint32_t> copy_of);
 
 // The restore LOD's attribute part. `output_of_input` numbers every input vertex as the output
-// does; the faces are the cut's (surface_cut.hpp; surface_faces all faces when nothing was cut).
+// does, `output_positions` are the positions the decoder outputs (by input vertex); the faces are
+// the cut's (surface_cut.hpp; surface_faces all faces when nothing was cut).
 std::vector<std::uint8_t> encode_restore_attributes(
     const Mesh& input, std::span<const AttributePlan> plans,
-    std::span<const std::uint32_t> output_of_input, std::span<const std::uint32_t> surface_faces,
-    std::span<const std::uint32_t> loose_faces,
+    std::span<const std::uint32_t> output_of_input, std::span<const Vec3d> output_positions,
+    std::span<const std::uint32_t> surface_faces, std::span<const std::uint32_t> loose_faces,
     std::span<const std::pair<std::uint32_t, std::uint32_t>> repeated_faces);
 
 // A LOD before the restore LOD (or a stream without one): `mesh` is the decoded surface, its

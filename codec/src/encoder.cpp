@@ -317,8 +317,14 @@ class Encoder {
                     all_faces[f] = f;
             }
             const SurfaceCut* cut = restore.cut;
+            std::vector<Vec3d> output_positions(n);
+            for (std::size_t v = 0; v < n; ++v) {
+                output_positions[v] = restore.coordinates == Coordinates::exact
+                                          ? restore.input.positions[v]
+                                          : m_grid.position(cells[v]);
+            }
             const std::vector<std::uint8_t> part = encode_restore_attributes(
-                restore.input, m_attributes->plans, output_of_input,
+                restore.input, m_attributes->plans, output_of_input, output_positions,
                 cut != nullptr ? std::span<const std::uint32_t>(cut->surface_faces) : all_faces,
                 cut != nullptr ? std::span<const std::uint32_t>(cut->loose_faces)
                                : std::span<const std::uint32_t>(),
