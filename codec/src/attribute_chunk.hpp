@@ -3,11 +3,11 @@
 // session, every channel residual-coded with an adaptive model of its own (UnsignedModel over the
 // zigzag of the residual, taken modulo 2^32 so that any code round-trips).
 //   sequence: rows in order, each predicted by the row before it (the first by zeros), or by the
-//             matching row of `predictions` when given: the base mesh's vertices and the restore
-//             LOD's explicit rows.
+//             matching row of `predictions` when given: the restore LOD's explicit rows.
 //   rings:    a LOD's inserted vertices in insertion order, each predicted by the rounded mean of
 //             its ring (the vertices of the patch face it is inserted into, which the decoder has
-//             already decoded), as the position is predicted by the patch's barycentre.
+//             already decoded), as the position is predicted by the patch's barycentre; and the
+//             base mesh's vertices, each by its neighbours decoded before it.
 // Work: O(rows * channels + ring sizes * channels).
 
 #include <cstdint>

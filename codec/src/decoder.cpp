@@ -233,12 +233,16 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     const bool attributes = limits.attributes && (header.flags & k_flag_attributes) != 0;
     CodeRows rows;
     rows.channels = attributes ? surface_channels(header.attributes) : 0;
+    PatchRings rings;
     if (rows.channels > 0) {
-        if (Status s = decode_code_sequence(attribute_bytes(0), header.chunks[0].vertices, rows);
+        std::vector<Index> identity(base.mesh.vertex_slots());
+        for (Index v = 0; v < identity.size(); ++v)
+            identity[v] = v;
+        append_base_rings(base.mesh, identity, identity, rings);
+        if (Status s = decode_ring_codes(attribute_bytes(0), rings.offsets, rings.ids, rows);
             !s.ok())
             return s.error().with_context("LOD 0");
     }
-    PatchRings rings;
     // With adaptive quantization the base mesh is on a coarser grid: one bit per refinement
     // LOD in the whole stream (read_header() checked the count against the table).
     int precision = header.bits - static_cast<int>(header.refinements);

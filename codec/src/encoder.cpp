@@ -217,6 +217,12 @@ class Encoder {
 
     Result<Encoded> assemble(const RestoreSource* restore) {
         EncodedBaseMesh base = encode_base_mesh(m_mesh, m_departures, m_isolated);
+        PatchRings base_rings;
+        if (m_attributes != nullptr && m_attributes->rows.channels > 0) {
+            append_base_rings(m_mesh, base.vertex_order,
+                              std::span<const Index>(m_original.data(), m_original.size()),
+                              base_rings);
+        }
         Encoded out;
         out.vertex_order = std::move(base.vertex_order);
         for (Index& v : out.vertex_order)
@@ -226,7 +232,7 @@ class Encoder {
             out.vertex_order.insert(out.vertex_order.end(), v.begin(), v.end());
         }
         if (m_attributes != nullptr)
-            out.stats.attribute_bytes = code_attributes(out.vertex_order, base);
+            out.stats.attribute_bytes = code_attributes(out.vertex_order, base_rings, base);
         if (restore != nullptr)
             PMC_TRY(code_restore(*restore, out));
         Header header = stream_header(base.bytes);
@@ -251,19 +257,15 @@ class Encoder {
     }
 
     // Appends the attributes' parts of the base mesh and of every decimation chunk
-    // (attribute_chunk.hpp); `decoded` is the surface vertex of every decoded vertex. Returns
-    // their size.
-    std::uint64_t code_attributes(std::span<const std::uint32_t> decoded, EncodedBaseMesh& base) {
+    // (attribute_chunk.hpp); `decoded` is the surface vertex of every decoded vertex, base_rings
+    // the base vertices' (append_base_rings(), over surface vertices). Returns their size.
+    std::uint64_t code_attributes(std::span<const std::uint32_t> decoded,
+                                  const PatchRings& base_rings, EncodedBaseMesh& base) {
         const CodeRows& rows = m_attributes->rows;
         if (rows.channels == 0)
             return 0;
-        CodeRows base_rows;
-        base_rows.channels = rows.channels;
-        for (std::size_t d = 0; d < m_lods.back().vertices; ++d) {
-            const std::span<const std::uint32_t> row = rows.row(decoded[d]);
-            base_rows.codes.insert(base_rows.codes.end(), row.begin(), row.end());
-        }
-        const std::vector<std::uint8_t> base_part = encode_code_sequence(base_rows);
+        const std::vector<std::uint8_t> base_part = encode_ring_codes(
+            rows, decoded.first(m_lods.back().vertices), base_rings.offsets, base_rings.ids);
         base.bytes.insert(base.bytes.end(), base_part.begin(), base_part.end());
         m_base_attribute_bytes = base_part.size();
         std::uint64_t total = base_part.size();

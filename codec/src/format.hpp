@@ -58,8 +58,9 @@
 // what each attribute is and how it is coded (attribute_plan.hpp), and holds the metadata lines;
 // every chunk then ends with its attributes' part (base_attribute_bytes for the base mesh, tag 3
 // for the others; a refinement LOD's is empty), each one range-coder session but the restore LOD's:
-//   base part:    a sequence of the progressive attributes' rows of the base mesh's vertices, in
-//                 decoded order (empty when no attribute is progressive);
+//   base part:    the progressive attributes' rows of the base mesh's vertices in decoded order,
+//                 each predicted by its neighbours decoded before it (lod_chunk.hpp's
+//                 append_base_rings()); empty when no attribute is progressive;
 //   LOD part:     the rows of the LOD's inserted vertices, predicted by their rings;
 //   restore part: (length:varint sequence[length]) for each attribute that has rows there, in
 //                 order: a last-LOD-only attribute's for every face, a progressive corner or face

@@ -353,4 +353,26 @@ void append_patch_rings(const HalfedgeMesh& mesh, std::span<const PatchResidual>
     }
 }
 
+void append_base_rings(const HalfedgeMesh& mesh, std::span<const Index> vertex_of,
+                       std::span<const Index> names, PatchRings& rings) {
+    std::vector<Index> rank(mesh.vertex_slots(), k_none);
+    for (Index d = 0; d < vertex_of.size(); ++d)
+        rank[vertex_of[d]] = d;
+    for (Index d = 0; d < vertex_of.size(); ++d) {
+        const std::size_t before = rings.ids.size();
+        const Index first = mesh.vertex_halfedge(vertex_of[d]);
+        for (Index h = first; h != k_none;) {
+            const Index u = mesh.to(h);
+            if (rank[u] < d)
+                rings.ids.push_back(names[u]);
+            h = mesh.rotate(h);
+            if (h == first)
+                break;
+        }
+        if (rings.ids.size() == before && d > 0)
+            rings.ids.push_back(names[vertex_of[d - 1]]);
+        rings.offsets.push_back(static_cast<std::uint32_t>(rings.ids.size()));
+    }
+}
+
 }  // namespace pmc::codec

@@ -110,6 +110,11 @@ struct PatchRings {
 };
 void append_patch_rings(const HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
                         std::span<const Index> names, PatchRings& rings);
+// The base mesh's vertices' rings, in decoded order (vertex_of[d] is the vertex id decoded d-th):
+// each vertex's neighbours decoded before it, named by names[vertex id]; a vertex without one
+// has the vertex decoded just before it (the first none).
+void append_base_rings(const HalfedgeMesh& mesh, std::span<const Index> vertex_of,
+                       std::span<const Index> names, PatchRings& rings);
 
 // Largest residual or position magnitude a valid stream can hold; larger ones are corrupt.
 inline constexpr std::int64_t k_max_coordinate = 1ll << 28;
