@@ -186,19 +186,18 @@ TEST(ObjReader, ReportsWhatItDoesNotKeepWithCounts) {
         text += "vt 0.5 0.5\n";
     text += "vn 0 0 1\nvn 0 0 1\nvp 0.5\n";
     text += "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0\ng g2\nf 1/1/1 2/2/2 3//1\nf 1 2 3\n";
+    // vt, vn, g, o, s, usemtl and mtllib are kept now (attributes and metadata); colours on
+    // only some vertices and vp are not.
     EXPECT_EQ(not_kept_of(text), (NotKept{
                                      "OBJ vertex colours (v x y z r g b, 2 vertices)",
-                                     "OBJ texture coordinates (vt, 1,234 lines)",
-                                     "OBJ normals (vn, 2 lines)",
                                      "OBJ parameter-space vertices (vp, 1 line)",
-                                     "OBJ groups (g, 2 lines)",
-                                     "OBJ object names (o, 1 line)",
-                                     "OBJ smoothing groups (s, 1 line)",
-                                     "OBJ material assignments (usemtl, 1 line)",
-                                     "OBJ material libraries (mtllib, 1 line)",
-                                     "OBJ texture and normal indices of corners (f v/vt/vn, "
-                                     "3 corners)",
                                  }));
+    // Tables and statements no face uses stay reported, as do texture indices of lines.
+    EXPECT_EQ(not_kept_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1 2 3\ng late\n"
+                          "l 1/1 2/1\n"),
+              (NotKept{"OBJ texture coordinates (vt, 1 line)", "OBJ normals (vn, 1 line)",
+                       "OBJ groups (g, 1 line)",
+                       "OBJ texture indices of lines and points (l v/vt, 2 corners)"}));
     // What the mesh holds whole is not reported, and neither are comments or w = 1.
     EXPECT_EQ(not_kept_of("# made by hand\nv 0 0 0 1\nv 1 0 0\nv 0 1 0\nf 1 2 3\nl 1 2\np 3\n"),
               NotKept{});

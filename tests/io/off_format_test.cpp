@@ -186,16 +186,18 @@ NotKept not_kept_of(const std::string& text) {
     return contents.ok() ? contents->not_kept : NotKept{};
 }
 
-TEST(OffReader, ReportsColoursNormalsAndTextureCoordinatesAsNotKept) {
+TEST(OffReader, ReportsOnlyTheExtrasItCannotKeep) {
+    // Colours of 3 values on some vertices and 4 on others have no one shape.
     EXPECT_EQ(not_kept_of("COFF\n3 1 0\n0 0 0 1 0 0 1\n1 0 0 0 1 0\n0 1 0 0 0 1 1\n3 0 1 2\n"),
-              NotKept{"OFF vertex colours (C, 3 vertices)"});
+              NotKept{"OFF vertex colours (3 values on some vertices, 4 on others) (C, 3 "
+                      "vertices)"});
     EXPECT_EQ(not_kept_of("NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n"),
-              NotKept{"OFF vertex normals (N, 3 vertices)"});
-    EXPECT_EQ(
-        not_kept_of("CNOFF\n2 0\n0 0 0 1 1 1 0 0 1\n1 0 0 1 1 1 1 0 0 1\n"),
-        (NotKept{"OFF vertex normals (N, 2 vertices)", "OFF vertex colours (C, 2 vertices)"}));
+              NotKept{});
     EXPECT_EQ(not_kept_of("STOFF\n3 1\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2 0.5 0.5 0.5\n"),
-              (NotKept{"OFF texture coordinates (ST, 3 vertices)", "OFF face colours (1 face)"}));
+              NotKept{});
+    // A single value after a face's indices is a colour-map index, not a colour.
+    EXPECT_EQ(not_kept_of("OFF\n3 2\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 7\n3 0 2 1 7\n"),
+              NotKept{"OFF face colours (2 faces)"});
     EXPECT_EQ(not_kept_of(k_tetrahedron), NotKept{});
 }
 

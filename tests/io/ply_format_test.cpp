@@ -64,7 +64,7 @@ TEST(PlyAsciiReader, ReadsVerticesWithExtraPropertiesAndSkipsOtherElements) {
         "0 1\r\n"
         "1 2\r\n"
         "1 3 0 1 2 0\r\n"
-        "0 4 0 1 2 3 2 0.5 0.5\r\n";
+        "0 4 0 1 2 3 8 0 0 1 0 1 1 0 1\r\n";
     const Result<Mesh> mesh = parse_ply(text);
     ASSERT_TRUE(mesh.ok()) << mesh.error().message;
     ASSERT_EQ(mesh->vertex_count(), 4u);
@@ -78,14 +78,21 @@ TEST(PlyAsciiReader, ReadsVerticesWithExtraPropertiesAndSkipsOtherElements) {
     EXPECT_EQ(mesh->line_indices, (std::vector<std::uint32_t>{0, 1, 1, 2}));
     const Result<MeshContents> contents = parse_mesh_contents(text, MeshFormat::ply, "a.ply");
     ASSERT_TRUE(contents.ok()) << contents.error().message;
-    EXPECT_EQ(contents->not_kept, (NotKept{
-                                      "PLY comment lines (1 line)",
-                                      "PLY obj_info lines (1 line)",
-                                      "PLY vertex property red (uchar)",
-                                      "PLY vertex property extra (list uchar float)",
-                                      "PLY face property flags (uchar)",
-                                      "PLY face property texcoord (list uchar float)",
-                                  }));
+    // red and flags are scalar attributes, texcoord a corner one (face 0 has none), the
+    // comment and obj_info lines metadata; the vertex list is not kept.
+    EXPECT_EQ(contents->not_kept, (NotKept{"PLY vertex property extra (list uchar float)"}));
+    ASSERT_EQ(contents->mesh.attributes.size(), 3u);
+    EXPECT_EQ(contents->mesh.attributes[0].name, "red");
+    EXPECT_EQ(contents->mesh.attributes[0].values, (std::vector<double>{255, 0, 7, 1}));
+    EXPECT_EQ(contents->mesh.attributes[1].name, "flags");
+    EXPECT_EQ(contents->mesh.attributes[1].scope, AttributeScope::face);
+    const MeshAttribute& texcoord = contents->mesh.attributes[2];
+    EXPECT_EQ(texcoord.scope, AttributeScope::corner);
+    EXPECT_EQ(texcoord.rows(), 4u);
+    const std::uint32_t none = MeshAttribute::k_no_row;
+    EXPECT_EQ(texcoord.corners, (std::vector<std::uint32_t>{none, none, none, 0, 1, 2, 3}));
+    EXPECT_EQ(contents->mesh.metadata,
+              (std::vector<MetadataLine>{{"comment", "made by hand"}, {"obj_info", "nothing"}}));
 }
 
 TEST(PlyAsciiReader, ReportsOtherElementsAndEdgeProperties) {

@@ -38,6 +38,7 @@ std::string format_off(const Mesh& mesh);
 std::string format_obj(const Mesh& mesh);
 std::string format_ply(const Mesh& mesh, PlyEncoding encoding);
 NotKept not_written_off(const Mesh& mesh);
+NotKept not_written_obj(const Mesh& mesh);
 NotKept not_written_ply(const Mesh& mesh);
 
 // pmc::Mesh stores vertex indices and face offsets as uint32: a file needing more is refused

@@ -130,7 +130,7 @@ NotKept not_written(const Mesh& mesh, MeshFormat format) {
         case MeshFormat::off:
             return detail::not_written_off(mesh);
         case MeshFormat::obj:
-            return {};
+            return detail::not_written_obj(mesh);
         case MeshFormat::ply:
             return detail::not_written_ply(mesh);
     }

@@ -33,19 +33,4 @@ inline void append_point_line(std::string& out, const Vec3d& p) {
     out += '\n';
 }
 
-// The body OFF and ASCII PLY share: one "x y z" line per vertex, then one
-// "degree i0 i1 ..." line per face.
-inline void append_ascii_body(std::string& out, const Mesh& mesh) {
-    for (const Vec3d& p : mesh.positions)
-        append_point_line(out, p);
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        append_uint(out, mesh.face_degree(f));
-        for (const std::uint32_t v : mesh.face(f)) {
-            out += ' ';
-            append_uint(out, v);
-        }
-        out += '\n';
-    }
-}
-
 }  // namespace pmc::io::detail

@@ -5,15 +5,22 @@
 // counts line "V F [E]" (E, the edge count, is ignored: real files put anything there), then one
 // vertex per line and one face per line. A face has any number of vertices (0, 1 and 2
 // included) and may repeat one: kept as the file says. The per-vertex extras the keyword
-// announces (normals, colours, texture coordinates) are checked to be numbers and reported as
-// not kept; so are the 0 to 4 colour values a face line may end with. "4OFF" adds a homogeneous
-// w, which must be 1 (anything else would change the positions), and "nOFF" is accepted only
-// for dimension 3. Binary OFF is refused. OFF holds no lines or points: not_written_off names
-// them when a mesh with some is written.
+// announces are attributes, in Geomview's order after x y z [w]: normal (N, 3 values), colour
+// (C, 3 or 4 values, as many on every vertex), texture coordinates (ST, 2 values). A face line
+// may end with 0 to 4 colour values: when every face has 3, or every face 4, they are the face
+// attribute "colour", else they are reported as not kept. Colours whose values are all integers
+// 0..255 are u8, others f32; normals and texture coordinates f32. Every kept value is finite.
+// "4OFF" adds a homogeneous w, which must be 1 (anything else would change the positions), and
+// "nOFF" is accepted only for dimension 3. Binary OFF is refused. OFF holds no lines or points:
+// not_written_off names them when a mesh with some is written.
 
+#include <array>
+#include <cmath>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "attribute_rules.hpp"
 #include "coordinate_rules.hpp"
 #include "formats.hpp"
 #include "number_format.hpp"
@@ -23,6 +30,17 @@
 namespace pmc::io::detail {
 
 namespace {
+
+// The attribute values as read: 3 normal values, `colour_components` colour values and 2
+// texture coordinates per vertex; the face colours' values and how many each face had.
+struct OffValues {
+    std::vector<double> normals;
+    std::vector<double> colours;
+    std::vector<double> texcoords;
+    int colour_components = 0;  // 0 until the first vertex says
+    std::vector<double> face_colours;
+    int face_colour_components = -1;  // -1 before the first face; -2 once faces disagree
+};
 
 struct OffLayout {
     std::uint64_t vertex_count = 0;
@@ -176,18 +194,42 @@ Result<OffLayout> read_header(TextScanner& scanner, const std::string& name) {
     return layout;
 }
 
+// Splits a vertex's extras into normal, colour and texture coordinates (Geomview's order).
+void keep_vertex_extras(const OffLayout& layout, const double* extras, int count,
+                        OffValues& values) {
+    const int colour = count - (layout.normals ? 3 : 0) - (layout.texture_coordinates ? 2 : 0);
+    if (layout.colours) {
+        if (values.colour_components == 0)
+            values.colour_components = colour;
+        if (colour != values.colour_components)
+            values.colour_components = -1;  // 3 here, 4 there: reported as not kept
+    }
+    const double* next = extras;
+    const auto take = [&next](std::vector<double>& into, int n) {
+        into.insert(into.end(), next, next + n);
+        next += n;
+    };
+    if (layout.normals)
+        take(values.normals, 3);
+    if (layout.colours)
+        take(values.colours, colour);  // discarded unless every vertex has as many
+    if (layout.texture_coordinates)
+        take(values.texcoords, 2);
+}
+
 Status read_vertex_extras(TextScanner& scanner, const std::string& name, const OffLayout& layout,
-                          const std::string& context) {
+                          const std::string& context, OffValues& values) {
     int extras = 0;
-    double ignored = 0.0;
+    std::array<double, 9> read{};
     while (extras < layout.max_vertex_extras && !scanner.at_line_end()) {
-        const Scan result = scanner.read_double(ignored);
-        // Extras are ignored, so their magnitude does not matter, only that they are numbers.
-        if (result != Scan::ok && result != Scan::out_of_range) {
+        double& value = read[static_cast<std::size_t>(extras)];
+        const Scan result = scanner.read_double(value);
+        if (result != Scan::ok)
             return scan_error(result, scanner, name, context, "a number");
+        if (const std::string problem = value_problem("value " + std::to_string(extras + 3), value);
+            !problem.empty()) {
+            return element_error(ErrorCode::invalid_mesh, scanner, name, context, problem);
         }
-        if (result == Scan::out_of_range)
-            scanner.read_token();
         ++extras;
     }
     if (!scanner.at_line_end()) {
@@ -198,11 +240,12 @@ Status read_vertex_extras(TextScanner& scanner, const std::string& name, const O
                              "expected " + std::to_string(layout.min_vertex_extras) +
                                  " values after the coordinates, found " + std::to_string(extras));
     }
+    keep_vertex_extras(layout, read.data(), extras, values);
     return {};
 }
 
 Status read_vertex(TextScanner& scanner, const std::string& name, const OffLayout& layout,
-                   std::uint64_t index, Mesh& mesh) {
+                   std::uint64_t index, Mesh& mesh, OffValues& values) {
     static constexpr const char* k_axis[] = {"coordinate x", "coordinate y", "coordinate z"};
     Vec3d& p = mesh.positions.emplace_back();
     for (std::size_t axis = 0; axis < 3; ++axis) {
@@ -236,28 +279,41 @@ Status read_vertex(TextScanner& scanner, const std::string& name, const OffLayou
         }
         return {};
     }
-    return read_vertex_extras(scanner, name, layout, "vertex " + std::to_string(index));
+    return read_vertex_extras(scanner, name, layout, "vertex " + std::to_string(index), values);
 }
 
-Status read_face_colour(TextScanner& scanner, const std::string& name, const std::string& context) {
-    double ignored = 0.0;
-    for (int i = 0; i < k_max_face_colour_values && !scanner.at_line_end(); ++i) {
-        const Scan result = scanner.read_double(ignored);
+// The 0 to 4 values after a face's indices.
+Status read_face_colour(TextScanner& scanner, const std::string& name, const std::string& context,
+                        OffValues& values) {
+    int count = 0;
+    for (; count < k_max_face_colour_values && !scanner.at_line_end(); ++count) {
+        double value = 0.0;
+        const Scan result = scanner.read_double(value);
         if (result == Scan::missing || result == Scan::malformed) {
             return trailing_error(scanner, name, context, "the vertex indices");
         }
         if (result == Scan::out_of_range)
-            scanner.read_token();
+            return scan_error(result, scanner, name, context, "a colour value");
+        if (const std::string problem =
+                value_problem("colour value " + std::to_string(count), value);
+            !problem.empty()) {
+            return element_error(ErrorCode::invalid_mesh, scanner, name, context, problem);
+        }
+        values.face_colours.push_back(value);
     }
     if (!scanner.at_line_end()) {
         return trailing_error(scanner, name, context, "the vertex indices and colour");
     }
+    if (values.face_colour_components == -1)
+        values.face_colour_components = count;
+    if (values.face_colour_components != count)
+        values.face_colour_components = -2;
     return {};
 }
 
 // `coloured` counts the faces whose line ends with a colour.
 Status read_face(TextScanner& scanner, const std::string& name, std::uint64_t index, Mesh& mesh,
-                 std::uint64_t& coloured) {
+                 std::uint64_t& coloured, OffValues& values) {
     // Built only on error: this function runs once per face.
     const auto context = [index] { return "face " + std::to_string(index); };
     std::uint64_t degree = 0;
@@ -292,24 +348,67 @@ Status read_face(TextScanner& scanner, const std::string& name, std::uint64_t in
         mesh.face_indices.push_back(static_cast<std::uint32_t>(vertex));
     }
     mesh.face_offsets.push_back(static_cast<std::uint32_t>(mesh.face_indices.size()));
-    if (scanner.at_line_end())
-        return {};
-    ++coloured;
-    return read_face_colour(scanner, name, context());
+    if (!scanner.at_line_end())
+        ++coloured;
+    return read_face_colour(scanner, name, context(), values);
 }
 
-void note_vertex_extras(const OffLayout& layout, NotKeptTally& not_kept) {
-    const std::uint64_t count = layout.vertex_count;
-    if (layout.normals)
-        not_kept.note("OFF vertex normals", "N", count, CountUnit::vertices);
-    if (layout.colours)
-        not_kept.note("OFF vertex colours", "C", count, CountUnit::vertices);
-    if (layout.texture_coordinates)
-        not_kept.note("OFF texture coordinates", "ST", count, CountUnit::vertices);
+MeshAttribute off_attribute(const char* name, AttributeMeaning meaning, AttributeScope scope,
+                            std::uint32_t components, std::vector<double> values) {
+    MeshAttribute attribute;
+    attribute.name = name;
+    attribute.meaning = meaning;
+    attribute.scope = scope;
+    attribute.components = components;
+    attribute.type =
+        meaning == AttributeMeaning::colour && all_bytes(values) ? ScalarType::u8 : ScalarType::f32;
+    for (double& value : values)
+        value = held_value(value, attribute.type);
+    attribute.values = std::move(values);
+    return attribute;
+}
+
+// The values read, as the mesh's attributes (a float that does not fit float is refused).
+Status keep_values(const std::string& name, const OffLayout& layout, OffValues& values, Mesh& mesh,
+                   NotKeptTally& not_kept) {
+    if (layout.normals) {
+        mesh.attributes.push_back(off_attribute("normal", AttributeMeaning::normal,
+                                                AttributeScope::vertex, 3,
+                                                std::move(values.normals)));
+    }
+    if (layout.colours && values.colour_components < 0) {
+        not_kept.note("OFF vertex colours (3 values on some vertices, 4 on others)", "C",
+                      layout.vertex_count, CountUnit::vertices);
+    } else if (layout.colours) {
+        mesh.attributes.push_back(off_attribute(
+            "colour", AttributeMeaning::colour, AttributeScope::vertex,
+            static_cast<std::uint32_t>(values.colour_components), std::move(values.colours)));
+    }
+    if (layout.texture_coordinates) {
+        mesh.attributes.push_back(off_attribute("texcoord", AttributeMeaning::texcoord,
+                                                AttributeScope::vertex, 2,
+                                                std::move(values.texcoords)));
+    }
+    const int face_components = values.face_colour_components;
+    if (face_components == 3 || face_components == 4) {
+        mesh.attributes.push_back(off_attribute(
+            "colour", AttributeMeaning::colour, AttributeScope::face,
+            static_cast<std::uint32_t>(face_components), std::move(values.face_colours)));
+    }
+    for (const MeshAttribute& attribute : mesh.attributes) {
+        for (const double value : attribute.values) {
+            if (!std::isfinite(value)) {
+                return file_error(ErrorCode::invalid_mesh, name,
+                                  "a " + attribute.name + " value does not fit a float");
+            }
+        }
+    }
+    return {};
 }
 
 Status read_body(TextScanner& scanner, const std::string& name, const OffLayout& layout, Mesh& mesh,
                  NotKeptTally& not_kept) {
+    OffValues values;
     for (std::uint64_t v = 0; v < layout.vertex_count; ++v) {
         if (!scanner.skip_empty_lines()) {
             return line_error(ErrorCode::parse_error, name, scanner.line(),
@@ -317,10 +416,9 @@ Status read_body(TextScanner& scanner, const std::string& name, const OffLayout&
                                   std::to_string(layout.vertex_count) +
                                   " vertices the header declares");
         }
-        PMC_TRY(read_vertex(scanner, name, layout, v, mesh));
+        PMC_TRY(read_vertex(scanner, name, layout, v, mesh, values));
         scanner.next_line();
     }
-    note_vertex_extras(layout, not_kept);
     std::uint64_t coloured = 0;
     for (std::uint64_t f = 0; f < layout.face_count; ++f) {
         if (!scanner.skip_empty_lines()) {
@@ -328,17 +426,19 @@ Status read_body(TextScanner& scanner, const std::string& name, const OffLayout&
                               "file ends after " + std::to_string(f) + " of the " +
                                   std::to_string(layout.face_count) + " faces the header declares");
         }
-        PMC_TRY(read_face(scanner, name, f, mesh, coloured));
+        PMC_TRY(read_face(scanner, name, f, mesh, coloured, values));
         scanner.next_line();
     }
-    not_kept.note("OFF face colours", "", coloured, CountUnit::faces);
+    if (values.face_colour_components != 3 && values.face_colour_components != 4) {
+        not_kept.note("OFF face colours", "", coloured, CountUnit::faces);
+    }
     if (scanner.skip_empty_lines()) {
         return line_error(ErrorCode::parse_error, name, scanner.line(),
                           "unexpected " + scanner.quote_token() + " after the " +
                               std::to_string(layout.face_count) +
                               " faces the header declares (more records than declared?)");
     }
-    return {};
+    return keep_values(name, layout, values, mesh, not_kept);
 }
 
 }  // namespace
@@ -368,13 +468,77 @@ Status check_off_head(std::string_view head, std::uint64_t file_size, const std:
     return check_counts_fit(name, *layout, counts_line, file_size - counts_end);
 }
 
+namespace {
+
+// What the OFF file holds: the first vertex normal (N), vertex colour (C) and face colour.
+struct OffPlan {
+    const MeshAttribute* normal = nullptr;
+    const MeshAttribute* colour = nullptr;
+    const MeshAttribute* face_colour = nullptr;
+};
+
+OffPlan off_plan(const Mesh& mesh) {
+    OffPlan plan;
+    for (const MeshAttribute& a : mesh.attributes) {
+        const bool colour =
+            a.meaning == AttributeMeaning::colour && (a.components == 3 || a.components == 4);
+        if (a.scope == AttributeScope::vertex && a.meaning == AttributeMeaning::normal &&
+            a.components == 3 && plan.normal == nullptr) {
+            plan.normal = &a;
+        } else if (a.scope == AttributeScope::vertex && colour && plan.colour == nullptr) {
+            plan.colour = &a;
+        } else if (a.scope == AttributeScope::face && colour && plan.face_colour == nullptr) {
+            plan.face_colour = &a;
+        }
+    }
+    return plan;
+}
+
+// " v0 v1 ..." of row r, in the attribute's type.
+void append_row(std::string& out, const MeshAttribute* attribute, std::size_t r) {
+    if (attribute == nullptr)
+        return;
+    for (const double value : attribute->row(r)) {
+        out += ' ';
+        append_value(out, value, attribute->type);
+    }
+}
+
+// The type the OFF reader gives these colour values back as.
+ScalarType off_colour_type(const MeshAttribute& colour) {
+    return all_bytes(colour.values) ? ScalarType::u8 : ScalarType::f32;
+}
+
+}  // namespace
+
 std::string format_off(const Mesh& mesh) {
-    std::string out = "OFF\n";
+    const OffPlan plan = off_plan(mesh);
+    std::string out = plan.colour != nullptr ? "C" : "";
+    out += plan.normal != nullptr ? "NOFF\n" : "OFF\n";
     append_uint(out, mesh.vertex_count());
     out += ' ';
     append_uint(out, mesh.face_count());
     out += " 0\n";
-    append_ascii_body(out, mesh);
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        const Vec3d& p = mesh.positions[v];
+        append_double(out, p[0]);
+        out += ' ';
+        append_double(out, p[1]);
+        out += ' ';
+        append_double(out, p[2]);
+        append_row(out, plan.normal, v);
+        append_row(out, plan.colour, v);
+        out += '\n';
+    }
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        append_uint(out, mesh.face_degree(f));
+        for (const std::uint32_t v : mesh.face(f)) {
+            out += ' ';
+            append_uint(out, v);
+        }
+        append_row(out, plan.face_colour, f);
+        out += '\n';
+    }
     return out;
 }
 
@@ -387,6 +551,24 @@ NotKept not_written_off(const Mesh& mesh) {
     if (!mesh.point_indices.empty()) {
         dropped.push_back("OFF cannot hold points (" + grouped_count(mesh.point_indices.size()) +
                           (mesh.point_indices.size() == 1 ? " point" : " points") + " dropped)");
+    }
+    const OffPlan plan = off_plan(mesh);
+    for (const MeshAttribute& attribute : mesh.attributes) {
+        const bool colour = &attribute == plan.colour || &attribute == plan.face_colour;
+        if (!colour && &attribute != plan.normal) {
+            dropped.push_back(std::string("OFF cannot hold ") + attribute.name + " (" +
+                              meaning_name(attribute.meaning) + ", " + scope_name(attribute.scope) +
+                              "; dropped)");
+        } else if (colour ? off_colour_type(attribute) != attribute.type
+                          : attribute.type != ScalarType::f32) {
+            dropped.push_back(
+                "OFF has no types (" + attribute.name + " reads back as " +
+                scalar_type_name(colour ? off_colour_type(attribute) : ScalarType::f32) + ")");
+        }
+    }
+    if (!mesh.metadata.empty()) {
+        dropped.push_back("OFF cannot hold metadata lines (" + grouped_count(mesh.metadata.size()) +
+                          (mesh.metadata.size() == 1 ? " line" : " lines") + " dropped)");
     }
     return dropped;
 }

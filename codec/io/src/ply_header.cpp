@@ -96,7 +96,7 @@ class HeaderParser {
     bool ran_out() const { return m_ran_out; }
 
   private:
-    Status parse_line(const std::vector<std::string_view>& words);
+    Status parse_line(std::string_view line, const std::vector<std::string_view>& words);
     Status parse_format(const std::vector<std::string_view>& words);
     Status parse_element(const std::vector<std::string_view>& words);
     Status parse_property(const std::vector<std::string_view>& words);
@@ -139,7 +139,7 @@ Result<PlyHeader> HeaderParser::parse() {
             m_ran_out = true;
             return error("the header has no \"end_header\" line");
         }
-        PMC_TRY(parse_line(split_words(*line)));
+        PMC_TRY(parse_line(*line, split_words(*line)));
     }
     if (!m_has_format)
         return error("the header has no \"format\" line");
@@ -149,16 +149,21 @@ Result<PlyHeader> HeaderParser::parse() {
     return std::move(m_header);
 }
 
-Status HeaderParser::parse_line(const std::vector<std::string_view>& words) {
+// The text of a comment or obj_info line: after the keyword and one blank, as it is.
+std::string_view text_after_keyword(std::string_view line, std::string_view keyword) {
+    std::string_view text = line.substr(line.find(keyword) + keyword.size());
+    if (!text.empty() && (text.front() == ' ' || text.front() == '\t'))
+        text.remove_prefix(1);
+    return text;
+}
+
+Status HeaderParser::parse_line(std::string_view line, const std::vector<std::string_view>& words) {
     if (words.empty())
         return {};  // tolerated: some writers leave blank header lines
     const std::string_view keyword = words[0];
-    if (keyword == "comment") {
-        ++m_header.comment_lines;
-        return {};
-    }
-    if (keyword == "obj_info") {
-        ++m_header.obj_info_lines;
+    if (keyword == "comment" || keyword == "obj_info") {
+        m_header.comments.push_back(
+            MetadataLine{std::string(keyword), std::string(text_after_keyword(line, keyword))});
         return {};
     }
     if (keyword == "format")
@@ -345,6 +350,50 @@ const char* ply_type_name(PlyType type) {
             return "double";
     }
     return "?";
+}
+
+ScalarType scalar_type_of(PlyType type) {
+    switch (type) {
+        case PlyType::int8:
+            return ScalarType::i8;
+        case PlyType::uint8:
+            return ScalarType::u8;
+        case PlyType::int16:
+            return ScalarType::i16;
+        case PlyType::uint16:
+            return ScalarType::u16;
+        case PlyType::int32:
+            return ScalarType::i32;
+        case PlyType::uint32:
+            return ScalarType::u32;
+        case PlyType::float32:
+            return ScalarType::f32;
+        case PlyType::float64:
+            return ScalarType::f64;
+    }
+    return ScalarType::f64;
+}
+
+PlyType ply_type_of(ScalarType type) {
+    switch (type) {
+        case ScalarType::i8:
+            return PlyType::int8;
+        case ScalarType::u8:
+            return PlyType::uint8;
+        case ScalarType::i16:
+            return PlyType::int16;
+        case ScalarType::u16:
+            return PlyType::uint16;
+        case ScalarType::i32:
+            return PlyType::int32;
+        case ScalarType::u32:
+            return PlyType::uint32;
+        case ScalarType::f32:
+            return PlyType::float32;
+        case ScalarType::f64:
+            return PlyType::float64;
+    }
+    return PlyType::float64;
 }
 
 int PlyElement::find(std::string_view property_name) const {

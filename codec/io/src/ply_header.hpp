@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pmc/codec/mesh.hpp"
 #include "pmc/codec/status.hpp"
 #include "pmc/io/mesh_file.hpp"
 
@@ -23,6 +24,9 @@ bool ply_type_is_integer(PlyType type);
 // "char"/"int8", "uchar"/"uint8", ... "double"/"float64"; nullopt for an unknown name.
 std::optional<PlyType> ply_type_from_name(std::string_view name);
 const char* ply_type_name(PlyType type);  // the classic names: "char", "uchar", ... "double"
+// The attribute type (mesh.hpp) of a PLY type, and back: the same eight types.
+ScalarType scalar_type_of(PlyType type);
+PlyType ply_type_of(ScalarType type);
 
 struct PlyProperty {
     std::string name;
@@ -51,8 +55,9 @@ struct PlyHeader {
     std::vector<PlyElement> elements;
     std::size_t body_offset = 0;        // first byte after "end_header\n"
     std::uint64_t body_first_line = 0;  // line number of that byte (ASCII bodies)
-    std::uint64_t comment_lines = 0;    // "comment ..." (not kept)
-    std::uint64_t obj_info_lines = 0;   // "obj_info ..." (not kept)
+    // "comment ..." and "obj_info ..." lines in header order, their text as it is (everything
+    // after the keyword and one blank).
+    std::vector<MetadataLine> comments;
 
     const PlyElement* find(std::string_view element_name) const;
 };

@@ -4,10 +4,12 @@
 // ASCII and both binary encodings obey exactly the same rules. Whatever is skipped is reported
 // as not kept (note_not_kept), by name and type.
 //
-// Vertices: scalar properties x, y, z of any numeric type, in any position; other properties
-// (normals, colours, even lists) are skipped. Faces: a list called vertex_indices (or
-// vertex_index) with any integer count and index types, of any length (0, 1, 2 included) and
-// possibly repeating a vertex: kept as the file says; other face properties are skipped.
+// Vertices: scalar properties x, y, z of any numeric type, in any position; the other scalar
+// properties are attributes (ply_attributes.hpp decides which), vertex lists are skipped.
+// Faces: a list called vertex_indices (or vertex_index) with any integer count and index types,
+// of any length (0, 1, 2 included) and possibly repeating a vertex: kept as the file says; the
+// scalar face properties are face attributes and a `texcoord` list (or one a pmc-corner comment
+// names) a corner attribute, holding components x degree values or none.
 // Edges: an element `edge` with integer scalars vertex1 and vertex2 gives one two-vertex line
 // per record (an `edge` element without them is skipped like any other).
 //
@@ -20,12 +22,15 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <initializer_list>
 #include <string>
 #include <type_traits>
 
+#include "attribute_rules.hpp"
 #include "coordinate_rules.hpp"
 #include "formats.hpp"
+#include "ply_attributes.hpp"
 #include "ply_header.hpp"
 #include "ply_sources.hpp"
 #include "pmc/io/printable.hpp"
@@ -44,6 +49,7 @@ struct PlyRoles {
     int strip_list = k_no_property;    // in the element named "tristrips"
     const PlyElement* edge = nullptr;  // the element "edge", when it has vertex1 and vertex2
     std::array<int, 2> edge_ends{k_no_property, k_no_property};
+    PlyAttributePlan plan;
 };
 
 Error header_error(const std::string& name, const PlyElement& element, std::string_view problem) {
@@ -86,6 +92,24 @@ void find_edge_ends(const PlyHeader& header, PlyRoles& roles) {
     roles.edge_ends = ends;
 }
 
+// Positions and indices first, then every other vertex and face property the plan can use.
+// Faces that triangle strips add have no face record, so with strips face properties stay
+// unread.
+void plan_attributes(const PlyHeader& header, PlyRoles& roles) {
+    PlyAttributePlan plan;
+    plan.vertex.resize(roles.vertex->properties.size());
+    for (const int axis : roles.xyz)
+        plan.vertex[static_cast<std::size_t>(axis)].use = PropertyUse::position;
+    const PlyElement* face = header.find("face");
+    if (face != nullptr) {
+        plan.face.resize(face->properties.size());
+        plan.face[static_cast<std::size_t>(roles.face_list)].use = PropertyUse::indices;
+    }
+    const PlyElement* strips = header.find("tristrips");
+    const bool face_values = strips == nullptr || strips->count == 0;
+    roles.plan = plan_ply_attributes(header, *roles.vertex, face, std::move(plan), face_values);
+}
+
 Result<PlyRoles> find_roles(const PlyHeader& header, const std::string& name) {
     PlyRoles roles;
     roles.vertex = header.find("vertex");
@@ -117,16 +141,17 @@ Result<PlyRoles> find_roles(const PlyHeader& header, const std::string& name) {
         return Error(line_error(ErrorCode::limit_exceeded, name, roles.vertex->header_line,
                                 "more vertices than pmc supports (2^32 - 1)"));
     }
+    plan_attributes(header, roles);
     return roles;
 }
 
 // Whether property `index` of `element` is one the reader keeps.
 bool is_kept(const PlyElement& element, int index, const PlyRoles& roles) {
-    if (&element == roles.vertex) {
-        return std::find(roles.xyz.begin(), roles.xyz.end(), index) != roles.xyz.end();
-    }
+    const auto j = static_cast<std::size_t>(index);
+    if (&element == roles.vertex)
+        return roles.plan.vertex[j].use != PropertyUse::skip;
     if (element.name == "face")
-        return index == roles.face_list;
+        return roles.plan.face[j].use != PropertyUse::skip;
     if (element.name == "tristrips")
         return index == roles.strip_list;
     if (&element == roles.edge) {
@@ -143,8 +168,6 @@ std::string type_text(const PlyProperty& property) {
 }
 
 void note_not_kept(const PlyHeader& header, const PlyRoles& roles, NotKeptTally& not_kept) {
-    not_kept.note("PLY comment lines", "", header.comment_lines, CountUnit::lines);
-    not_kept.note("PLY obj_info lines", "", header.obj_info_lines, CountUnit::lines);
     for (const PlyElement& element : header.elements) {
         if (element.count == 0)
             continue;  // holds nothing
@@ -199,6 +222,11 @@ class PlyBodyReader {
             Vec3d p{};
             for (std::size_t j = 0; j < element.properties.size(); ++j) {
                 const PlyProperty& property = element.properties[j];
+                const PropertyRole& role = m_roles.plan.vertex[j];
+                if (role.use == PropertyUse::value) {
+                    PMC_TRY(read_value(record, property, role));
+                    continue;
+                }
                 const int axis = axis_of(static_cast<int>(j));
                 if (axis == k_no_property) {
                     PMC_TRY(skip_property(record, property));
@@ -232,15 +260,86 @@ class PlyBodyReader {
             PMC_TRY(m_source.begin_record(record));
             for (std::size_t j = 0; j < element.properties.size(); ++j) {
                 const PlyProperty& property = element.properties[j];
-                if (static_cast<int>(j) != list) {
-                    PMC_TRY(skip_property(record, property));
-                } else if (strips) {
+                const PropertyUse use = strips ? PropertyUse::skip : m_roles.plan.face[j].use;
+                if (static_cast<int>(j) == list && strips) {
                     PMC_TRY(read_strip(record, property));
-                } else {
+                } else if (static_cast<int>(j) == list) {
                     PMC_TRY(read_face(record, property));
+                } else if (use == PropertyUse::value) {
+                    PMC_TRY(read_value(record, property, m_roles.plan.face[j]));
+                } else if (use == PropertyUse::corner_list) {
+                    PMC_TRY(read_corner_list(record, property, m_roles.plan.face[j]));
+                } else {
+                    PMC_TRY(skip_property(record, property));
                 }
             }
             PMC_TRY(m_source.end_record(record));
+            if (!strips)
+                PMC_TRY(finish_corners(record));
+        }
+        return {};
+    }
+
+    // One value of a vertex or face attribute: component role.component of row record.index.
+    Status read_value(const RecordRef& record, const PlyProperty& property,
+                      const PropertyRole& role) {
+        MeshAttribute& attribute = m_mesh.attributes[role.slot];
+        double value = 0.0;
+        PMC_TRY(read_attribute_value(record, property, attribute.type, value));
+        attribute.values[record.index * attribute.components + role.component] = value;
+        return {};
+    }
+
+    // A value as `type` holds it, refused unless finite (as a coordinate is).
+    Status read_attribute_value(const RecordRef& record, const PlyProperty& property,
+                                ScalarType type, double& value) {
+        PMC_TRY(m_source.read_real(record, property.type, property.name, value));
+        value = held_value(value, type);
+        if (!std::isfinite(value)) {
+            return m_source.error(ErrorCode::invalid_mesh, record,
+                                  value_problem(property.name, value));
+        }
+        return {};
+    }
+
+    // A corner attribute's list: its rows are appended, finish_corners() checks their count
+    // against the face's degree once the whole record is read (the list may come first).
+    Status read_corner_list(const RecordRef& record, const PlyProperty& property,
+                            const PropertyRole& role) {
+        MeshAttribute& attribute = m_mesh.attributes[role.slot];
+        std::uint64_t count = 0;
+        PMC_TRY(read_count(record, property, count));
+        for (std::uint64_t k = 0; k < count; ++k) {
+            double value = 0.0;
+            PMC_TRY(read_attribute_value(record, property, attribute.type, value));
+            attribute.values.push_back(value);
+        }
+        m_corner_items.resize(m_mesh.attributes.size());
+        m_corner_items[role.slot] = count;
+        return {};
+    }
+
+    Status finish_corners(const RecordRef& record) {
+        const std::size_t face = m_mesh.face_count() - 1;
+        const std::size_t degree = m_mesh.face_degree(face);
+        for (std::uint32_t slot = 0; slot < m_corner_items.size(); ++slot) {
+            MeshAttribute& attribute = m_mesh.attributes[slot];
+            if (attribute.scope != AttributeScope::corner)
+                continue;
+            const std::uint64_t count = m_corner_items[slot];
+            m_corner_items[slot] = 0;
+            if (count != 0 && count != degree * attribute.components) {
+                return m_source.error(
+                    ErrorCode::invalid_mesh, record,
+                    "list " + printable(attribute.name) + " has " + std::to_string(count) +
+                        " values, expected " + std::to_string(degree * attribute.components) +
+                        " (" + std::to_string(attribute.components) + " per corner) or none");
+            }
+            const std::size_t first_row = attribute.rows() - (count == 0 ? 0 : degree);
+            for (std::size_t k = 0; k < degree; ++k) {
+                attribute.corners.push_back(count == 0 ? MeshAttribute::k_no_row
+                                                       : static_cast<std::uint32_t>(first_row + k));
+            }
         }
         return {};
     }
@@ -406,7 +505,41 @@ class PlyBodyReader {
     const PlyHeader& m_header;
     const PlyRoles& m_roles;
     Mesh& m_mesh;
+    std::vector<std::uint64_t> m_corner_items;  // per attribute: the current record's list size
 };
+
+// The attributes the plan found, with room for one row per vertex or face.
+void prepare_attributes(const PlyHeader& header, const PlyRoles& roles, Mesh& mesh) {
+    mesh.attributes = roles.plan.attributes;
+    mesh.metadata = roles.plan.metadata;
+    const PlyElement* face = header.find("face");
+    for (MeshAttribute& attribute : mesh.attributes) {
+        if (attribute.scope == AttributeScope::vertex) {
+            attribute.values.resize(roles.vertex->count * attribute.components);
+        } else if (attribute.scope == AttributeScope::face) {
+            attribute.values.resize(face->count * attribute.components);
+        }
+    }
+}
+
+// Every label value names one of its labels (pmc-label comments) or is -1.
+Status check_labels(const Mesh& mesh, const std::string& name) {
+    for (const MeshAttribute& attribute : mesh.attributes) {
+        if (attribute.meaning != AttributeMeaning::label)
+            continue;
+        for (std::size_t f = 0; f < attribute.values.size(); ++f) {
+            const double value = attribute.values[f];
+            if (value < -1.0 || value >= static_cast<double>(attribute.labels.size())) {
+                return file_error(ErrorCode::invalid_mesh, name,
+                                  "face " + std::to_string(f) + ": " + printable(attribute.name) +
+                                      " value " + std::to_string(static_cast<std::int64_t>(value)) +
+                                      " names no label (" +
+                                      std::to_string(attribute.labels.size()) + " labels)");
+            }
+        }
+    }
+    return {};
+}
 
 template <class Source>
 Status read_body(Source& source, const PlyHeader& header, const PlyRoles& roles, Mesh& mesh) {
@@ -422,6 +555,7 @@ Result<Mesh> parse_ply(std::string_view bytes, const std::string& name, NotKeptT
     const std::string_view body = bytes.substr(header.body_offset);
     Mesh mesh;
     // The header parser checked that the body can hold every declared record.
+    prepare_attributes(header, roles, mesh);
     mesh.positions.reserve(roles.vertex->count);
     if (const PlyElement* face = header.find("face")) {
         mesh.face_offsets.reserve(face->count + 1);
@@ -434,6 +568,7 @@ Result<Mesh> parse_ply(std::string_view bytes, const std::string& name, NotKeptT
         BinaryPlySource source(body, header.encoding == PlyEncoding::binary_big_endian, name);
         PMC_TRY(read_body(source, header, roles, mesh));
     }
+    PMC_TRY(check_labels(mesh, name));
     note_not_kept(header, roles, not_kept);
     return mesh;
 }

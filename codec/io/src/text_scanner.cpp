@@ -41,6 +41,19 @@ void TextScanner::skip_continuation() {
     ++m_line;
 }
 
+std::string_view TextScanner::read_rest_of_line() {
+    skip_blanks();
+    const char* start = m_pos;
+    while (m_pos != m_end && *m_pos != '\n' && *m_pos != '\r' &&
+           (m_comment == 0 || *m_pos != m_comment)) {
+        ++m_pos;
+    }
+    const char* end = m_pos;
+    while (end != start && (end[-1] == ' ' || end[-1] == '\t'))
+        --end;
+    return {start, static_cast<std::size_t>(end - start)};
+}
+
 std::string_view TextScanner::peek_token() {
     skip_blanks();
     const char* end = m_pos;

@@ -118,6 +118,10 @@ class TextScanner {
         return finish_number(ptr, ec);
     }
 
+    // The rest of the line, up to its end or a comment, without the blanks around it (OBJ's
+    // "usemtl red paint" gives "red paint"); the scanner is then at the line's end.
+    std::string_view read_rest_of_line();
+
     // Quotes the token at the current position for an error message (shortened if long).
     std::string quote_token();
 
