@@ -179,7 +179,14 @@ TEST(Corpus, FilesRoundTripBitForBitThroughTheWriters) {
         const Result<Mesh> back =
             parse_mesh(format_mesh(*mesh, format, options), format, entry.file);
         ASSERT_TRUE(back.ok()) << back.error().message;
-        EXPECT_TRUE(test::same_mesh_bits(*mesh, *back))
+        // All of it when the writer says it holds all of it (names only within one format),
+        // else the geometry.
+        const bool same_format = format_from_path(entry.file).value() == format;
+        const test::AttributeNames names =
+            same_format ? test::AttributeNames::compare : test::AttributeNames::ignore;
+        EXPECT_TRUE(not_written(*mesh, format).empty()
+                        ? test::same_mesh_bits(*mesh, *back, names)
+                        : test::same_mesh_bits(test::geometry_of(*mesh), test::geometry_of(*back)))
             << entry.file << " as " << format_name(format);
     }
 }

@@ -28,7 +28,10 @@ void ObjAttributes::add_vertex_colour(const Vec3d& rgb) {
 void ObjAttributes::add_label_statement(ObjLabel label, std::string_view text) {
     LabelState& state = m_labels[static_cast<std::size_t>(label)];
     ++state.statements;
-    state.pending = std::string(text);
+    const auto found = std::find(state.labels.begin(), state.labels.end(), text);
+    state.current = static_cast<double>(found - state.labels.begin());
+    if (found == state.labels.end())
+        state.labels.emplace_back(text);
 }
 
 void ObjAttributes::add_metadata(std::string_view keyword, std::string_view text) {
@@ -52,13 +55,6 @@ void ObjAttributes::add_corner(std::size_t corner, std::uint32_t texcoord, std::
 
 void ObjAttributes::end_face(std::size_t face) {
     for (LabelState& state : m_labels) {
-        if (state.pending) {
-            const auto found = std::find(state.labels.begin(), state.labels.end(), *state.pending);
-            state.current = static_cast<double>(found - state.labels.begin());
-            if (found == state.labels.end())
-                state.labels.push_back(std::move(*state.pending));
-            state.pending.reset();
-        }
         if (!state.used && state.current >= 0.0) {
             state.used = true;
             state.values.assign(face, -1.0);

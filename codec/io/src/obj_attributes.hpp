@@ -7,7 +7,8 @@
 //   one.
 // - `usemtl`, `g`, `o` and `s` become face label attributes named by the keyword when some face
 //   follows one: a face takes the text of the last such statement before it (-1 before the
-//   first), labels are the texts faces use, in first use order.
+//   first), labels are the statements' distinct texts in first-seen order (also those of
+//   statements no face follows, such as consecutive `o` lines of empty objects).
 // - `mtllib` lines are metadata.
 // Tables and statements that no face uses stay in the not-kept report.
 
@@ -56,7 +57,6 @@ class ObjAttributes {
     };
     struct LabelState {
         std::uint64_t statements = 0;
-        std::optional<std::string> pending;  // text of a statement no face has taken yet
         double current = -1.0;
         std::vector<std::string> labels;
         std::vector<double> values;  // per face, from the first face on once a face has a label

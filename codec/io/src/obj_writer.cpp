@@ -14,6 +14,7 @@
 #include <array>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "attribute_rules.hpp"
 #include "formats.hpp"
@@ -200,6 +201,16 @@ void note_changes(const MeshAttribute& attribute, const ObjPlan& plan, NotKept& 
         changed.push_back("OBJ holds " + attribute.name + " per corner (one row per vertex)");
     }
     if (attribute.meaning == AttributeMeaning::label) {
+        std::vector<bool> used(attribute.labels.size(), false);
+        for (const double value : attribute.values) {
+            if (value >= 0.0)
+                used[static_cast<std::size_t>(value)] = true;
+        }
+        if (const auto unused = std::count(used.begin(), used.end(), false); unused != 0) {
+            changed.push_back("OBJ holds only the labels some face has (" + attribute.name + ": " +
+                              grouped_count(static_cast<std::uint64_t>(unused)) +
+                              " unused dropped)");
+        }
         if (const std::size_t back = faces_back_to_no_label(attribute); back != 0) {
             changed.push_back("OBJ cannot return to no " + attribute.name + " (" +
                               grouped_count(back) + " faces keep the previous label)");

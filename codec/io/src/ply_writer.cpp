@@ -6,12 +6,13 @@
 //   indices and face degrees (no limit on degree or vertex count). Faces are written as they
 //   are: any degree, repeated vertices.
 // - Attributes: vertex scope as vertex properties, face scope as face properties, corner scope
-//   as face lists, each of the attribute's type; labels and corner attributes other than a
-//   `texcoord` list carry the pmc comments of ply_attributes.hpp, metadata lines are comment and
-//   obj_info lines (other keywords as pmc-metadata comments), so that the reader gives the
-//   mesh back. Property names: the attribute's component names, else PLY's usual ones (red
-//   green blue alpha, nx ny nz, s t), else the attribute's name (with _0, _1, ... for several
-//   components), blanks made '_' and a suffix added where a name is taken.
+//   as face lists (face and corner ones in the mesh's order), each of the attribute's type; labels
+//   and corner attributes other than a `texcoord` list carry the pmc comments of
+//   ply_attributes.hpp, metadata lines are comment and obj_info lines (other keywords as
+//   pmc-metadata comments), so that the reader gives the mesh back. Property names: the attribute's
+//   component names, else PLY's usual ones (red green blue alpha, nx ny nz, s t), else the
+//   attribute's name (with _0, _1, ... for several components), blanks made '_' and a suffix added
+//   where a name is taken.
 // - Lines become an `edge` element (vertex1, vertex2), the one PLY convention for them that
 //   common tools read: a polyline of n > 2 vertices is written as its n - 1 segments, which
 //   not_written_ply() reports, and so are points, which PLY cannot hold. Without lines the
@@ -75,6 +76,15 @@ template <class F>
 void for_each_attribute(const Mesh& mesh, AttributeScope scope, F&& f) {
     for (std::size_t a = 0; a < mesh.attributes.size(); ++a) {
         if (mesh.attributes[a].scope == scope)
+            f(a);
+    }
+}
+
+// Calls f(a) for each face and corner attribute (the face element's properties), in order.
+template <class F>
+void for_each_face_attribute(const Mesh& mesh, F&& f) {
+    for (std::size_t a = 0; a < mesh.attributes.size(); ++a) {
+        if (mesh.attributes[a].scope != AttributeScope::vertex)
             f(a);
     }
 }
@@ -260,11 +270,12 @@ void append_header(std::string& out, const Mesh& mesh, PlyEncoding encoding,
     out += ' ';
     out += ply_type_name(layout.index);
     out += " vertex_indices\n";
-    for_each_attribute(mesh, AttributeScope::face, [&](std::size_t a) {
-        for (const std::string& name : names.properties[a])
-            append_property(out, ply_type_of(mesh.attributes[a].type), name);
-    });
-    for_each_attribute(mesh, AttributeScope::corner, [&](std::size_t a) {
+    for_each_face_attribute(mesh, [&](std::size_t a) {
+        if (mesh.attributes[a].scope == AttributeScope::face) {
+            for (const std::string& name : names.properties[a])
+                append_property(out, ply_type_of(mesh.attributes[a].type), name);
+            return;
+        }
         out.append("property list ")
             .append(ply_type_name(names.corner_counts[a]))
             .append(" ")
@@ -412,30 +423,30 @@ void put_corner_list(Sink& sink, const Mesh& mesh, const MeshAttribute& attribut
 }
 
 template <class Sink>
-void put_row(Sink& sink, const Mesh& mesh, AttributeScope scope, std::size_t row) {
-    for_each_attribute(mesh, scope, [&](std::size_t a) {
-        const MeshAttribute& attribute = mesh.attributes[a];
-        for (const double value : attribute.row(row))
-            sink.value(attribute.type, value);
-    });
-}
-
-template <class Sink>
 void put_body(Sink& sink, const Mesh& mesh, const PlyLayout& layout,
               const PlyAttributeNames& names) {
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
         for (const double value : mesh.positions[v])
             sink.position(layout.position, value);
-        put_row(sink, mesh, AttributeScope::vertex, v);
+        for_each_attribute(mesh, AttributeScope::vertex, [&](std::size_t a) {
+            const MeshAttribute& attribute = mesh.attributes[a];
+            for (const double value : attribute.row(v))
+                sink.value(attribute.type, value);
+        });
         sink.end_record();
     }
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         sink.unsigned_value(layout.count, mesh.face_degree(f));
         for (const std::uint32_t v : mesh.face(f))
             sink.unsigned_value(layout.index, v);
-        put_row(sink, mesh, AttributeScope::face, f);
-        for_each_attribute(mesh, AttributeScope::corner, [&](std::size_t a) {
-            put_corner_list(sink, mesh, mesh.attributes[a], names.corner_counts[a], f);
+        for_each_face_attribute(mesh, [&](std::size_t a) {
+            const MeshAttribute& attribute = mesh.attributes[a];
+            if (attribute.scope == AttributeScope::corner) {
+                put_corner_list(sink, mesh, attribute, names.corner_counts[a], f);
+                return;
+            }
+            for (const double value : attribute.row(f))
+                sink.value(attribute.type, value);
         });
         sink.end_record();
     }

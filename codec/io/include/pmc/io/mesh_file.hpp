@@ -15,15 +15,43 @@
 // spaces or tabs, '#' starts a comment anywhere in OFF and OBJ (also at a line's end), and an
 // OBJ line ending in a backslash continues on the next.
 //
-// Nothing is dropped silently: what a file holds that a Mesh does not keep (until attributes,
-// #17: OBJ vt vn vp usemtl mtllib g o s and vertex colours, texture and normal indices of
-// corners; OFF colours, normals and texture coordinates; PLY properties other than x y z and the
-// index lists, comment and obj_info lines, other elements) is listed in MeshContents::not_kept,
-// one short item each. PLY: ascii, binary_little_endian and binary_big_endian; lists of any
-// integer type; a `tristrips` element (strips separated by -1, or the index type's largest value
-// for unsigned types) is converted to triangles, skipping the degenerate strip triangles that
-// repeat a vertex (that is how strips encode swaps): the one deliberate conversion a reader
-// makes.
+// Attributes (Mesh::attributes, mesh.hpp) and metadata lines (Mesh::metadata) are kept:
+// - PLY: the vertex properties red green blue [alpha] (or diffuse_red ...) become one colour
+//   attribute, nx ny nz a normal, s t / u v / texture_u texture_v / texture_s texture_t a
+//   texture coordinate (each of the file's type, component_names the property names, name
+//   "colour", "normal", "texcoord"); a group whose properties do not share one type stays
+//   separate scalars; every other scalar vertex property is a scalar attribute named after it.
+//   Face scalar properties likewise (face scope: the colour group, the others scalars). The face
+//   list `texcoord` (2 x degree values, or none for a face without) is a corner texcoord, one
+//   row per corner. comment and obj_info lines are metadata, their text as it is. pmc's own
+//   comments (ply_attributes.hpp) carry what PLY has no words for, so that PLY round-trips every
+//   attribute:
+//     comment pmc-label <property> <text>   the next label (0, 1, ...) of an int face property
+//     comment pmc-corner <property> <meaning> <components>   a face list holding a corner
+//                                           attribute other than the plain `texcoord`
+//     comment pmc-metadata <keyword> <text> a metadata line of another format (OBJ mtllib)
+// - OFF: COFF vertex colours (3 or 4 values on every vertex; u8 when every value is an integer
+//   0..255, else f32), NOFF normals, STOFF texture coordinates (f32), face colours (3 or 4
+//   values on every face), in Geomview's order after x y z: normal, colour, texture.
+// - OBJ: vt and vn become corner attributes "vt" and "vn" (the tables as read, f32, 2 or 3 vt
+//   components as the file has; each face corner's row, or none), `v x y z r g b` the vertex
+//   colour "v colour" (f32) when every vertex has one, usemtl g o s face labels named by the
+//   keyword (the statements' texts in first-seen order; -1 for faces before the first), mtllib
+//   lines metadata. Only what some face uses becomes an attribute.
+// A NaN or infinite attribute value is an error naming the file and the element, as a
+// coordinate is, and so are a texture or normal index out of its table (checked once the file
+// is read) and a PLY corner list of the wrong length.
+//
+// Nothing is dropped silently: what a file holds that a Mesh does not keep (OBJ vp and other
+// render statements, texture indices of `l` lines, tables and statements no face uses, colours
+// on only some vertices, texture or normal indices in a file without any vt or vn line; OFF
+// colours of 3 values on some vertices and 4 on others, face values that are not a colour; PLY
+// vertex lists and face lists other than the index list and the corner lists, other elements)
+// is listed in MeshContents::not_kept, one short item each. PLY: ascii, binary_little_endian and
+// binary_big_endian; lists of any integer type; a `tristrips` element (strips separated by -1,
+// or the index type's largest value for unsigned types) is converted to triangles, skipping the
+// degenerate strip triangles that repeat a vertex (that is how strips encode swaps): the one
+// deliberate conversion a reader makes (a file with strips keeps no face properties).
 
 #include <cstdint>
 #include <filesystem>
@@ -98,7 +126,14 @@ struct WriteOptions {
 // face is written as it is (any degree, repeated vertices). OBJ writes lines as `l` and points
 // as `p`; PLY writes lines as an `edge` element of two-vertex segments (a polyline of more
 // vertices becomes its segments) and cannot hold points; OFF holds neither lines nor points.
-// What a format cannot hold exactly is named by not_written(): callers must report it.
+// Attributes: PLY writes all of them (vertex and face properties, corner lists, labels and
+// metadata through the comments above; the reader gives them back, the vertex attributes first);
+// OBJ the first vertex colour (scaled to 0..1 when integer, no alpha), texture coordinate and
+// normal (vt vn and f v/vt/vn; a vertex attribute as one row per vertex), the usemtl g o s
+// labels (a statement where the value changes) and mtllib lines; OFF the first vertex normal and
+// colour ([C][N]OFF) and face colour. Values are written in the shortest text that reads back to
+// the same value of their type. What a format cannot hold exactly is named by not_written():
+// callers must report it.
 std::string format_mesh(const Mesh& mesh, MeshFormat format, const WriteOptions& options = {});
 
 // What format_mesh(mesh, format) drops or changes, worded like NotKept: e.g.

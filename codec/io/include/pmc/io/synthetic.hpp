@@ -48,4 +48,15 @@ std::vector<NamedMesh> test_families();
 // vertices and faces that repeat a vertex, lines and points, and a sphere with all of them.
 std::vector<NamedMesh> odd_meshes();
 
+// One valid 2-manifold (100 to 2000 faces) per attribute kind, deterministic, named after the
+// kind (attribute_meshes.cpp): "vertex_colours" (u8 RGBA), "face_colours" (u8 RGB, 8 regions),
+// "vertex_normals" (unit, f32), "uv_seams" (a box unwrapped into 6 charts: corner texcoords
+// whose rows differ across the box's edges), "flat_normals" (corner normals, one row per
+// face), "custom_properties" (f32 vertex scalar "confidence", i32 face scalar "face_type"),
+// "materials_and_groups" (usemtl, g and s labels over several regions, the first faces with no
+// group), "metadata" (mtllib, comment and obj_info lines), and "everything" with all of them
+// but the flat normals. Attribute and component names are those the PLY reader gives, so a
+// PLY round trip gives the mesh back as it is.
+std::vector<NamedMesh> attribute_meshes();
+
 }  // namespace pmc::io::synthetic
