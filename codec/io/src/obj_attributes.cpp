@@ -92,10 +92,44 @@ std::uint64_t corners_with_rows(const std::vector<std::uint32_t>& rows) {
                       [](std::uint32_t row) { return row != MeshAttribute::k_no_row; }));
 }
 
+// The words and shape of a vt or vn table.
+struct TableKind {
+    const char* name;  // "vt", "vn"
+    AttributeMeaning meaning;
+    const char* what;      // its not-kept item when no face uses it
+    const char* dangling;  // ... when faces name rows of a table the file does not have
+    const char* form;      // the corner form, for the item's detail
+};
+
+constexpr TableKind k_texcoord_table{"vt", AttributeMeaning::texcoord, "OBJ texture coordinates",
+                                     "OBJ texture indices naming no vt line (the file has none)",
+                                     "f v/vt"};
+constexpr TableKind k_normal_table{"vn", AttributeMeaning::normal, "OBJ normals",
+                                   "OBJ normal indices naming no vn line (the file has none)",
+                                   "f v//vn"};
+
+// The table as a corner attribute when some face corner names a row of it; else noted.
+void finish_table(const TableKind& kind, std::vector<double> values, std::uint64_t rows,
+                  std::uint32_t components, std::vector<std::uint32_t> corners, bool used,
+                  Mesh& mesh, NotKeptTally& not_kept) {
+    if (used && rows == 0) {
+        not_kept.note(kind.dangling, kind.form, corners_with_rows(corners), CountUnit::corners);
+        return;
+    }
+    if (!used) {
+        not_kept.note(kind.what, kind.name, rows, CountUnit::lines);
+        return;
+    }
+    MeshAttribute table = corner_attribute(kind.name, kind.meaning, components);
+    table.values = std::move(values);
+    table.corners = std::move(corners);
+    table.corners.resize(mesh.face_indices.size(), MeshAttribute::k_no_row);
+    mesh.attributes.push_back(std::move(table));
+}
+
 }  // namespace
 
 void ObjAttributes::finish(Mesh& mesh, NotKeptTally& not_kept) {
-    const std::size_t corners = mesh.face_indices.size();
     if (!m_colours.empty() && m_colours.size() == mesh.vertex_count() * 3) {
         MeshAttribute colour;
         colour.name = "v colour";
@@ -108,31 +142,16 @@ void ObjAttributes::finish(Mesh& mesh, NotKeptTally& not_kept) {
         not_kept.note("OBJ vertex colours", "v x y z r g b", m_colours.size() / 3,
                       CountUnit::vertices);
     }
-    if (m_texcoord_rows.used && texcoord_count() == 0) {
-        not_kept.note("OBJ texture indices naming no vt line (the file has none)", "f v/vt",
-                      corners_with_rows(m_texcoord_rows.rows), CountUnit::corners);
-    } else if (m_texcoord_rows.used) {
-        const auto components = static_cast<std::uint32_t>(std::max(m_texcoord_components, 2));
-        MeshAttribute vt = corner_attribute("vt", AttributeMeaning::texcoord, components);
-        vt.values = narrowed(m_texcoords, components);
-        vt.corners = std::move(m_texcoord_rows.rows);
-        vt.corners.resize(corners, MeshAttribute::k_no_row);
-        mesh.attributes.push_back(std::move(vt));
-    } else {
-        not_kept.note("OBJ texture coordinates", "vt", texcoord_count(), CountUnit::lines);
-    }
-    if (m_normal_rows.used && normal_count() == 0) {
-        not_kept.note("OBJ normal indices naming no vn line (the file has none)", "f v//vn",
-                      corners_with_rows(m_normal_rows.rows), CountUnit::corners);
-    } else if (m_normal_rows.used) {
-        MeshAttribute vn = corner_attribute("vn", AttributeMeaning::normal, 3);
-        vn.values = std::move(m_normals);
-        vn.corners = std::move(m_normal_rows.rows);
-        vn.corners.resize(corners, MeshAttribute::k_no_row);
-        mesh.attributes.push_back(std::move(vn));
-    } else {
-        not_kept.note("OBJ normals", "vn", normal_count(), CountUnit::lines);
-    }
+    const auto components = static_cast<std::uint32_t>(std::max(m_texcoord_components, 2));
+    finish_table(k_texcoord_table, narrowed(m_texcoords, components), texcoord_count(), components,
+                 std::move(m_texcoord_rows.rows), m_texcoord_rows.used, mesh, not_kept);
+    finish_table(k_normal_table, std::move(m_normals), normal_count(), 3,
+                 std::move(m_normal_rows.rows), m_normal_rows.used, mesh, not_kept);
+    finish_labels(mesh, not_kept);
+    mesh.metadata = std::move(m_metadata);
+}
+
+void ObjAttributes::finish_labels(Mesh& mesh, NotKeptTally& not_kept) {
     static constexpr const char* k_what[] = {"OBJ material assignments", "OBJ groups",
                                              "OBJ object names", "OBJ smoothing groups"};
     for (std::size_t i = 0; i < m_labels.size(); ++i) {
@@ -150,7 +169,6 @@ void ObjAttributes::finish(Mesh& mesh, NotKeptTally& not_kept) {
         label.labels = std::move(state.labels);
         mesh.attributes.push_back(std::move(label));
     }
-    mesh.metadata = std::move(m_metadata);
 }
 
 }  // namespace pmc::io::detail

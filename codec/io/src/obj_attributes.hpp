@@ -50,6 +50,8 @@ class ObjAttributes {
     void finish(Mesh& mesh, NotKeptTally& not_kept);
 
   private:
+    void finish_labels(Mesh& mesh, NotKeptTally& not_kept);
+
     struct CornerRows {
         bool used = false;
         std::vector<std::uint32_t> rows;  // per corner, from the first corner on once used

@@ -223,11 +223,8 @@ void append_comment(std::string& out, std::string_view keyword, std::string_view
     out.append(keyword).append(" ").append(text).append("\n");
 }
 
-void append_header(std::string& out, const Mesh& mesh, PlyEncoding encoding,
-                   const PlyLayout& layout, const PlyAttributeNames& names) {
-    out += "ply\nformat ";
-    out += encoding_name(encoding);
-    out += " 1.0\n";
+// The metadata lines, then the pmc comments (ply_attributes.hpp) of labels and corner lists.
+void append_comments(std::string& out, const Mesh& mesh, const PlyAttributeNames& names) {
     for (const MetadataLine& line : mesh.metadata) {
         if (line.keyword == "comment" || line.keyword == "obj_info") {
             append_comment(out, line.keyword, line.text);
@@ -254,6 +251,14 @@ void append_header(std::string& out, const Mesh& mesh, PlyEncoding encoding,
                                std::to_string(attribute.components));
         }
     }
+}
+
+void append_header(std::string& out, const Mesh& mesh, PlyEncoding encoding,
+                   const PlyLayout& layout, const PlyAttributeNames& names) {
+    out += "ply\nformat ";
+    out += encoding_name(encoding);
+    out += " 1.0\n";
+    append_comments(out, mesh, names);
     out += "element vertex ";
     append_uint(out, mesh.vertex_count());
     out += '\n';
@@ -457,6 +462,31 @@ void put_body(Sink& sink, const Mesh& mesh, const PlyLayout& layout,
     });
 }
 
+// What PLY changes of the attributes: labels it cannot name, corners without a row among
+// corners with one.
+void note_attribute_changes(const Mesh& mesh, NotKept& changed) {
+    for (const MeshAttribute& attribute : mesh.attributes) {
+        if (attribute.meaning == AttributeMeaning::label &&
+            (attribute.scope != AttributeScope::face || attribute.labels.empty())) {
+            changed.push_back("PLY names labels only of face attributes that have some (" +
+                              attribute.name + " reads back as a scalar)");
+        }
+        if (attribute.scope != AttributeScope::corner)
+            continue;
+        std::size_t zeros = 0;
+        for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+            const std::size_t rows = corner_rows_in_face(mesh, attribute, f);
+            zeros += rows == 0 ? 0 : mesh.face_degree(f) - rows;
+        }
+        if (zeros != 0) {
+            changed.push_back(
+                "PLY cannot hold a corner without a row in a face whose other "
+                "corners have one (" +
+                grouped_count(zeros) + " corners of " + attribute.name + " written as zeros)");
+        }
+    }
+}
+
 }  // namespace
 
 std::string format_ply(const Mesh& mesh, PlyEncoding encoding) {
@@ -493,21 +523,7 @@ NotKept not_written_ply(const Mesh& mesh) {
         changed.push_back("PLY cannot hold points (" + grouped_count(mesh.point_indices.size()) +
                           (mesh.point_indices.size() == 1 ? " point" : " points") + " dropped)");
     }
-    for (const MeshAttribute& attribute : mesh.attributes) {
-        if (attribute.scope != AttributeScope::corner)
-            continue;
-        std::size_t zeros = 0;
-        for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-            const std::size_t rows = corner_rows_in_face(mesh, attribute, f);
-            zeros += rows == 0 ? 0 : mesh.face_degree(f) - rows;
-        }
-        if (zeros != 0) {
-            changed.push_back(
-                "PLY cannot hold a corner without a row in a face whose other "
-                "corners have one (" +
-                grouped_count(zeros) + " corners of " + attribute.name + " written as zeros)");
-        }
-    }
+    note_attribute_changes(mesh, changed);
     const PlyAttributeNames names = ply_attribute_names(mesh);
     for (const std::string& name : names.renamed) {
         changed.push_back("PLY property names must be unique (a second " + name +
