@@ -261,7 +261,7 @@ Result<AttributeLayout> lay_out_attributes(const Mesh& input, const EncodeOption
         return layout;
     const CornerFrame frame = corner_frame(input);
     const auto pairs = joinable_pairs(input, frame);
-    bool seams = false;
+    bool seams = false, on_faces = false;
     for (std::size_t i = 0; i < layout.plans.size(); ++i) {
         AttributePlan& p = layout.plans[i];
         if (!is_on_faces(p))
@@ -271,13 +271,15 @@ Result<AttributeLayout> lay_out_attributes(const Mesh& input, const EncodeOption
         const std::uint64_t cut = count_seams(pairs, frame, keys);
         p.info.progressive = cut * k_seam_share_divisor <= pairs.size();
         seams = seams || (p.info.progressive && cut > 0);
+        on_faces = on_faces || p.info.progressive;
         layout.needs_restore = layout.needs_restore || !p.info.progressive;
     }
-    if (seams) {
+    layout.seams = seams;
+    if (on_faces) {
         layout.corner_keys = corner_keys(input, frame, layout.plans, [&](std::size_t j) {
             return is_on_faces(layout.plans[j]) && layout.plans[j].info.progressive;
         });
-        layout.needs_restore = true;
+        layout.needs_restore = layout.needs_restore || seams;
     }
     return layout;
 }

@@ -36,9 +36,13 @@ namespace pmc::codec {
 
 struct AttributeLayout {
     std::vector<AttributePlan> plans;  // info.progressive decided
-    // One key per input corner where a progressive corner or face attribute has seams (the cut
-    // must separate them); empty otherwise.
+    // One key per input corner for the progressive corner and face attributes (a cut must
+    // separate corners whose keys differ); empty when there are none. The edges that exactly two
+    // faces share in opposite directions decide `seams` and which attributes are progressive: a
+    // 2-manifold input without seams needs no cut, any other input is cut with these keys (its
+    // surface may join faces that the input's edges do not).
     std::vector<std::uint32_t> corner_keys;
+    bool seams = false;
     bool needs_restore = false;  // a last-LOD-only attribute, or seams
 };
 

@@ -653,7 +653,7 @@ Result<Encoded> encode(const Mesh& mesh, const EncodeOptions& options) {
     const Coordinates coordinates =
         options.exact_positions ? Coordinates::exact : Coordinates::quantized;
     LargeVector<Index> twins;
-    if (mesh.line_count() == 0 && mesh.point_indices.empty() && layout.corner_keys.empty() &&
+    if (mesh.line_count() == 0 && mesh.point_indices.empty() && !layout.seams &&
         validate_mesh_with_twins(mesh, twins).ok()) {
         const SurfaceAttributes attributes{mesh, layout.plans,
                                            surface_codes(mesh, layout.plans, mesh, {}, {})};
