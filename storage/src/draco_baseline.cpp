@@ -1,20 +1,16 @@
 #include "pmc/storage/draco_baseline.hpp"
 
-#include <draco/compression/decode.h>
+#include "draco_baseline_codec.hpp"
+
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 
 #include <array>
-#include <chrono>
 #include <memory>
 
 namespace pmc::storage {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Positions only, one Draco point per pmc vertex; polygons become triangle fans around their
 // first vertex (the triangulation is Draco's input format, not part of what is measured).
@@ -72,49 +68,19 @@ Result<DracoSize> draco_compressed_size(const pmc::Mesh& mesh, int quantization_
 
 Result<DracoRoundTrip> draco_round_trip(const pmc::Mesh& mesh, int quantization_bits,
                                         int compression_level) {
-    if (quantization_bits < 1 || quantization_bits > 30) {
-        return make_error(
-            ErrorCode::invalid_argument,
-            "Draco quantization bits " + std::to_string(quantization_bits) + " outside 1..30");
-    }
-    if (compression_level < 0 || compression_level > 10) {
-        return make_error(
-            ErrorCode::invalid_argument,
-            "Draco compression level " + std::to_string(compression_level) + " outside 0..10");
-    }
+    PMC_TRY(check_draco_bits(quantization_bits, "Draco quantization bits"));
+    PMC_TRY(check_draco_level(compression_level));
     if (mesh.face_count() == 0) {
         return make_error(ErrorCode::invalid_argument, "Draco baseline of a mesh without faces");
     }
     const std::unique_ptr<draco::Mesh> input = to_draco(mesh);
     draco::Encoder encoder;
     encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, quantization_bits);
-    // draco_encoder's mapping of its -cl option: speed = 10 - level.
-    const int speed = 10 - compression_level;
-    encoder.SetSpeedOptions(speed, speed);
-
+    set_draco_level(encoder, compression_level);
+    PMC_TRY_ASSIGN(DracoCoded coded, encode_and_decode(*input, encoder));
     DracoRoundTrip trip;
-    DracoSize& size = trip.size;
-    const auto encode_start = std::chrono::steady_clock::now();
-    draco::EncoderBuffer buffer;
-    const draco::Status encoded = encoder.EncodeMeshToBuffer(*input, &buffer);
-    size.encode_seconds = seconds_since(encode_start);
-    if (!encoded.ok()) {
-        return make_error(ErrorCode::internal,
-                          std::string("Draco cannot encode the mesh: ") + encoded.error_msg());
-    }
-    size.bytes = buffer.size();
-
-    const auto decode_start = std::chrono::steady_clock::now();
-    draco::DecoderBuffer in;
-    in.Init(buffer.data(), buffer.size());
-    draco::Decoder decoder;
-    auto decoded = decoder.DecodeMeshFromBuffer(&in);
-    size.decode_seconds = seconds_since(decode_start);
-    if (!decoded.ok()) {
-        return make_error(ErrorCode::internal, std::string("Draco cannot decode its own stream: ") +
-                                                   decoded.status().error_msg());
-    }
-    trip.decoded = from_draco(*decoded.value());
+    trip.size = coded.size;
+    trip.decoded = from_draco(*coded.decoded);
     return trip;
 }
 

@@ -5,9 +5,10 @@
 
 namespace pmc::storage {
 
-Result<codec::Decoded> decode_prefix(const FetchedPrefix& fetched) {
+Result<codec::Decoded> decode_prefix(const FetchedPrefix& fetched, FetchAttributes attributes) {
     codec::DecodeLimits limits;
     limits.max_lod = fetched.lod;
+    limits.attributes = attributes == FetchAttributes::yes;
     auto decoded = codec::decode(fetched.prefix, limits);
     if (!decoded.ok()) {
         return decoded.error().with_context(fetched.entry.name + " LOD " +

@@ -41,8 +41,13 @@ codec::StreamInfo stream_info_of(const CatalogEntry& entry);
 Result<FetchedPrefix> fetch_prefix(Catalog& catalog, const StreamStore& store,
                                    std::string_view model, const LodChooser& choose);
 
+// Whether a decode gives the stream's attributes and metadata lines, or the geometry alone
+// (codec::DecodeLimits::attributes).
+enum class FetchAttributes : std::uint8_t { yes, no };
+
 // Decodes a fetched prefix (max_lod = the chosen LOD) and checks that it reached exactly that
 // LOD with the counts the catalog records; corrupt_stream otherwise.
-Result<codec::Decoded> decode_prefix(const FetchedPrefix& fetched);
+Result<codec::Decoded> decode_prefix(const FetchedPrefix& fetched,
+                                     FetchAttributes attributes = FetchAttributes::yes);
 
 }  // namespace pmc::storage
