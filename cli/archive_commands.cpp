@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "archive_location.hpp"
+#include "attribute_options.hpp"
 #include "catalog_json.hpp"
 #include "commands.hpp"
 #include "distortion_format.hpp"
@@ -55,6 +56,7 @@ struct AddArgs {
     bool no_draco_baseline = false;
     bool force = false;
     bool exact_positions = false;
+    AttributePrecision attributes;
 };
 
 void print_outcome(const storage::ArchiveOutcome& outcome) {
@@ -93,6 +95,7 @@ bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_fil
     request.name = *name;
     request.options.bits = args.bits;
     request.options.exact_positions = args.exact_positions;
+    apply_attribute_precision(args.attributes, request.options);
     request.draco_baseline = !args.no_draco_baseline;
     request.max_file_bytes = max_file_bytes;
     if (!args.force && value_or_fail(archiver.is_unchanged(request.source, request.name))) {
@@ -143,6 +146,7 @@ void add_add(CLI::App& app) {
     command->add_flag("--force", args->force, "Archive again even when the source is unchanged");
     command->add_flag("--exact-positions", args->exact_positions,
                       "Keep every coordinate bit for bit (default: quantized to --bits)");
+    add_attribute_options(*command, args->attributes);
     command->callback([args] { run_add(*args); });
 }
 

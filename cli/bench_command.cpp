@@ -1,10 +1,13 @@
 // pmc bench: pmc against Draco on a set of mesh files. For every mesh, sizes (bytes, bits per
 // vertex split into connectivity, geometry and base), LOD count, encode and decode times
 // (medians of --runs runs), Draco at levels 7 and 10, and for polygon meshes what Draco needs to
-// restore the polygons (bench_report.hpp explains every field). A mesh that fails to read,
+// restore the polygons (bench_report.hpp explains every field); for meshes with attributes, the
+// same with them beside Draco holding them (--attribute-bits, --normal-bits and
+// --exact-attributes set both). A mesh that fails to read,
 // encode or decode gets a row with its error and the bench goes on; the command fails only when
 // no mesh could be read at all.
 
+#include "attribute_options.hpp"
 #include "bench_measure.hpp"
 #include "bench_rd.hpp"
 #include "bench_rd_report.hpp"
@@ -203,6 +206,7 @@ void register_bench_command(CLI::App& app) {
     command->add_flag("--exact-positions", args->options.exact_positions,
                       "Encode with pmc encode --exact-positions (its cost: the JSON's "
                       "pmc.restore.exact_bytes)");
+    add_attribute_options(*command, args->options.attributes);
     command->add_flag("--rd", args->rd,
                       "Rate against distortion: every LOD's RMS and maximum distance beside a "
                       "ladder of quadric-simplified Draco files");

@@ -40,6 +40,7 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
     codec::EncodeOptions encode_options;
     encode_options.bits = options.bits;
     encode_options.exact_positions = options.exact_positions;
+    apply_attribute_precision(options.attributes, encode_options);
     std::optional<codec::Encoded> encoded;
     std::vector<double> encode_times, decode_times;
     for (int run = 0; run < options.runs; ++run) {
@@ -73,21 +74,72 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
     return std::nullopt;
 }
 
-std::optional<std::string> measure_draco(const Mesh& mesh, const BenchOptions& options, int level,
-                                         DracoMeasure& out) {
-    out.level = level;
+// Runs `compress` (which returns a Result<storage::DracoSize>) `runs` times: the size is
+// deterministic, the times are medians. `step` names a failure.
+template <typename Compress>
+std::optional<std::string> repeat_draco(int runs, const std::string& step, DracoMeasure& out,
+                                        const Compress& compress) {
     std::vector<double> encode_times, decode_times;
-    for (int run = 0; run < options.runs; ++run) {
-        const Result<storage::DracoSize> size =
-            storage::draco_compressed_size(mesh, options.bits, level);
+    for (int run = 0; run < runs; ++run) {
+        const Result<storage::DracoSize> size = compress();
         if (!size.ok())
-            return describe_failure("draco level " + std::to_string(level), size.error());
+            return describe_failure(step, size.error());
         out.bytes = size->bytes;
         encode_times.push_back(size->encode_seconds);
         decode_times.push_back(size->decode_seconds);
     }
     out.encode_seconds = median(std::move(encode_times));
     out.decode_seconds = median(std::move(decode_times));
+    return std::nullopt;
+}
+
+std::optional<std::string> measure_draco(const Mesh& mesh, const BenchOptions& options, int level,
+                                         DracoMeasure& out) {
+    out.level = level;
+    return repeat_draco(options.runs, "draco level " + std::to_string(level), out,
+                        [&] { return storage::draco_compressed_size(mesh, options.bits, level); });
+}
+
+std::optional<std::string> measure_with_attributes(const Mesh& mesh, const BenchOptions& options,
+                                                   AttributeMeasure& out) {
+    if (auto error = measure_pmc(mesh, options, out.pmc))
+        return "with attributes: " + *error;
+    storage::DracoAttributeOptions draco_options;
+    draco_options.position_bits = options.bits;
+    draco_options.attribute_bits = options.attributes.attribute_bits;
+    draco_options.normal_bits = options.attributes.normal_bits;
+    draco_options.floats = options.attributes.exact ? storage::FloatAttributes::exact
+                                                    : storage::FloatAttributes::quantized;
+    draco_options.compression_level = k_bench_reference_draco_level;
+    out.draco.level = k_bench_reference_draco_level;
+    const std::string step =
+        "draco level " + std::to_string(k_bench_reference_draco_level) + " with attributes";
+    return repeat_draco(options.runs, step, out.draco, [&]() -> Result<storage::DracoSize> {
+        PMC_TRY_ASSIGN(storage::DracoAttributeSize size,
+                       storage::draco_attribute_size(mesh, draco_options));
+        out.in_draco = std::move(size.attributes);
+        return size.size;
+    });
+}
+
+// The mesh as a positions-only file would hold it.
+Mesh without_attributes(const Mesh& mesh) {
+    Mesh bare = mesh;
+    bare.attributes.clear();
+    bare.metadata.clear();
+    return bare;
+}
+
+std::optional<std::string> measure_positions_only(const Mesh& mesh, const BenchOptions& options,
+                                                  BenchRow& row) {
+    if (auto error = measure_pmc(mesh, options, row.pmc))
+        return error;
+    for (const int level : k_bench_draco_levels) {
+        DracoMeasure draco;
+        if (auto error = measure_draco(mesh, options, level, draco))
+            return error;
+        row.draco.push_back(draco);
+    }
     return std::nullopt;
 }
 
@@ -111,6 +163,19 @@ double BenchRow::ratio() const {
     return reference == 0 ? 0.0 : static_cast<double>(pmc.bytes) / static_cast<double>(reference);
 }
 
+std::uint64_t BenchRow::draco_attributes_with_polygons_bytes() const {
+    assert(with_attributes);
+    return with_attributes->draco.bytes + polygon_restore_bytes;
+}
+
+double BenchRow::attribute_ratio() const {
+    assert(!error && with_attributes);
+    const std::uint64_t reference = draco_attributes_with_polygons_bytes();
+    return reference == 0
+               ? 0.0
+               : static_cast<double>(with_attributes->pmc.bytes) / static_cast<double>(reference);
+}
+
 BenchRow measure_mesh(const std::filesystem::path& path, const std::string& label,
                       const BenchOptions& options) {
     assert(options.runs >= 1);
@@ -123,13 +188,18 @@ BenchRow measure_mesh(const std::filesystem::path& path, const std::string& labe
         return row;
     }
     record_mesh_shape(*mesh, row);
-    if ((row.error = measure_pmc(*mesh, options, row.pmc)))
+    row.attribute_count = mesh->attributes.size();
+    if (row.attribute_count == 0 && mesh->metadata.empty()) {
+        row.error = measure_positions_only(*mesh, options, row);
         return row;
-    for (const int level : k_bench_draco_levels) {
-        DracoMeasure draco;
-        if ((row.error = measure_draco(*mesh, options, level, draco)))
+    }
+    if ((row.error = measure_positions_only(without_attributes(*mesh), options, row)))
+        return row;
+    if (row.attribute_count > 0) {
+        AttributeMeasure measure;
+        if ((row.error = measure_with_attributes(*mesh, options, measure)))
             return row;
-        row.draco.push_back(draco);
+        row.with_attributes = std::move(measure);
     }
     return row;
 }

@@ -2,10 +2,16 @@
 // One row of `pmc bench`: what pmc and Draco need for one mesh file, and how long they take.
 // Sizes are deterministic; times are medians over `runs` repetitions (std::chrono::steady_clock,
 // the codec call alone: reading the file and converting the mesh for Draco are not timed).
+// A mesh with attributes (Mesh::attributes) is measured twice: positions only (its attributes and
+// metadata lines dropped, so the positions-only figures mean the same for every mesh), and with
+// its attributes, pmc's full stream against Draco level 10 holding the same attributes at the
+// same quantization (storage::draco_attribute_size).
 
+#include "attribute_options.hpp"
 #include "polygon_edge_cost.hpp"
 
 #include "pmc/codec/codec.hpp"
+#include "pmc/storage/draco_baseline.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +26,7 @@ struct BenchOptions {
     int bits = codec::k_default_bits;  // quantization bits per axis, for pmc and Draco alike
     int runs = 3;                      // repetitions of every timed call
     bool exact_positions = false;      // pmc keeps every coordinate bit for bit
+    AttributePrecision attributes;     // pmc's and Draco's attribute quantization
 };
 
 // The Draco levels every row reports; the last is the one pmc is compared with.
@@ -43,6 +50,14 @@ struct DracoMeasure {
     double decode_seconds = 0;
 };
 
+// A mesh with attributes: pmc's full stream (stats.attribute_bytes its attributes' share)
+// against Draco at the reference level with the same attributes (in_draco: where each went).
+struct AttributeMeasure {
+    PmcMeasure pmc;
+    DracoMeasure draco;
+    std::vector<storage::DracoAttributeUse> in_draco;
+};
+
 struct BenchRow {
     std::filesystem::path path;
     std::string label;                 // how the tables name the file (relative to its scan root)
@@ -54,7 +69,9 @@ struct BenchRow {
     PmcMeasure pmc;
     std::vector<DracoMeasure> draco;  // one per k_bench_draco_levels, in that order
     AddedEdgeFlags added_edges;
-    std::uint64_t polygon_restore_bytes = 0;  // added_edge_flag_bytes(added_edges)
+    std::uint64_t polygon_restore_bytes = 0;          // added_edge_flag_bytes(added_edges)
+    std::size_t attribute_count = 0;                  // the file's attributes (Mesh::attributes)
+    std::optional<AttributeMeasure> with_attributes;  // measured when attribute_count > 0
 
     bool polygonal() const { return !face_degrees.empty() && face_degrees.rbegin()->first > 3; }
     const DracoMeasure& reference_draco() const;
@@ -62,6 +79,10 @@ struct BenchRow {
     std::uint64_t draco_with_polygons_bytes() const;
     // pmc bytes / draco_with_polygons_bytes(); only for rows without error.
     double ratio() const;
+    // With attributes: Draco's bytes plus what restoring the polygons costs, and pmc's full
+    // stream over that; only for rows without error that have with_attributes.
+    std::uint64_t draco_attributes_with_polygons_bytes() const;
+    double attribute_ratio() const;
 };
 
 // Reads, encodes and decodes `path` with pmc, compresses it with Draco at every bench level,

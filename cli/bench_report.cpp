@@ -1,8 +1,10 @@
 #include "bench_report.hpp"
 
+#include "attribute_names.hpp"
 #include "bench_table.hpp"
 #include "json_writer.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -37,7 +39,7 @@ std::string milliseconds(double seconds) {
     return fixed(ms, ms < 10.0 ? 2 : ms < 100.0 ? 1 : 0);
 }
 
-enum class MeshClass { all, polygon, triangle };
+enum class MeshClass { all, polygon, triangle, attributes };
 
 bool belongs(const BenchRow& row, MeshClass mesh_class) {
     switch (mesh_class) {
@@ -47,6 +49,8 @@ bool belongs(const BenchRow& row, MeshClass mesh_class) {
             return row.polygonal();
         case MeshClass::triangle:
             return !row.polygonal();
+        case MeshClass::attributes:
+            return row.with_attributes.has_value();
     }
     return false;
 }
@@ -55,7 +59,8 @@ RatioMedian ratio_median(const std::vector<BenchRow>& rows, MeshClass mesh_class
     std::vector<double> ratios;
     for (const BenchRow& row : rows) {
         if (!row.error && belongs(row, mesh_class))
-            ratios.push_back(row.ratio());
+            ratios.push_back(mesh_class == MeshClass::attributes ? row.attribute_ratio()
+                                                                 : row.ratio());
     }
     RatioMedian result;
     result.meshes = ratios.size();
@@ -134,6 +139,76 @@ std::string ratio_line(const char* name, const RatioMedian& median) {
            (median.meshes == 1 ? " mesh)\n" : " meshes)\n");
 }
 
+// --- Text: meshes with attributes --------------------------------------------------------------
+
+std::vector<TableColumn> attribute_columns() {
+    std::vector<TableColumn> columns = {{"", "mesh", Align::left}, {"", "attrs", Align::right}};
+    for (const char* header : {"bytes", "attr B", "attr %", "seams", "enc ms", "dec ms"})
+        columns.push_back({"pmc with attributes", header, Align::right});
+    const std::string draco = "draco level " + std::to_string(k_bench_reference_draco_level);
+    for (const char* header : {"bytes", "+polygons", "enc ms", "dec ms"})
+        columns.push_back({draco + " with attributes", header, Align::right});
+    columns.push_back({"", "pmc/draco", Align::right});
+    columns.push_back({"", "not in draco", Align::left});
+    return columns;
+}
+
+std::string not_in_draco(const AttributeMeasure& measure) {
+    std::string names;
+    for (const storage::DracoAttributeUse& use : measure.in_draco) {
+        if (use.in_baseline == storage::InBaseline::no)
+            names += (names.empty() ? "" : "; ") + use.name + ": " + use.reason;
+    }
+    return names.empty() ? "-" : names;
+}
+
+std::vector<std::string> attribute_cells(const BenchRow& row) {
+    const AttributeMeasure& measure = *row.with_attributes;
+    const std::uint64_t attribute_bytes = measure.pmc.stats.attribute_bytes;
+    const double share = measure.pmc.bytes == 0 ? 0.0
+                                                : 100.0 * static_cast<double>(attribute_bytes) /
+                                                      static_cast<double>(measure.pmc.bytes);
+    return {row.label,
+            std::to_string(row.attribute_count),
+            std::to_string(measure.pmc.bytes),
+            std::to_string(attribute_bytes),
+            fixed(share, 1),
+            std::to_string(measure.pmc.stats.seam_edges),
+            milliseconds(measure.pmc.encode_seconds),
+            milliseconds(measure.pmc.decode_seconds),
+            std::to_string(measure.draco.bytes),
+            std::to_string(row.draco_attributes_with_polygons_bytes()),
+            milliseconds(measure.draco.encode_seconds),
+            milliseconds(measure.draco.decode_seconds),
+            fixed(row.attribute_ratio(), 3),
+            not_in_draco(measure)};
+}
+
+// Nothing when no mesh has attributes (a positions-only bench prints what it always did).
+void write_attribute_table(std::ostream& out, const std::vector<BenchRow>& rows,
+                           const BenchOptions& options) {
+    TextTable table(attribute_columns());
+    for (const BenchRow& row : rows) {
+        if (!row.error && row.with_attributes)
+            table.add_row(attribute_cells(row));
+    }
+    if (!std::any_of(rows.begin(), rows.end(),
+                     [](const BenchRow& row) { return !row.error && row.with_attributes; }))
+        return;
+    out << "\nmeshes with attributes (";
+    if (options.attributes.exact)
+        out << "float attributes exact";
+    else
+        out << "float attributes " << options.attributes.attribute_bits << " bits, normals "
+            << options.attributes.normal_bits << " bits";
+    out << "; the table above measured them without their attributes):\n";
+    table.print(out);
+    out << "attr B: the attributes' share of pmc's stream; seams: edges cut only because an "
+           "attribute changes across them;\n"
+           "+polygons: Draco's bytes plus the polygons' added-edge flags, as above. pmc/draco = "
+           "pmc bytes / +polygons bytes.\n";
+}
+
 void write_text_legend(std::ostream& out) {
     out << "bpv: bits per vertex. conn: information content of the connectivity symbols over "
            "all LOD chunks; geom: the rest of the chunks' coded size (residuals, each chunk's "
@@ -184,16 +259,20 @@ void write_json_pmc(JsonWriter& json, const BenchRow& row) {
     json.end_object();
 }
 
+void write_json_draco_fields(JsonWriter& json, const DracoMeasure& draco, std::uint64_t vertices) {
+    json.field("level", draco.level);
+    json.field("bytes", draco.bytes);
+    json.field("bpv", bytes_per_vertex_in_bits(draco.bytes, vertices));
+    json.field("encode_seconds", draco.encode_seconds);
+    json.field("decode_seconds", draco.decode_seconds);
+}
+
 void write_json_draco(JsonWriter& json, const BenchRow& row) {
     json.key("draco");
     json.begin_array();
     for (const DracoMeasure& draco : row.draco) {
         json.begin_object();
-        json.field("level", draco.level);
-        json.field("bytes", draco.bytes);
-        json.field("bpv", bytes_per_vertex_in_bits(draco.bytes, row.vertices));
-        json.field("encode_seconds", draco.encode_seconds);
-        json.field("decode_seconds", draco.decode_seconds);
+        write_json_draco_fields(json, draco, row.vertices);
         json.end_object();
     }
     json.end_array();
@@ -222,6 +301,51 @@ void write_json_shape(JsonWriter& json, const BenchRow& row) {
     json.field("polygonal", row.polygonal());
 }
 
+void write_json_draco_uses(JsonWriter& json, const AttributeMeasure& measure) {
+    json.key("in_draco");
+    json.begin_array();
+    for (const storage::DracoAttributeUse& use : measure.in_draco) {
+        json.begin_object();
+        json.field("name", use.name);
+        json.field("meaning", meaning_name(use.meaning));
+        json.field("scope", scope_name(use.scope));
+        json.field("in_baseline", use.in_baseline == storage::InBaseline::yes);
+        json.field("draco_type", use.draco_type);
+        json.field("quantization_bits", use.quantization_bits);
+        json.field("reason", use.reason);
+        json.end_object();
+    }
+    json.end_array();
+}
+
+void write_json_attributes(JsonWriter& json, const BenchRow& row) {
+    json.key("attributes");
+    if (!row.with_attributes) {
+        json.null();
+        return;
+    }
+    const AttributeMeasure& measure = *row.with_attributes;
+    json.begin_object();
+    json.field("count", static_cast<std::uint64_t>(row.attribute_count));
+    json.key("pmc");
+    json.begin_object();
+    json.field("bytes", measure.pmc.bytes);
+    json.field("attribute_bytes", measure.pmc.stats.attribute_bytes);
+    json.field("seam_edges", measure.pmc.stats.seam_edges);
+    json.field("bpv", bytes_per_vertex_in_bits(measure.pmc.bytes, row.vertices));
+    json.field("encode_seconds", measure.pmc.encode_seconds);
+    json.field("decode_seconds", measure.pmc.decode_seconds);
+    json.end_object();
+    json.key("draco");
+    json.begin_object();
+    write_json_draco_fields(json, measure.draco, row.vertices);
+    write_json_draco_uses(json, measure);
+    json.end_object();
+    json.field("draco_polygons_bytes", row.draco_attributes_with_polygons_bytes());
+    json.field("ratio", row.attribute_ratio());
+    json.end_object();
+}
+
 void write_json_row(JsonWriter& json, const BenchRow& row) {
     json.begin_object();
     json.field("path", row.path.string());
@@ -241,6 +365,7 @@ void write_json_row(JsonWriter& json, const BenchRow& row) {
         json.field("draco_polygons_bpv",
                    bytes_per_vertex_in_bits(row.draco_with_polygons_bytes(), row.vertices));
         json.field("ratio", row.ratio());
+        write_json_attributes(json, row);
     }
     json.end_object();
 }
@@ -262,6 +387,9 @@ void write_json_summary(JsonWriter& json, const BenchSummary& summary,
     json.key("summary");
     json.begin_object();
     json.field("bits", options.bits);
+    json.field("attribute_bits", options.attributes.attribute_bits);
+    json.field("normal_bits", options.attributes.normal_bits);
+    json.field("exact_attributes", options.attributes.exact);
     json.field("runs", options.runs);
     json.field("meshes", static_cast<std::uint64_t>(summary.meshes));
     json.field("failed", static_cast<std::uint64_t>(summary.failed));
@@ -270,6 +398,7 @@ void write_json_summary(JsonWriter& json, const BenchSummary& summary,
     write_json_median(json, "all", summary.all);
     write_json_median(json, "polygon", summary.polygon);
     write_json_median(json, "triangle", summary.triangle);
+    write_json_median(json, "attributes", summary.attributes);
     json.end_object();
 }
 
@@ -293,6 +422,7 @@ BenchSummary summarize(const std::vector<BenchRow>& rows) {
     summary.all = ratio_median(rows, MeshClass::all);
     summary.polygon = ratio_median(rows, MeshClass::polygon);
     summary.triangle = ratio_median(rows, MeshClass::triangle);
+    summary.attributes = ratio_median(rows, MeshClass::attributes);
     return summary;
 }
 
@@ -304,6 +434,7 @@ void write_bench_text(std::ostream& out, const std::vector<BenchRow>& rows,
     table.print(out);
     out << '\n';
     write_text_legend(out);
+    write_attribute_table(out, rows, options);
     out << '\n'
         << summary.meshes << " meshes at " << options.bits << " bits, times are medians of "
         << options.runs << (options.runs == 1 ? " run" : " runs") << "; " << summary.failed
@@ -311,6 +442,11 @@ void write_bench_text(std::ostream& out, const std::vector<BenchRow>& rows,
         << "median pmc/draco (level " << k_bench_reference_draco_level << ", polygons restored):\n"
         << ratio_line("all meshes", summary.all) << ratio_line("polygon meshes", summary.polygon)
         << ratio_line("triangle meshes", summary.triangle);
+    if (summary.attributes.meshes > 0) {
+        out << "median pmc/draco with attributes (level " << k_bench_reference_draco_level
+            << ", same attributes and quantization, polygons restored):\n"
+            << ratio_line("attribute meshes", summary.attributes);
+    }
 }
 
 void write_bench_json(std::ostream& out, const std::vector<BenchRow>& rows,

@@ -13,6 +13,10 @@
 //                  entropy of the fan triangulation's added-edge flags (polygon_edge_cost.hpp),
 //                  0 for a triangle mesh
 //   ratio          pmc bytes / draco+polygons bytes
+// Meshes with attributes get a second table (and a JSON "attributes" object; null for a mesh
+// without): pmc's full stream with its attributes (attr: their share of it) against Draco at
+// level 10 with the same attributes at the same quantization, plus the polygons' bytes as above.
+// The figures above are then those of the mesh without its attributes.
 
 #include "bench_measure.hpp"
 
@@ -32,8 +36,9 @@ struct BenchSummary {
     std::size_t meshes = 0;  // rows, failed ones included
     std::size_t failed = 0;
     RatioMedian all;
-    RatioMedian polygon;   // some face of degree > 3
-    RatioMedian triangle;  // triangles only
+    RatioMedian polygon;     // some face of degree > 3
+    RatioMedian triangle;    // triangles only
+    RatioMedian attributes;  // meshes with attributes: pmc's full stream / Draco with them
 };
 
 BenchSummary summarize(const std::vector<BenchRow>& rows);

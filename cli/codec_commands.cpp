@@ -17,6 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "attribute_names.hpp"
+#include "attribute_options.hpp"
 #include "commands.hpp"
 #include "distortion_format.hpp"
 #include "file_warnings.hpp"
@@ -122,6 +124,7 @@ struct EncodeArgs {
     bool no_distortion = false;
     bool plain_decimation = false;
     bool exact_positions = false;
+    AttributePrecision attributes;
 };
 
 void run_encode(const EncodeArgs& args) {
@@ -139,6 +142,7 @@ void run_encode(const EncodeArgs& args) {
     options.measure_distortion = !args.no_distortion;
     options.error_driven_decimation = !args.plain_decimation;
     options.exact_positions = args.exact_positions;
+    apply_attribute_precision(args.attributes, options);
     const codec::Encoded encoded = value_or_fail(codec::encode(mesh, options), input);
     check_or_fail(io::write_file_atomically(output, encoded.bytes), output);
 
@@ -174,6 +178,7 @@ void add_encode(CLI::App& app) {
     command->add_flag("--exact-positions", args->exact_positions,
                       "The full stream restores every coordinate bit for bit (the LODs before it "
                       "stay on the grid)");
+    add_attribute_options(*command, args->attributes);
     command->callback([args] { run_encode(*args); });
 }
 
@@ -187,6 +192,7 @@ struct DecodeArgs {
     double max_error = 0;
     bool hausdorff = false;
     bool triangulate = false;
+    bool no_attributes = false;
     CLI::Option* lod_option = nullptr;
     CLI::Option* max_bytes_option = nullptr;
     CLI::Option* max_error_option = nullptr;
@@ -223,6 +229,7 @@ void run_decode(const DecodeArgs& args) {
     (void)value_or_fail(io::format_from_path(output), output, k_exit_usage);
 
     codec::DecodeLimits limits;
+    limits.attributes = !args.no_attributes;
     std::vector<std::uint8_t> prefix;
     if (args.max_error_option->count() > 0) {
         prefix = read_lod_for_error(args, input, limits);
@@ -294,6 +301,9 @@ void add_decode(CLI::App& app) {
                       "--max-error bounds the maximum distance instead of the RMS");
     command->add_flag("--triangulate", args->triangulate,
                       "Write the LOD's polygons as triangles that follow the surface");
+    command->add_flag("--no-attributes", args->no_attributes,
+                      "Decode the geometry alone, without the stream's attributes and metadata "
+                      "lines");
     args->lod_option->excludes(args->max_bytes_option);
     args->lod_option->excludes(args->max_error_option);
     command->callback([args] { run_decode(*args); });
@@ -305,6 +315,25 @@ struct InfoArgs {
     std::string input;
     bool json = false;
 };
+
+void write_attributes_json(JsonWriter& json, const codec::StreamInfo& info) {
+    json.key("attributes");
+    json.begin_array();
+    for (const codec::AttributeInfo& attribute : info.attributes) {
+        json.begin_object();
+        json.field("name", attribute.name);
+        json.field("meaning", meaning_name(attribute.meaning));
+        json.field("scope", scope_name(attribute.scope));
+        json.field("type", scalar_type_name(attribute.type));
+        json.field("components", attribute.components);
+        json.field("coding", coding_name(attribute.coding));
+        json.field("bits", attribute.bits);
+        json.field("progressive", attribute.progressive);
+        json.end_object();
+    }
+    json.end_array();
+    json.field("metadata_lines", static_cast<std::uint64_t>(info.metadata_lines));
+}
 
 void write_info_json(const codec::StreamInfo& info, const fs::path& input,
                      std::uint64_t file_bytes) {
@@ -323,6 +352,9 @@ void write_info_json(const codec::StreamInfo& info, const fs::path& input,
     json.field("adaptive_quantization", info.options.adaptive_quantization);
     json.field("distortion", info.options.measure_distortion);
     json.field("exact_positions", info.options.exact_positions);
+    json.field("attribute_bits", info.options.attribute_bits);
+    json.field("normal_bits", info.options.normal_bits);
+    json.field("exact_attributes", info.options.exact_attributes);
     json.end_object();
     json.key("bbox_min");
     json.begin_array();
@@ -345,11 +377,32 @@ void write_info_json(const codec::StreamInfo& info, const fs::path& input,
         json.field("faces", lod.faces);
         json.field("all_convex", lod.all_convex);
         json.field("restores_input", lod.restores_input);
+        json.field("attribute_bytes", lod.attribute_bytes);
         write_distortion_fields(json, lod.distortion);
         json.end_object();
     }
     json.end_array();
+    write_attributes_json(json, info);
     json.end_object();
+}
+
+// "8 bits, octahedral" or "exact": how the stream codes one attribute.
+std::string coding_text(const codec::AttributeInfo& attribute) {
+    const bool gridded = attribute.coding == codec::AttributeCoding::quantized ||
+                         attribute.coding == codec::AttributeCoding::octahedral;
+    return std::string(coding_name(attribute.coding)) +
+           (gridded ? " " + std::to_string(attribute.bits) + " bits" : "");
+}
+
+void write_attributes_text(std::ostream& out, const codec::StreamInfo& info) {
+    out << "  attributes: " << info.attributes.size() << ", metadata lines: " << info.metadata_lines
+        << '\n';
+    for (const codec::AttributeInfo& attribute : info.attributes) {
+        out << "    " << io::printable(attribute.name) << ": " << meaning_name(attribute.meaning)
+            << ", per " << scope_name(attribute.scope) << ", " << attribute.components << " x "
+            << scalar_type_name(attribute.type) << ", " << coding_text(attribute) << ", "
+            << (attribute.progressive ? "every LOD" : "last LOD only") << '\n';
+    }
 }
 
 void write_info_text(const codec::StreamInfo& info, const fs::path& input,
@@ -368,22 +421,23 @@ void write_info_text(const codec::StreamInfo& info, const fs::path& input,
         << yes_no(options.adaptive_quantization) << ", exact positions "
         << yes_no(options.exact_positions) << '\n';
     out << "  full resolution: " << info.vertices << " vertices, " << info.faces << " faces\n";
+    write_attributes_text(out, info);
     out << "  first all-convex LOD: " << info.first_convex_lod << '\n';
     out << "  " << std::setw(5) << "LOD" << std::setw(14) << "byte end" << std::setw(12)
         << "vertices" << std::setw(12) << "faces" << std::setw(8) << "convex" << std::setw(10)
-        << "rms" << std::setw(10) << "max" << '\n';
+        << "rms" << std::setw(10) << "max" << std::setw(12) << "attr bytes" << '\n';
     for (std::size_t k = 0; k < info.lods.size(); ++k) {
         const codec::LodInfo& lod = info.lods[k];
         out << "  " << std::setw(5) << k << std::setw(14) << lod.byte_end << std::setw(12)
             << lod.vertices << std::setw(12) << lod.faces << std::setw(8) << yes_no(lod.all_convex)
-            << distortion_cells(lod.distortion, 10)
+            << distortion_cells(lod.distortion, 10) << std::setw(12) << lod.attribute_bytes
             << (lod.restores_input ? "  restores the input (stitches, loose faces, lines, points)"
                                    : "")
             << '\n';
     }
     out << "  rms, max: each LOD's distance to the input, relative to its bounding-box diagonal"
         << (info.options.measure_distortion ? "" : " (not measured: encoded with --no-distortion)")
-        << '\n';
+        << "; attr bytes: of the LOD's chunk, the attributes' share\n";
 }
 
 void run_info(const InfoArgs& args) {

@@ -1,6 +1,6 @@
 // pmc-get: one LOD of an archived model, reading only that LOD's prefix of its stream.
 //   pmc-get MODEL [--max-bytes SIZE | --lod K | --max-vertices N] [--max-error E [--hausdorff]]
-//           [--triangulate] [-o OUT | -o -] [--db PATH]
+//           [--triangulate] [--no-attributes] [-o OUT | -o -] [--db PATH]
 // Finds MODEL (exact name or unique suffix), picks the finest LOD within the budget (the full
 // mesh without one; with --max-error the coarsest LOD whose stored error is at most E, or with
 // --max-bytes too the finest within the bytes, which must meet E), reads exactly
@@ -41,6 +41,7 @@ struct GetArgs {
     double max_error = 0;
     bool hausdorff = false;
     bool triangulate = false;
+    bool no_attributes = false;
     std::string output = "-";
     std::string db;
     std::string store;
@@ -121,7 +122,9 @@ void run_get(const GetArgs& args) {
     };
     const pmc::storage::FetchedPrefix fetched = value_or_fail(
         pmc::storage::fetch_prefix(archive.catalog, archive.store, args.model, choose));
-    const pmc::codec::Decoded decoded = value_or_fail(pmc::storage::decode_prefix(fetched));
+    const pmc::codec::Decoded decoded = value_or_fail(pmc::storage::decode_prefix(
+        fetched, args.no_attributes ? pmc::storage::FetchAttributes::no
+                                    : pmc::storage::FetchAttributes::yes));
     const pmc::storage::CatalogEntry& entry = fetched.entry;
     if (entry.status == pmc::storage::EntryStatus::failed) {
         std::cerr << "pmc-get: warning: the last archiving of " << pmc::io::printable(entry.name)
@@ -174,6 +177,8 @@ void add_options(CLI::App& app, GetArgs& args) {
                  "--max-error bounds the maximum distance instead of the RMS");
     app.add_flag("--triangulate", args.triangulate,
                  "Write the LOD's polygons as triangles that follow the surface");
+    app.add_flag("--no-attributes", args.no_attributes,
+                 "The geometry alone, without the stream's attributes and metadata lines");
     args.max_bytes_option->excludes(args.lod_option)->excludes(args.max_vertices_option);
     args.lod_option->excludes(args.max_vertices_option)->excludes(args.max_error_option);
     args.max_vertices_option->excludes(args.max_error_option);

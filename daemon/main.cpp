@@ -51,6 +51,9 @@ void define_flags(CLI::App& app, Flags& flags) {
     app.add_option("--store", flags.store, "Stream store directory");
     app.add_option("--threads", s.threads, "Meshes encoded at once");
     app.add_option("--bits", s.bits, "Quantization bits per axis");
+    app.add_option("--attribute-bits", s.attribute_bits,
+                   "Grid bits of float texture coordinates, colours and properties");
+    app.add_option("--normal-bits", s.normal_bits, "Bits per octahedral axis of unit normals");
     app.add_option("--settle-ms", s.settle_ms, "Quiet time before a file is taken");
     app.add_option("--max-file-bytes", flags.max_file_bytes,
                    "Refuse, unread, mesh files larger than this (default 2Gi)");
@@ -63,6 +66,9 @@ void define_flags(CLI::App& app, Flags& flags) {
     app.add_flag_callback(
         "--exact-positions", [&s] { s.exact_positions = true; },
         "Keep every coordinate bit for bit (default: quantized to --bits)");
+    app.add_flag_callback(
+        "--exact-attributes", [&s] { s.exact_attributes = true; },
+        "Keep float attributes bit for bit (default: on grids of --attribute-bits)");
 }
 
 void set_up_logging() {

@@ -90,6 +90,14 @@ void apply_setting(Settings& settings, std::string_view key, std::string_view va
         set_once(settings.draco_baseline, parse_boolean(value, key, where), key, where);
     } else if (key == "exact_positions") {
         set_once(settings.exact_positions, parse_boolean(value, key, where), key, where);
+    } else if (key == "attribute_bits") {
+        set_once(settings.attribute_bits, static_cast<int>(parse_integer(value, key, where)), key,
+                 where);
+    } else if (key == "normal_bits") {
+        set_once(settings.normal_bits, static_cast<int>(parse_integer(value, key, where)), key,
+                 where);
+    } else if (key == "exact_attributes") {
+        set_once(settings.exact_attributes, parse_boolean(value, key, where), key, where);
     } else if (key == "settle_ms") {
         set_once(settings.settle_ms, parse_integer(value, key, where), key, where);
     } else if (key == "max_file_bytes") {
@@ -102,7 +110,8 @@ void apply_setting(Settings& settings, std::string_view key, std::string_view va
     } else {
         throw ConfigError(where.prefix() + "unknown key `" + std::string(key) +
                           "` (known: watch, db, store, threads, bits, draco_baseline, "
-                          "exact_positions, settle_ms, max_file_bytes, log_level)");
+                          "exact_positions, attribute_bits, normal_bits, exact_attributes, "
+                          "settle_ms, max_file_bytes, log_level)");
     }
 }
 
@@ -198,6 +207,16 @@ std::optional<T> prefer(const std::optional<T>& flag, const std::optional<T>& fi
     return flag ? flag : file;
 }
 
+// A bits setting in low..high (the codec's range for it), or the default when not given.
+int resolve_bits(const char* key, std::optional<int> given, int fallback, int low, int high) {
+    const int bits = given.value_or(fallback);
+    if (bits < low || bits > high) {
+        throw ConfigError(std::string(key) + " must be in " + std::to_string(low) + ".." +
+                          std::to_string(high) + ", not " + std::to_string(bits));
+    }
+    return bits;
+}
+
 }  // namespace
 
 Settings parse_config_text(std::string_view text, const std::string& origin,
@@ -259,12 +278,15 @@ Config resolve_config(const Settings& file, const Settings& flags, RunMode mode,
     resolve_storage_paths(merged, config);
     config.threads = resolve_threads(prefer(flags.threads, file.threads));
 
-    config.bits = prefer(flags.bits, file.bits).value_or(codec::k_default_bits);
-    if (config.bits < codec::k_min_bits || config.bits > codec::k_max_bits) {
-        throw ConfigError("bits must be in " + std::to_string(codec::k_min_bits) + ".." +
-                          std::to_string(codec::k_max_bits) + ", not " +
-                          std::to_string(config.bits));
-    }
+    config.bits = resolve_bits("bits", prefer(flags.bits, file.bits), codec::k_default_bits,
+                               codec::k_min_bits, codec::k_max_bits);
+    config.attribute_bits = resolve_bits(
+        "attribute_bits", prefer(flags.attribute_bits, file.attribute_bits),
+        codec::k_default_attribute_bits, codec::k_min_attribute_bits, codec::k_max_attribute_bits);
+    config.normal_bits = resolve_bits("normal_bits", prefer(flags.normal_bits, file.normal_bits),
+                                      codec::k_default_normal_bits, codec::k_min_attribute_bits,
+                                      codec::k_max_attribute_bits);
+    config.exact_attributes = prefer(flags.exact_attributes, file.exact_attributes).value_or(false);
     const bool draco = prefer(flags.draco_baseline, file.draco_baseline).value_or(true);
     config.draco_baseline = draco ? DracoBaseline::yes : DracoBaseline::no;
     config.exact_positions = prefer(flags.exact_positions, file.exact_positions).value_or(false);

@@ -335,6 +335,9 @@ void Daemon::Impl::submit(const fs::path& source) {
     warn_on_name_clash(request.name, source);
     request.options.bits = config.bits;
     request.options.exact_positions = config.exact_positions;
+    request.options.attribute_bits = config.attribute_bits;
+    request.options.normal_bits = config.normal_bits;
+    request.options.exact_attributes = config.exact_attributes;
     request.draco_baseline = config.draco_baseline == DracoBaseline::yes;
     // Opened beneath its root: no link on the way is followed, even one renamed in meanwhile.
     request.open.beneath = *root;
@@ -568,6 +571,9 @@ void Daemon::Impl::reload() {
     config.bits = next.bits;
     config.draco_baseline = next.draco_baseline;
     config.exact_positions = next.exact_positions;
+    config.attribute_bits = next.attribute_bits;
+    config.normal_bits = next.normal_bits;
+    config.exact_attributes = next.exact_attributes;
     config.settle = next.settle;
     config.max_file_bytes = next.max_file_bytes;
     config.log_level = next.log_level;

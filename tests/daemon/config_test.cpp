@@ -1,6 +1,7 @@
 // pmcd's configuration: the `key = value` file format, flags over the file, and the checks
 // made at start-up.
 #include "pmc/daemon/config.hpp"
+#include "pmc/codec/codec.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -32,6 +33,11 @@ class ConfigTest : public test::TempDirTest {
     Settings flags_with_db() const {
         Settings flags;
         flags.db_path = temp_path() / "state" / "catalog.sqlite";
+        return flags;
+    }
+    Settings flags_with_db_and(const fs::path& watch) const {
+        Settings flags = flags_with_db();
+        flags.watch_dirs = {watch};
         return flags;
     }
     Config resolve(const Settings& file, const Settings& flags) const {
@@ -155,6 +161,34 @@ TEST_F(ConfigTest, RejectsWhatTheDaemonCannotRunWith) {
     EXPECT_NE(fails_with([](Settings& s) { s.settle_ms = -1; }).find("settle delay"),
               std::string::npos);
     EXPECT_NE(fails_with([](Settings& s) { s.log_level = "loud"; }).find("log level"),
+              std::string::npos);
+}
+
+TEST_F(ConfigTest, AttributePrecisionFromTheFileUnderTheFlags) {
+    const Settings file = parse_config_text(
+        "attribute_bits = 16\nnormal_bits = 12\nexact_attributes = yes\n", "pmcd.conf", {});
+    EXPECT_EQ(file.attribute_bits, 16);
+    EXPECT_EQ(file.normal_bits, 12);
+    EXPECT_EQ(file.exact_attributes, true);
+    Settings flags = flags_with_db();
+    flags.watch_dirs = {watched()};
+    flags.normal_bits = 8;
+    const Config config = resolve(file, flags);
+    EXPECT_EQ(config.attribute_bits, 16);
+    EXPECT_EQ(config.normal_bits, 8);
+    EXPECT_TRUE(config.exact_attributes);
+
+    const Config defaults = resolve({}, flags_with_db_and(watched()));
+    EXPECT_EQ(defaults.attribute_bits, codec::k_default_attribute_bits);
+    EXPECT_EQ(defaults.normal_bits, codec::k_default_normal_bits);
+    EXPECT_FALSE(defaults.exact_attributes);
+
+    flags.attribute_bits = codec::k_max_attribute_bits + 1;
+    EXPECT_NE(error_of([&] { resolve({}, flags); }).find("attribute_bits must be in 4..24, not 25"),
+              std::string::npos);
+    flags.attribute_bits.reset();
+    flags.normal_bits = 3;
+    EXPECT_NE(error_of([&] { resolve({}, flags); }).find("normal_bits must be in 4..24, not 3"),
               std::string::npos);
 }
 

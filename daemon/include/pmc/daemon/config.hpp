@@ -46,6 +46,9 @@ struct Settings {
     std::optional<int> bits;
     std::optional<bool> draco_baseline;
     std::optional<bool> exact_positions;
+    std::optional<int> attribute_bits;
+    std::optional<int> normal_bits;
+    std::optional<bool> exact_attributes;
     std::optional<long long> settle_ms;
     std::optional<std::uint64_t> max_file_bytes;
     std::optional<std::string> log_level;
@@ -61,6 +64,10 @@ struct Config {
     DracoBaseline draco_baseline = DracoBaseline::yes;
     // Streams restore every coordinate bit for bit (codec::EncodeOptions::exact_positions).
     bool exact_positions = false;
+    // Attribute precision (codec::EncodeOptions::attribute_bits, normal_bits, exact_attributes).
+    int attribute_bits = 12;
+    int normal_bits = 10;
+    bool exact_attributes = false;
     std::chrono::milliseconds settle = k_default_settle;
     // Mesh files larger than this are refused unread (pmc/io/file.hpp).
     std::uint64_t max_file_bytes = io::k_default_max_file_bytes;
@@ -85,7 +92,8 @@ Settings read_config_file(const std::filesystem::path& path);
 // Merges the file's settings under the flags' (a flag wins; --watch on the command line
 // replaces the file's watch list), applies defaults and validates: watch directories exist and
 // none lies inside another; the catalog and store are not inside a watched directory; threads
-// in 1..k_max_threads (default: the hardware's concurrency); bits in the codec's range; settle
+// in 1..k_max_threads (default: the hardware's concurrency); bits, attribute_bits and
+// normal_bits in the codec's ranges; settle
 // delay in 0..k_max_settle; max_file_bytes at least 1; a known log level. Throws ConfigError.
 Config resolve_config(const Settings& file, const Settings& flags, RunMode mode,
                       const std::filesystem::path& config_file);
