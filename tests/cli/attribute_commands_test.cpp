@@ -119,13 +119,20 @@ TEST_F(AttributeCommands, EncodeRecordsTheAttributePrecisionInTheStream) {
     EXPECT_EQ(defaults["options"]["normal_bits"].as_uint(), 10u);
     EXPECT_FALSE(defaults["options"]["exact_attributes"].as_bool());
 
-    const ChildRun encoded = pmc({"encode", input, "-o", path("chosen.pmc"), "--attribute-bits",
-                                  "16", "--normal-bits", "8", "--exact-attributes"});
+    // The stream records each attribute's coding (format.hpp), so the options it can show are
+    // those some attribute uses: the file has a float property, and no normals.
+    const ChildRun encoded =
+        pmc({"encode", input, "-o", path("chosen.pmc"), "--attribute-bits", "16"});
     ASSERT_EQ(encoded.exit_code, 0) << encoded.err;
     const JsonValue chosen = json_of({"info", path("chosen.pmc"), "--json"});
     EXPECT_EQ(chosen["options"]["attribute_bits"].as_uint(), 16u);
-    EXPECT_EQ(chosen["options"]["normal_bits"].as_uint(), 8u);
-    EXPECT_TRUE(chosen["options"]["exact_attributes"].as_bool());
+    EXPECT_FALSE(chosen["options"]["exact_attributes"].as_bool());
+
+    const ChildRun exact = pmc(
+        {"encode", input, "-o", path("exact.pmc"), "--attribute-bits", "16", "--exact-attributes"});
+    ASSERT_EQ(exact.exit_code, 0) << exact.err;
+    const JsonValue exact_info = json_of({"info", path("exact.pmc"), "--json"});
+    EXPECT_TRUE(exact_info["options"]["exact_attributes"].as_bool());
 }
 
 // Needs the PLY reader to read the attributes and the codec to code them.
