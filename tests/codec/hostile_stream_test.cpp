@@ -41,6 +41,19 @@ std::vector<std::vector<std::uint8_t>> sample_streams() {
         if (e.ok())
             streams.push_back(e->bytes);
     }
+    // Attribute sections (format.hpp): each kind, progressive and last-LOD-only, quantized and
+    // exact.
+    EncodeOptions exact_attributes;
+    exact_attributes.exact_attributes = true;
+    for (const io::synthetic::NamedMesh& m : io::synthetic::attribute_meshes()) {
+        const bool exact_kind = m.name == "uv_seams";
+        if (m.name != "everything" && m.name != "flat_normals" && !exact_kind)
+            continue;
+        auto e = encode(m.mesh, exact_kind ? exact_attributes : EncodeOptions{});
+        EXPECT_TRUE(e.ok()) << e.error().message;
+        if (e.ok())
+            streams.push_back(e->bytes);
+    }
     EncodeOptions exact;
     exact.exact_positions = true;
     for (const Mesh& m : {io::synthetic::quad_torus(5, 4), meshes.back()}) {
@@ -99,9 +112,8 @@ void expect_safe(const std::vector<std::uint8_t>& bytes) {
     ASSERT_LT(d->lod, d->info.lods.size());
     EXPECT_EQ(d->mesh.vertex_count(), d->info.lods[d->lod].vertices);
     EXPECT_EQ(d->mesh.face_count(), d->info.lods[d->lod].faces);
-    if (d->info.lods[d->lod].restores_input)
-        EXPECT_TRUE(check_mesh_elements(d->mesh).ok());
-    else
+    EXPECT_TRUE(check_mesh_elements(d->mesh).ok());  // attributes included
+    if (!d->info.lods[d->lod].restores_input)
         EXPECT_TRUE(test::is_valid_manifold(d->mesh));
 }
 
@@ -179,6 +191,48 @@ TEST(HostileStream, ForgedChunksWithValidChecksumsAreSafe) {
             expect_safe(reassemble(h, chunks));
         }
     }
+}
+
+// Forged attribute descriptions (with valid checksums): labels taken away, codings, bits and
+// ranges changed, rows declared missing; the decoder must refuse them or give valid attributes.
+TEST(HostileStream, ForgedAttributeDescriptionsAreSafe) {
+    std::uint64_t seed = 99;
+    std::size_t with_attributes = 0;
+    for (const auto& stream : sample_streams()) {
+        auto header = read_header(stream);
+        ASSERT_TRUE(header.ok());
+        if (header->attributes.empty())
+            continue;
+        ++with_attributes;
+        for (int trial = 0; trial < trials(200); ++trial) {
+            Header h = *header;
+            AttributePlan& p = h.attributes[next_random(seed) % h.attributes.size()];
+            switch (next_random(seed) % 6) {
+                case 0:
+                    p.labels.clear();
+                    break;
+                case 1:
+                    p.info.coding = static_cast<AttributeCoding>(next_random(seed) % 4);
+                    p.min.assign(p.info.components, 0);
+                    p.step.assign(p.info.components, 1);
+                    break;
+                case 2:
+                    p.info.bits = static_cast<int>(next_random(seed) % 30);
+                    break;
+                case 3:
+                    p.presence = !p.presence;
+                    break;
+                case 4:
+                    p.info.progressive = !p.info.progressive;
+                    break;
+                default:
+                    p.info.type = static_cast<ScalarType>(next_random(seed) % 8);
+                    break;
+            }
+            expect_safe(reassemble(h, split_chunks(stream, *header)));
+        }
+    }
+    EXPECT_GT(with_attributes, 0u);
 }
 
 TEST(HostileStream, ForgedHeadersAreRejectedBeforeAllocating) {

@@ -46,6 +46,10 @@ std::vector<synthetic::NamedMesh> seed_meshes() {
         if (m.mesh.vertex_count() <= k_max_seed_vertices)
             meshes.push_back(std::move(m));
     }
+    for (synthetic::NamedMesh& m : synthetic::attribute_meshes()) {
+        if (m.mesh.vertex_count() <= k_max_seed_vertices)
+            meshes.push_back(std::move(m));
+    }
     pmc::Mesh point;
     point.positions = {{1.5, -2, 0}};
     meshes.push_back({"single_vertex", point});
