@@ -1,5 +1,7 @@
 #include "attribute_chunk.hpp"
 
+#include <cstdint>
+
 #include "models.hpp"
 #include "symbol_io.hpp"
 
@@ -29,17 +31,28 @@ std::uint32_t ring_mean(const CodeRows& known, std::span<const std::uint32_t> ri
     return static_cast<std::uint32_t>((sum + ring.size() / 2) / ring.size());
 }
 
+// The row that predicts row r of a sequence whose first row is `first` (see the header), or
+// SIZE_MAX for none (zeros).
+std::size_t predicting_row(std::size_t r, std::size_t first,
+                           std::span<const std::uint32_t> references) {
+    if (!references.empty() && references[r - first] != k_previous_row)
+        return first + references[r - first];
+    return r == first ? SIZE_MAX : r - 1;
+}
+
 }  // namespace
 
-std::vector<std::uint8_t> encode_code_sequence(const CodeRows& rows, const CodeRows* predictions) {
+std::vector<std::uint8_t> encode_code_sequence(const CodeRows& rows, const CodeRows* predictions,
+                                               std::span<const std::uint32_t> references) {
     SymbolWriter writer;
     std::vector<UnsignedModel> models(rows.channels);
     for (std::size_t r = 0; r < rows.rows(); ++r) {
+        const std::size_t from = predicting_row(r, 0, references);
         for (std::uint32_t c = 0; c < rows.channels; ++c) {
-            const std::uint32_t previous = predictions != nullptr ? predictions->row(r)[c]
-                                           : r == 0               ? 0
-                                                                  : rows.row(r - 1)[c];
-            std::uint32_t z = zigzag(rows.row(r)[c] - previous);
+            const std::uint32_t predicted = predictions != nullptr ? predictions->row(r)[c]
+                                            : from == SIZE_MAX     ? 0
+                                                                   : rows.row(from)[c];
+            std::uint32_t z = zigzag(rows.row(r)[c] - predicted);
             (void)writer.uint(models[c], z);
         }
     }
@@ -47,21 +60,25 @@ std::vector<std::uint8_t> encode_code_sequence(const CodeRows& rows, const CodeR
 }
 
 Status decode_code_sequence(std::span<const std::uint8_t> bytes, std::size_t count, CodeRows& rows,
-                            const CodeRows* predictions) {
+                            const CodeRows* predictions,
+                            std::span<const std::uint32_t> references) {
     SymbolReader reader(bytes);
     std::vector<UnsignedModel> models(rows.channels);
     const std::size_t first = rows.rows();
     rows.codes.reserve(rows.codes.size() + count * rows.channels);
     for (std::size_t r = first; r < first + count; ++r) {
+        const std::size_t from = predicting_row(r, first, references);
+        if (from != SIZE_MAX && from >= r)
+            return ran_out("a row predicted by a later one");
         for (std::uint32_t c = 0; c < rows.channels; ++c) {
             std::uint32_t z = 0;
             if (!reader.uint(models[c], z))
                 return ran_out("the rows run past their bytes");
-            const std::uint32_t previous = predictions != nullptr
-                                               ? predictions->codes[(r - first) * rows.channels + c]
-                                           : r == first ? 0
-                                                        : rows.codes[(r - 1) * rows.channels + c];
-            rows.codes.push_back(previous + unzigzag(z));
+            const std::uint32_t predicted =
+                predictions != nullptr ? predictions->codes[(r - first) * rows.channels + c]
+                : from == SIZE_MAX     ? 0
+                                       : rows.codes[from * rows.channels + c];
+            rows.codes.push_back(predicted + unzigzag(z));
         }
     }
     return {};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "byte_io.hpp"
 #include "face_cycles.hpp"
@@ -38,26 +39,41 @@ CornerFrame corner_frame(const Mesh& mesh) {
     return c;
 }
 
-// Corner pairs (a runs u -> v, b runs v -> u) of the edges exactly two faces use in opposite
-// directions: the edges a seam could cut.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> joinable_pairs(const Mesh& mesh,
-                                                                    const CornerFrame& frame) {
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> uses(mesh.face_indices.size());
-    for (std::uint32_t i = 0; i < uses.size(); ++i) {
-        const std::uint64_t a = mesh.face_indices[i], b = mesh.face_indices[frame.next[i]];
-        uses[i] = {a < b ? (a << 32 | b) : (b << 32 | a), i};
+// Corner pairs of the edges exactly two faces use, as the cut's surface will likely join them
+// (surface_cut.hpp: faces of fewer than 3 vertices, with a vertex twice, or repeating an earlier
+// face's vertices are left out, and orientation may flip a face): a runs u -> v; b runs v -> u,
+// or u -> v when `same` (its face runs the same way). What decides which attributes are
+// progressive, and whether a 2-manifold input has seams (for which these are its edges).
+struct CornerPair {
+    std::uint32_t a, b;
+    bool same;
+};
+
+std::vector<CornerPair> joinable_pairs(const Mesh& mesh, const CornerFrame& frame) {
+    std::set<std::vector<std::uint32_t>> seen;  // faces' sorted vertices
+    std::vector<std::uint32_t> sorted;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> uses;
+    for (std::uint32_t f = 0; f < mesh.face_count(); ++f) {
+        const std::span<const std::uint32_t> face = mesh.face(f);
+        sorted.assign(face.begin(), face.end());
+        std::sort(sorted.begin(), sorted.end());
+        if (face.size() < 3 || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end() ||
+            !seen.insert(sorted).second)
+            continue;
+        for (std::uint32_t i = mesh.face_offsets[f]; i < mesh.face_offsets[f + 1]; ++i) {
+            const std::uint64_t u = mesh.face_indices[i], v = mesh.face_indices[frame.next[i]];
+            uses.emplace_back(u < v ? (u << 32 | v) : (v << 32 | u), i);
+        }
     }
     std::sort(uses.begin(), uses.end());
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::vector<CornerPair> pairs;
     for (std::size_t i = 0; i < uses.size();) {
         std::size_t j = i + 1;
         while (j < uses.size() && uses[j].first == uses[i].first)
             ++j;
         if (j - i == 2) {
             const std::uint32_t a = uses[i].second, b = uses[i + 1].second;
-            if (mesh.face_indices[a] == mesh.face_indices[frame.next[b]] &&
-                mesh.face_indices[a] != mesh.face_indices[frame.next[a]])
-                pairs.emplace_back(a, b);
+            pairs.push_back({a, b, mesh.face_indices[a] == mesh.face_indices[b]});
         }
         i = j;
     }
@@ -116,11 +132,14 @@ std::vector<std::uint32_t> corner_keys(const Mesh& mesh, const CornerFrame& fram
     return keys;
 }
 
-std::uint64_t count_seams(std::span<const std::pair<std::uint32_t, std::uint32_t>> pairs,
-                          const CornerFrame& frame, std::span<const std::uint32_t> keys) {
+std::uint64_t count_seams(std::span<const CornerPair> pairs, const CornerFrame& frame,
+                          std::span<const std::uint32_t> keys) {
     std::uint64_t seams = 0;
-    for (const auto& [a, b] : pairs)
-        seams += keys[a] != keys[frame.next[b]] || keys[frame.next[a]] != keys[b] ? 1 : 0;
+    for (const auto& [a, b, same] : pairs) {
+        // The corners of both faces at u, then at v.
+        const std::uint32_t bu = same ? b : frame.next[b], bv = same ? frame.next[b] : b;
+        seams += keys[a] != keys[bu] || keys[frame.next[a]] != keys[bv] ? 1 : 0;
+    }
     return seams;
 }
 
@@ -180,6 +199,21 @@ void face_normal_codes(const AttributePlan& p, std::span<const std::uint32_t> fa
     }
     row_codes(p, n, true, codes);
 }
+
+// A corner attribute's explicit rows are predicted by the row last coded at the same output
+// vertex (a vertex's corners mostly agree; seams aside), the first at a vertex by the row before.
+class SameVertexReferences {
+  public:
+    explicit SameVertexReferences(std::size_t vertices) : m_last(vertices, k_previous_row) {}
+    void add(std::uint32_t output_vertex, bool first_in_face) {
+        references.push_back(first_in_face ? m_last[output_vertex] : k_previous_row);
+        m_last[output_vertex] = static_cast<std::uint32_t>(references.size() - 1);
+    }
+    std::vector<std::uint32_t> references;
+
+  private:
+    std::vector<std::uint32_t> m_last;
+};
 
 // The progressive attributes' first channel in a surface row, per plan.
 std::vector<std::uint32_t> channel_offsets(std::span<const AttributePlan> plans) {
@@ -374,6 +408,7 @@ std::vector<std::uint8_t> encode_restore_attributes(
         const MeshAttribute& a = input.attributes[i];
         CodeRows rows, predictions;
         rows.channels = predictions.channels = p.channels();
+        SameVertexReferences same_vertex(output_of_input.size());
         const auto position = [&](std::uint32_t v) -> const Vec3d& { return output_positions[v]; };
         for (std::size_t k = codes_surface_faces(p) ? 0 : surface_count; k < faces.size(); ++k) {
             const std::uint32_t f = faces[k].face;
@@ -390,10 +425,12 @@ std::vector<std::uint8_t> encode_restore_attributes(
                 const std::uint32_t corner =
                     input.face_offsets[f] + (start + j) % static_cast<std::uint32_t>(face.size());
                 corner_codes(a, p, input, frame, corner, rows.codes);
+                same_vertex.add(output_of_input[input.face_indices[corner]], j == 0);
             }
         }
         const std::vector<std::uint8_t> bytes =
-            encode_code_sequence(rows, predicted_by_geometry(p) ? &predictions : nullptr);
+            predicted_by_geometry(p) ? encode_code_sequence(rows, &predictions)
+                                     : encode_code_sequence(rows, nullptr, same_vertex.references);
         part.varint(bytes.size());
         part.bytes(bytes);
     }
@@ -470,6 +507,7 @@ Status attach_restored_attributes(std::span<const std::uint8_t> part,
         std::vector<std::uint32_t> explicit_at(mesh.face_count(), k_none);
         if (codes_surface_faces(p) || codes_other_faces(p)) {
             std::size_t count = 0;
+            SameVertexReferences same_vertex(mesh.vertex_count());
             const auto position = [&](std::uint32_t v) -> const Vec3d& {
                 return mesh.positions[v];
             };
@@ -482,6 +520,9 @@ Status attach_restored_attributes(std::span<const std::uint8_t> part,
                 const std::uint32_t start = first_corner(mesh.face(f), faces[k].rotate, identity);
                 for (std::size_t j = 0; j < face_rows && predicted_by_geometry(p); ++j)
                     face_normal_codes(p, mesh.face(f), start, position, predictions.codes);
+                for (std::size_t j = 0; p.info.scope == AttributeScope::corner && j < face_rows;
+                     ++j)
+                    same_vertex.add(mesh.face(f)[(start + j) % face_rows], j == 0);
             }
             std::uint64_t length;
             if (!reader.varint(length) || length > reader.remaining())
@@ -489,8 +530,11 @@ Status attach_restored_attributes(std::span<const std::uint8_t> part,
             const std::span<const std::uint8_t> bytes =
                 part.subspan(reader.position(), static_cast<std::size_t>(length));
             (void)reader.skip(static_cast<std::size_t>(length));
-            PMC_TRY(decode_code_sequence(bytes, count, explicit_rows,
-                                         predicted_by_geometry(p) ? &predictions : nullptr));
+            if (predicted_by_geometry(p))
+                PMC_TRY(decode_code_sequence(bytes, count, explicit_rows, &predictions));
+            else
+                PMC_TRY(decode_code_sequence(bytes, count, explicit_rows, nullptr,
+                                             same_vertex.references));
         }
         AttributeBuilder builder(p);
         if (p.info.scope == AttributeScope::vertex) {

@@ -1,5 +1,7 @@
 #include "base_mesh.hpp"
 
+#include <unordered_map>
+
 #include <cstdlib>
 #include <string>
 
@@ -18,7 +20,16 @@ struct BaseModels {
     UnsignedModel degree, hole_degree, back_reference;
     std::array<BitModel, 3> is_new{};  // context: corner 0, 1, 2+
     std::array<SignedModel, 3> delta;
+    BitModel coincident;
+    UnsignedModel coincident_back;
 };
+
+std::uint64_t position_key(const IVec3& p) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const std::int32_t c : p)
+        h = (h ^ static_cast<std::uint32_t>(c)) * 1099511628211ull;
+    return h;
+}
 
 Error corrupt(const std::string& what) {
     return make_error(ErrorCode::corrupt_stream, "corrupt base mesh: " + what);
@@ -27,7 +38,7 @@ Error corrupt(const std::string& what) {
 }  // namespace
 
 EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                                 std::span<const Index> isolated) {
+                                 std::span<const Index> isolated, Coincidences coincidences) {
     EncodedBaseMesh out;
     std::vector<Index> base_id(mesh.vertex_slots(), k_none);
     StampSet conquered;
@@ -71,8 +82,23 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
         out.vertex_order.push_back(v);
         predictor.push_back(id > 0 ? id - 1 : k_none);
     }
+    // The last vertex at each position (hashed; a hash collision is checked against the
+    // position itself, so it only costs a residual).
+    std::unordered_map<std::uint64_t, Index> last_at;
     for (std::size_t i = 0; i < out.vertex_order.size(); ++i) {
         const IVec3& p = mesh.position(out.vertex_order[i]);
+        if (coincidences == Coincidences::coded) {
+            const auto [it, added] = last_at.try_emplace(position_key(p), static_cast<Index>(i));
+            int same = !added && mesh.position(out.vertex_order[it->second]) == p ? 1 : 0;
+            w.bit(models.coincident, same);
+            if (same) {
+                std::uint32_t back = static_cast<std::uint32_t>(i) - 1 - it->second;
+                w.uint(models.coincident_back, back);
+            }
+            it->second = static_cast<Index>(i);
+            if (same)
+                continue;
+        }
         const IVec3 q =
             predictor[i] == k_none ? IVec3{0, 0, 0} : mesh.position(out.vertex_order[predictor[i]]);
         for (int k = 0; k < 3; ++k) {
@@ -90,7 +116,7 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
 
 Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                                          std::uint64_t expected_vertices,
-                                         std::uint64_t expected_faces) {
+                                         std::uint64_t expected_faces, Coincidences coincidences) {
     ByteReader head(chunk);
     std::uint64_t vertex_count, face_count;
     if (!head.varint(vertex_count) || !head.varint(face_count))
@@ -161,6 +187,18 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
     }
     std::vector<IVec3> positions(vertex_count);
     for (std::size_t i = 0; i < positions.size(); ++i) {
+        if (coincidences == Coincidences::coded) {
+            int same;
+            if (!r.bit(models.coincident, same))
+                return corrupt("truncated positions");
+            if (same) {
+                std::uint32_t back;
+                if (!r.uint(models.coincident_back, back) || back >= i)
+                    return corrupt("coincident vertex reference out of range");
+                positions[i] = positions[i - 1 - back];
+                continue;
+            }
+        }
         // Predictors always precede the vertex they predict, so they are decoded already.
         const IVec3 q = predictor[i] == k_none ? IVec3{0, 0, 0} : positions[predictor[i]];
         for (int k = 0; k < 3; ++k) {

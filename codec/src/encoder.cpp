@@ -216,7 +216,11 @@ class Encoder {
     }
 
     Result<Encoded> assemble(const RestoreSource* restore) {
-        EncodedBaseMesh base = encode_base_mesh(m_mesh, m_departures, m_isolated);
+        m_base_coincidences =
+            restore != nullptr && restore->cut != nullptr && !restore->cut->copy_of.empty();
+        EncodedBaseMesh base =
+            encode_base_mesh(m_mesh, m_departures, m_isolated,
+                             m_base_coincidences ? Coincidences::coded : Coincidences::none);
         PatchRings base_rings;
         if (m_attributes != nullptr && m_attributes->rows.channels > 0) {
             append_base_rings(m_mesh, base.vertex_order,
@@ -544,6 +548,8 @@ class Encoder {
             f |= k_flag_adaptive_quantization;
         if (m_options.exact_positions)
             f |= k_flag_exact_positions;
+        if (m_base_coincidences)
+            f |= k_flag_base_coincidences;
         return f;
     }
 
@@ -605,6 +611,7 @@ class Encoder {
     bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
     const SurfaceAttributes* m_attributes = nullptr;
     std::uint64_t m_base_attribute_bytes = 0, m_restore_attribute_bytes = 0;
+    bool m_base_coincidences = false;  // the surface has copies (assemble())
 };
 
 // `mesh` is a 2-manifold surface (the input, or the surface cut from it); `twins` its corner

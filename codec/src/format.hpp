@@ -30,7 +30,9 @@
 //                  bit 2: this LOD restores the input (the last LOD only; see below)
 //   flags       := bit 0: connectivity prediction allowed, bit 1: curvature prediction,
 //                  bit 2: lifting, bit 3: adaptive quantization, bit 4: exact positions (the
-//                  restore LOD carries the input's coordinates bit for bit), bit 5: attributes
+//                  restore LOD carries the input's coordinates bit for bit), bit 5: attributes,
+//                  bit 6: the base mesh codes coincident vertices (base_mesh.hpp; set when
+//                  the cut made copies)
 //
 // Layout: LOD 0 is the header and the base mesh alone, so the coarsest mesh costs no more than
 // itself; the table that says where every finer LOD ends (and what it is) comes next, and is
@@ -65,9 +67,9 @@
 //   restore part: (length:varint sequence[length]) for each attribute that has rows there, in
 //                 order: a last-LOD-only attribute's for every face, a progressive corner or face
 //                 attribute's for the loose and repeated faces (attribute_layout.hpp).
-// Sequences and ring predictions: attribute_chunk.hpp. A decoder that wants the geometry alone reads each chunk without its
-// attributes' part. A stream without attributes is byte for byte what version 6 wrote, but for
-// its version.
+// Sequences and ring predictions: attribute_chunk.hpp. A decoder that wants the geometry alone
+// reads each chunk without its attributes' part. A stream without attributes is byte for byte what
+// version 6 wrote, but for its version.
 //
 // LOD 0's chunk is the base mesh (base_mesh.hpp); chunk k > 0 turns LOD k-1 into LOD k
 // (lod_chunk.hpp), but for a restore LOD's (restore_chunk.hpp).
@@ -109,7 +111,8 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // 4: edge symbols in the face conquest's order, without an edge conquest (lod_chunk.hpp).
 // 5: the table after the base mesh, sections (per-LOD distortion), positions on grid nodes.
 // 6: the restore LOD (non-manifold input, loose faces, lines and points, exact positions).
-// 7: attributes and metadata lines (flags bit 5, the header's description, section 3).
+// 7: attributes and metadata lines (flags bit 5, the header's description, section 3); the
+// base mesh's coincident vertices (flags bit 6).
 // An older stream would decode to different symbols, so it is refused.
 inline constexpr std::uint16_t k_format_version = 7;
 
@@ -119,7 +122,8 @@ inline constexpr std::uint16_t k_flag_lifting = 1u << 2;
 inline constexpr std::uint16_t k_flag_adaptive_quantization = 1u << 3;
 inline constexpr std::uint16_t k_flag_exact_positions = 1u << 4;
 inline constexpr std::uint16_t k_flag_attributes = 1u << 5;
-inline constexpr std::uint16_t k_known_flags = 0x3f;
+inline constexpr std::uint16_t k_flag_base_coincidences = 1u << 6;
+inline constexpr std::uint16_t k_known_flags = 0x7f;
 
 inline constexpr std::uint8_t k_lod_convex = 1u << 0;
 inline constexpr std::uint8_t k_lod_refinement = 1u << 1;
