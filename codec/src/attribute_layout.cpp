@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 #include "byte_io.hpp"
 #include "face_cycles.hpp"
@@ -103,6 +104,17 @@ void corner_codes(const MeshAttribute& a, const AttributePlan& p, const Mesh& me
     }
 }
 
+// Rows of codes as hash keys (FNV-1a over the codes).
+struct CodesHash {
+    std::size_t operator()(const std::vector<std::uint32_t>& codes) const {
+        std::uint64_t h = 1469598103934665603ull;
+        for (const std::uint32_t c : codes)
+            h = (h ^ c) * 1099511628211ull;
+        return static_cast<std::size_t>(h);
+    }
+};
+using CodesMap = std::unordered_map<std::vector<std::uint32_t>, std::uint32_t, CodesHash>;
+
 // Numbers distinct rows of codes.
 class KeyTable {
   public:
@@ -111,7 +123,7 @@ class KeyTable {
     }
 
   private:
-    std::map<std::vector<std::uint32_t>, std::uint32_t> m_ids;
+    CodesMap m_ids;
 };
 
 // One key per corner for the attributes `chosen` picks (equal keys: equal codes).
@@ -258,6 +270,19 @@ class AttributeBuilder {
         return {};
     }
 
+    // A corner whose codes are those of decoded vertex `vertex`: looked up once per vertex.
+    Status add_corner_of(std::uint32_t vertex, std::span<const std::uint32_t> codes) {
+        if (vertex >= m_vertex_corner.size())
+            m_vertex_corner.resize(vertex + 1, k_none);
+        if (m_vertex_corner[vertex] != k_none) {
+            m_attribute.corners.push_back(m_vertex_corner[vertex]);
+            return {};
+        }
+        PMC_TRY(add(codes));
+        m_vertex_corner[vertex] = m_attribute.corners.back();
+        return {};
+    }
+
     // The attribute; a placeholder row made for "no row" is dropped (rows after it renumbered).
     MeshAttribute take() {
         if (m_no_row != k_none) {
@@ -275,7 +300,8 @@ class AttributeBuilder {
   private:
     const AttributePlan& m_plan;
     MeshAttribute m_attribute;
-    std::map<std::vector<std::uint32_t>, std::uint32_t> m_rows;
+    CodesMap m_rows;
+    std::vector<std::uint32_t> m_vertex_corner;  // add_corner_of(): each vertex's corner row
     std::vector<double> m_row;
     std::uint32_t m_no_row = k_none;
 };
@@ -456,7 +482,7 @@ Status attach_surface_attributes(std::span<const AttributePlan> plans, const Cod
                 break;
             case AttributeScope::corner:
                 for (const std::uint32_t v : mesh.face_indices)
-                    PMC_TRY(builder.add(slice(decoded, v, offsets[i], p)));
+                    PMC_TRY(builder.add_corner_of(v, slice(decoded, v, offsets[i], p)));
                 break;
         }
         mesh.attributes.push_back(builder.take());
@@ -561,8 +587,9 @@ Status attach_restored_attributes(std::span<const std::uint8_t> part,
             for (std::uint32_t j = 0; j < degree; ++j) {
                 const std::uint32_t c = mesh.face_offsets[f] + j;
                 if (at == k_none) {
-                    PMC_TRY(
-                        builder.add(slice(decoded, restored.decoded_corners[c], offsets[i], p)));
+                    PMC_TRY(builder.add_corner_of(
+                        restored.decoded_corners[c],
+                        slice(decoded, restored.decoded_corners[c], offsets[i], p)));
                 } else {
                     // Output corner j is the chunk's corner (j - start) of the face.
                     PMC_TRY(builder.add(explicit_rows.row(at + (j + degree - start) % degree)));
