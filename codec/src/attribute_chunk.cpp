@@ -2,6 +2,10 @@
 
 #include <cstdint>
 
+#include <algorithm>
+#include <utility>
+
+#include "attribute_plan.hpp"
 #include "models.hpp"
 #include "symbol_io.hpp"
 
@@ -20,15 +24,36 @@ Error ran_out(const char* what) {
     return make_error(ErrorCode::corrupt_stream, std::string("attribute chunk: ") + what);
 }
 
-// Rounded mean of channel c over the ring's rows.
-std::uint32_t ring_mean(const CodeRows& known, std::span<const std::uint32_t> ring,
-                        std::uint32_t c) {
+// The ring's prediction of every channel: the rounded mean of its rows, but for normals.
+void ring_prediction(const CodeRows& known, std::span<const std::uint32_t> ring,
+                     std::vector<std::uint32_t>& predicted,
+                     std::vector<std::pair<std::uint32_t, std::uint32_t>>& nodes) {
+    predicted.assign(known.channels, 0);
     if (ring.empty())
-        return 0;
-    std::uint64_t sum = 0;
-    for (const std::uint32_t id : ring)
-        sum += known.codes[static_cast<std::size_t>(id) * known.channels + c];
-    return static_cast<std::uint32_t>((sum + ring.size() / 2) / ring.size());
+        return;
+    for (std::uint32_t c = 0; c < known.channels; ++c) {
+        std::uint64_t sum = 0;
+        for (const std::uint32_t id : ring)
+            sum += known.codes[static_cast<std::size_t>(id) * known.channels + c];
+        predicted[c] = static_cast<std::uint32_t>((sum + ring.size() / 2) / ring.size());
+    }
+    for (const NormalChannels& n : known.normals) {
+        nodes.clear();
+        for (const std::uint32_t id : ring) {
+            const std::uint32_t* row = known.codes.data() + std::size_t{id} * known.channels;
+            nodes.emplace_back(row[n.first], row[n.first + 1]);
+        }
+        std::sort(nodes.begin(), nodes.end());
+        double sum[3] = {0, 0, 0};
+        for (const auto& [u, v] : nodes) {
+            double normal[3];
+            octahedral_normal(u, v, n.bits, normal);
+            for (int k = 0; k < 3; ++k)
+                sum[k] += normal[k];
+        }
+        if (sum[0] != 0 || sum[1] != 0 || sum[2] != 0)
+            octahedral_codes(sum, n.bits, predicted[n.first], predicted[n.first + 1]);
+    }
 }
 
 // The row that predicts row r of a sequence whose first row is `first` (see the header), or
@@ -90,11 +115,14 @@ std::vector<std::uint8_t> encode_ring_codes(const CodeRows& known,
                                             std::span<const std::uint32_t> ring_ids) {
     SymbolWriter writer;
     std::vector<UnsignedModel> models(known.channels);
+    std::vector<std::uint32_t> predicted;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> nodes;
     for (std::size_t i = 0; i < centres.size(); ++i) {
         const std::span<const std::uint32_t> ring =
             ring_ids.subspan(ring_offsets[i], ring_offsets[i + 1] - ring_offsets[i]);
+        ring_prediction(known, ring, predicted, nodes);
         for (std::uint32_t c = 0; c < known.channels; ++c) {
-            std::uint32_t z = zigzag(known.row(centres[i])[c] - ring_mean(known, ring, c));
+            std::uint32_t z = zigzag(known.row(centres[i])[c] - predicted[c]);
             (void)writer.uint(models[c], z);
         }
     }
@@ -106,7 +134,8 @@ Status decode_ring_codes(std::span<const std::uint8_t> bytes,
                          std::span<const std::uint32_t> ring_ids, CodeRows& known) {
     SymbolReader reader(bytes);
     std::vector<UnsignedModel> models(known.channels);
-    std::vector<std::uint32_t> row(known.channels);
+    std::vector<std::uint32_t> row(known.channels), predicted;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> nodes;
     for (std::size_t i = 0; i + 1 < ring_offsets.size(); ++i) {
         const std::span<const std::uint32_t> ring =
             ring_ids.subspan(ring_offsets[i], ring_offsets[i + 1] - ring_offsets[i]);
@@ -114,11 +143,12 @@ Status decode_ring_codes(std::span<const std::uint8_t> bytes,
             if (id >= known.rows())
                 return ran_out("a ring names a vertex not decoded yet");
         }
+        ring_prediction(known, ring, predicted, nodes);
         for (std::uint32_t c = 0; c < known.channels; ++c) {
             std::uint32_t z = 0;
             if (!reader.uint(models[c], z))
                 return ran_out("the inserted vertices' rows run past their bytes");
-            row[c] = ring_mean(known, ring, c) + unzigzag(z);
+            row[c] = predicted[c] + unzigzag(z);
         }
         known.codes.insert(known.codes.end(), row.begin(), row.end());
     }

@@ -19,8 +19,18 @@
 
 namespace pmc::codec {
 
+// Two channels of a row that hold an octahedral normal (attribute_plan.hpp), from `first`.
+struct NormalChannels {
+    std::uint32_t first = 0;
+    int bits = 0;
+};
+
 struct CodeRows {
     std::uint32_t channels = 0;
+    // Ring predictions of these channels are the code of the ring's summed normals (in the
+    // order of their codes, so both sides add them alike) rather than the mean of their codes,
+    // which the map's folds would spoil.
+    std::vector<NormalChannels> normals;
     std::vector<std::uint32_t> codes;  // rows() * channels
     std::size_t rows() const { return channels == 0 ? 0 : codes.size() / channels; }
     std::span<const std::uint32_t> row(std::size_t r) const {

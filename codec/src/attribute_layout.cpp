@@ -344,6 +344,19 @@ Result<AttributeLayout> lay_out_attributes(const Mesh& input, const EncodeOption
     return layout;
 }
 
+std::vector<NormalChannels> surface_normal_channels(std::span<const AttributePlan> plans) {
+    std::vector<NormalChannels> normals;
+    std::uint32_t at = 0;
+    for (const AttributePlan& p : plans) {
+        if (!p.info.progressive)
+            continue;
+        if (p.info.coding == AttributeCoding::octahedral)
+            normals.push_back({at + (p.presence ? 1u : 0u), p.info.bits});
+        at += p.channels();
+    }
+    return normals;
+}
+
 std::uint32_t surface_channels(std::span<const AttributePlan> plans) {
     std::uint32_t n = 0;
     for (const AttributePlan& p : plans)
@@ -358,6 +371,7 @@ CodeRows surface_codes(const Mesh& input, std::span<const AttributePlan> plans, 
     rows.channels = surface_channels(plans);
     if (rows.channels == 0)
         return rows;
+    rows.normals = surface_normal_channels(plans);
     const std::size_t n = input.vertex_count();
     std::vector<std::uint32_t> some_corner(surface.vertex_count(), k_none);
     for (std::uint32_t c = 0; c < surface.face_indices.size(); ++c) {

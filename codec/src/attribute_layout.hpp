@@ -49,8 +49,10 @@ struct AttributeLayout {
 // invalid_argument for attribute bits out of range (plan_attributes()).
 Result<AttributeLayout> lay_out_attributes(const Mesh& input, const EncodeOptions& options);
 
-// The progressive attributes' channels per surface vertex.
+// The progressive attributes' channels per surface vertex, and which of them are normals
+// (CodeRows::normals).
 std::uint32_t surface_channels(std::span<const AttributePlan> plans);
+std::vector<NormalChannels> surface_normal_channels(std::span<const AttributePlan> plans);
 
 // The encoder's rows for every surface vertex: `surface_corners` is the input corner of every
 // surface corner (empty: the surface is the input), `copy_of` the input vertex of every copy.

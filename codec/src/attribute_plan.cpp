@@ -77,51 +77,6 @@ std::uint32_t grid_nodes(int bits) {
     return (1u << bits) - 1;  // the largest node
 }
 
-// The octahedral map back to a unit vector: IEEE +, -, *, /, sqrt only.
-void octahedral_normal(std::uint32_t qu, std::uint32_t qv, int bits, double n[3]) {
-    const double top = grid_nodes(bits);
-    const double u = (2.0 * qu - top) / top, v = (2.0 * qv - top) / top;
-    double x = u, y = v;
-    const double z = 1.0 - std::fabs(u) - std::fabs(v);
-    if (z < 0) {
-        x = (1.0 - std::fabs(v)) * sign_of(u);
-        y = (1.0 - std::fabs(u)) * sign_of(v);
-    }
-    const double length = std::sqrt(x * x + y * y + z * z);
-    n[0] = x / length;
-    n[1] = y / length;
-    n[2] = z / length;
-}
-
-// The grid node whose normal is closest to `row` (the encoder's choice: any arithmetic).
-void octahedral_codes(std::span<const double> row, int bits, std::uint32_t& qu, std::uint32_t& qv) {
-    const double s = std::fabs(row[0]) + std::fabs(row[1]) + std::fabs(row[2]);
-    double u = s > 0 ? row[0] / s : 0, v = s > 0 ? row[1] / s : 0;
-    if (s > 0 && row[2] < 0) {
-        const double fu = (1.0 - std::fabs(v)) * sign_of(u);
-        v = (1.0 - std::fabs(u)) * sign_of(v);
-        u = fu;
-    }
-    const double top = grid_nodes(bits);
-    const double gu = (u + 1) / 2 * top, gv = (v + 1) / 2 * top;
-    double best = -2;
-    for (int du = 0; du < 2; ++du) {
-        for (int dv = 0; dv < 2; ++dv) {
-            const double cu = std::min(top, std::max(0.0, std::floor(gu) + du));
-            const double cv = std::min(top, std::max(0.0, std::floor(gv) + dv));
-            double n[3];
-            octahedral_normal(static_cast<std::uint32_t>(cu), static_cast<std::uint32_t>(cv), bits,
-                              n);
-            const double dot = n[0] * row[0] + n[1] * row[1] + n[2] * row[2];
-            if (dot > best) {
-                best = dot;
-                qu = static_cast<std::uint32_t>(cu);
-                qv = static_cast<std::uint32_t>(cv);
-            }
-        }
-    }
-}
-
 bool all_unit(const MeshAttribute& a) {
     for (std::size_t r = 0; r < a.rows(); ++r) {
         const std::span<const double> n = a.row(r);
@@ -236,6 +191,51 @@ Status check_values(const MeshAttribute& a, const std::string& name) {
 }
 
 }  // namespace
+
+// The octahedral map back to a unit vector: IEEE +, -, *, /, sqrt only.
+void octahedral_normal(std::uint32_t qu, std::uint32_t qv, int bits, double n[3]) {
+    const double top = grid_nodes(bits);
+    const double u = (2.0 * qu - top) / top, v = (2.0 * qv - top) / top;
+    double x = u, y = v;
+    const double z = 1.0 - std::fabs(u) - std::fabs(v);
+    if (z < 0) {
+        x = (1.0 - std::fabs(v)) * sign_of(u);
+        y = (1.0 - std::fabs(u)) * sign_of(v);
+    }
+    const double length = std::sqrt(x * x + y * y + z * z);
+    n[0] = x / length;
+    n[1] = y / length;
+    n[2] = z / length;
+}
+
+// The grid node whose normal is closest to `row` (the encoder's choice: any arithmetic).
+void octahedral_codes(std::span<const double> row, int bits, std::uint32_t& qu, std::uint32_t& qv) {
+    const double s = std::fabs(row[0]) + std::fabs(row[1]) + std::fabs(row[2]);
+    double u = s > 0 ? row[0] / s : 0, v = s > 0 ? row[1] / s : 0;
+    if (s > 0 && row[2] < 0) {
+        const double fu = (1.0 - std::fabs(v)) * sign_of(u);
+        v = (1.0 - std::fabs(u)) * sign_of(v);
+        u = fu;
+    }
+    const double top = grid_nodes(bits);
+    const double gu = (u + 1) / 2 * top, gv = (v + 1) / 2 * top;
+    double best = -2;
+    for (int du = 0; du < 2; ++du) {
+        for (int dv = 0; dv < 2; ++dv) {
+            const double cu = std::min(top, std::max(0.0, std::floor(gu) + du));
+            const double cv = std::min(top, std::max(0.0, std::floor(gv) + dv));
+            double n[3];
+            octahedral_normal(static_cast<std::uint32_t>(cu), static_cast<std::uint32_t>(cv), bits,
+                              n);
+            const double dot = n[0] * row[0] + n[1] * row[1] + n[2] * row[2];
+            if (dot > best) {
+                best = dot;
+                qu = static_cast<std::uint32_t>(cu);
+                qv = static_cast<std::uint32_t>(cv);
+            }
+        }
+    }
+}
 
 Status check_attributes(const Mesh& mesh, const std::string& name) {
     for (const MeshAttribute& a : mesh.attributes) {

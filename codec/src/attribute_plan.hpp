@@ -67,6 +67,12 @@ void write_attribute_description(std::span<const AttributePlan> plans,
 Status read_attribute_description(ByteReader& in, std::vector<AttributePlan>& plans,
                                   std::vector<MetadataLine>& metadata);
 
+// The octahedral map (octahedral coding): a grid node back to its unit vector (IEEE +, -, *, /,
+// sqrt only, so every platform decodes the same), and the node closest to a direction (any
+// length but 0).
+void octahedral_normal(std::uint32_t qu, std::uint32_t qv, int bits, double n[3]);
+void octahedral_codes(std::span<const double> row, int bits, std::uint32_t& qu, std::uint32_t& qv);
+
 // The attribute as the mesh holds it, without values (for Mesh::attributes on decoding).
 MeshAttribute empty_attribute(const AttributePlan& plan);
 

@@ -235,6 +235,7 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     const bool attributes = limits.attributes && (header.flags & k_flag_attributes) != 0;
     CodeRows rows;
     rows.channels = attributes ? surface_channels(header.attributes) : 0;
+    rows.normals = surface_normal_channels(header.attributes);
     PatchRings rings;
     if (rows.channels > 0) {
         std::vector<Index> identity(base.mesh.vertex_slots());
