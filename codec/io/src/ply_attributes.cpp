@@ -101,8 +101,10 @@ PmcComments read_pmc_comments(const PlyHeader& header) {
             continue;
         if (pmc->first == k_label_comment) {
             const auto [property, text] = split_first(pmc->second);
+            // A copy, as clang 14 (the fuzzers' compiler) cannot capture a structured binding.
+            const auto name = property;
             auto found = std::find_if(comments.labels.begin(), comments.labels.end(),
-                                      [&](const auto& entry) { return entry.first == property; });
+                                      [&](const auto& entry) { return entry.first == name; });
             if (found == comments.labels.end()) {
                 comments.labels.emplace_back(std::string(property), std::vector<std::string>{});
                 found = comments.labels.end() - 1;
