@@ -1,8 +1,8 @@
 #include "bench_report.hpp"
 
-#include "attribute_names.hpp"
 #include "bench_table.hpp"
 #include "json_writer.hpp"
+#include "pmc/codec/attribute_names.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -307,8 +307,8 @@ void write_json_draco_uses(JsonWriter& json, const AttributeMeasure& measure) {
     for (const storage::DracoAttributeUse& use : measure.in_draco) {
         json.begin_object();
         json.field("name", use.name);
-        json.field("meaning", meaning_name(use.meaning));
-        json.field("scope", scope_name(use.scope));
+        json.field("meaning", codec::meaning_name(use.meaning));
+        json.field("scope", codec::scope_name(use.scope));
         json.field("in_baseline", use.in_baseline == storage::InBaseline::yes);
         json.field("draco_type", use.draco_type);
         json.field("quantization_bits", use.quantization_bits);

@@ -17,13 +17,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "attribute_names.hpp"
 #include "attribute_options.hpp"
 #include "commands.hpp"
 #include "distortion_format.hpp"
 #include "file_warnings.hpp"
 #include "json_writer.hpp"
 #include "lod_choice.hpp"
+#include "pmc/codec/attribute_names.hpp"
 #include "pmc/codec/codec.hpp"
 #include "pmc/codec/triangulate.hpp"
 #include "pmc/io/byte_size.hpp"
@@ -322,11 +322,11 @@ void write_attributes_json(JsonWriter& json, const codec::StreamInfo& info) {
     for (const codec::AttributeInfo& attribute : info.attributes) {
         json.begin_object();
         json.field("name", attribute.name);
-        json.field("meaning", meaning_name(attribute.meaning));
-        json.field("scope", scope_name(attribute.scope));
-        json.field("type", scalar_type_name(attribute.type));
+        json.field("meaning", codec::meaning_name(attribute.meaning));
+        json.field("scope", codec::scope_name(attribute.scope));
+        json.field("type", codec::scalar_type_name(attribute.type));
         json.field("components", attribute.components);
-        json.field("coding", coding_name(attribute.coding));
+        json.field("coding", codec::coding_name(attribute.coding));
         json.field("bits", attribute.bits);
         json.field("progressive", attribute.progressive);
         json.end_object();
@@ -390,7 +390,7 @@ void write_info_json(const codec::StreamInfo& info, const fs::path& input,
 std::string coding_text(const codec::AttributeInfo& attribute) {
     const bool gridded = attribute.coding == codec::AttributeCoding::quantized ||
                          attribute.coding == codec::AttributeCoding::octahedral;
-    return std::string(coding_name(attribute.coding)) +
+    return std::string(codec::coding_name(attribute.coding)) +
            (gridded ? " " + std::to_string(attribute.bits) + " bits" : "");
 }
 
@@ -398,9 +398,10 @@ void write_attributes_text(std::ostream& out, const codec::StreamInfo& info) {
     out << "  attributes: " << info.attributes.size() << ", metadata lines: " << info.metadata_lines
         << '\n';
     for (const codec::AttributeInfo& attribute : info.attributes) {
-        out << "    " << io::printable(attribute.name) << ": " << meaning_name(attribute.meaning)
-            << ", per " << scope_name(attribute.scope) << ", " << attribute.components << " x "
-            << scalar_type_name(attribute.type) << ", " << coding_text(attribute) << ", "
+        out << "    " << io::printable(attribute.name) << ": "
+            << codec::meaning_name(attribute.meaning) << ", per "
+            << codec::scope_name(attribute.scope) << ", " << attribute.components << " x "
+            << codec::scalar_type_name(attribute.type) << ", " << coding_text(attribute) << ", "
             << (attribute.progressive ? "every LOD" : "last LOD only") << '\n';
     }
 }

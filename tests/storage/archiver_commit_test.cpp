@@ -53,7 +53,9 @@ TEST_F(ArchiverCommit, StoresTheStreamThenTheRow) {
     EXPECT_EQ(lion.status, EntryStatus::archived);
     EXPECT_EQ(lion.source_path, (temp_path() / "lion.off").string());
     EXPECT_EQ(lion.degree_histogram, "3:4");
-    EXPECT_EQ(lion.encoder_options, "bits=12 cp=1 curv=1 lift=1 aq=0 positions=quantized attribute-bits=12 normal-bits=10");
+    EXPECT_EQ(
+        lion.encoder_options,
+        "bits=12 cp=1 curv=1 lift=1 aq=0 positions=quantized attribute-bits=12 normal-bits=10");
     ASSERT_EQ(lion.lods.size(), 2u);
     EXPECT_EQ(lion.lods[0], (LodRow{0, 4, 4, 4, std::nullopt}));
     EXPECT_EQ(*m_store->read_prefix(lion.stream->location, 10), bytes);
@@ -96,7 +98,8 @@ TEST_F(ArchiverCommit, ExactPositionsOfANonManifoldSourceAreRecordedAndRestored)
     ASSERT_FALSE(prepared.failed()) << prepared.error->message;
     EXPECT_EQ(commit(prepared).status, EntryStatus::archived);
     const CatalogEntry fins = entry("fins");
-    EXPECT_EQ(fins.encoder_options, "bits=12 cp=1 curv=1 lift=1 aq=0 positions=exact attribute-bits=12 normal-bits=10");
+    EXPECT_EQ(fins.encoder_options,
+              "bits=12 cp=1 curv=1 lift=1 aq=0 positions=exact attribute-bits=12 normal-bits=10");
     auto bytes = m_store->read_prefix(fins.stream->location, fins.stream->bytes);
     ASSERT_TRUE(bytes.ok());
     auto decoded = codec::decode(*bytes);

@@ -9,22 +9,6 @@
 
 namespace pmc::io::detail {
 
-const char* meaning_name(AttributeMeaning meaning) {
-    switch (meaning) {
-        case AttributeMeaning::colour:
-            return "colour";
-        case AttributeMeaning::normal:
-            return "normal";
-        case AttributeMeaning::texcoord:
-            return "texcoord";
-        case AttributeMeaning::label:
-            return "label";
-        case AttributeMeaning::scalar:
-            return "scalar";
-    }
-    return "scalar";
-}
-
 std::optional<AttributeMeaning> meaning_from_name(std::string_view word) {
     for (const AttributeMeaning meaning :
          {AttributeMeaning::colour, AttributeMeaning::normal, AttributeMeaning::texcoord,
@@ -33,18 +17,6 @@ std::optional<AttributeMeaning> meaning_from_name(std::string_view word) {
             return meaning;
     }
     return std::nullopt;
-}
-
-const char* scope_name(AttributeScope scope) {
-    switch (scope) {
-        case AttributeScope::vertex:
-            return "vertex";
-        case AttributeScope::face:
-            return "face";
-        case AttributeScope::corner:
-            return "corner";
-    }
-    return "vertex";
 }
 
 bool is_integer_type(ScalarType type) {

@@ -11,15 +11,16 @@
 #include <string_view>
 #include <vector>
 
+#include "pmc/codec/attribute_names.hpp"
 #include "pmc/codec/mesh.hpp"
 
 namespace pmc::io::detail {
 
 bool is_integer_type(ScalarType type);
-// "colour", "normal", "texcoord", "label", "scalar" (also the words of PLY's pmc-corner comments).
-const char* meaning_name(AttributeMeaning meaning);
+// The enums' words (pmc/codec/attribute_names.hpp), also those of PLY's pmc-corner comments.
+using codec::meaning_name;
+using codec::scope_name;
 std::optional<AttributeMeaning> meaning_from_name(std::string_view name);
-const char* scope_name(AttributeScope scope);   // "vertex", "face", "corner"
 const char* scalar_type_name(ScalarType type);  // PLY's classic names: "uchar", "float", ...
 
 // The value a file's number becomes when held as `type`: floats rounded to float for f32

@@ -1,6 +1,6 @@
-#include "attribute_names.hpp"
+#include "pmc/codec/attribute_names.hpp"
 
-namespace pmc::cli {
+namespace pmc::codec {
 
 const char* meaning_name(AttributeMeaning meaning) {
     switch (meaning) {
@@ -52,18 +52,18 @@ const char* scalar_type_name(ScalarType type) {
     return "unknown";
 }
 
-const char* coding_name(codec::AttributeCoding coding) {
+const char* coding_name(AttributeCoding coding) {
     switch (coding) {
-        case codec::AttributeCoding::integer:
+        case AttributeCoding::integer:
             return "integer";
-        case codec::AttributeCoding::quantized:
+        case AttributeCoding::quantized:
             return "quantized";
-        case codec::AttributeCoding::octahedral:
+        case AttributeCoding::octahedral:
             return "octahedral";
-        case codec::AttributeCoding::exact:
+        case AttributeCoding::exact:
             return "exact";
     }
     return "unknown";
 }
 
-}  // namespace pmc::cli
+}  // namespace pmc::codec
