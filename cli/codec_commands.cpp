@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -65,32 +66,61 @@ struct StreamFile {
     std::uint64_t file_bytes = 0;
 };
 
-// The stream's header and LOD table, read from as few leading bytes of the file as it needs:
-// header_size() says how far the table reaches once it has the header, and a header longer than
-// the first 4 KiB is read in steps four times larger.
-Result<StreamFile> read_stream_info(const fs::path& path) {
+// The stream's header and LOD entries, read from as few bytes of the file as they need: the
+// header (past the first 4 KiB in steps four times larger, as header_size() asks), then each
+// LOD's entry at the end of the LOD before it, a few bytes each, never a chunk. The walk ends
+// at the file's end (a prefix lists the LODs whose entries it holds), or at the first LOD that
+// `enough` accepts, so a reader choosing a LOD reads nothing past it; no byte at or past
+// `byte_limit` is read.
+Result<StreamFile> read_stream_info(const fs::path& path,
+                                    const std::function<bool(const codec::LodInfo&)>& enough = {},
+                                    std::uint64_t byte_limit = UINT64_MAX) {
     PMC_TRY_ASSIGN(const io::InputFile file, io::InputFile::open(path));
-    const std::uint64_t file_bytes = file.info().size;
-    std::vector<std::uint8_t> prefix;
-    const auto read = [&](std::uint64_t count) -> Status {
-        prefix.resize(static_cast<std::size_t>(std::min(count, file_bytes)));
-        PMC_TRY_ASSIGN(const std::uint64_t got, file.read_at(0, prefix));
-        prefix.resize(static_cast<std::size_t>(got));
+    const std::uint64_t file_bytes = std::min(file.info().size, byte_limit);
+    std::vector<std::uint8_t> bytes;
+    const auto read = [&](std::uint64_t offset, std::uint64_t count) -> Status {
+        bytes.resize(static_cast<std::size_t>(std::min(count, file_bytes - offset)));
+        PMC_TRY_ASSIGN(const std::uint64_t got, file.read_at(offset, bytes));
+        bytes.resize(static_cast<std::size_t>(got));
         return {};
     };
     for (std::uint64_t want = 4096;; want *= 4) {
-        PMC_TRY(read(want));
-        const Result<std::uint64_t> needed = codec::header_size(prefix);
-        if (needed.ok()) {
-            if (*needed > prefix.size())
-                PMC_TRY(read(*needed));
-            break;
-        }
-        if (needed.error().code != ErrorCode::truncated_stream || prefix.size() < want)
+        PMC_TRY(read(0, want));
+        const Result<std::uint64_t> needed = codec::header_size(bytes);
+        if (needed.ok() || needed.error().code != ErrorCode::truncated_stream ||
+            bytes.size() < want)
             break;
     }
-    PMC_TRY_ASSIGN(const codec::StreamInfo info, codec::inspect(prefix));
-    return StreamFile{info, file_bytes};
+    PMC_TRY_ASSIGN(codec::LodTableReader table, codec::LodTableReader::start(bytes));
+    constexpr std::uint64_t k_entry_window = 16;
+    while (!table.done() && table.next_offset() < file_bytes) {
+        const std::uint64_t offset = table.next_offset();
+        Status s;
+        for (std::uint64_t window = k_entry_window;; window += k_entry_window) {
+            PMC_TRY(read(offset, window));
+            s = table.read_next(bytes);
+            if (s.ok() || s.error().code != ErrorCode::truncated_stream || bytes.size() < window)
+                break;
+        }
+        if (!s.ok()) {
+            if (s.error().code == ErrorCode::truncated_stream)
+                break;  // the file ends inside an entry: a prefix
+            return s.error();
+        }
+        if (table.info().lods.back().byte_end > file_bytes) {
+            codec::StreamInfo info = table.info();
+            info.lods.pop_back();  // the file ends inside this LOD's chunk
+            return StreamFile{std::move(info), file_bytes};
+        }
+        if (enough && enough(table.info().lods.back()))
+            break;
+    }
+    if (table.info().lods.empty()) {
+        return make_error(ErrorCode::truncated_stream,
+                          "the file ends before its base mesh is complete (" +
+                              std::to_string(file_bytes) + " bytes)");
+    }
+    return StreamFile{table.info(), file_bytes};
 }
 
 std::string yes_no(bool flag) {
@@ -210,15 +240,27 @@ void check_lod_request(std::span<const std::uint8_t> prefix, const LodCriterion&
     (void)value_or_fail(choose_lod(value_or_fail(std::move(info), input), criterion), input);
 }
 
-// --max-error: the LOD table (in the stream's first bytes) names the LOD, and only its
-// prefix is read and decoded.
+// --max-error: the LOD entries, read one by one up to the first LOD within the error (or to
+// the byte budget), name the LOD, and only its prefix is read and decoded.
 std::vector<std::uint8_t> read_lod_for_error(const DecodeArgs& args, const fs::path& input,
                                              codec::DecodeLimits& limits) {
     ErrorBudget budget{args.max_error, args.hausdorff ? ErrorMeasure::hausdorff : ErrorMeasure::rms,
                        std::nullopt};
     if (args.max_bytes_option->count() > 0)
         budget.bytes = value_or_fail(io::parse_byte_size(args.max_bytes), input, k_exit_usage);
-    const codec::StreamInfo info = value_or_fail(read_stream_info(input), input).info;
+    const auto within = [&](const codec::LodInfo& lod) {
+        return lod.distortion &&
+               (budget.measure == ErrorMeasure::rms ? lod.distortion->rms
+                                                    : lod.distortion->hausdorff) <= budget.max;
+    };
+    // With a byte budget every entry within it is read (the finest LOD that fits is wanted);
+    // only when that LOD misses the error do the entries past it say which LOD would meet it.
+    codec::StreamInfo info = value_or_fail(budget.bytes ? read_stream_info(input, {}, *budget.bytes)
+                                                        : read_stream_info(input, within),
+                                           input)
+                                 .info;
+    if (budget.bytes && !info.complete() && !choose_lod(info, budget).ok())
+        info = value_or_fail(read_stream_info(input, within), input).info;
     limits.max_lod = value_or_fail(choose_lod(info, budget), input);
     return value_or_fail(io::read_leading_bytes(input, info.lods[limits.max_lod].byte_end), input);
 }
@@ -365,7 +407,10 @@ void write_info_json(const codec::StreamInfo& info, const fs::path& input,
     json.field("vertices", info.vertices);
     json.field("faces", info.faces);
     json.field("first_convex_lod", info.first_convex_lod);
-    json.field("total_bytes", info.total_bytes());
+    json.field("lod_count", info.lod_count);
+    json.field("complete", info.complete());
+    if (info.complete())
+        json.field("total_bytes", info.total_bytes());
     json.key("lods");
     json.begin_array();
     for (std::size_t k = 0; k < info.lods.size(); ++k) {
@@ -411,8 +456,12 @@ void write_info_text(const codec::StreamInfo& info, const fs::path& input,
     std::ostream& out = std::cout;
     const codec::EncodeOptions& options = info.options;
     out << io::printable(input.string()) << ": pmc stream, format version " << info.format_version
-        << ", " << file_bytes << " of " << info.total_bytes() << " bytes"
-        << (file_bytes >= info.total_bytes() ? " (complete)" : " (a prefix)") << '\n';
+        << ", " << file_bytes << " bytes";
+    if (info.complete())
+        out << " (complete)\n";
+    else
+        out << " (a prefix) holding " << info.lods.size() << " of its " << info.lod_count
+            << " LODs\n";
     out << "  quantization: " << options.bits << " bits, step " << shortest(info.step)
         << ", origin (" << shortest(info.bbox_min[0]) << ", " << shortest(info.bbox_min[1]) << ", "
         << shortest(info.bbox_min[2]) << ")\n";

@@ -74,7 +74,7 @@ Result<std::uint32_t> choose_by_error(const codec::StreamInfo& info, const Error
         message += "; LOD " + std::to_string(*meets) + " meets it and needs " +
                    std::to_string(info.lods[*meets].byte_end) + " bytes";
     } else {
-        message += "; no LOD meets it";
+        message += info.complete() ? "; no LOD meets it" : "; no LOD within the bytes meets it";
     }
     return make_error(ErrorCode::limit_exceeded, message);
 }

@@ -10,7 +10,6 @@
 #include "adaptive_quantization.hpp"
 #include "attribute_layout.hpp"
 #include "base_mesh.hpp"
-#include "checksum.hpp"
 #include "format.hpp"
 #include "geometry.hpp"
 #include "lifting.hpp"
@@ -182,37 +181,16 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
                                   " faces, beyond the decoder's limits");
         }
     }
-    // A stream of one LOD ends with its table, and LOD 0 with it (format.hpp).
-    if (prefix.size() < header.table_offset() || (header.lod_count == 1 && !header.has_table)) {
-        return make_error(ErrorCode::truncated_stream,
-                          "the stream ends before its base mesh is complete (" +
-                              std::to_string(prefix.size()) + " bytes, the base mesh ends at " +
-                              std::to_string(header.table_offset() +
-                                             (header.lod_count == 1 ? header.table_bytes : 0)) +
-                              ")");
-    }
-    if (header.has_table && prefix.size() > header.stream_bytes()) {
-        return make_error(ErrorCode::corrupt_stream,
-                          std::to_string(prefix.size() - header.stream_bytes()) +
-                              " bytes after the last LOD (the stream ends at " +
-                              std::to_string(header.stream_bytes()) + ")");
-    }
-    // The finest LOD that is complete in the prefix and allowed by the limits: the base mesh
-    // always (it is complete), the others once the table is there too.
-    std::vector<std::uint64_t> starts = {header.size};
-    std::size_t reachable = 1;
-    std::uint64_t end_of_reachable = header.table_offset();
-    std::uint64_t end = header.table_offset() + header.table_bytes;
-    for (std::size_t k = 1; header.has_table && k < header.chunks.size(); ++k) {
-        starts.push_back(end);
-        end += header.chunks[k].bytes;
-        if (end > prefix.size() || k > limits.max_lod)
-            break;
-        reachable = k + 1;
-        end_of_reachable = end;
-    }
+    if (header.chunks.empty())
+        return base_mesh_cut(header, prefix.size());
+    // The finest LOD that is complete in the prefix (read_header() checked each record's CRC)
+    // and allowed by the limits.
+    const std::size_t reachable = static_cast<std::size_t>(
+        std::min<std::uint64_t>(header.chunks.size(), std::uint64_t{limits.max_lod} + 1));
+    const std::uint64_t end_of_reachable = header.chunks[reachable - 1].end;
     auto chunk_bytes = [&](std::size_t k) {
-        return prefix.subspan(starts[k], header.chunks[k].bytes);
+        return prefix.subspan(static_cast<std::size_t>(header.chunks[k].chunk_offset),
+                              static_cast<std::size_t>(header.chunks[k].bytes));
     };
     // A chunk without its attributes' part, and that part (format.hpp).
     auto geometry_bytes = [&](std::size_t k) {
@@ -221,11 +199,6 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
     auto attribute_bytes = [&](std::size_t k) {
         return chunk_bytes(k).last(header.chunks[k].attribute_bytes);
     };
-    for (std::size_t k = 0; k < reachable; ++k) {
-        if (crc32(chunk_bytes(k)) != header.chunks[k].crc) {
-            return corrupt_lod(k, "checksum mismatch");
-        }
-    }
     PMC_TRY_ASSIGN(
         DecodedBaseMesh base,
         decode_base_mesh(geometry_bytes(0), header.chunks[0].vertices, header.chunks[0].faces,

@@ -12,7 +12,6 @@
 #include "adaptive_quantization.hpp"
 #include "attribute_layout.hpp"
 #include "base_mesh.hpp"
-#include "checksum.hpp"
 #include "corner_twins.hpp"
 #include "decimation.hpp"
 #include "decision_log.hpp"
@@ -240,18 +239,21 @@ class Encoder {
         if (restore != nullptr)
             PMC_TRY(code_restore(*restore, out));
         Header header = stream_header(base.bytes);
-        const std::vector<std::uint8_t> table = write_table(header);
-        header.table_bytes = table.size();
         out.bytes = write_header(header);
         header.size = out.bytes.size();
-        header.has_table = true;
-        out.stats.header_bytes = header.size + table.size();
         out.stats.base_mesh_bytes = base.bytes.size();
-        out.bytes.insert(out.bytes.end(), base.bytes.begin(), base.bytes.end());
-        out.bytes.insert(out.bytes.end(), table.begin(), table.end());
+        // Each record: the LOD's entry, its chunk, and their CRC (format.hpp).
+        const auto append_record = [&](std::size_t k, std::span<const std::uint8_t> chunk) {
+            out.stats.header_bytes +=
+                codec::append_record(out.bytes, header.flags, header.chunks[k],
+                                     k == 0 ? nullptr : &header.chunks[k - 1], chunk);
+        };
+        out.stats.header_bytes = header.size;
+        append_record(0, base.bytes);
         for (std::size_t i = m_chunks.size(); i-- > 0;)
-            out.bytes.insert(out.bytes.end(), m_chunks[i].bytes.begin(), m_chunks[i].bytes.end());
-        out.bytes.insert(out.bytes.end(), m_restore_chunk.begin(), m_restore_chunk.end());
+            append_record(m_chunks.size() - i, m_chunks[i].bytes);
+        if (m_restore_record)
+            append_record(header.chunks.size() - 1, m_restore_chunk);
         out.info = stream_info(header);
         for (const StepChunk& c : m_chunks) {
             out.stats.connectivity_bits += c.connectivity_bits;
@@ -361,8 +363,8 @@ class Encoder {
         return {};
     }
 
-    // Everything the header and the table say (m_lods[0] is the input, m_lods.back() the
-    // base mesh; the stream is coarsest first), but for the table's own size.
+    // Everything the header and the LOD entries say (m_lods[0] is the input, m_lods.back()
+    // the base mesh; the stream is coarsest first), but where the records lie.
     Header stream_header(std::span<const std::uint8_t> base_bytes) const {
         Header header;
         header.flags = flags();
@@ -389,7 +391,6 @@ class Encoder {
                 e.flags |= k_lod_refinement;
                 ++header.refinements;
             }
-            e.crc = crc32(payload);
             e.distortion = lod.distortion;
             e.attribute_bytes =
                 k == 0 ? m_base_attribute_bytes : m_chunks[lod_count - 1 - k].attribute_bytes;
@@ -401,18 +402,19 @@ class Encoder {
             e.vertices = m_restore_record->vertices;
             e.faces = m_restore_record->faces;
             e.flags = k_lod_restore;
-            e.crc = crc32(m_restore_chunk);
             e.distortion = m_restore_record->distortion;
             e.attribute_bytes = m_restore_attribute_bytes;
             header.chunks.push_back(e);
         }
-        // The first LOD worth showing (Section 3.1.1): the coarsest whose faces are all convex,
-        // or the full mesh when none is (its own faces may be concave).
         if (m_attributes != nullptr) {
             header.flags |= k_flag_attributes;
             header.attributes.assign(m_attributes->plans.begin(), m_attributes->plans.end());
             header.metadata = m_attributes->input.metadata;
         }
+        if (header.chunks[0].distortion)
+            header.flags |= k_flag_distortion;
+        // The first LOD worth showing (Section 3.1.1): the coarsest whose faces are all convex,
+        // or the full mesh when none is (its own faces may be concave).
         header.first_convex_lod = header.lod_count - 1;
         for (std::size_t k = 0; k < lod_count; ++k) {
             if (header.chunks[k].flags & k_lod_convex) {

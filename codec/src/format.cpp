@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <string>
 
 #include "byte_io.hpp"
@@ -15,9 +16,8 @@ constexpr std::uint16_t k_distance_infinite = 0xffff;
 constexpr int k_distance_exponents = 63;  // e in 0..62
 constexpr int k_distance_bias = 60;
 
-// Each table entry takes at least 8 bytes (three varints, flags and a CRC).
-constexpr std::uint64_t k_min_entry_bytes = 8;
 constexpr std::uint64_t k_max_chunk_bytes = 1ull << 48;
+constexpr std::uint8_t k_known_lod_flags = k_lod_convex | k_lod_refinement | k_lod_restore;
 
 Error truncated(const char* what) {
     return make_error(ErrorCode::truncated_stream,
@@ -26,74 +26,49 @@ Error truncated(const char* what) {
 Error corrupt(const std::string& what) {
     return make_error(ErrorCode::corrupt_stream, "corrupt header: " + what);
 }
-Error corrupt_table(const std::string& what) {
-    return make_error(ErrorCode::corrupt_stream, "corrupt LOD table: " + what);
+Error corrupt_entry(std::size_t k, const std::string& what) {
+    return make_error(ErrorCode::corrupt_stream,
+                      "corrupt LOD " + std::to_string(k) + " entry: " + what);
 }
 
-void write_entry(ByteWriter& w, const ChunkEntry& c) {
-    w.varint(c.bytes);
-    w.varint(c.vertices);
-    w.varint(c.faces);
-    w.u8(c.flags);
-    w.u32(c.crc);
+std::uint64_t zigzag(std::int64_t v) {
+    return (static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63);
+}
+std::int64_t unzigzag(std::uint64_t v) {
+    return static_cast<std::int64_t>(v >> 1) ^ -static_cast<std::int64_t>(v & 1);
 }
 
-// False when the reader runs out.
-bool read_entry(ByteReader& r, ChunkEntry& c) {
-    return r.varint(c.bytes) && r.varint(c.vertices) && r.varint(c.faces) && r.u8(c.flags) &&
-           r.u32(c.crc);
+// `base` changed by a zigzag-coded amount, false when the result leaves 0..2^62.
+bool apply_change(std::uint64_t base, std::uint64_t change, std::uint64_t& out) {
+    const std::int64_t d = unzigzag(change);
+    constexpr std::uint64_t k_max_count = 1ull << 62;
+    if (d < 0 ? static_cast<std::uint64_t>(-(d + 1)) + 1 > base
+              : static_cast<std::uint64_t>(d) > k_max_count - base)
+        return false;
+    out = d < 0 ? base - (static_cast<std::uint64_t>(-(d + 1)) + 1)
+                : base + static_cast<std::uint64_t>(d);
+    return true;
 }
 
-Status check_entry(const ChunkEntry& c, std::size_t k) {
-    if (c.bytes == 0 || c.bytes > k_max_chunk_bytes)
-        return corrupt_table("LOD " + std::to_string(k) + " chunk size out of range");
-    if ((c.flags & ~(k_lod_convex | k_lod_refinement | k_lod_restore)) != 0 ||
-        ((c.flags & k_lod_restore) != 0 && (c.flags & k_lod_refinement) != 0))
-        return corrupt_table("bad flags for LOD " + std::to_string(k));
-    return {};
-}
-
-Status read_sections(ByteReader& r, Header& h) {
+// Sections the reader does not know (version 8 defines none): skipped when optional, refused
+// when required. Sets ran_out when the reader runs out before the terminating 0.
+Status skip_sections(ByteReader& r, bool& ran_out, const std::function<Error(std::string)>& bad) {
     std::uint64_t previous = 0;
-    bool has_attribute_bytes = false;
     for (;;) {
-        std::uint64_t tag;
-        if (!r.varint(tag))
-            return corrupt_table("sections run past the table");
-        if (tag == 0) {
-            if ((h.flags & k_flag_attributes) != 0 && h.lod_count > 1 && !has_attribute_bytes)
-                return corrupt_table("attributes without their bytes section");
+        std::uint64_t tag = 0;
+        if (!r.varint(tag)) {
+            ran_out = true;
             return {};
         }
+        if (tag == 0)
+            return {};
         if (tag <= previous)
-            return corrupt_table("sections out of order");
+            return bad("sections out of order");
         previous = tag;
-        std::uint64_t length;
-        if (!r.varint(length) || length > r.remaining())
-            return corrupt_table("a section runs past the table");
-        if (tag == k_section_distortion) {
-            if (length != 4 * h.lod_count)
-                return corrupt_table("distortion section of the wrong size");
-            for (ChunkEntry& c : h.chunks) {
-                std::uint16_t rms = 0, hausdorff = 0;
-                (void)(r.u16(rms) && r.u16(hausdorff));  // length checked above
-                c.distortion = SurfaceDistance{decode_distance(rms), decode_distance(hausdorff)};
-            }
-            continue;
-        }
-        if (tag == k_section_attribute_bytes && (h.flags & k_flag_attributes) != 0) {
-            const std::size_t end = r.position() + static_cast<std::size_t>(length);
-            for (std::size_t k = 1; k < h.chunks.size(); ++k) {
-                ChunkEntry& c = h.chunks[k];
-                if (!r.varint(c.attribute_bytes) || r.position() > end ||
-                    c.attribute_bytes > c.bytes ||
-                    ((c.flags & k_lod_refinement) != 0 && c.attribute_bytes != 0))
-                    return corrupt_table("bad attribute bytes for LOD " + std::to_string(k));
-            }
-            if (r.position() != end)
-                return corrupt_table("attribute bytes section of the wrong size");
-            has_attribute_bytes = true;
-            continue;
+        std::uint64_t length = 0;
+        if (!r.varint(length) || length > r.remaining()) {
+            ran_out = true;
+            return {};
         }
         if ((tag & 1) != 0) {
             return make_error(ErrorCode::unsupported_version,
@@ -104,64 +79,28 @@ Status read_sections(ByteReader& r, Header& h) {
     }
 }
 
-Status check_counts(const Header& h) {
-    if (h.first_convex_lod >= h.lod_count)
-        return corrupt_table("first convex LOD out of range");
+// The checks that need the whole list: what the header says of the LODs.
+Status check_complete(const Header& h) {
     const ChunkEntry& last = h.chunks.back();
     if (last.vertices != h.vertices || last.faces != h.faces)
-        return corrupt_table("last LOD does not match the mesh counts");
+        return corrupt_entry(h.chunks.size() - 1, "the last LOD does not match the mesh counts");
     if ((h.flags & k_flag_exact_positions) != 0 && (last.flags & k_lod_restore) == 0)
-        return corrupt_table("exact positions without a restore LOD");
-    for (std::size_t k = 1; k < h.chunks.size(); ++k) {
-        const bool restore = (h.chunks[k].flags & k_lod_restore) != 0;
-        if (restore && k + 1 != h.chunks.size())
-            return corrupt_table("a restore LOD before the last");
-        if (restore ? h.chunks[k].vertices > h.chunks[k - 1].vertices
-                    : h.chunks[k].vertices < h.chunks[k - 1].vertices) {
-            return corrupt_table("LOD " + std::to_string(k) + " has " +
-                                 (restore ? "more" : "fewer") + " vertices than LOD " +
-                                 std::to_string(k - 1));
-        }
-    }
-    return {};
-}
-
-Status read_table(std::span<const std::uint8_t> table, Header& h) {
-    ByteReader r(table.first(table.size() - 4));
-    if (!r.varint(h.first_convex_lod))
-        return corrupt_table("truncated");
-    h.chunks.resize(h.lod_count);
-    for (std::size_t k = 1; k < h.chunks.size(); ++k) {
-        if (!read_entry(r, h.chunks[k]))
-            return corrupt_table("truncated");
-        PMC_TRY(check_entry(h.chunks[k], k));
-    }
-    PMC_TRY(read_sections(r, h));
-    if (r.remaining() != 0)
-        return corrupt_table("bytes after the last section");
-    ByteReader tail(table.last(4));
-    std::uint32_t crc = 0;
-    (void)tail.u32(crc);
-    if (crc != crc32(table.first(table.size() - 4)))
-        return corrupt_table("checksum mismatch");
-    h.has_table = true;
+        return corrupt_entry(h.chunks.size() - 1, "exact positions without a restore LOD");
     std::uint64_t refinements = 0;
     for (const ChunkEntry& c : h.chunks)
         refinements += (c.flags & k_lod_refinement) ? 1 : 0;
     if (refinements != h.refinements)
-        return corrupt_table("refinement LODs disagree with the header");
-    return check_counts(h);
+        return corrupt("refinement LODs disagree with the LODs' entries");
+    return {};
 }
 
-// The header's attribute fields (flags bit 5): the base mesh's attribute bytes and where the
-// description lies in the prefix (parsed once the header's checksum holds).
-Status read_attribute_fields(ByteReader& r, std::span<const std::uint8_t> prefix, ChunkEntry& base,
-                             std::span<const std::uint8_t>& description) {
+// Where the header's attribute description lies in the prefix (parsed once the header's
+// checksum holds).
+Status find_description(ByteReader& r, std::span<const std::uint8_t> prefix,
+                        std::span<const std::uint8_t>& description) {
     std::uint64_t description_bytes = 0;
-    if (!r.varint(base.attribute_bytes) || !r.varint(description_bytes))
+    if (!r.varint(description_bytes))
         return truncated("attributes");
-    if (base.attribute_bytes > base.bytes)
-        return corrupt("the base mesh's attributes exceed its chunk");
     if (description_bytes > r.remaining())
         return truncated("attribute description");
     description = prefix.subspan(r.position(), static_cast<std::size_t>(description_bytes));
@@ -201,14 +140,6 @@ double decode_distance(std::uint16_t code) {
     return std::ldexp(1024.0 + m, e - k_distance_bias);
 }
 
-std::uint64_t Header::stream_bytes() const {
-    assert(has_table);
-    std::uint64_t end = table_offset() + table_bytes;
-    for (std::size_t k = 1; k < chunks.size(); ++k)
-        end += chunks[k].bytes;
-    return end;
-}
-
 std::vector<std::uint8_t> write_header(const Header& header) {
     ByteWriter w;
     for (std::uint8_t b : k_magic)
@@ -221,49 +152,108 @@ std::vector<std::uint8_t> write_header(const Header& header) {
     w.f64(header.step);
     w.varint(header.vertices);
     w.varint(header.faces);
-    w.varint(header.chunks.size());
+    w.varint(header.lod_count);
     w.varint(header.refinements);
-    write_entry(w, header.chunks[0]);
-    w.varint(header.table_bytes);
+    w.varint(header.first_convex_lod);
     if ((header.flags & k_flag_attributes) != 0) {
-        w.varint(header.chunks[0].attribute_bytes);
         ByteWriter description;
         write_attribute_description(header.attributes, header.metadata, description);
         w.varint(description.data().size());
         w.bytes(description.data());
     }
+    w.varint(0);  // no section
     w.u32(crc32(w.data()));
     return std::move(w.data());
 }
 
-std::vector<std::uint8_t> write_table(const Header& header) {
+std::vector<std::uint8_t> write_entry(std::uint16_t flags, const ChunkEntry& entry,
+                                      const ChunkEntry* previous) {
     ByteWriter w;
-    w.varint(header.first_convex_lod);
-    for (std::size_t k = 1; k < header.chunks.size(); ++k)
-        write_entry(w, header.chunks[k]);
-    if (header.chunks[0].distortion) {
-        w.varint(k_section_distortion);
-        w.varint(4 * header.chunks.size());
-        for (const ChunkEntry& c : header.chunks) {
-            assert(c.distortion);
-            w.u16(encode_distance(c.distortion->rms));
-            w.u16(encode_distance(c.distortion->hausdorff));
+    const std::uint64_t vertices = previous ? previous->vertices : 0;
+    const std::uint64_t faces = previous ? previous->faces : 0;
+    w.varint(entry.bytes);
+    w.varint(zigzag(static_cast<std::int64_t>(entry.vertices - vertices)));
+    w.varint(zigzag(static_cast<std::int64_t>(entry.faces - faces)));
+    w.u8(entry.flags);
+    if ((flags & k_flag_distortion) != 0) {
+        assert(entry.distortion);
+        w.u16(encode_distance(entry.distortion->rms));
+        w.u16(encode_distance(entry.distortion->hausdorff));
+    }
+    if ((flags & k_flag_attributes) != 0)
+        w.varint(entry.attribute_bytes);
+    w.varint(0);  // no section
+    return std::move(w.data());
+}
+
+std::size_t append_record(std::vector<std::uint8_t>& stream, std::uint16_t flags, ChunkEntry& entry,
+                          const ChunkEntry* previous, std::span<const std::uint8_t> chunk) {
+    entry.bytes = chunk.size();
+    const std::vector<std::uint8_t> bytes = write_entry(flags, entry, previous);
+    const std::size_t start = stream.size();
+    stream.insert(stream.end(), bytes.begin(), bytes.end());
+    entry.chunk_offset = stream.size();
+    stream.insert(stream.end(), chunk.begin(), chunk.end());
+    const std::uint32_t crc = crc32(std::span<const std::uint8_t>(stream).subspan(start));
+    for (int i = 0; i < 4; ++i)
+        stream.push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
+    entry.end = stream.size();
+    return bytes.size() + 4;
+}
+
+Status read_entry(std::uint16_t flags, std::span<const std::uint8_t> bytes,
+                  const ChunkEntry* previous, std::size_t k, ChunkEntry& entry,
+                  std::size_t& entry_size) {
+    ByteReader r(bytes);
+    const Error ran_out = make_error(ErrorCode::truncated_stream,
+                                     "stream ends inside LOD " + std::to_string(k) + "'s entry");
+    std::uint64_t vertex_change = 0, face_change = 0;
+    entry = ChunkEntry{};
+    if (!r.varint(entry.bytes) || !r.varint(vertex_change) || !r.varint(face_change) ||
+        !r.u8(entry.flags))
+        return ran_out;
+    if (entry.bytes == 0 || entry.bytes > k_max_chunk_bytes)
+        return corrupt_entry(k, "chunk size out of range");
+    if ((entry.flags & ~k_known_lod_flags) != 0 ||
+        ((entry.flags & k_lod_restore) != 0 && (entry.flags & k_lod_refinement) != 0))
+        return corrupt_entry(k, "bad flags");
+    if (previous == nullptr && (entry.flags & (k_lod_refinement | k_lod_restore)) != 0)
+        return corrupt_entry(k, "the base mesh cannot be a refinement or restore LOD");
+    if (previous != nullptr && (previous->flags & k_lod_restore) != 0)
+        return corrupt_entry(k, "a LOD after the restore LOD");
+    if (!apply_change(previous ? previous->vertices : 0, vertex_change, entry.vertices) ||
+        !apply_change(previous ? previous->faces : 0, face_change, entry.faces))
+        return corrupt_entry(k, "counts out of range");
+    if (previous != nullptr) {
+        const bool restore = (entry.flags & k_lod_restore) != 0;
+        if (restore ? entry.vertices > previous->vertices : entry.vertices < previous->vertices) {
+            return corrupt_entry(k, std::string(restore ? "more" : "fewer") +
+                                        " vertices than LOD " + std::to_string(k - 1));
         }
     }
-    if ((header.flags & k_flag_attributes) != 0 && header.chunks.size() > 1) {
-        ByteWriter counts;
-        for (std::size_t k = 1; k < header.chunks.size(); ++k)
-            counts.varint(header.chunks[k].attribute_bytes);
-        w.varint(k_section_attribute_bytes);
-        w.varint(counts.data().size());
-        w.bytes(counts.data());
+    if ((flags & k_flag_distortion) != 0) {
+        std::uint16_t rms = 0, hausdorff = 0;
+        if (!r.u16(rms) || !r.u16(hausdorff))
+            return ran_out;
+        entry.distortion = SurfaceDistance{decode_distance(rms), decode_distance(hausdorff)};
     }
-    w.varint(0);
-    w.u32(crc32(w.data()));
-    return std::move(w.data());
+    if ((flags & k_flag_attributes) != 0) {
+        if (!r.varint(entry.attribute_bytes))
+            return ran_out;
+        if (entry.attribute_bytes > entry.bytes ||
+            ((entry.flags & k_lod_refinement) != 0 && entry.attribute_bytes != 0))
+            return corrupt_entry(k, "attribute bytes out of range");
+    }
+    bool ran_out_in_sections = false;
+    PMC_TRY(skip_sections(r, ran_out_in_sections,
+                          [k](std::string what) { return corrupt_entry(k, what); }));
+    if (ran_out_in_sections)
+        return ran_out;
+    entry_size = r.position();
+    return {};
 }
 
-Result<Header> read_header(std::span<const std::uint8_t> prefix) {
+Result<Header> read_header_alone(std::span<const std::uint8_t> prefix) {
     ByteReader r(prefix);
     std::uint8_t magic[4];
     for (std::uint8_t& b : magic) {
@@ -301,9 +291,8 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
         return truncated("grid step");
     if (!std::isfinite(h.step) || !(h.step > 0))
         return corrupt("grid step is not positive");
-    ChunkEntry base;
     if (!r.varint(h.vertices) || !r.varint(h.faces) || !r.varint(h.lod_count) ||
-        !r.varint(h.refinements) || !read_entry(r, base) || !r.varint(h.table_bytes)) {
+        !r.varint(h.refinements) || !r.varint(h.first_convex_lod)) {
         return truncated("counts");
     }
     if (h.lod_count == 0)
@@ -312,17 +301,15 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
         return corrupt("impossible refinement LODs");
     if ((h.flags & k_flag_exact_positions) != 0 && h.lod_count < 2)
         return corrupt("exact positions without a restore LOD");
-    if ((base.flags & (k_lod_refinement | k_lod_restore)) != 0)
-        return corrupt("the base mesh cannot be a refinement or restore LOD");
-    PMC_TRY(check_entry(base, 0));
-    // The table's size bounds the LOD count before anything is allocated for it.
-    if (h.table_bytes < 6 || h.table_bytes > k_max_chunk_bytes)
-        return corrupt("LOD table size out of range");
-    if (h.lod_count - 1 > h.table_bytes / k_min_entry_bytes)
-        return corrupt("LOD count exceeds the table");
+    if (h.first_convex_lod >= h.lod_count)
+        return corrupt("first convex LOD out of range");
     std::span<const std::uint8_t> description;
     if ((h.flags & k_flag_attributes) != 0)
-        PMC_TRY(read_attribute_fields(r, prefix, base, description));
+        PMC_TRY(find_description(r, prefix, description));
+    bool ran_out = false;
+    PMC_TRY(skip_sections(r, ran_out, [](std::string what) { return corrupt(what); }));
+    if (ran_out)
+        return truncated("sections");
     const std::size_t crc_end = r.position();
     std::uint32_t crc;
     if (!r.u32(crc))
@@ -336,13 +323,75 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
             return corrupt("bytes after the attribute description");
     }
     h.size = r.position();
-    h.chunks.push_back(base);
-    if (h.lod_count == 1 && (base.vertices != h.vertices || base.faces != h.faces))
-        return corrupt("the only LOD does not match the mesh counts");
-    const std::uint64_t table_end = h.table_offset() + h.table_bytes;
-    if (prefix.size() >= table_end)
-        PMC_TRY(read_table(prefix.subspan(h.table_offset(), h.table_bytes), h));
     return h;
+}
+
+Result<Header> read_header(std::span<const std::uint8_t> prefix) {
+    PMC_TRY_ASSIGN(Header h, read_header_alone(prefix));
+    // The records, as far as the prefix holds them; the list grows per record read, never by
+    // the header's count.
+    std::uint64_t offset = h.size;
+    while (h.chunks.size() < h.lod_count && offset < prefix.size()) {
+        const std::size_t k = h.chunks.size();
+        ChunkEntry e;
+        std::size_t entry_size = 0;
+        const Status s = read_entry(h.flags, prefix.subspan(static_cast<std::size_t>(offset)),
+                                    k == 0 ? nullptr : &h.chunks.back(), k, e, entry_size);
+        if (!s.ok()) {
+            if (s.error().code == ErrorCode::truncated_stream)
+                break;
+            return s.error();
+        }
+        if ((e.flags & k_lod_restore) != 0 && k + 1 != h.lod_count)
+            return corrupt_entry(k, "a restore LOD before the last");
+        e.chunk_offset = offset + entry_size;
+        if (e.bytes + 4 > prefix.size() - e.chunk_offset) {
+            h.cut_lod_end = e.chunk_offset + e.bytes + 4;
+            break;  // the prefix ends inside this LOD's chunk
+        }
+        e.end = e.chunk_offset + e.bytes + 4;
+        const std::span<const std::uint8_t> record = prefix.subspan(
+            static_cast<std::size_t>(offset), static_cast<std::size_t>(e.end - 4 - offset));
+        ByteReader tail(prefix.subspan(static_cast<std::size_t>(e.end - 4), 4));
+        std::uint32_t record_crc = 0;
+        (void)tail.u32(record_crc);
+        if (record_crc != crc32(record))
+            return make_error(ErrorCode::corrupt_stream,
+                              "corrupt LOD " + std::to_string(k) + ": checksum mismatch");
+        h.chunks.push_back(e);
+        offset = e.end;
+    }
+    if (h.complete()) {
+        PMC_TRY(check_complete(h));
+        if (prefix.size() > offset) {
+            return make_error(ErrorCode::corrupt_stream,
+                              std::to_string(prefix.size() - offset) +
+                                  " bytes after the last LOD (the stream ends at " +
+                                  std::to_string(offset) + ")");
+        }
+    }
+    return h;
+}
+
+Error base_mesh_cut(const Header& header, std::uint64_t prefix_bytes) {
+    std::string message = "the stream ends before its base mesh is complete (" +
+                          std::to_string(prefix_bytes) + " bytes";
+    if (header.cut_lod_end != 0)
+        message += ", the base mesh ends at " + std::to_string(header.cut_lod_end);
+    return make_error(ErrorCode::truncated_stream, message + ")");
+}
+
+LodInfo lod_info(const ChunkEntry& c) {
+    LodInfo lod;
+    lod.byte_end = c.end;
+    lod.vertices = c.vertices;
+    lod.faces = c.faces;
+    lod.all_convex = (c.flags & k_lod_convex) != 0;
+    lod.refinement = (c.flags & k_lod_refinement) != 0;
+    lod.restores_input = (c.flags & k_lod_restore) != 0;
+    lod.distortion = c.distortion;
+    lod.attribute_bytes = c.attribute_bytes;
+    return lod;
 }
 
 StreamInfo stream_info(const Header& header) {
@@ -362,29 +411,16 @@ StreamInfo stream_info(const Header& header) {
         else if (p.info.coding == AttributeCoding::quantized)
             info.options.attribute_bits = p.info.bits;
     }
-    info.options.measure_distortion = header.chunks[0].distortion.has_value();
+    info.options.measure_distortion = (header.flags & k_flag_distortion) != 0;
     info.bbox_min = {header.min[0], header.min[1], header.min[2]};
     info.step = header.step;
     info.vertices = header.vertices;
     info.faces = header.faces;
+    info.lod_count = header.lod_count;
+    info.header_bytes = header.size;
     info.first_convex_lod = static_cast<std::uint32_t>(header.first_convex_lod);
-    std::uint64_t end = header.table_offset() + header.table_bytes;
-    for (std::size_t k = 0; k < (header.has_table ? header.chunks.size() : 1); ++k) {
-        const ChunkEntry& c = header.chunks[k];
-        if (k > 0)
-            end += c.bytes;
-        LodInfo lod;
-        // The last LOD ends with the stream, so a mesh of one LOD counts its table too.
-        lod.byte_end = k == 0 && header.lod_count > 1 ? header.table_offset() : end;
-        lod.vertices = c.vertices;
-        lod.faces = c.faces;
-        lod.all_convex = (c.flags & k_lod_convex) != 0;
-        lod.refinement = (c.flags & k_lod_refinement) != 0;
-        lod.restores_input = (c.flags & k_lod_restore) != 0;
-        lod.distortion = c.distortion;
-        lod.attribute_bytes = c.attribute_bytes;
-        info.lods.push_back(lod);
-    }
+    for (const ChunkEntry& c : header.chunks)
+        info.lods.push_back(lod_info(c));
     for (const AttributePlan& p : header.attributes)
         info.attributes.push_back(p.info);
     info.metadata_lines = header.metadata.size();
@@ -393,12 +429,8 @@ StreamInfo stream_info(const Header& header) {
 
 Result<StreamInfo> inspect(std::span<const std::uint8_t> prefix) {
     PMC_TRY_ASSIGN(Header h, read_header(prefix));
-    if (!h.has_table) {
-        return make_error(ErrorCode::truncated_stream,
-                          "the stream ends before its LOD table (" + std::to_string(prefix.size()) +
-                              " bytes, the table ends at " +
-                              std::to_string(h.table_offset() + h.table_bytes) + ")");
-    }
+    if (h.chunks.empty())
+        return base_mesh_cut(h, prefix.size());
     return stream_info(h);
 }
 
@@ -411,8 +443,44 @@ bool is_current_format(std::span<const std::uint8_t> prefix) {
 }
 
 Result<std::uint64_t> header_size(std::span<const std::uint8_t> prefix) {
-    PMC_TRY_ASSIGN(Header h, read_header(prefix));
-    return h.table_offset() + h.table_bytes;
+    PMC_TRY_ASSIGN(Header h, read_header_alone(prefix));
+    return h.size;
+}
+
+// --- LodTableReader ----------------------------------------------------------------------
+
+Result<LodTableReader> LodTableReader::start(std::span<const std::uint8_t> prefix) {
+    PMC_TRY_ASSIGN(const Header h, read_header_alone(prefix));
+    LodTableReader reader;
+    reader.m_flags = h.flags;
+    reader.m_info = stream_info(h);
+    reader.m_next = h.size;
+    return reader;
+}
+
+Status LodTableReader::read_next(std::span<const std::uint8_t> bytes) {
+    assert(!done());
+    const std::size_t k = m_info.lods.size();
+    ChunkEntry previous;
+    if (k > 0) {
+        const LodInfo& p = m_info.lods.back();
+        previous.vertices = p.vertices;
+        previous.faces = p.faces;
+        previous.flags = static_cast<std::uint8_t>((p.all_convex ? k_lod_convex : 0) |
+                                                   (p.refinement ? k_lod_refinement : 0) |
+                                                   (p.restores_input ? k_lod_restore : 0));
+    }
+    ChunkEntry e;
+    std::size_t entry_size = 0;
+    PMC_TRY(read_entry(m_flags, bytes, k == 0 ? nullptr : &previous, k, e, entry_size));
+    if ((e.flags & k_lod_restore) != 0 && k + 1 != m_info.lod_count)
+        return corrupt_entry(k, "a restore LOD before the last");
+    e.end = m_next + entry_size + e.bytes + 4;
+    m_info.lods.push_back(lod_info(e));
+    m_next = e.end;
+    if (done() && (e.vertices != m_info.vertices || e.faces != m_info.faces))
+        return corrupt_entry(k, "the last LOD does not match the mesh counts");
+    return {};
 }
 
 }  // namespace pmc::codec

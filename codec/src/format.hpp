@@ -1,16 +1,22 @@
 #pragma once
-// The pmc stream, version 7. All integers little-endian; varint = LEB128 (7 bits a byte).
+// The pmc stream, version 8. All integers little-endian; varint = LEB128 (7 bits a byte);
+// zigzag = a signed value as a varint (0, -1, 1, -2, ... as 0, 1, 2, 3, ...).
 //
-//   stream      := header base_chunk table lod_chunk{lod_count - 1}
+//   stream      := header lod_record{lod_count}
 //   header      := magic:"PMC\x1a" version:u16 flags:u16 bits:u8
 //                  min_x:f64 min_y:f64 min_z:f64 step:f64
 //                  vertices:varint faces:varint             (full-resolution counts)
 //                  lod_count:varint refinements:varint          (refinement LODs, < bits)
-//                  base_entry table_bytes:varint
-//                  [attributes]                             (flags bit 5 only)
+//                  first_convex_lod:varint
+//                  [description_bytes:varint description[description_bytes]]  (flags bit 5)
+//                  section* 0:varint
 //                  header_crc:u32                           (CRC-32 of every byte above)
-//   attributes  := base_attribute_bytes:varint description_bytes:varint
-//                  description[description_bytes]
+//   lod_record  := lod_entry chunk[chunk_bytes] record_crc:u32  (CRC-32 of entry and chunk)
+//   lod_entry   := chunk_bytes:varint vertex_change:zigzag face_change:zigzag lod_flags:u8
+//                  [rms:u16 hausdorff:u16]                  (flags bit 7)
+//                  [attribute_bytes:varint]                 (flags bit 5)
+//                  section* 0:varint
+//   section     := tag:varint (> 0) length:varint payload[length]
 //   description := attribute_count:varint attribute{attribute_count}
 //                  metadata_count:varint (keyword:text text:text){metadata_count}
 //   attribute   := name:text meaning:u8 scope:u8 type:u8 components:varint coding:u8 bits:u8
@@ -20,11 +26,6 @@
 //   texts       := count:varint text{count};  text := length:varint byte{length}
 //   (meaning, scope, type: mesh.hpp's AttributeMeaning, AttributeScope, ScalarType; coding:
 //   codec.hpp's AttributeCoding; the channels each coding makes: attribute_plan.hpp)
-//   base_entry  := lod_entry                                 (LOD 0, the base mesh)
-//   table       := first_convex_lod:varint lod_entry{lod_count - 1} section* 0:varint
-//                  table_crc:u32                            (CRC-32 of the table above)
-//   lod_entry   := chunk_bytes:varint vertices:varint faces:varint lod_flags:u8 chunk_crc:u32
-//   section     := tag:varint (> 0) length:varint payload[length]
 //   lod_flags   := bit 0: every face of this LOD is convex
 //                  bit 1: this LOD refines precision by one bit (adaptive quantization)
 //                  bit 2: this LOD restores the input (the last LOD only; see below)
@@ -32,34 +33,32 @@
 //                  bit 2: lifting, bit 3: adaptive quantization, bit 4: exact positions (the
 //                  restore LOD carries the input's coordinates bit for bit), bit 5: attributes,
 //                  bit 6: the base mesh codes coincident vertices (base_mesh.hpp; set when
-//                  the cut made copies)
+//                  the cut made copies), bit 7: every entry carries its LOD's distortion
 //
-// Layout: LOD 0 is the header and the base mesh alone, so the coarsest mesh costs no more than
-// itself; the table that says where every finer LOD ends (and what it is) comes next, and is
-// part of LOD 1's prefix. byte_end(0) = header size + base bytes; byte_end(k > 0) = that +
-// table_bytes + chunk_bytes(1..k): a prefix of exactly byte_end(k) bytes decodes to LOD k. The
-// last LOD ends with the stream: a stream of one LOD counts its table in LOD 0.
-// Every chunk is one complete range-coder session; its CRC-32 is checked before it is decoded,
-// so corruption is an error, never a wrong mesh. Bytes past the last LOD are an error.
+// Layout: each LOD's entry (its chunk's size, its counts as changes from the LOD before, LOD
+// 0's from nothing, its flags and figures) comes right before its chunk, so a LOD's prefix
+// holds the entries of the LODs up to it and no other: byte_end(k) is the end of record k,
+// and a prefix of exactly byte_end(k) bytes decodes to LOD k. The records follow each other
+// with no gap; the last ends with the stream, and bytes past it are an error. A reader that
+// fetches a stream piece by piece reads the header, then each entry at the end of the record
+// before it (LodTableReader in codec.hpp), skipping the chunks.
+// Every chunk is one complete range-coder session; its record's CRC-32 (over the entry and the
+// chunk) is checked before it is decoded, so corruption is an error, never a wrong mesh.
 //
-// Sections extend the table: tags come in increasing order, each at most once. A tag whose bit
-// 0 is set is required (a reader that does not know it must refuse the stream); an unknown
-// tag with bit 0 clear is skipped. Later versions add sections (per-LOD parts of the chunks,
-// data for the full mesh alone) rather than reshaping the table. Version 5 defines:
-//   tag 2, distortion (optional): {rms:u16 hausdorff:u16}{lod_count}, LOD 0 first: each LOD's
-//        symmetric surface distance to the input (distance.hpp; polygons triangulated as
-//        Triangulation::surface), relative to the input's bounding-box diagonal, as a
-//        distance code (encode_distance() below; rounded up, so a stored figure is never
-//        below the measured one).
-// Version 7 adds:
-//   tag 3, attribute bytes (required; with flags bit 5 only): attribute_bytes:varint{lod_count -
-//   1},
-//        LOD 1 first: how many of each chunk's last bytes are its attributes' part.
+// Sections extend the header and the entries: tags come in increasing order, each at most
+// once. A tag whose bit 0 is set is required (a reader that does not know it must refuse the
+// stream); an unknown tag with bit 0 clear is skipped. Later versions add sections (whole-
+// stream data in the header's, per-LOD data in the entries') rather than reshaping the
+// records. Version 8 defines none.
+// The distortion fields (flags bit 7): the LOD's symmetric surface distance to the input
+// (distance.hpp; polygons triangulated as Triangulation::surface), relative to the input's
+// bounding-box diagonal, as distance codes (encode_distance() below; rounded up, so a stored
+// figure is never below the measured one).
 //
 // Attributes (flags bit 5; Mesh::attributes and Mesh::metadata): the header's description says
 // what each attribute is and how it is coded (attribute_plan.hpp), and holds the metadata lines;
-// every chunk then ends with its attributes' part (base_attribute_bytes for the base mesh, tag 3
-// for the others; a refinement LOD's is empty), each one range-coder session but the restore LOD's:
+// every chunk then ends with its attributes' part (its entry's attribute_bytes; a refinement
+// LOD's is empty), each one range-coder session but the restore LOD's:
 //   base part:    the progressive attributes' rows of the base mesh's vertices in decoded order,
 //                 each predicted by its neighbours decoded before it (lod_chunk.hpp's
 //                 append_base_rings()); empty when no attribute is progressive;
@@ -68,8 +67,7 @@
 //                 order: a last-LOD-only attribute's for every face, a progressive corner or face
 //                 attribute's for the loose and repeated faces (attribute_layout.hpp).
 // Sequences and ring predictions: attribute_chunk.hpp. A decoder that wants the geometry alone
-// reads each chunk without its attributes' part. A stream without attributes is byte for byte what
-// version 6 wrote, but for its version.
+// reads each chunk without its attributes' part.
 //
 // LOD 0's chunk is the base mesh (base_mesh.hpp); chunk k > 0 turns LOD k-1 into LOD k
 // (lod_chunk.hpp), but for a restore LOD's (restore_chunk.hpp).
@@ -113,8 +111,10 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // 6: the restore LOD (non-manifold input, loose faces, lines and points, exact positions).
 // 7: attributes and metadata lines (flags bit 5, the header's description, section 3); the
 // base mesh's coincident vertices (flags bit 6).
+// 8: each LOD's entry beside its chunk instead of a table after the base mesh (a coarse LOD's
+// prefix holds no entry of a finer one), counts as changes, distortion flagged (bit 7).
 // An older stream would decode to different symbols, so it is refused.
-inline constexpr std::uint16_t k_format_version = 7;
+inline constexpr std::uint16_t k_format_version = 8;
 
 inline constexpr std::uint16_t k_flag_connectivity_prediction = 1u << 0;
 inline constexpr std::uint16_t k_flag_curvature_prediction = 1u << 1;
@@ -123,14 +123,12 @@ inline constexpr std::uint16_t k_flag_adaptive_quantization = 1u << 3;
 inline constexpr std::uint16_t k_flag_exact_positions = 1u << 4;
 inline constexpr std::uint16_t k_flag_attributes = 1u << 5;
 inline constexpr std::uint16_t k_flag_base_coincidences = 1u << 6;
-inline constexpr std::uint16_t k_known_flags = 0x7f;
+inline constexpr std::uint16_t k_flag_distortion = 1u << 7;
+inline constexpr std::uint16_t k_known_flags = 0xff;
 
 inline constexpr std::uint8_t k_lod_convex = 1u << 0;
 inline constexpr std::uint8_t k_lod_refinement = 1u << 1;
 inline constexpr std::uint8_t k_lod_restore = 1u << 2;
-
-inline constexpr std::uint64_t k_section_distortion = 2;
-inline constexpr std::uint64_t k_section_attribute_bytes = 3;
 
 // Distances as 16-bit codes: 0 is zero, 0xffff infinity (a LOD with no surface where the
 // input has one), and c in 1..64512 is (1024 + m) * 2^(e - 60) with e * 1024 + m = c - 1:
@@ -138,14 +136,16 @@ inline constexpr std::uint64_t k_section_attribute_bytes = 3;
 std::uint16_t encode_distance(double distance);  // rounds up
 double decode_distance(std::uint16_t code);
 
+// One LOD's entry, and where its chunk lies.
 struct ChunkEntry {
-    std::uint64_t bytes = 0;
+    std::uint64_t bytes = 0;  // the chunk's
     std::uint64_t vertices = 0;
     std::uint64_t faces = 0;
     std::uint8_t flags = 0;
-    std::uint32_t crc = 0;
-    std::optional<SurfaceDistance> distortion;  // from the distortion section
+    std::optional<SurfaceDistance> distortion;  // with flags bit 7
     std::uint64_t attribute_bytes = 0;          // the chunk's last bytes that are attributes
+    std::uint64_t chunk_offset = 0;             // in the stream (known once read)
+    std::uint64_t end = 0;                      // of its record: the LOD's byte_end
 };
 
 struct Header {
@@ -159,30 +159,48 @@ struct Header {
     std::uint64_t refinements =
         0;  // adaptive-quantization LODs: the base is that many bits coarser
     std::uint64_t first_convex_lod = 0;
-    // chunks[0] is the base mesh; the others are known once the table is read (has_table).
+    // The LODs whose records are complete (and checked) in the prefix read, coarsest first.
     std::vector<ChunkEntry> chunks;
-    bool has_table = false;
-    std::uint64_t size = 0;         // header bytes, when read
-    std::uint64_t table_bytes = 0;  // the table's size, checksum included
+    std::uint64_t size = 0;  // header bytes, when read
+    // Where the first LOD that the prefix cuts ends, when the prefix holds its entry (else 0).
+    std::uint64_t cut_lod_end = 0;
     // With flags bit 5: what each attribute is, and the metadata lines.
     std::vector<AttributePlan> attributes;
     std::vector<MetadataLine> metadata;
 
-    // Where LOD k's chunk starts and where its prefix ends (k > 0 needs the table's offset only).
-    std::uint64_t table_offset() const { return size + chunks[0].bytes; }
-    std::uint64_t stream_bytes() const;  // needs the table
+    bool complete() const { return chunks.size() == lod_count; }
 };
 
-// The header and the table (with their checksums), for a complete list of LODs.
+// The header; then each LOD's record, by append_record().
 std::vector<std::uint8_t> write_header(const Header& header);
-std::vector<std::uint8_t> write_table(const Header& header);
+// LOD k's entry (`previous` is LOD k - 1's, null for LOD 0), without sections.
+std::vector<std::uint8_t> write_entry(std::uint16_t flags, const ChunkEntry& entry,
+                                      const ChunkEntry* previous);
+// Appends LOD k's record (its entry, `chunk` and their CRC) to `stream`, and sets the entry's
+// bytes, chunk_offset and end; returns the entry's and the CRC's bytes.
+std::size_t append_record(std::vector<std::uint8_t>& stream, std::uint16_t flags, ChunkEntry& entry,
+                          const ChunkEntry* previous, std::span<const std::uint8_t> chunk);
 
 // Parses and checks the header (magic, version, CRC, plausibility of every count) without
-// trusting any of it before it is checked, then the table when `prefix` holds it whole
-// (has_table); a prefix that ends between the header and the table's end gives the base alone.
+// trusting any of it before it is checked, then every LOD record that `prefix` holds whole,
+// each checked against its CRC and the LOD before it. A prefix that ends inside a record stops
+// there; a record that is there but wrong, or bytes past the last LOD, are an error.
 Result<Header> read_header(std::span<const std::uint8_t> prefix);
+// The header alone, without any record (its chunks list is empty).
+Result<Header> read_header_alone(std::span<const std::uint8_t> prefix);
 
-// The header as the public type; its lods are every LOD with the table, LOD 0 alone without.
+// Parses the entry at the start of `bytes` (which may run on into its chunk), checked against
+// the LOD before it (`previous`, null for LOD 0). truncated_stream when `bytes` ends inside it;
+// *entry_size is the entry's length.
+Status read_entry(std::uint16_t flags, std::span<const std::uint8_t> bytes,
+                  const ChunkEntry* previous, std::size_t k, ChunkEntry& entry,
+                  std::size_t& entry_size);
+
+// The error for a prefix that holds no whole LOD, naming where LOD 0 ends when it can.
+Error base_mesh_cut(const Header& header, std::uint64_t prefix_bytes);
+
+// The header as the public type; its lods are the LODs in `header.chunks`.
 StreamInfo stream_info(const Header& header);
+LodInfo lod_info(const ChunkEntry& entry);
 
 }  // namespace pmc::codec

@@ -1,7 +1,7 @@
-// The stream layout of format 5 (format.hpp): LOD 0 is the header and the base mesh alone and
-// decodes without the table; the table's sections are skipped or refused by their tag; bytes
-// past the last LOD are an error; distances are stored as 16-bit codes rounded up.
-
+// The stream layout of format 8 (format.hpp): each LOD's entry lies beside its chunk, so a
+// LOD's prefix holds its own entries and no finer one's; the table reads piece by piece; the
+// header's and the entries' sections are skipped or refused by their tag; bytes past the last
+// LOD are an error; distances are stored as 16-bit codes rounded up.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,35 +26,45 @@ std::vector<std::uint8_t> sample_stream(bool distortion = true) {
     return encoded->bytes;
 }
 
-// The stream with its table replaced by one that has `extra` appended after the known
-// sections (before the end marker), the header's table size and checksums made to match.
-std::vector<std::uint8_t> with_extra_section(const std::vector<std::uint8_t>& stream,
+// The stream with an extra section in its header (`lod` < 0) or in LOD `lod`'s entry, the
+// checksums made to match.
+std::vector<std::uint8_t> with_extra_section(const std::vector<std::uint8_t>& stream, int lod,
                                              std::uint64_t tag, std::vector<std::uint8_t> payload) {
     auto header = read_header(stream);
     EXPECT_TRUE(header.ok());
     Header h = *header;
-    std::vector<std::uint8_t> table = write_table(h);
-    // Drop the end marker and the CRC, add the section, end the table again.
-    table.resize(table.size() - 5);
-    ByteWriter w;
-    w.varint(tag);
-    w.varint(payload.size());
+    ByteWriter section;
+    section.varint(tag);
+    section.varint(payload.size());
     for (std::uint8_t b : payload)
-        w.u8(b);
-    w.varint(0);
-    table.insert(table.end(), w.data().begin(), w.data().end());
-    ByteWriter crc;
-    crc.u32(crc32(table));
-    table.insert(table.end(), crc.data().begin(), crc.data().end());
-    h.table_bytes = table.size();
+        section.u8(b);
+    section.varint(0);
     std::vector<std::uint8_t> out = write_header(h);
-    const auto base_begin = stream.begin() + static_cast<std::ptrdiff_t>(header->size);
-    out.insert(out.end(), base_begin, base_begin + static_cast<std::ptrdiff_t>(h.chunks[0].bytes));
-    out.insert(out.end(), table.begin(), table.end());
-    out.insert(
-        out.end(),
-        stream.begin() + static_cast<std::ptrdiff_t>(header->table_offset() + header->table_bytes),
-        stream.end());
+    if (lod < 0) {
+        // Drop the end marker and the CRC, add the section, end the header again.
+        out.resize(out.size() - 5);
+        out.insert(out.end(), section.data().begin(), section.data().end());
+        ByteWriter crc;
+        crc.u32(crc32(out));
+        out.insert(out.end(), crc.data().begin(), crc.data().end());
+    }
+    for (std::size_t k = 0; k < h.chunks.size(); ++k) {
+        const ChunkEntry& c = h.chunks[k];
+        const auto chunk = std::span<const std::uint8_t>(stream).subspan(c.chunk_offset, c.bytes);
+        if (static_cast<int>(k) != lod) {
+            append_record(out, h.flags, h.chunks[k], k == 0 ? nullptr : &h.chunks[k - 1], chunk);
+            continue;
+        }
+        std::vector<std::uint8_t> record =
+            write_entry(h.flags, c, k == 0 ? nullptr : &h.chunks[k - 1]);
+        record.pop_back();  // the end marker
+        record.insert(record.end(), section.data().begin(), section.data().end());
+        record.insert(record.end(), chunk.begin(), chunk.end());
+        ByteWriter crc;
+        crc.u32(crc32(record));
+        out.insert(out.end(), record.begin(), record.end());
+        out.insert(out.end(), crc.data().begin(), crc.data().end());
+    }
     return out;
 }
 
@@ -74,29 +84,82 @@ TEST(StreamFormat, DistanceCodesRoundUpWithinATenthOfAPercent) {
     }
 }
 
-TEST(StreamFormat, TheBaseMeshDecodesWithoutTheTable) {
+TEST(StreamFormat, EachLodsPrefixHoldsItsOwnEntriesAndNoFinerOnes) {
     const std::vector<std::uint8_t> stream = sample_stream();
     const auto info = inspect(stream);
     ASSERT_TRUE(info.ok());
-    const std::uint64_t lod0_end = info->lods[0].byte_end;
-    auto header = read_header(stream);
+    ASSERT_TRUE(info->complete());
+    EXPECT_EQ(info->total_bytes(), stream.size());
+    // LOD 0's record follows the header at once.
+    EXPECT_EQ(info->header_bytes, *header_size(stream));
+    const auto header = read_header(stream);
     ASSERT_TRUE(header.ok());
-    // LOD 0 ends where the table begins.
-    EXPECT_EQ(lod0_end, header->table_offset());
-    EXPECT_EQ(*header_size(stream), header->table_offset() + header->table_bytes);
-    const std::vector<std::uint8_t> prefix(stream.begin(), stream.begin() + lod0_end);
-    const auto decoded = decode(prefix);
-    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
-    EXPECT_EQ(decoded->lod, 0u);
-    EXPECT_FALSE(decoded->complete);
-    EXPECT_EQ(decoded->lod_count, info->lods.size());
-    EXPECT_EQ(decoded->mesh.vertex_count(), info->lods[0].vertices);
-    // inspect() needs the table and says how far it reaches.
-    const auto partial = inspect(prefix);
-    ASSERT_FALSE(partial.ok());
-    EXPECT_EQ(partial.error().code, ErrorCode::truncated_stream);
-    EXPECT_NE(partial.error().message.find(std::to_string(*header_size(stream))), std::string::npos)
-        << partial.error().message;
+    for (std::size_t k = 0; k < info->lods.size(); ++k) {
+        const std::uint64_t end = info->lods[k].byte_end;
+        const std::vector<std::uint8_t> prefix(stream.begin(),
+                                               stream.begin() + static_cast<std::ptrdiff_t>(end));
+        const auto decoded = decode(prefix);
+        ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+        EXPECT_EQ(decoded->lod, k);
+        EXPECT_EQ(decoded->lod_count, info->lods.size());
+        EXPECT_EQ(decoded->mesh.vertex_count(), info->lods[k].vertices);
+        // The prefix tells of its own LODs, exactly as the whole stream does.
+        const auto partial = inspect(prefix);
+        ASSERT_TRUE(partial.ok()) << partial.error().message;
+        ASSERT_EQ(partial->lods.size(), k + 1);
+        EXPECT_EQ(partial->complete(), k + 1 == info->lods.size());
+        EXPECT_EQ(partial->lods.back().byte_end, end);
+        EXPECT_EQ(partial->lods.back().vertices, info->lods[k].vertices);
+        EXPECT_EQ(partial->lods.back().faces, info->lods[k].faces);
+        // A LOD's record holds its entry (a few bytes), its chunk and its CRC, nothing else.
+        const ChunkEntry& c = header->chunks[k];
+        const std::uint64_t start = k == 0 ? info->header_bytes : info->lods[k - 1].byte_end;
+        EXPECT_LE(c.chunk_offset - start, 16u) << k;
+        EXPECT_EQ(c.chunk_offset + c.bytes + 4, end) << k;
+    }
+    // Without the base mesh's whole record there is nothing to decode or tell.
+    const std::vector<std::uint8_t> short_of_lod0(
+        stream.begin(), stream.begin() + static_cast<std::ptrdiff_t>(info->lods[0].byte_end - 1));
+    EXPECT_EQ(decode(short_of_lod0).error().code, ErrorCode::truncated_stream);
+    EXPECT_EQ(inspect(short_of_lod0).error().code, ErrorCode::truncated_stream);
+}
+
+// A reader that fetches the entries one by one (never a chunk) learns what inspect() learns
+// from the whole stream, and each entry needs only its own bytes.
+TEST(StreamFormat, TheLodTableReadsPieceByPiece) {
+    const std::vector<std::uint8_t> stream = sample_stream();
+    const auto whole = inspect(stream);
+    ASSERT_TRUE(whole.ok());
+    const std::size_t header = static_cast<std::size_t>(*header_size(stream));
+    auto reader = LodTableReader::start(std::span<const std::uint8_t>(stream).first(header));
+    ASSERT_TRUE(reader.ok()) << reader.error().message;
+    EXPECT_EQ(reader->info().lod_count, whole->lods.size());
+    while (!reader->done()) {
+        const std::size_t at = static_cast<std::size_t>(reader->next_offset());
+        // Too few bytes say so; the entry's own bytes are enough.
+        Status s;
+        std::size_t n = 0;
+        for (; n <= stream.size() - at; ++n) {
+            s = reader->read_next(std::span<const std::uint8_t>(stream).subspan(at, n));
+            if (s.ok())
+                break;
+            ASSERT_EQ(s.error().code, ErrorCode::truncated_stream) << s.error().message;
+        }
+        ASSERT_TRUE(s.ok());
+        EXPECT_LE(n, 16u);
+    }
+    ASSERT_EQ(reader->info().lods.size(), whole->lods.size());
+    for (std::size_t k = 0; k < whole->lods.size(); ++k) {
+        const LodInfo& a = reader->info().lods[k];
+        const LodInfo& b = whole->lods[k];
+        EXPECT_EQ(a.byte_end, b.byte_end);
+        EXPECT_EQ(a.vertices, b.vertices);
+        EXPECT_EQ(a.faces, b.faces);
+        EXPECT_EQ(a.all_convex, b.all_convex);
+        ASSERT_TRUE(a.distortion && b.distortion);
+        EXPECT_EQ(a.distortion->rms, b.distortion->rms);
+        EXPECT_EQ(a.distortion->hausdorff, b.distortion->hausdorff);
+    }
 }
 
 TEST(StreamFormat, EveryLodHasAStoredDistortionOrNoneHas) {
@@ -120,19 +183,18 @@ TEST(StreamFormat, UnknownOptionalSectionsAreSkippedAndRequiredOnesRefused) {
     const std::vector<std::uint8_t> stream = sample_stream();
     const auto plain = decode(stream);
     ASSERT_TRUE(plain.ok());
+    for (const int lod : {-1, 0, 2}) {
+        SCOPED_TRACE(lod);
+        const auto optional = decode(with_extra_section(stream, lod, 6, {1, 2, 3}));
+        ASSERT_TRUE(optional.ok()) << optional.error().message;
+        EXPECT_EQ(optional->mesh.positions, plain->mesh.positions);
+        EXPECT_TRUE(optional->complete);
 
-    const auto optional = decode(with_extra_section(stream, 6, {1, 2, 3}));
-    ASSERT_TRUE(optional.ok()) << optional.error().message;
-    EXPECT_EQ(optional->mesh.positions, plain->mesh.positions);
-
-    const auto required = decode(with_extra_section(stream, 7, {1, 2, 3}));
-    ASSERT_FALSE(required.ok());
-    EXPECT_EQ(required.error().code, ErrorCode::unsupported_version) << required.error().message;
-
-    // A tag below the distortion section's comes out of order.
-    const auto disordered = decode(with_extra_section(stream, 1, {}));
-    ASSERT_FALSE(disordered.ok());
-    EXPECT_EQ(disordered.error().code, ErrorCode::corrupt_stream);
+        const auto required = decode(with_extra_section(stream, lod, 7, {1, 2, 3}));
+        ASSERT_FALSE(required.ok());
+        EXPECT_EQ(required.error().code, ErrorCode::unsupported_version)
+            << required.error().message;
+    }
 }
 
 TEST(StreamFormat, BytesPastTheLastLodAreAnError) {

@@ -8,11 +8,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <vector>
 
-#include "checksum.hpp"
 #include "format.hpp"
 #include "mesh_compare.hpp"
 #include "pmc/codec/codec.hpp"
@@ -76,30 +76,24 @@ std::uint64_t next_random(std::uint64_t& state) {
     return state >> 17;
 }
 
-// The chunks of a stream, the base mesh first (format.hpp: the table sits between it and the
-// others).
+// The chunks of a stream, the base mesh first.
 std::vector<std::vector<std::uint8_t>> split_chunks(const std::vector<std::uint8_t>& stream,
                                                     const Header& h) {
     std::vector<std::vector<std::uint8_t>> chunks;
-    std::size_t at = h.size;
-    for (std::size_t k = 0; k < h.chunks.size(); ++k) {
-        chunks.emplace_back(stream.begin() + at, stream.begin() + at + h.chunks[k].bytes);
-        at += h.chunks[k].bytes + (k == 0 ? h.table_bytes : 0);
+    for (const ChunkEntry& c : h.chunks) {
+        const auto begin = stream.begin() + static_cast<std::ptrdiff_t>(c.chunk_offset);
+        chunks.emplace_back(begin, begin + static_cast<std::ptrdiff_t>(c.bytes));
     }
     return chunks;
 }
 
-// A stream from a (possibly forged) header and chunks, the header and table written anew so
-// their own checksums hold.
+// A stream from a (possibly forged) header and chunks, the header and the records written anew
+// so that their checksums hold.
 std::vector<std::uint8_t> reassemble(Header h,
                                      const std::vector<std::vector<std::uint8_t>>& chunks) {
-    const std::vector<std::uint8_t> table = write_table(h);
-    h.table_bytes = table.size();
     std::vector<std::uint8_t> bytes = write_header(h);
-    bytes.insert(bytes.end(), chunks[0].begin(), chunks[0].end());
-    bytes.insert(bytes.end(), table.begin(), table.end());
-    for (std::size_t k = 1; k < chunks.size(); ++k)
-        bytes.insert(bytes.end(), chunks[k].begin(), chunks[k].end());
+    for (std::size_t k = 0; k < chunks.size(); ++k)
+        append_record(bytes, h.flags, h.chunks[k], k == 0 ? nullptr : &h.chunks[k - 1], chunks[k]);
     return bytes;
 }
 
@@ -184,9 +178,42 @@ TEST(HostileStream, ForgedChunksWithValidChecksumsAreSafe) {
             }
             if (next_random(seed) % 5 == 0 && chunk.size() > 1)
                 chunk.resize(chunk.size() / 2);
-            for (std::size_t k = 0; k < chunks.size(); ++k) {
-                h.chunks[k].bytes = chunks[k].size();
-                h.chunks[k].crc = crc32(chunks[k]);
+            expect_safe(reassemble(h, chunks));
+        }
+    }
+}
+
+// Rewrites LOD entries (counts, flags, attribute bytes, stored distances) and recomputes the
+// records' checksums: the entries' own checks and the decoder's must catch every lie.
+TEST(HostileStream, ForgedEntriesWithValidChecksumsAreSafe) {
+    std::uint64_t seed = 31;
+    for (const auto& stream : sample_streams()) {
+        auto header = read_header(stream);
+        ASSERT_TRUE(header.ok());
+        const auto chunks = split_chunks(stream, *header);
+        for (int trial = 0; trial < trials(400); ++trial) {
+            Header h = *header;
+            ChunkEntry& e = h.chunks[next_random(seed) % h.chunks.size()];
+            const std::uint64_t amount = next_random(seed) % 5;
+            switch (next_random(seed) % 5) {
+                case 0:
+                    e.vertices = next_random(seed) % 2 ? e.vertices + amount
+                                                       : e.vertices - std::min(e.vertices, amount);
+                    break;
+                case 1:
+                    e.faces = next_random(seed) % 2 ? e.faces + amount
+                                                    : e.faces - std::min(e.faces, amount);
+                    break;
+                case 2:
+                    e.flags = static_cast<std::uint8_t>(next_random(seed) % 8);
+                    break;
+                case 3:
+                    e.attribute_bytes = next_random(seed) % (e.bytes + 2);
+                    break;
+                default:
+                    if (e.distortion)
+                        e.distortion->rms = INFINITY;
+                    break;
             }
             expect_safe(reassemble(h, chunks));
         }

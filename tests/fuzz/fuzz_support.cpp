@@ -65,17 +65,30 @@ void check(bool condition, const char* what) {
 
 void rewrite_checksums(std::vector<std::uint8_t>& stream) {
     rewrite_header_checksum(stream);
-    Result<codec::Header> header = codec::read_header(stream);
+    Result<codec::Header> header = codec::read_header_alone(stream);
     if (!header.ok())
         return;
-    std::uint64_t start = header->size;
-    for (codec::ChunkEntry& chunk : header->chunks) {
-        if (start + chunk.bytes > stream.size())
+    // Each record's CRC covers its entry and chunk and follows them (format.hpp).
+    std::uint64_t offset = header->size;
+    codec::ChunkEntry previous;
+    for (std::size_t k = 0; k < header->lod_count && offset < stream.size(); ++k) {
+        codec::ChunkEntry entry;
+        std::size_t entry_size = 0;
+        if (!codec::read_entry(header->flags, std::span(stream).subspan(offset),
+                               k == 0 ? nullptr : &previous, k, entry, entry_size)
+                 .ok())
             break;
-        chunk.crc = codec::crc32(std::span(stream).subspan(start, chunk.bytes));
-        start += chunk.bytes;
+        const std::uint64_t crc_at = offset + entry_size + entry.bytes;
+        if (crc_at + 4 > stream.size())
+            break;
+        const std::uint32_t crc = codec::crc32(std::span(stream).subspan(offset, crc_at - offset));
+        for (int i = 0; i < 4; ++i)
+            stream[crc_at + static_cast<std::size_t>(i)] =
+                static_cast<std::uint8_t>(crc >> (8 * i));
+        previous = entry;
+        offset = crc_at + 4;
     }
-    // The codec's writer: a header with non-minimal varints comes back shorter; the chunks
+    // The codec's writer: a header with non-minimal varints comes back shorter; the records
     // follow it as before.
     std::vector<std::uint8_t> rewritten = codec::write_header(*header);
     rewritten.insert(rewritten.end(), stream.begin() + static_cast<std::ptrdiff_t>(header->size),

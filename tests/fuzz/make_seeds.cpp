@@ -80,10 +80,12 @@ bool write_streams(const fs::path& out, const synthetic::NamedMesh& m) {
             continue;
         const std::string name = m.name + "-" + std::to_string(k) + ".pmc";
         ok &= write(out / "decode" / name, as_text(encoded->bytes));
-        // inspect() reads the header only: the header, and a few bytes of the base mesh.
-        const auto header = pmc::codec::header_size(encoded->bytes);
-        if (header.ok()) {
-            const std::size_t end = std::min<std::size_t>(*header + 16, encoded->bytes.size());
+        // inspect() reads the header and the records the prefix holds: LOD 0's, and a few
+        // bytes of the next.
+        {
+            const std::size_t end =
+                std::min<std::size_t>(static_cast<std::size_t>(encoded->info.lods[0].byte_end) + 16,
+                                      encoded->bytes.size());
             const std::vector<std::uint8_t> head(encoded->bytes.begin(),
                                                  encoded->bytes.begin() + end);
             ok &= write(out / "inspect" / name, as_text(head));

@@ -102,9 +102,15 @@ struct StreamInfo {
     std::uint64_t vertices = 0;  // of the full-resolution mesh
     std::uint64_t faces = 0;
     std::uint32_t first_convex_lod = 0;  // coarsest LOD whose faces are all convex (else the last)
-    std::vector<LodInfo> lods;           // coarsest (index 0, the base mesh) first
+    std::uint64_t lod_count = 0;         // LODs in the whole stream
+    std::uint64_t header_bytes = 0;      // where LOD 0's record starts
+    // The LODs read (every LOD of a whole stream; of a prefix, those it holds), coarsest
+    // (index 0, the base mesh) first.
+    std::vector<LodInfo> lods;
     std::vector<AttributeInfo> attributes;  // in Mesh::attributes order
     std::size_t metadata_lines = 0;         // Mesh::metadata lines the stream keeps
+    bool complete() const { return lods.size() == lod_count; }
+    // The stream's size once complete(); else where the last LOD read ends.
     std::uint64_t total_bytes() const { return lods.empty() ? 0 : lods.back().byte_end; }
 };
 
@@ -177,12 +183,40 @@ struct Decoded {
 // unsupported_version for unknown formats.
 Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits& limits = {});
 
-// Reads the header and LOD table only. Needs only the header's bytes.
+// Reads the header and the LOD entries of every LOD that `prefix` holds whole, checking each
+// record's CRC (each LOD's entry lies beside its chunk, so a prefix tells of its own LODs
+// only; LodTableReader reads the whole table without the chunks). Fails with truncated_stream
+// when `prefix` does not hold the header.
 Result<StreamInfo> inspect(std::span<const std::uint8_t> prefix);
 
-// How many leading bytes of a stream hold its header (and so its LOD table); inspect() needs
-// at least this many. Returns truncated_stream when `prefix` is too short to tell.
+// How many leading bytes of a stream hold its header (LOD 0's record starts there). Returns
+// truncated_stream when `prefix` is too short to tell.
 Result<std::uint64_t> header_size(std::span<const std::uint8_t> prefix);
+
+// Reads a stream's LOD table piece by piece, as a reader of a file or of HTTP ranges does
+// without fetching the chunks: the header first, then each LOD's entry at the end of the LOD
+// before it. An entry is a few bytes (at most about 30 without sections). The entries are
+// checked for plausibility, not against their records' CRCs, which cover the chunks too
+// (decode() checks those).
+class LodTableReader {
+  public:
+    // `prefix` must hold the header (header_size()).
+    static Result<LodTableReader> start(std::span<const std::uint8_t> prefix);
+    bool done() const { return m_info.lods.size() == m_info.lod_count; }
+    // Where the next LOD's entry starts: the end of the last LOD read.
+    std::uint64_t next_offset() const { return m_next; }
+    // Parses the next LOD's entry from `bytes`, the stream's bytes from next_offset() on (they
+    // may run on past the entry); truncated_stream when they end inside it.
+    Status read_next(std::span<const std::uint8_t> bytes);
+    // The header's figures and the LODs read so far.
+    const StreamInfo& info() const { return m_info; }
+
+  private:
+    LodTableReader() = default;
+    StreamInfo m_info;
+    std::uint16_t m_flags = 0;
+    std::uint64_t m_next = 0;
+};
 
 // Whether `prefix` starts with a pmc stream of the format this build writes and reads: the
 // magic and the format version, the first k_format_tag_bytes bytes. Checks nothing else. A
