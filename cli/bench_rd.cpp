@@ -81,6 +81,11 @@ RdRow measure_rd(const std::filesystem::path& path, const std::string& label,
         row.error = describe_failure("read", mesh.error());
         return row;
     }
+    // Geometry against geometry: the ladder's Draco files hold positions alone, so pmc's
+    // stream leaves the file's attributes out too (pmc bench compares them with Draco's).
+    row.attributes_left_out = mesh->attributes.size();
+    mesh->attributes.clear();
+    mesh->metadata.clear();
     row.vertices = mesh->vertex_count();
     row.faces = mesh->face_count();
     if ((row.error = measure_lods(*mesh, options, row)))

@@ -50,9 +50,10 @@ struct RdRow {
     std::string label;
     std::optional<std::string> error;  // the step that failed; the rest may be empty
     std::uint64_t vertices = 0, faces = 0;
-    std::vector<RdLod> lods;         // coarsest first
-    std::vector<LadderRung> ladder;  // coarsest first, the last is the one-file Draco
-    std::vector<RdBudget> budgets;   // one per k_rd_budgets
+    std::size_t attributes_left_out = 0;  // the file's attributes, which neither side codes
+    std::vector<RdLod> lods;              // coarsest first
+    std::vector<LadderRung> ladder;       // coarsest first, the last is the one-file Draco
+    std::vector<RdBudget> budgets;        // one per k_rd_budgets
     std::uint64_t one_file_bytes() const { return ladder.empty() ? 0 : ladder.back().bytes; }
 };
 

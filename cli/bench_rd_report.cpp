@@ -70,6 +70,7 @@ void write_json_row(JsonWriter& json, const RdRow& row) {
     json.field("vertices", row.vertices);
     json.field("faces", row.faces);
     json.field("draco_one_file_bytes", row.one_file_bytes());
+    json.field("attributes_left_out", std::uint64_t{row.attributes_left_out});
     json.key("lods");
     json.begin_array();
     for (const RdLod& lod : row.lods) {
@@ -261,7 +262,14 @@ void write_rd_text(std::ostream& out, const std::vector<RdRow>& rows, const RdOp
         << "Rungs: OpenMesh Decimater (ModQuadric + ModNormalFlipping) to 1..64% of the vertices "
            "and the full mesh, each its own Draco file (level "
         << k_rd_draco_level << ", " << options.bits
-        << " bits). '-': no pmc LOD fits; 'n/a': no rung fits.\n";
+        << " bits). '-': no pmc LOD fits; 'n/a': no rung fits.\n"
+        << "Positions and faces only on both sides: a file's attributes are left out";
+    std::size_t left_out = 0;
+    for (const RdRow& row : rows)
+        left_out += row.attributes_left_out > 0 ? 1 : 0;
+    if (left_out > 0)
+        out << " (" << left_out << " of the meshes have some; pmc bench measures them)";
+    out << ".\n";
 }
 
 void write_rd_json(std::ostream& out, const std::vector<RdRow>& rows, const RdOptions& options) {

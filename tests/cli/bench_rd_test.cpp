@@ -82,6 +82,33 @@ TEST_F(BenchRd, WritesAPlotAndAJsonRowPerMesh) {
     EXPECT_NE(json.str().find("\"median_ratio\""), std::string::npos);
 }
 
+// The ladder's Draco files hold positions alone, so pmc's side of the comparison leaves the
+// file's attributes out as well: the same LOD bytes as the bare mesh's, and the count said.
+TEST_F(BenchRd, ComparesGeometryAloneOnAMeshWithAttributes) {
+    for (const io::synthetic::NamedMesh& m : io::synthetic::attribute_meshes()) {
+        if (m.name != "uv_seams")
+            continue;
+        const cli::RdRow with = measure(m.mesh, "uv.obj");
+        ASSERT_FALSE(with.error) << *with.error;
+        EXPECT_EQ(with.attributes_left_out, m.mesh.attributes.size());
+        Mesh bare = m.mesh;
+        bare.attributes.clear();
+        bare.metadata.clear();
+        const cli::RdRow without = measure(bare, "bare.obj");
+        ASSERT_FALSE(without.error) << *without.error;
+        EXPECT_EQ(without.attributes_left_out, 0u);
+        ASSERT_EQ(with.lods.size(), without.lods.size());
+        for (std::size_t k = 0; k < with.lods.size(); ++k)
+            EXPECT_EQ(with.lods[k].bytes, without.lods[k].bytes) << k;
+        std::ostringstream text;
+        cli::write_rd_text(text, {with}, {});
+        EXPECT_NE(text.str().find("attributes are left out (1 of the meshes"), std::string::npos)
+            << text.str();
+        return;
+    }
+    FAIL() << "no uv_seams mesh among the synthetic attribute meshes";
+}
+
 TEST_F(BenchRd, RecordsAnUnreadableFileAsAnError) {
     const auto path = temp_dir().write_file("broken.off", "OFF\n3 1 0\n0 0 0\n");
     const cli::RdRow row = cli::measure_rd(path, "broken.off", {});
