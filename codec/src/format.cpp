@@ -267,12 +267,14 @@ Result<Header> read_header_alone(std::span<const std::uint8_t> prefix) {
     std::uint16_t version;
     if (!r.u16(version))
         return truncated("version");
-    if (version != k_format_version) {
+    if (!is_decodable_version(version)) {
         return make_error(ErrorCode::unsupported_version,
                           "stream format version " + std::to_string(version) +
-                              " is not supported (this build reads version " +
+                              " is not supported (this build reads versions " +
+                              std::to_string(k_first_stable_version) + " to " +
                               std::to_string(k_format_version) + ")");
     }
+    h.version = version;
     std::uint8_t bits;
     if (!r.u16(h.flags) || !r.u8(bits))
         return truncated("options");
@@ -396,7 +398,7 @@ LodInfo lod_info(const ChunkEntry& c) {
 
 StreamInfo stream_info(const Header& header) {
     StreamInfo info;
-    info.format_version = k_format_version;
+    info.format_version = header.version;
     info.options.bits = header.bits;
     info.options.connectivity_prediction = (header.flags & k_flag_connectivity_prediction) != 0;
     info.options.curvature_prediction = (header.flags & k_flag_curvature_prediction) != 0;
@@ -434,12 +436,29 @@ Result<StreamInfo> inspect(std::span<const std::uint8_t> prefix) {
     return stream_info(h);
 }
 
-bool is_current_format(std::span<const std::uint8_t> prefix) {
+namespace {
+
+// The version in a stream's first k_format_tag_bytes bytes, if they start a pmc stream.
+std::optional<std::uint16_t> tagged_version(std::span<const std::uint8_t> prefix) {
     static_assert(k_format_tag_bytes == sizeof(k_magic) + sizeof(k_format_version));
     if (prefix.size() < k_format_tag_bytes || std::memcmp(prefix.data(), k_magic, 4) != 0)
-        return false;
-    const auto version = static_cast<std::uint16_t>(prefix[4] | (prefix[5] << 8));
-    return version == k_format_version;
+        return std::nullopt;
+    return static_cast<std::uint16_t>(prefix[4] | (prefix[5] << 8));
+}
+
+}  // namespace
+
+bool is_decodable_version(std::uint32_t version) {
+    return version >= k_first_stable_version && version <= k_format_version;
+}
+
+bool is_current_format(std::span<const std::uint8_t> prefix) {
+    return tagged_version(prefix) == k_format_version;
+}
+
+bool is_decodable_format(std::span<const std::uint8_t> prefix) {
+    const std::optional<std::uint16_t> version = tagged_version(prefix);
+    return version && is_decodable_version(*version);
 }
 
 Result<std::uint64_t> header_size(std::span<const std::uint8_t> prefix) {

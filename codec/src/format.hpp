@@ -113,8 +113,14 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // base mesh's coincident vertices (flags bit 6).
 // 8: each LOD's entry beside its chunk instead of a table after the base mesh (a coarse LOD's
 // prefix holds no entry of a finer one), counts as changes, distortion flagged (bit 7).
-// An older stream would decode to different symbols, so it is refused.
+// Versions before 8 would decode to different symbols, so they are refused.
 inline constexpr std::uint16_t k_format_version = 8;
+// Stability: version 8 is the first stable version. Every later build decodes every version
+// from k_first_stable_version to k_format_version, byte for byte as the build that wrote it
+// (tests/codec/golden/stable holds streams of each with what they decode to, and never
+// changes): a later format adds a version, branches on Header::version wherever it differs,
+// and keeps every stable version's decoding. Only the current version is written.
+inline constexpr std::uint16_t k_first_stable_version = 8;
 
 inline constexpr std::uint16_t k_flag_connectivity_prediction = 1u << 0;
 inline constexpr std::uint16_t k_flag_curvature_prediction = 1u << 1;
@@ -149,6 +155,7 @@ struct ChunkEntry {
 };
 
 struct Header {
+    std::uint16_t version = k_format_version;  // as read: a stable version this build decodes
     std::uint16_t flags = 0;
     int bits = 12;
     double min[3] = {0, 0, 0};

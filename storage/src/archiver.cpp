@@ -126,12 +126,13 @@ Result<bool> Archiver::is_unchanged(const std::filesystem::path& source, const s
     PMC_TRY_ASSIGN(const SourceStamp stamp, stamp_file(source, open));
     if (!(stamp == entry->stamp))
         return false;
-    // An unchanged source whose stream this build cannot read (written in another format
-    // version, or lost from the store) is archived again: that is what makes it readable.
+    // An unchanged source whose stream this build cannot read (written in a format version it
+    // does not decode, or lost from the store) is archived again: that is what makes it
+    // readable. A stream of an older stable version decodes, so it stays.
     if (entry->stream) {
         const Result<std::vector<std::uint8_t>> tag =
             m_store.read_prefix(entry->stream->location, codec::k_format_tag_bytes);
-        if (!tag.ok() || !codec::is_current_format(*tag))
+        if (!tag.ok() || !codec::is_decodable_format(*tag))
             return false;
     }
     return true;

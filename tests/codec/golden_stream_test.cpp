@@ -1,8 +1,9 @@
 // Golden streams pin the format: meshes built here with integer arithmetic only (so every
 // platform builds the same doubles) must encode to exactly the stored bytes, and the stored
 // bytes must decode to those meshes. A format change fails here until the golden files are
-// regenerated on purpose: PMC_UPDATE_GOLDEN=1 pmc_codec_tests --gtest_filter='GoldenStream*'
-// (and the format version bumped if old streams no longer decode).
+// regenerated on purpose: PMC_UPDATE_GOLDEN=1 pmc_codec_tests --gtest_filter='GoldenStream*'.
+// A change that older streams would decode differently bumps the format version, keeps the
+// older stable versions decoding, and records the new one (stable_format_test.cpp).
 
 #include <gtest/gtest.h>
 

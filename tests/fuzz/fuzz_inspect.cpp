@@ -1,4 +1,4 @@
-// libFuzzer target: codec::inspect(), header_size() and is_current_format() on hostile bytes,
+// libFuzzer target: codec::inspect(), header_size() and is_decodable_format() on hostile bytes,
 // the header CRC rewritten so that mutations reach the header parser. What inspect() accepts
 // must be a coherent list of LODs; header_size() must agree with it.
 #include <cstdint>
@@ -10,7 +10,7 @@
 namespace {
 
 void inspect_and_check(const std::vector<std::uint8_t>& stream) {
-    (void)pmc::codec::is_current_format(stream);
+    (void)pmc::codec::is_decodable_format(stream);
     const auto info = pmc::codec::inspect(stream);
     const auto size = pmc::codec::header_size(stream);
     // header_size() reads the header alone; inspect() the records as well, which may be
@@ -18,7 +18,7 @@ void inspect_and_check(const std::vector<std::uint8_t>& stream) {
     pmc::fuzz::check(size.ok() || !info.ok(), "inspect takes no stream header_size refuses");
     if (!info.ok())
         return;
-    pmc::fuzz::check(pmc::codec::is_current_format(stream), "an inspected stream is current");
+    pmc::fuzz::check(pmc::codec::is_decodable_format(stream), "an inspected stream is decodable");
     pmc::fuzz::check(!info->lods.empty(), "an inspected stream has LODs");
     pmc::fuzz::check(*size == info->header_bytes, "LOD 0's record starts after the header");
     // The records follow each other within the bytes read (format.hpp).

@@ -177,14 +177,15 @@ TEST_F(ArchiverCommit, UnchangedMeansSameSizeMtimeAndHash) {
 }
 
 TEST_F(ArchiverCommit, AStreamThisBuildCannotReadIsNotUnchanged) {
-    // The source is the same, but its stream was written in another format version (by an
-    // older or newer pmc), or is gone from the store: archiving it again is what repairs it.
+    // The source is the same, but its stream was written in a format version this build does
+    // not decode (by a newer pmc, or before the first stable version), or is gone from the
+    // store: archiving it again is what repairs it.
     const auto source = temp_dir().write_file("cube.off", "OFF\n0 0 0\n");
     std::vector<std::uint8_t> stream = current_stream();
     ASSERT_GE(stream.size(), codec::k_format_tag_bytes);
     ASSERT_TRUE(codec::is_current_format(stream));
     stream[4] ^= 0x40;  // the version's low byte
-    ASSERT_FALSE(codec::is_current_format(stream));
+    ASSERT_FALSE(codec::is_decodable_format(stream));
     PreparedArchive prepared = test::prepared_stream("cube", source, stream, {stream.size()});
     prepared.stamp = *stamp_file(source);
     commit(prepared);

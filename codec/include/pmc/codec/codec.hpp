@@ -218,12 +218,17 @@ class LodTableReader {
     std::uint64_t m_next = 0;
 };
 
-// Whether `prefix` starts with a pmc stream of the format this build writes and reads: the
-// magic and the format version, the first k_format_tag_bytes bytes. Checks nothing else. A
-// stream of another version (written by another pmc) is not decodable here and must be made
-// again from its source.
+// The stream format's versions: this build writes the current one and decodes every stable
+// version up to it, byte for byte as the build that wrote it decoded it (format.hpp: version 8
+// is the first stable one). Checked from the first k_format_tag_bytes bytes (the magic and the
+// version), nothing else.
 inline constexpr std::size_t k_format_tag_bytes = 6;
+bool is_decodable_version(std::uint32_t version);
+// The version this build writes: a stream of an older stable version decodes, but is not what
+// an encode by this build would give.
 bool is_current_format(std::span<const std::uint8_t> prefix);
+// A stream this build decodes (the current version or an older stable one).
+bool is_decodable_format(std::span<const std::uint8_t> prefix);
 
 // encode() and decode() keep the large arrays they free (up to 512 MiB, process-wide) for the
 // next call, which then need not fault that memory in again. A process about to sit idle

@@ -90,8 +90,10 @@ class Archiver {
 
     // True when the catalog already holds this source with the same size, mtime and hash
     // (the hash is computed only when size and mtime match), and, when it has a stream, that
-    // stream is in the store and of this build's format version (codec::is_current_format),
-    // so a pmc upgrade that changes the format re-archives what it can no longer read.
+    // stream is in the store and of a format version this build decodes
+    // (codec::is_decodable_format: the current one or an older stable one), so a stream this
+    // build cannot read (a version before the first stable one, or a newer pmc's) is archived
+    // again, and a stable one is kept as it is.
     // The source is looked at and read through the file layer with `open` (as prepare_archive
     // would read it): a source that is not a regular file is an error, not "unchanged".
     Result<bool> is_unchanged(const std::filesystem::path& source, const std::string& name,
