@@ -229,20 +229,21 @@ void faces_across(const Mesh& mesh, Adjacency& a) {
     a.across.assign(corners, UINT32_MAX);
     for (std::uint32_t c = 0; c < corners; ++c) {
         const std::uint32_t from = mesh.face_indices[c], to = a.next_vertex[c];
-        std::uint32_t partner = UINT32_MAX, shared = 0;
+        std::uint32_t partner = UINT32_MAX, opposite = 0, alongside = 0;
         for (std::uint32_t i = a.start[to]; i < a.start[to + 1]; ++i) {
             const std::uint32_t d = a.by_vertex[i];
             if (a.next_vertex[d] == from) {
                 partner = d;
-                ++shared;
+                ++opposite;
             }
         }
-        // Corners from -> to other than c would make the edge shared by three faces or more.
+        // Other corners from -> to (faces oriented against each other, or an edge of three
+        // faces or more) leave the edge without a single face across.
         for (std::uint32_t i = a.start[from]; i < a.start[from + 1]; ++i) {
             const std::uint32_t d = a.by_vertex[i];
-            shared += d != c && a.next_vertex[d] == to;
+            alongside += d != c && a.next_vertex[d] == to;
         }
-        if (shared == 1)
+        if (opposite == 1 && alongside == 0)
             a.across[c] = a.face_of[partner];
     }
 }

@@ -199,5 +199,24 @@ TEST(Triangulation, OddFacesLinesAndPointsOfARestoredMesh) {
     }
 }
 
+// A restored mesh may hold two faces that run along an edge in the same direction (oriented
+// against each other, as the input had them): that edge has no face across, and the quads are
+// still split, in either order (the search for a face across once read past its arrays here).
+TEST(Triangulation, EdgesUsedTwiceInTheSameDirectionHaveNoFaceAcross) {
+    for (const bool flipped_first : {false, true}) {
+        Mesh mesh;
+        mesh.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0.2}, {0, 1, 0}, {1, -1, 0.1}, {0, -1, 0}};
+        if (flipped_first)
+            mesh.add_face({0, 1, 4, 5});  // runs 0 -> 1 as the quad below does
+        mesh.add_face({0, 1, 2, 3});
+        if (!flipped_first)
+            mesh.add_face({0, 1, 4, 5});
+        const Mesh out = triangulate(mesh, Triangulation::surface);
+        EXPECT_EQ(out.face_count(), 2u + 2) << flipped_first;
+        for (std::size_t t = 0; t < out.face_count(); ++t)
+            EXPECT_EQ(out.face_degree(t), 3u);
+    }
+}
+
 }  // namespace
 }  // namespace pmc::codec
