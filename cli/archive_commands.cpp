@@ -1,12 +1,16 @@
 // pmc add, list and show: the archive without the daemon. Thin over pmc::storage: naming,
 // archiving and every rule about the catalog live there; here are flags and formatting.
 
+#include <charconv>
 #include <cstdint>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +24,7 @@
 #include "json_writer.hpp"
 #include "pmc/codec/codec.hpp"
 #include "pmc/io/byte_size.hpp"
+#include "pmc/io/file.hpp"
 #include "pmc/io/printable.hpp"
 #include "pmc/storage/archiver.hpp"
 #include "pmc/storage/catalog.hpp"
@@ -49,6 +54,8 @@ std::string fixed(double value, int digits) {
 
 struct AddArgs {
     std::vector<std::string> files;
+    std::string files_from;
+    std::string shard;
     LocationArgs location;
     std::string root;
     int bits = codec::k_default_bits;
@@ -109,18 +116,94 @@ bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_fil
     return outcome.status == storage::EntryStatus::archived;
 }
 
+// --shard K/N: this process archives the files whose name (relative to --root, as the catalog
+// will hold it; the path as given when it has none) hashes to K modulo N, so that N processes
+// given the same list (a Slurm job array, a Kubernetes indexed Job, one per host) archive each
+// file once between them, wherever the list's paths are mounted.
+struct Shard {
+    std::uint64_t index = 0, count = 1;
+};
+
+Shard parse_shard(const std::string& text) {
+    const std::size_t slash = text.find('/');
+    std::uint64_t index = 0, count = 0;
+    const auto parse = [](std::string_view part, std::uint64_t& out) {
+        const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), out);
+        return error == std::errc{} && end == part.data() + part.size() && !part.empty();
+    };
+    if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), index) ||
+        !parse(std::string_view(text).substr(slash + 1), count) || count == 0 || index >= count) {
+        throw CommandError("--shard " + io::printable(text) +
+                               ": expected K/N with 0 <= K < N (e.g. 0/4 for the first of four)",
+                           k_exit_usage);
+    }
+    return {index, count};
+}
+
+// FNV-1a, 64 bits: the same on every host and build.
+std::uint64_t shard_hash(std::string_view text) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (const char c : text) {
+        h ^= static_cast<unsigned char>(c);
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+bool in_shard(const AddArgs& args, const Shard& shard, const std::string& file) {
+    if (shard.count == 1)
+        return true;
+    const Result<std::string> name = storage::archive_name(file, args.root);
+    return shard_hash(name.ok() ? *name : file) % shard.count == shard.index;
+}
+
+// The positional files, then --files-from's lines (a file, or - for standard input; empty
+// lines skipped).
+std::vector<std::string> files_to_add(const AddArgs& args) {
+    std::vector<std::string> files = args.files;
+    if (args.files_from.empty())
+        return files;
+    std::string text;
+    if (args.files_from == "-") {
+        text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    } else {
+        text = value_or_fail(io::read_file(args.files_from)).view();
+    }
+    std::istringstream list(text);
+    for (std::string line; std::getline(list, line);) {
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+        if (!line.empty())
+            files.push_back(line);
+    }
+    return files;
+}
+
 void run_add(const AddArgs& args) {
     const std::uint64_t max_file_bytes =
         args.max_file_bytes.empty() ? io::k_default_max_file_bytes
                                     : value_or_fail(io::parse_byte_size(args.max_file_bytes));
+    const Shard shard = args.shard.empty() ? Shard{} : parse_shard(args.shard);
+    const std::vector<std::string> listed = files_to_add(args);
+    if (listed.empty())
+        throw CommandError("no files to add (give files, or --files-from)", k_exit_usage);
+    std::vector<std::string> files;
+    for (const std::string& file : listed) {
+        if (in_shard(args, shard, file))
+            files.push_back(file);
+    }
+    if (shard.count > 1) {
+        std::cerr << "shard " << shard.index << "/" << shard.count << ": " << files.size()
+                  << " of the " << listed.size() << " files\n";
+    }
     storage::Archive archive = open_archive(args.location, storage::ArchiveAccess::write);
     storage::Archiver archiver(archive.catalog, archive.store);
     std::size_t failed = 0;
-    for (const std::string& file : args.files) {
+    for (const std::string& file : files) {
         failed += add_one(args, file, max_file_bytes, archiver) ? 0 : 1;
     }
     if (failed > 0) {
-        throw CommandError(std::to_string(failed) + " of " + std::to_string(args.files.size()) +
+        throw CommandError(std::to_string(failed) + " of " + std::to_string(files.size()) +
                                " files failed (see above; those with a name are recorded in the "
                                "catalog: see pmc list)",
                            k_exit_failure);
@@ -131,7 +214,13 @@ void add_add(CLI::App& app) {
     auto args = std::make_shared<AddArgs>();
     CLI::App* command = app.add_subcommand(
         "add", "Archive mesh files into the catalog (the batch path, without the daemon)");
-    command->add_option("files", args->files, "Mesh files (.off, .obj, .ply)")->required();
+    command->add_option("files", args->files, "Mesh files (.off, .obj, .ply)");
+    command->add_option("--files-from", args->files_from,
+                        "Also the files listed in this file, one path a line (- for standard "
+                        "input)");
+    command->add_option("--shard", args->shard,
+                        "K/N: archive only the files whose name hashes to K of N (0 <= K < N), "
+                        "so N processes given the same files archive each once");
     add_location_options(command, args->location);
     command->add_option("--root", args->root,
                         "Names are paths relative to this directory, without extension; a file "
