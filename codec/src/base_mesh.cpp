@@ -1,8 +1,12 @@
 #include "base_mesh.hpp"
 
+#include <algorithm>
+#include <cassert>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "byte_io.hpp"
@@ -22,7 +26,20 @@ struct BaseModels {
     std::array<SignedModel, 3> delta;
     BitModel coincident;
     UnsignedModel coincident_back;
+    BitModel gates;  // version 9 on: the faces leave their gate's corners implied
 };
+
+// Whether two edges join the same two vertices.
+bool has_parallel_edges(const HalfedgeMesh& mesh) {
+    std::unordered_set<std::uint64_t> seen;
+    for (Index h = 0; h < mesh.halfedge_slots(); ++h) {
+        if (!mesh.edge_alive(h))
+            continue;
+        if (!seen.insert(std::uint64_t{mesh.from(h)} << 32 | mesh.to(h)).second)
+            return true;
+    }
+    return false;
+}
 
 std::uint64_t position_key(const IVec3& p) {
     std::uint64_t h = 1469598103934665603ull;
@@ -35,10 +52,50 @@ Error corrupt(const std::string& what) {
     return make_error(ErrorCode::corrupt_stream, "corrupt base mesh: " + what);
 }
 
+// The decoder's copy of the conquest's gate queue (face_conquest.hpp) over the faces read so
+// far, as directed edges: a gate (u, v) leads into the face that will run u -> v.
+class GateQueue {
+  public:
+    // The next gate no face read runs along yet, if any is left.
+    std::optional<std::pair<Index, Index>> next() {
+        while (m_head < m_queue.size()) {
+            const std::pair<Index, Index> gate = m_queue[m_head++];
+            if (!m_used.contains(key(gate.first, gate.second)))
+                return gate;
+        }
+        m_queue.clear();
+        m_head = 0;
+        return std::nullopt;
+    }
+    // Records a face read (its corners from its gate on) and queues its gates, as the
+    // conquest does: the reverse of each edge after the gate that no face read runs along.
+    // False when the face runs along an edge that a face read (itself included) runs along.
+    bool add_face(std::span<const std::uint32_t> corners) {
+        const std::size_t d = corners.size();
+        for (std::size_t i = 0; i < d; ++i) {
+            if (!m_used.insert(key(corners[i], corners[(i + 1) % d])).second)
+                return false;
+        }
+        for (std::size_t i = 1; i < d; ++i) {
+            const Index u = corners[(i + 1) % d], v = corners[i];
+            if (!m_used.contains(key(u, v)))
+                m_queue.emplace_back(u, v);
+        }
+        return true;
+    }
+
+  private:
+    static std::uint64_t key(Index u, Index v) { return std::uint64_t{u} << 32 | v; }
+    std::unordered_set<std::uint64_t> m_used;
+    std::vector<std::pair<Index, Index>> m_queue;
+    std::size_t m_head = 0;
+};
+
 }  // namespace
 
 EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                                 std::span<const Index> isolated, Coincidences coincidences) {
+                                 std::span<const Index> isolated, Coincidences coincidences,
+                                 BaseCoding coding) {
     EncodedBaseMesh out;
     std::vector<Index> base_id(mesh.vertex_slots(), k_none);
     StampSet conquered;
@@ -47,6 +104,19 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
     BaseModels models;
     std::uint64_t face_count = 0;
     std::vector<Index> predictor;  // per base vertex: the vertex its position is coded against
+    // The decoder's gate queue knows edges by their vertices, so two edges between the same
+    // vertices (the surface cut can leave them) would confuse it: such a mesh lists every
+    // corner, and a first bit says which way the faces are coded.
+    if (coding == BaseCoding::gates) {
+        if (has_parallel_edges(mesh))
+            coding = BaseCoding::listed;
+        int gates = coding == BaseCoding::gates ? 1 : 0;
+        w.bit(models.gates, gates);
+    }
+    // The decoder's queue, run here too: a face it has a gate for leaves that gate's corners
+    // implied (without parallel edges, its gates are the conquest's).
+    GateQueue gates;
+    std::vector<std::uint32_t> corners;
     face_conquest(mesh, departures, conquered, queue, [&](Index f, Index gate) {
         ++face_count;
         int hole = mesh.is_hole(f) ? 1 : 0;
@@ -56,6 +126,17 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
         int corner = 0;
         Index previous_corner = k_none;  // base id of the face's previous corner
         Index h = gate;
+        corners.clear();
+        if (coding == BaseCoding::gates) {
+            if (const std::optional<std::pair<Index, Index>> implied = gates.next()) {
+                assert(implied->first == base_id[mesh.from(gate)] &&
+                       implied->second == base_id[mesh.to(gate)]);
+                corners = {implied->first, implied->second};
+                previous_corner = implied->second;
+                corner = 2;
+                h = mesh.next(mesh.next(gate));
+            }
+        }
         do {
             const Index v = mesh.from(h);
             int is_new = base_id[v] == k_none ? 1 : 0;
@@ -73,9 +154,12 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
                 w.uint(models.back_reference, back);
             }
             previous_corner = base_id[v];
+            corners.push_back(base_id[v]);
             ++corner;
             h = mesh.next(h);
         } while (h != gate);
+        if (coding == BaseCoding::gates)
+            (void)gates.add_face(corners);  // a 2-manifold without parallel edges: true
     });
     for (const Index v : isolated) {
         const Index id = static_cast<Index>(out.vertex_order.size());
@@ -116,7 +200,8 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
 
 Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                                          std::uint64_t expected_vertices,
-                                         std::uint64_t expected_faces, Coincidences coincidences) {
+                                         std::uint64_t expected_faces, Coincidences coincidences,
+                                         BaseCoding coding) {
     ByteReader head(chunk);
     std::uint64_t vertex_count, face_count;
     if (!head.varint(vertex_count) || !head.varint(face_count))
@@ -128,6 +213,12 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
         return corrupt("too many faces");
     SymbolReader r(chunk.subspan(head.position()));
     BaseModels models;
+    if (coding == BaseCoding::gates) {
+        int gates = 0;
+        if (!r.bit(models.gates, gates))
+            return corrupt("missing coding bit");
+        coding = gates ? BaseCoding::gates : BaseCoding::listed;
+    }
     std::vector<std::uint32_t> offsets{0}, indices;
     std::vector<std::uint8_t> holes;
     std::vector<Index> departure_faces;
@@ -135,6 +226,7 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
     holes.reserve(face_count);
     offsets.reserve(face_count + 1);
     std::uint64_t next_vertex = 0, real_faces = 0;
+    GateQueue gates;
     for (std::uint64_t f = 0; f < face_count; ++f) {
         int hole;
         std::uint32_t degree;
@@ -148,11 +240,24 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
         if (indices.size() + degree > (1ull << 31))
             return corrupt("too many corners");
         std::uint64_t previous_corner = UINT64_MAX;
-        for (std::uint32_t c = 0; c < degree; ++c) {
+        const std::size_t first_corner = indices.size();
+        std::uint32_t c = 0;
+        if (coding == BaseCoding::gates) {
+            if (const std::optional<std::pair<Index, Index>> gate = gates.next()) {
+                indices.push_back(gate->first);
+                indices.push_back(gate->second);
+                previous_corner = gate->second;
+                c = 2;
+            }
+        }
+        for (; c < degree; ++c) {
             int is_new;
             if (!r.bit(models.is_new[std::min<std::uint32_t>(c, 2)], is_new)) {
                 return corrupt("truncated face " + std::to_string(f));
             }
+            if (coding == BaseCoding::gates && c == 0 && !is_new)
+                return corrupt("face " + std::to_string(f) +
+                               " starts a component at a known vertex");
             std::uint64_t v;
             if (is_new) {
                 if (next_vertex >= vertex_count)
@@ -176,6 +281,9 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
             previous_corner = v;
         }
         offsets.push_back(static_cast<std::uint32_t>(indices.size()));
+        if (coding == BaseCoding::gates &&
+            !gates.add_face(std::span(indices).subspan(first_corner)))
+            return corrupt("face " + std::to_string(f) + " runs along an edge twice");
         holes.push_back(static_cast<std::uint8_t>(hole));
         if (!hole)
             ++real_faces;

@@ -2,8 +2,8 @@
 // The base mesh (LOD 0) chunk: the coarsest mesh, hole faces included, compressed.
 //
 //   base_chunk := vertex_count:varint face_count:varint range_coded_payload
-//   payload    := face{face_count} position{vertex_count}
-//   face       := is_hole:bit (degree-3):uint corner{degree}
+//   payload    := [gates:bit] face{face_count} position{vertex_count}   (the bit: version 9 on)
+//   face       := is_hole:bit (degree-3):uint corner{degree, or degree - 2: see below}
 //   corner     := is_new:bit [back_reference:uint]   (new vertices are numbered in order)
 //   position   := (delta x, y, z from the previous vertex):sint, or with coincidences
 //                 (a surface cut with copies of vertices, format.hpp's flags bit 6):
@@ -16,7 +16,17 @@
 // Faces come in face-conquest order from each component's departure halfedge, each face's
 // corners starting at its gate, so corners are mostly known vertices and references are
 // short. A face whose first corner is a new vertex starts a component, and its first edge is
-// that component's departure halfedge: no extra data. Vertices no face uses come last.
+// that component's departure halfedge: no extra data.
+// Gate-implied corners (BaseCoding::gates, format version 9 on): the decoder runs the
+// conquest's gate queue itself (face_conquest.hpp) on the faces it has read (a face's edges
+// after its gate, in order, queue their reverse unless a face read already runs along it;
+// a queued gate that a face read since runs along is skipped), so a face entered by a gate
+// codes its corners from the third on: the gate gives the first two. A face read while no
+// gate is left starts a component and codes all its corners. The queue knows edges by their
+// vertices, so a mesh with two edges between the same vertices (a surface cut can leave them)
+// lists every corner instead: from version 9 the payload starts with gates:bit, 1 when the
+// faces leave their gates' corners implied. Before version 9 (BaseCoding::listed) there is no
+// such bit and every face codes every corner. Vertices no face uses come last.
 
 #include <cstdint>
 #include <span>
@@ -33,10 +43,12 @@ struct EncodedBaseMesh {
 };
 
 enum class Coincidences { none, coded };
+enum class BaseCoding { listed, gates };
 
 // `isolated` lists the mesh's vertices that no face uses (kept, in that order).
 EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                                 std::span<const Index> isolated, Coincidences coincidences);
+                                 std::span<const Index> isolated, Coincidences coincidences,
+                                 BaseCoding coding = BaseCoding::gates);
 
 struct DecodedBaseMesh {
     HalfedgeMesh mesh;
@@ -46,6 +58,7 @@ struct DecodedBaseMesh {
 // Decodes and validates (closed 2-manifold once holes are counted, counts as announced).
 Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                                          std::uint64_t expected_vertices,
-                                         std::uint64_t expected_faces, Coincidences coincidences);
+                                         std::uint64_t expected_faces, Coincidences coincidences,
+                                         BaseCoding coding);
 
 }  // namespace pmc::codec

@@ -203,7 +203,8 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
         DecodedBaseMesh base,
         decode_base_mesh(geometry_bytes(0), header.chunks[0].vertices, header.chunks[0].faces,
                          (header.flags & k_flag_base_coincidences) != 0 ? Coincidences::coded
-                                                                        : Coincidences::none));
+                                                                        : Coincidences::none,
+                         header.version >= 9 ? BaseCoding::gates : BaseCoding::listed));
     // The progressive attributes' rows of every decoded vertex, in creation order.
     const bool attributes = limits.attributes && (header.flags & k_flag_attributes) != 0;
     CodeRows rows;

@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 8. All integers little-endian; varint = LEB128 (7 bits a byte);
+// The pmc stream, version 9. All integers little-endian; varint = LEB128 (7 bits a byte);
 // zigzag = a signed value as a varint (0, -1, 1, -2, ... as 0, 1, 2, 3, ...).
 //
 //   stream      := header lod_record{lod_count}
@@ -49,7 +49,7 @@
 // once. A tag whose bit 0 is set is required (a reader that does not know it must refuse the
 // stream); an unknown tag with bit 0 clear is skipped. Later versions add sections (whole-
 // stream data in the header's, per-LOD data in the entries') rather than reshaping the
-// records. Version 8 defines none.
+// records. Versions 8 and 9 define none.
 // The distortion fields (flags bit 7): the LOD's symmetric surface distance to the input
 // (distance.hpp; polygons triangulated as Triangulation::surface), relative to the input's
 // bounding-box diagonal, as distance codes (encode_distance() below; rounded up, so a stored
@@ -113,8 +113,10 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // base mesh's coincident vertices (flags bit 6).
 // 8: each LOD's entry beside its chunk instead of a table after the base mesh (a coarse LOD's
 // prefix holds no entry of a finer one), counts as changes, distortion flagged (bit 7).
+// 9: the base mesh's faces entered by a gate leave their first two corners to the gate queue
+// (base_mesh.hpp's BaseCoding::gates).
 // Versions before 8 would decode to different symbols, so they are refused.
-inline constexpr std::uint16_t k_format_version = 8;
+inline constexpr std::uint16_t k_format_version = 9;
 // Stability: version 8 is the first stable version. Every later build decodes every version
 // from k_first_stable_version to k_format_version, byte for byte as the build that wrote it
 // (tests/codec/golden/stable holds streams of each with what they decode to, and never
