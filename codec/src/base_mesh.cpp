@@ -1,7 +1,6 @@
 #include "base_mesh.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -93,9 +92,16 @@ class GateQueue {
 
 }  // namespace
 
-EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
-                                 std::span<const Index> isolated, Coincidences coincidences,
-                                 BaseCoding coding) {
+namespace {
+
+// The base chunk with the gates bit (version 9 on) when `gates_bit`, faces leaving their gate's
+// corners implied when `implied`; nullopt when the decoder's queue would not follow the
+// conquest (it cannot when two edges join the same vertices: they look alike to it).
+std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
+                                           std::span<const Index> departures,
+                                           std::span<const Index> isolated,
+                                           Coincidences coincidences, bool gates_bit,
+                                           bool implied_corners) {
     EncodedBaseMesh out;
     std::vector<Index> base_id(mesh.vertex_slots(), k_none);
     StampSet conquered;
@@ -104,15 +110,13 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
     BaseModels models;
     std::uint64_t face_count = 0;
     std::vector<Index> predictor;  // per base vertex: the vertex its position is coded against
-    // The decoder's gate queue knows edges by their vertices, so two edges between the same
-    // vertices (the surface cut can leave them) would confuse it: such a mesh lists every
-    // corner, and a first bit says which way the faces are coded.
-    if (coding == BaseCoding::gates) {
-        if (has_parallel_edges(mesh))
-            coding = BaseCoding::listed;
-        int gates = coding == BaseCoding::gates ? 1 : 0;
+    BaseCoding coding = BaseCoding::listed;
+    if (gates_bit) {
+        int gates = implied_corners ? 1 : 0;
         w.bit(models.gates, gates);
+        coding = implied_corners ? BaseCoding::gates : BaseCoding::listed;
     }
+    bool follows = true;
     // The decoder's queue, run here too: a face it has a gate for leaves that gate's corners
     // implied (without parallel edges, its gates are the conquest's).
     GateQueue gates;
@@ -129,8 +133,9 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
         corners.clear();
         if (coding == BaseCoding::gates) {
             if (const std::optional<std::pair<Index, Index>> implied = gates.next()) {
-                assert(implied->first == base_id[mesh.from(gate)] &&
-                       implied->second == base_id[mesh.to(gate)]);
+                if (implied->first != base_id[mesh.from(gate)] ||
+                    implied->second != base_id[mesh.to(gate)])
+                    follows = false;
                 corners = {implied->first, implied->second};
                 previous_corner = implied->second;
                 corner = 2;
@@ -158,9 +163,11 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
             ++corner;
             h = mesh.next(h);
         } while (h != gate);
-        if (coding == BaseCoding::gates)
-            (void)gates.add_face(corners);  // a 2-manifold without parallel edges: true
+        if (coding == BaseCoding::gates && !gates.add_face(corners))
+            follows = false;
     });
+    if (!follows)
+        return std::nullopt;
     for (const Index v : isolated) {
         const Index id = static_cast<Index>(out.vertex_order.size());
         out.vertex_order.push_back(v);
@@ -196,6 +203,24 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
     head.bytes(w.encoder().finish());
     out.bytes = std::move(head.data());
     return out;
+}
+
+}  // namespace
+
+EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
+                                 std::span<const Index> isolated, Coincidences coincidences,
+                                 BaseCoding coding) {
+    if (coding == BaseCoding::listed)
+        return *encode_with(mesh, departures, isolated, coincidences, false, false);
+    // The decoder's gate queue knows edges by their vertices, so two edges between the same
+    // vertices (the surface cut can leave them) would confuse it: such a mesh lists every
+    // corner, and the first bit says which way the faces are coded.
+    if (!has_parallel_edges(mesh)) {
+        if (std::optional<EncodedBaseMesh> out =
+                encode_with(mesh, departures, isolated, coincidences, true, true))
+            return std::move(*out);
+    }
+    return *encode_with(mesh, departures, isolated, coincidences, true, false);
 }
 
 Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,

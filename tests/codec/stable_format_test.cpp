@@ -104,7 +104,9 @@ std::vector<std::uint8_t> read_file(const fs::path& path) {
 }
 
 fs::path version_dir(std::uint32_t version) {
-    return k_golden_dir / "stable" / ("v" + std::to_string(version));
+    std::string name = "v";
+    name += std::to_string(version);
+    return k_golden_dir / "stable" / name;
 }
 
 // One line per LOD: file, LOD, prefix bytes, vertices, faces, hash of the decoded mesh.
