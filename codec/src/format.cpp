@@ -332,7 +332,7 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
     PMC_TRY_ASSIGN(Header h, read_header_alone(prefix));
     // The records, as far as the prefix holds them; the list grows per record read, never by
     // the header's count.
-    std::uint64_t offset = h.size;
+    std::uint64_t offset = h.size, refinements = 0;
     while (h.chunks.size() < h.lod_count && offset < prefix.size()) {
         const std::size_t k = h.chunks.size();
         ChunkEntry e;
@@ -346,6 +346,11 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
         }
         if ((e.flags & k_lod_restore) != 0 && k + 1 != h.lod_count)
             return corrupt_entry(k, "a restore LOD before the last");
+        // The decoder gains a bit of precision per refinement LOD from the header's count on,
+        // so a prefix may never hold more of them than the header says.
+        refinements += (e.flags & k_lod_refinement) != 0 ? 1 : 0;
+        if (refinements > h.refinements)
+            return corrupt_entry(k, "more refinement LODs than the header says");
         e.chunk_offset = offset + entry_size;
         if (e.bytes + 4 > prefix.size() - e.chunk_offset) {
             h.cut_lod_end = e.chunk_offset + e.bytes + 4;
@@ -472,6 +477,7 @@ Result<LodTableReader> LodTableReader::start(std::span<const std::uint8_t> prefi
     PMC_TRY_ASSIGN(const Header h, read_header_alone(prefix));
     LodTableReader reader;
     reader.m_flags = h.flags;
+    reader.m_header_refinements = h.refinements;
     reader.m_info = stream_info(h);
     reader.m_next = h.size;
     return reader;
@@ -494,6 +500,9 @@ Status LodTableReader::read_next(std::span<const std::uint8_t> bytes) {
     PMC_TRY(read_entry(m_flags, bytes, k == 0 ? nullptr : &previous, k, e, entry_size));
     if ((e.flags & k_lod_restore) != 0 && k + 1 != m_info.lod_count)
         return corrupt_entry(k, "a restore LOD before the last");
+    m_refinements += (e.flags & k_lod_refinement) != 0 ? 1 : 0;
+    if (m_refinements > m_header_refinements)
+        return corrupt_entry(k, "more refinement LODs than the header says");
     e.end = m_next + entry_size + e.bytes + 4;
     m_info.lods.push_back(lod_info(e));
     m_next = e.end;

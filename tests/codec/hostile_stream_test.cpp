@@ -220,6 +220,38 @@ TEST(HostileStream, ForgedEntriesWithValidChecksumsAreSafe) {
     }
 }
 
+// A forged header that announces fewer refinement LODs (adaptive quantization) than the
+// entries hold: each refinement adds a bit of precision from the header's count on, so a
+// prefix holding one too many must be refused, not decoded past the grid's bits (UBSan once
+// caught a negative shift there, on a fuzzed input).
+TEST(HostileStream, MoreRefinementLodsThanTheHeaderSaysAreRefused) {
+    EncodeOptions options;
+    options.adaptive_quantization = true;
+    const auto encoded = encode(io::synthetic::bumpy_sphere(3, 6), options);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    auto header = read_header(encoded->bytes);
+    ASSERT_TRUE(header.ok());
+    ASSERT_GT(header->refinements, 0u) << "the sphere should take refinement LODs";
+    Header h = *header;
+    h.refinements -= 1;
+    const std::vector<std::uint8_t> forged = reassemble(h, split_chunks(encoded->bytes, *header));
+    std::size_t last_refinement = 0;
+    for (std::size_t k = 0; k < h.chunks.size(); ++k) {
+        if ((h.chunks[k].flags & k_lod_refinement) != 0)
+            last_refinement = k;
+    }
+    const auto forged_header = read_header(forged);
+    ASSERT_FALSE(forged_header.ok());
+    EXPECT_EQ(forged_header.error().code, ErrorCode::corrupt_stream);
+    const std::uint64_t end = h.chunks[last_refinement].end;
+    const auto prefix = decode(std::span(forged).first(end));
+    ASSERT_FALSE(prefix.ok());
+    EXPECT_NE(prefix.error().message.find("refinement"), std::string::npos)
+        << prefix.error().message;
+    for (std::size_t n = 0; n <= forged.size(); n += 7)
+        expect_safe(std::vector<std::uint8_t>(forged.begin(), forged.begin() + n));
+}
+
 // Forged attribute descriptions (with valid checksums): labels taken away, codings, bits and
 // ranges changed, rows declared missing; the decoder must refuse them or give valid attributes.
 TEST(HostileStream, ForgedAttributeDescriptionsAreSafe) {

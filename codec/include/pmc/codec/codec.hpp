@@ -216,6 +216,7 @@ class LodTableReader {
     StreamInfo m_info;
     std::uint16_t m_flags = 0;
     std::uint64_t m_next = 0;
+    std::uint64_t m_header_refinements = 0, m_refinements = 0;
 };
 
 // The stream format's versions: this build writes the current one and decodes every stable
