@@ -29,6 +29,7 @@
 #include "pmc/storage/archiver.hpp"
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/paths.hpp"
+#include "pmc/storage/source_stamp.hpp"
 
 namespace pmc::cli {
 
@@ -140,21 +141,12 @@ Shard parse_shard(const std::string& text) {
     return {index, count};
 }
 
-// FNV-1a, 64 bits: the same on every host and build.
-std::uint64_t shard_hash(std::string_view text) {
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    for (const char c : text) {
-        h ^= static_cast<unsigned char>(c);
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
-
 bool in_shard(const AddArgs& args, const Shard& shard, const std::string& file) {
     if (shard.count == 1)
         return true;
     const Result<std::string> name = storage::archive_name(file, args.root);
-    return shard_hash(name.ok() ? *name : file) % shard.count == shard.index;
+    // XXH3-64, the catalog's content hash: the same on every host and build.
+    return storage::content_hash(name.ok() ? *name : file) % shard.count == shard.index;
 }
 
 // The positional files, then --files-from's lines (a file, or - for standard input; empty
