@@ -55,6 +55,8 @@ void define_flags(CLI::App& app, Flags& flags) {
                    "Grid bits of float texture coordinates, colours and properties");
     app.add_option("--normal-bits", s.normal_bits, "Bits per octahedral axis of unit normals");
     app.add_option("--settle-ms", s.settle_ms, "Quiet time before a file is taken");
+    app.add_option("--claim-lease-ms", s.claim_lease_ms,
+                   "How long a file this worker archives stays claimed unless renewed");
     app.add_option("--max-file-bytes", flags.max_file_bytes,
                    "Refuse, unread, mesh files larger than this (default 2Gi)");
     app.add_option("--log-level", s.log_level, "trace, debug, info, warn, error");

@@ -100,6 +100,8 @@ void apply_setting(Settings& settings, std::string_view key, std::string_view va
         set_once(settings.exact_attributes, parse_boolean(value, key, where), key, where);
     } else if (key == "settle_ms") {
         set_once(settings.settle_ms, parse_integer(value, key, where), key, where);
+    } else if (key == "claim_lease_ms") {
+        set_once(settings.claim_lease_ms, parse_integer(value, key, where), key, where);
     } else if (key == "max_file_bytes") {
         const Result<std::uint64_t> bytes = io::parse_byte_size(value);
         if (!bytes.ok())
@@ -111,7 +113,7 @@ void apply_setting(Settings& settings, std::string_view key, std::string_view va
         throw ConfigError(where.prefix() + "unknown key `" + std::string(key) +
                           "` (known: watch, db, store, threads, bits, draco_baseline, "
                           "exact_positions, attribute_bits, normal_bits, exact_attributes, "
-                          "settle_ms, max_file_bytes, log_level)");
+                          "settle_ms, claim_lease_ms, max_file_bytes, log_level)");
     }
 }
 
@@ -298,6 +300,15 @@ Config resolve_config(const Settings& file, const Settings& flags, RunMode mode,
                           " ms, not " + std::to_string(settle));
     }
     config.settle = std::chrono::milliseconds(settle);
+
+    const long long lease =
+        prefer(flags.claim_lease_ms, file.claim_lease_ms).value_or(k_default_claim_lease.count());
+    if (lease < k_min_claim_lease.count() || lease > k_max_claim_lease.count()) {
+        throw ConfigError("claim lease must be in " + std::to_string(k_min_claim_lease.count()) +
+                          ".." + std::to_string(k_max_claim_lease.count()) + " ms, not " +
+                          std::to_string(lease));
+    }
+    config.claim_lease = std::chrono::milliseconds(lease);
 
     config.max_file_bytes =
         prefer(flags.max_file_bytes, file.max_file_bytes).value_or(io::k_default_max_file_bytes);

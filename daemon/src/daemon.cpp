@@ -10,6 +10,7 @@
 #include "pmc/io/file.hpp"
 #include "pmc/io/printable.hpp"
 #include "pmc/storage/archiver.hpp"
+#include "pmc/storage/claims.hpp"
 #include "pmc/storage/paths.hpp"
 #include "pmc/storage/stream_store.hpp"
 
@@ -38,6 +39,12 @@ namespace {
 
 // Directory entries a scan visits between two looks at signals and events.
 constexpr std::size_t k_scan_step = 64;
+
+// A file another worker holds is looked at again when its claim would run out, or after this
+// if sooner: the holder usually finishes long before its lease does.
+constexpr std::chrono::milliseconds k_claim_recheck{2'000};
+// Past a lease's end before claiming again, so two clocks a little apart still agree it ended.
+constexpr std::chrono::milliseconds k_claim_margin{100};
 
 // Every name and path in the log goes through here: a newline in a file name must not forge a
 // log line.
@@ -153,6 +160,9 @@ struct Daemon::Impl {
     bool batch_done() const;
     std::optional<fs::path> root_of(const fs::path& path) const;
     bool is_unchanged(const fs::path& source);
+    bool claim(const fs::path& source);
+    void release_claim(const fs::path& source);
+    void renew_claims_when_due();
 
     // Writer thread.
     void commit(storage::PreparedArchive&& prepared);
@@ -163,6 +173,11 @@ struct Daemon::Impl {
     std::unique_ptr<storage::Archiver> writer;
     std::unique_ptr<storage::Archive> reader_archive;  // the main thread's connection
     std::unique_ptr<storage::Archiver> checker;
+    // The main thread's claims on the files it archives (storage/claims.hpp), on a connection
+    // of its own: several workers may share the catalog.
+    std::unique_ptr<storage::Archive> claims_archive;
+    std::unique_ptr<storage::Claims> claims;
+    std::chrono::steady_clock::time_point next_renewal;
     SignalReader signals;
     WakeFd wake;
     std::unique_ptr<Watcher> watcher;  // none with --once
@@ -179,7 +194,8 @@ struct Daemon::Impl {
     std::mutex completed_mutex;  // writer -> main: sources whose commit is done
     std::vector<fs::path> completed;
     std::atomic<std::size_t> archived{0}, failed{0}, commit_errors{0};
-    std::size_t skipped = 0;  // main thread: files whose path gives no valid catalog name
+    std::size_t skipped = 0;         // main thread: files whose path gives no valid catalog name
+    std::size_t left_to_others = 0;  // main thread: files another worker had archived meanwhile
 };
 
 namespace {
@@ -207,8 +223,10 @@ Daemon::Impl::Impl(Config config_, Settings flags_)
     writer = std::make_unique<storage::Archiver>(writer_archive->catalog, writer_archive->store);
     reader_archive = open_archive_or_throw(config, storage::ArchiveAccess::read);
     checker = std::make_unique<storage::Archiver>(reader_archive->catalog, reader_archive->store);
-    spdlog::info("catalog {}, stream store {}", shown(writer_archive->catalog.path()),
-                 shown(writer_archive->store.directory()));
+    claims_archive = open_archive_or_throw(config, storage::ArchiveAccess::write);
+    claims = std::make_unique<storage::Claims>(claims_archive->catalog, storage::make_worker_id());
+    spdlog::info("catalog {}, stream store {}, worker {}", shown(writer_archive->catalog.path()),
+                 shown(writer_archive->store.directory()), shown(claims->worker()));
     cleanup_store();
     if (config.mode == RunMode::watch) {
         start_watching();
@@ -299,6 +317,59 @@ bool Daemon::Impl::is_unchanged(const fs::path& source) {
     return *unchanged;
 }
 
+// Whether this worker archives `source` now: it holds the claim, and the file still needs
+// archiving (another worker may have committed it between is_unchanged() and the claim; it
+// releases its claim only after its commit). A file another worker holds goes back to the
+// pending set until that claim may have run out.
+bool Daemon::Impl::claim(const fs::path& source) {
+    const std::int64_t now = storage::unix_now_ms();
+    auto outcome = claims->claim(source.string(), now, config.claim_lease.count());
+    if (!outcome) {
+        spdlog::warn("cannot claim {} in the catalog ({}); archiving it anyway", shown(source),
+                     shown(outcome.error().message));
+        return true;  // at worst two workers do the same work and commit the same stream
+    }
+    if (!outcome->claimed) {
+        const std::chrono::milliseconds left(
+            std::max<std::int64_t>(outcome->expires_at_ms - now, 0));
+        spdlog::debug("{} is being archived by {}", shown(source), shown(outcome->holder));
+        pending.note_deferred(source, std::min(left + k_claim_margin, k_claim_recheck));
+        return false;
+    }
+    if (is_unchanged(source)) {
+        ++left_to_others;
+        release_claim(source);
+        return false;
+    }
+    return true;
+}
+
+void Daemon::Impl::release_claim(const fs::path& source) {
+    if (Status released = claims->release(source.string()); !released) {
+        // It runs out by itself; until then other workers leave the file alone.
+        spdlog::warn("cannot release the claim on {}: {}", shown(source),
+                     shown(released.error().message));
+    }
+}
+
+// While anything is in flight, every claim this worker holds is renewed each third of the lease.
+void Daemon::Impl::renew_claims_when_due() {
+    const auto now = std::chrono::steady_clock::now();
+    if (in_flight.empty() || now < next_renewal) {
+        return;
+    }
+    next_renewal = now + config.claim_lease / 3;
+    auto renewed = claims->renew_all(storage::unix_now_ms(), config.claim_lease.count());
+    if (!renewed) {
+        spdlog::warn("cannot renew this worker's claims: {}", shown(renewed.error().message));
+    } else if (*renewed < in_flight.size()) {
+        // Another worker took a claim over (this one was stalled past its lease): both archive
+        // the file, and both commit the same stream.
+        spdlog::warn("{} of this worker's {} claims had been taken over",
+                     in_flight.size() - *renewed, in_flight.size());
+    }
+}
+
 // lion.obj and lion.off in one directory (or one relative path under two roots) share a
 // name; each archive replaces the other's entry. Said once per pair.
 void Daemon::Impl::warn_on_name_clash(const std::string& name, const fs::path& source) {
@@ -326,7 +397,7 @@ void Daemon::Impl::submit(const fs::path& source) {
         ++skipped;
         return;
     }
-    if (is_unchanged(source)) {
+    if (is_unchanged(source) || !claim(source)) {
         return;
     }
     storage::ArchiveRequest request;
@@ -342,6 +413,9 @@ void Daemon::Impl::submit(const fs::path& source) {
     // Opened beneath its root: no link on the way is followed, even one renamed in meanwhile.
     request.open.beneath = *root;
     request.max_file_bytes = config.max_file_bytes;
+    if (in_flight.empty()) {
+        next_renewal = std::chrono::steady_clock::now() + config.claim_lease / 3;
+    }
     in_flight.insert(source);
     scheduler->submit(std::move(request));
 }
@@ -374,6 +448,7 @@ void Daemon::Impl::handle_completions() {
         done.swap(completed);
     }
     for (const fs::path& source : done) {
+        release_claim(source);
         in_flight.erase(source);
         if (changed_in_flight.erase(source) > 0) {
             pending.note_closed(source);  // it settled meanwhile: take it at once
@@ -466,10 +541,18 @@ std::optional<int> Daemon::Impl::poll_timeout_ms() const {
     if (!scanner.idle() || (threads_wanted && scheduler->in_flight() == 0)) {
         return 0;
     }
-    if (threads_wanted || !scheduler->has_capacity()) {
-        return std::nullopt;  // a freed slot wakes us
+    // The claims of the files in flight are renewed in time, whatever else wakes us.
+    std::optional<PendingSet::Clock::duration> renewal;
+    if (!in_flight.empty()) {
+        renewal = std::max(PendingSet::Clock::duration::zero(),
+                           next_renewal - std::chrono::steady_clock::now());
     }
-    std::optional<PendingSet::Clock::duration> next = pending.time_to_next_check();
+    std::optional<PendingSet::Clock::duration> next = renewal;
+    if (!threads_wanted && scheduler->has_capacity()) {  // otherwise a freed slot wakes us
+        if (const auto check = pending.time_to_next_check()) {
+            next = next ? std::min(*next, *check) : *check;
+        }
+    }
     if (const auto look = lost_roots.time_to_next_check()) {
         next = next ? std::min(*next, *look) : *look;
     }
@@ -522,6 +605,7 @@ RunResult Daemon::Impl::run() {
         if (watcher) {
             rewatch_returned_roots();
         }
+        renew_claims_when_due();
         scanner.step(k_scan_step);
         maybe_rebuild_scheduler();
         dispatch_settled();
@@ -532,10 +616,15 @@ RunResult Daemon::Impl::run() {
     if (drained == Drained::no) {
         spdlog::warn("abandoned the encodes still running; they will be redone at next start");
     }
-    spdlog::info("{}: {} archived, {} failed{}{}", stop_requested ? "stopped" : "done",
-                 archived.load(), failed.load(),
-                 skipped > 0 ? fmt::format(", {} skipped", skipped) : "",
-                 commit_errors > 0 ? fmt::format(", {} not stored", commit_errors.load()) : "");
+    // What this worker leaves unfinished is free for the others at once, not after the lease.
+    if (Status released = claims->release_all(); !released) {
+        spdlog::warn("cannot release this worker's claims: {}", shown(released.error().message));
+    }
+    spdlog::info(
+        "{}: {} archived, {} failed{}{}{}", stop_requested ? "stopped" : "done", archived.load(),
+        failed.load(), skipped > 0 ? fmt::format(", {} skipped", skipped) : "",
+        left_to_others > 0 ? fmt::format(", {} archived by other workers", left_to_others) : "",
+        commit_errors > 0 ? fmt::format(", {} not stored", commit_errors.load()) : "");
 
     RunResult result{0, drained};
     if (config.mode == RunMode::once) {
@@ -575,6 +664,7 @@ void Daemon::Impl::reload() {
     config.normal_bits = next.normal_bits;
     config.exact_attributes = next.exact_attributes;
     config.settle = next.settle;
+    config.claim_lease = next.claim_lease;
     config.max_file_bytes = next.max_file_bytes;
     config.log_level = next.log_level;
     pending.set_settle(next.settle);

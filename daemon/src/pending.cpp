@@ -38,6 +38,11 @@ void PendingSet::note_closed(const fs::path& path) {
     track(path, true, m_now());
 }
 
+void PendingSet::note_deferred(const fs::path& path, Clock::duration delay) {
+    // A signalled entry's deadline is its last change plus the grace.
+    track(path, true, m_now() + std::max(delay, Clock::duration::zero()) - grace());
+}
+
 void PendingSet::note_found(const fs::path& path, Settled settled) {
     if (contains(path)) {
         return;

@@ -73,6 +73,14 @@ ALTER TABLE lods ADD COLUMN hausdorff REAL;
     R"sql(
 ALTER TABLE meshes ADD COLUMN not_kept TEXT NOT NULL DEFAULT '';
 )sql",
+    // 5: which worker is archiving which source (claims.hpp).
+    R"sql(
+CREATE TABLE claims (
+    source_path TEXT PRIMARY KEY,
+    worker      TEXT NOT NULL,
+    expires_at  INTEGER NOT NULL
+);
+)sql",
 };
 
 Error newer_than_known(const Database& db, std::int64_t version) {

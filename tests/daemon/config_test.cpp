@@ -48,7 +48,8 @@ class ConfigTest : public test::TempDirTest {
 TEST_F(ConfigTest, ParsesKeysCommentsAndBlankLines) {
     const Settings settings = parse_config_text(
         "# pmcd\n\nwatch = /a\nwatch=/b   # the second\n  threads = 3\nbits = 14\n"
-        "draco_baseline = no\nsettle_ms = 250\nlog_level = debug\ndb = /var/x.sqlite\n"
+        "draco_baseline = no\nsettle_ms = 250\nclaim_lease_ms = 30000\nlog_level = debug\ndb = "
+        "/var/x.sqlite\n"
         "store = /var/streams\nmax_file_bytes = 3Mi\nexact_positions = yes\n",
         "test.conf", "/etc/pmc");
     EXPECT_EQ(settings.watch_dirs, (std::vector<fs::path>{"/a", "/b"}));
@@ -56,6 +57,7 @@ TEST_F(ConfigTest, ParsesKeysCommentsAndBlankLines) {
     EXPECT_EQ(settings.bits, 14);
     EXPECT_EQ(settings.draco_baseline, false);
     EXPECT_EQ(settings.settle_ms, 250);
+    EXPECT_EQ(settings.claim_lease_ms, 30000);
     EXPECT_EQ(settings.log_level, "debug");
     EXPECT_EQ(settings.db_path, fs::path("/var/x.sqlite"));
     EXPECT_EQ(settings.store_dir, fs::path("/var/streams"));
@@ -98,8 +100,10 @@ TEST_F(ConfigTest, FlagsWinOverTheFileAndWatchFlagsReplaceTheFilesList) {
     file.threads = 3;
     file.bits = 10;
     file.settle_ms = 50;
+    file.claim_lease_ms = 9000;
     Settings flags = flags_with_db();
     flags.threads = 2;
+    flags.claim_lease_ms = 4000;
     flags.watch_dirs = {watched()};
 
     const Config config = resolve(file, flags);
@@ -107,6 +111,7 @@ TEST_F(ConfigTest, FlagsWinOverTheFileAndWatchFlagsReplaceTheFilesList) {
     EXPECT_EQ(config.threads, 2);
     EXPECT_EQ(config.bits, 10);
     EXPECT_EQ(config.settle.count(), 50);
+    EXPECT_EQ(config.claim_lease.count(), 4000);
     EXPECT_EQ(config.max_in_flight(), 4u);
 
     flags.watch_dirs.clear();
@@ -121,6 +126,7 @@ TEST_F(ConfigTest, DefaultsApplyWhenNothingIsGiven) {
     EXPECT_GE(config.threads, 1);
     EXPECT_EQ(config.bits, 12);
     EXPECT_EQ(config.settle, k_default_settle);
+    EXPECT_EQ(config.claim_lease, k_default_claim_lease);
     EXPECT_EQ(config.draco_baseline, DracoBaseline::yes);
     EXPECT_FALSE(config.exact_positions);
     EXPECT_EQ(config.log_level, "info");
@@ -159,6 +165,8 @@ TEST_F(ConfigTest, RejectsWhatTheDaemonCannotRunWith) {
     EXPECT_NE(fails_with([](Settings& s) { s.bits = 3; }).find("bits must be in"),
               std::string::npos);
     EXPECT_NE(fails_with([](Settings& s) { s.settle_ms = -1; }).find("settle delay"),
+              std::string::npos);
+    EXPECT_NE(fails_with([](Settings& s) { s.claim_lease_ms = 999; }).find("claim lease"),
               std::string::npos);
     EXPECT_NE(fails_with([](Settings& s) { s.log_level = "loud"; }).find("log level"),
               std::string::npos);

@@ -161,5 +161,21 @@ TEST_F(PendingTest, AZeroSettleDelayTakesFilesAtOnce) {
     EXPECT_EQ(take(), (std::vector<fs::path>{"/w/a.obj"}));
 }
 
+TEST_F(PendingTest, ADeferredFileIsTakenAgainAfterItsDelayUnlessItChangedMeanwhile) {
+    write("/w/a.obj", 10);
+    write("/w/b.obj", 10);
+    pending.note_deferred("/w/a.obj", 3000ms);
+    pending.note_deferred("/w/b.obj", 3000ms);
+    EXPECT_EQ(pending.time_to_next_check(), PendingSet::Clock::duration(3000ms));
+    advance(2999ms);
+    EXPECT_EQ(take(), k_none);
+    write("/w/b.obj", 11);  // written meanwhile: waits the full settle delay from the check
+    advance(1ms);
+    EXPECT_EQ(take(), (std::vector<fs::path>{"/w/a.obj"}));
+    EXPECT_TRUE(pending.contains("/w/b.obj"));
+    advance(k_settle);
+    EXPECT_EQ(take(), (std::vector<fs::path>{"/w/b.obj"}));
+}
+
 }  // namespace
 }  // namespace pmc::daemon

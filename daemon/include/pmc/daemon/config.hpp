@@ -35,6 +35,11 @@ enum class DracoBaseline { yes, no };
 inline constexpr int k_max_threads = 256;
 inline constexpr std::chrono::milliseconds k_default_settle{1000};
 inline constexpr std::chrono::milliseconds k_max_settle{600'000};
+// A worker's claim on a file it archives lasts this long unless renewed (storage/claims.hpp):
+// how long a file a dead worker held waits before another takes it over.
+inline constexpr std::chrono::milliseconds k_default_claim_lease{60'000};
+inline constexpr std::chrono::milliseconds k_min_claim_lease{1'000};
+inline constexpr std::chrono::milliseconds k_max_claim_lease{86'400'000};
 
 // One source of settings, before defaults: every field optional so that "not given" differs
 // from "given as the default". parse_config_text() fills one from a file, main() from flags.
@@ -50,6 +55,7 @@ struct Settings {
     std::optional<int> normal_bits;
     std::optional<bool> exact_attributes;
     std::optional<long long> settle_ms;
+    std::optional<long long> claim_lease_ms;
     std::optional<std::uint64_t> max_file_bytes;
     std::optional<std::string> log_level;
 };
@@ -69,6 +75,7 @@ struct Config {
     int normal_bits = 10;
     bool exact_attributes = false;
     std::chrono::milliseconds settle = k_default_settle;
+    std::chrono::milliseconds claim_lease = k_default_claim_lease;
     // Mesh files larger than this are refused unread (pmc/io/file.hpp).
     std::uint64_t max_file_bytes = io::k_default_max_file_bytes;
     std::string log_level = "info";

@@ -52,6 +52,9 @@ class PendingSet {
     void note_closed(const std::filesystem::path& path);
     // Found by a scan. An entry that events already track is left as it is.
     void note_found(const std::filesystem::path& path, Settled settled);
+    // Claimed by another worker (storage/claims.hpp): taken again once `delay` has passed, if
+    // unchanged then; events for it meanwhile restart the settle delay as for any file.
+    void note_deferred(const std::filesystem::path& path, Clock::duration delay);
     // Deleted or moved away: forgets the path and everything below it (a removed directory).
     void forget(const std::filesystem::path& path);
 

@@ -16,7 +16,7 @@ namespace pmc::storage {
 
 class Database;
 
-inline constexpr int k_schema_version = 4;
+inline constexpr int k_schema_version = 5;
 
 Result<int> schema_version(Database& db);
 
