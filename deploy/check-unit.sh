@@ -3,12 +3,14 @@
 # this; it skips with a message elsewhere). The units name /usr/bin/pmcd and /usr/bin/pmc, which
 # need not be installed here: a copy of each unit pointing at a stand-in executable is verified
 # instead, so only the unit's own syntax and settings are judged.
-# Usage: deploy/check-unit.sh [UNIT...]   (default: deploy/pmcd.service deploy/pmc-serve.service)
+# A template unit (NAME@.service) is verified as an instance of it, NAME@check.service.
+# Usage: deploy/check-unit.sh [UNIT...]
+#   (default: deploy/pmcd.service deploy/pmcd@.service deploy/pmc-serve.service)
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 if [ "$#" -eq 0 ]; then
-    set -- "$here/pmcd.service" "$here/pmc-serve.service"
+    set -- "$here/pmcd.service" "$here/pmcd@.service" "$here/pmc-serve.service"
 fi
 
 if ! command -v systemd-analyze >/dev/null 2>&1; then
@@ -22,7 +24,8 @@ printf '#!/bin/sh\nexit 0\n' >"$work/stand-in"
 chmod +x "$work/stand-in"
 
 for unit in "$@"; do
-    copy="$work/$(basename "$unit")"
+    name="$(basename "$unit")"
+    copy="$work/${name/@./@check.}"
     sed -e "s|/usr/bin/pmcd|$work/stand-in|" -e "s|/usr/bin/pmc |$work/stand-in |" "$unit" >"$copy"
     # verify prints problems but exits 0 for some of them: fail on any output that is not about
     # the host lacking something unrelated to the unit (no systemd running in a container).
@@ -34,7 +37,7 @@ for unit in "$@"; do
     problems="$(printf '%s\n' "$output" | grep -v -e '^$' \
         -e 'Failed to connect to bus' -e 'System has not been booted with systemd' \
         -e 'Cannot find unit for' -e 'multi-user.target' -e 'local-fs.target' \
-        -e 'network.target' || true)"
+        -e 'network.target' -e 'network-online.target' -e 'remote-fs.target' || true)"
     if [ -n "$problems" ]; then
         echo "$problems"
         echo "check-unit: systemd-analyze verify reported problems in $unit"

@@ -1,5 +1,5 @@
 # Runs at install time (install(SCRIPT) in deploy/CMakeLists.txt), once per unit: writes the
-# unit (pmcd.service, pmc-serve.service) with the paths of this installation, which are known only now (CPack installs with prefix /usr into a
+# unit (pmcd.service, pmcd@.service, pmc-serve.service) with the paths of this installation, which are known only now (CPack installs with prefix /usr into a
 # staging DESTDIR whatever the build's prefix was). The units are written for prefix /usr; for
 # another prefix their pmcd, pmc, config and doc paths are rewritten.
 # Inputs (set by install(CODE) just before): PMC_UNIT_SOURCE, PMC_UNIT_DIR, PMC_BINDIR,
