@@ -54,6 +54,7 @@ endif()
 find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(PostgreSQL REQUIRED)  # libpq: the catalog's second backend
 find_package(spdlog REQUIRED)
 find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)

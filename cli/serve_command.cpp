@@ -117,7 +117,7 @@ void run_serve(const ServeArgs& args) {
     set_up_logging(args.log_level);
 
     storage::Archive archive = open_archive(args.location, storage::ArchiveAccess::read);
-    spdlog::info("catalog {}, stream store {}", archive.catalog.path().string(),
+    spdlog::info("catalog {}, stream store {}", archive.catalog.location().display(),
                  archive.store.directory().string());
     auto router = std::make_shared<serve::Router>(
         std::move(archive.catalog), std::move(archive.store), load_viewer(args.viewer));

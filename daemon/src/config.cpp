@@ -79,7 +79,11 @@ void apply_setting(Settings& settings, std::string_view key, std::string_view va
     if (key == "watch") {
         settings.watch_dirs.push_back(resolve_path(value, base_dir));
     } else if (key == "db") {
-        set_once(settings.db_path, resolve_path(value, base_dir), key, where);
+        // A PostgreSQL URI is no path: relative to nothing, kept as written.
+        set_once(settings.db_path,
+                 storage::is_postgres_uri(value) ? fs::path(std::string(value))
+                                                 : resolve_path(value, base_dir),
+                 key, where);
     } else if (key == "store") {
         set_once(settings.store_dir, resolve_path(value, base_dir), key, where);
     } else if (key == "threads") {
@@ -180,8 +184,12 @@ void resolve_storage_paths(const Settings& merged, Config& config) {
     if (!db) {
         throw ConfigError("catalog path: " + db.error().message);
     }
-    config.db_path = absolute_form(*db);
-    check_outside_watched(config.db_path, "the catalog", config);
+    if (db->is_postgres()) {
+        config.db_path = db->uri();  // untouched: absolute_form would fold its "//"
+    } else {
+        config.db_path = absolute_form(db->sqlite_path());
+        check_outside_watched(config.db_path, "the catalog", config);
+    }
 
     // Without a flag or $PMC_STORE, the store is the one the catalog recorded (known only once
     // it is open), else the default: left empty here, for storage::open_archive() to decide.

@@ -121,7 +121,8 @@ std::unique_ptr<storage::Archive> open_archive_or_throw(const Config& config,
                                                         storage::ArchiveAccess access) {
     auto archive = storage::open_archive({config.db_path, config.store_dir}, access);
     if (!archive) {
-        throw StartupError("cannot open the archive (catalog " + config.db_path.string() +
+        throw StartupError("cannot open the archive (catalog " +
+                           storage::CatalogLocation(config.db_path).display() +
                            "): " + archive.error().message);
     }
     return std::make_unique<storage::Archive>(std::move(*archive));
@@ -207,7 +208,7 @@ Daemon::Impl::Impl(Config config_, Settings flags_)
     writer = std::make_unique<storage::Archiver>(writer_archive->catalog, writer_archive->store);
     reader_archive = open_archive_or_throw(config, storage::ArchiveAccess::read);
     checker = std::make_unique<storage::Archiver>(reader_archive->catalog, reader_archive->store);
-    spdlog::info("catalog {}, stream store {}", shown(writer_archive->catalog.path()),
+    spdlog::info("catalog {}, stream store {}", shown(writer_archive->catalog.location().display()),
                  shown(writer_archive->store.directory()));
     cleanup_store();
     if (config.mode == RunMode::watch) {

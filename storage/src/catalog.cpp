@@ -271,29 +271,35 @@ Result<std::vector<std::uint64_t>> parse_degree_histogram(std::string_view text)
     return histogram;
 }
 
-Result<Catalog> Catalog::open(const std::filesystem::path& path, const CatalogOptions& options) {
+Result<Catalog> Catalog::open(const CatalogLocation& location, const CatalogOptions& options) {
     DatabaseOptions db_options;
     db_options.mode =
         options.access == CatalogAccess::create ? OpenMode::create : OpenMode::read_only;
     db_options.busy_timeout_ms = options.busy_timeout_ms;
-    auto opened = Database::open(path, db_options);
-    if (!opened.ok() && opened.error().code == ErrorCode::not_found) {
+    const auto missing = [&] {
         return make_error(ErrorCode::not_found,
-                          "no catalog at " + path.string() +
+                          "no catalog at " + location.display() +
                               " (nothing archived there yet: see pmc add and pmcd, --db, $PMC_DB)");
-    }
+    };
+    auto opened = Database::open(location, db_options);
+    if (!opened.ok() && opened.error().code == ErrorCode::not_found)
+        return missing();
     PMC_TRY_ASSIGN(Database db, std::move(opened));
     if (options.access == CatalogAccess::create) {
         PMC_TRY(migrate(db));
         return Catalog(std::move(db));
     }
     PMC_TRY_ASSIGN(const int version, schema_version(db));
+    // A PostgreSQL database exists before any catalog is in it: no tables is no catalog.
+    if (version == 0 && db.kind() == DatabaseKind::postgres)
+        return missing();
     if (version > k_schema_version)
         PMC_TRY(migrate(db));  // fails with the message for a newer catalog
     if (version < k_schema_version) {
         return make_error(ErrorCode::unsupported_version,
-                          path.string() + ": catalog schema version " + std::to_string(version) +
-                              " is older than this pmc's (" + std::to_string(k_schema_version) +
+                          location.display() + ": catalog schema version " +
+                              std::to_string(version) + " is older than this pmc's (" +
+                              std::to_string(k_schema_version) +
                               "); a reader does not migrate it: run pmcd or pmc add once");
     }
     return Catalog(std::move(db));
@@ -326,10 +332,13 @@ Result<std::optional<std::string>> Catalog::upsert(const CatalogEntry& entry) {
             Statement insert,
             m_db.prepare("INSERT INTO meshes (" + std::string(k_entry_columns.substr(4)) +
                          ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
-                         "?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)"));
+                         "?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22) RETURNING id"));
         bind_entry(insert, entry, now_seconds());
-        PMC_TRY(insert.run());
-        id = m_db.last_insert_rowid();
+        PMC_TRY_ASSIGN(const bool returned, insert.step());
+        if (!returned)
+            return make_error(ErrorCode::internal, m_db.name() + ": INSERT returned no id");
+        id = insert.column_int(0);
+        PMC_TRY(insert.run());  // done: SQLite commits no statement left mid-way
     }
     PMC_TRY(insert_lods(m_db, id, entry.lods));
     PMC_TRY(transaction.commit());
@@ -412,11 +421,12 @@ Result<CatalogEntry> Catalog::find(std::string_view query) {
         PMC_TRY(snapshot.commit());
         return std::move(*exact);
     }
-    // Suffix at a '/' boundary; substr() and length() count characters on both sides.
+    // Suffix at a '/' boundary; substr() and length() count characters on both sides, and the
+    // positions are counted from the start (PostgreSQL's substr has no negative positions).
     PMC_TRY_ASSIGN(Statement suffix,
-                   m_db.prepare("SELECT name FROM meshes WHERE length(name) > length(?1) + 0 AND "
-                                "substr(name, -length(?1)) = ?1 AND "
-                                "substr(name, -length(?1) - 1, 1) = '/' ORDER BY name"));
+                   m_db.prepare("SELECT name FROM meshes WHERE length(name) > length(?1) AND "
+                                "substr(name, length(name) - length(?1) + 1) = ?1 AND "
+                                "substr(name, length(name) - length(?1), 1) = '/' ORDER BY name"));
     suffix.bind(1, query);
     std::vector<std::string> matches;
     while (true) {
@@ -440,7 +450,7 @@ Result<CatalogEntry> Catalog::find(std::string_view query) {
                               join_names(matches, 10) + "; give more of the name");
     }
     PMC_TRY_ASSIGN(const std::vector<std::string> close, close_matches(query));
-    std::string message = "no model \"" + std::string(query) + "\" in " + m_db.path().string();
+    std::string message = "no model \"" + std::string(query) + "\" in " + m_db.name();
     if (!close.empty()) {
         message += "; did you mean: " + join_names(close, close.size()) + "?";
     }
@@ -503,8 +513,9 @@ Result<std::optional<std::string>> Catalog::remove(std::string_view name) {
 }
 
 Result<bool> Catalog::references(std::string_view location) {
-    PMC_TRY_ASSIGN(Statement select, m_db.prepare("SELECT EXISTS (SELECT 1 FROM meshes WHERE "
-                                                  "stream_location = ?1)"));
+    PMC_TRY_ASSIGN(Statement select,
+                   m_db.prepare("SELECT count(*) FROM (SELECT 1 FROM meshes WHERE "
+                                "stream_location = ?1 LIMIT 1) AS used"));
     select.bind(1, location);
     PMC_TRY(select.step());
     return select.column_int(0) != 0;
@@ -535,8 +546,9 @@ Result<std::optional<std::filesystem::path>> Catalog::recorded_store() {
 }
 
 Status Catalog::record_store(const std::filesystem::path& store_dir) {
-    PMC_TRY_ASSIGN(Statement insert, m_db.prepare("INSERT OR REPLACE INTO meta (key, value) "
-                                                  "VALUES ('store_dir', ?1)"));
+    PMC_TRY_ASSIGN(Statement insert,
+                   m_db.prepare("INSERT INTO meta (key, value) VALUES ('store_dir', ?1) "
+                                "ON CONFLICT (key) DO UPDATE SET value = excluded.value"));
     insert.bind(1, store_dir.string());
     return insert.run();
 }

@@ -38,9 +38,9 @@ Result<std::filesystem::path> choose_store(Catalog& catalog, const ArchiveLocati
     PMC_TRY_ASSIGN(const std::optional<std::filesystem::path> recorded, catalog.recorded_store());
     if (access == ArchiveAccess::write && asked && recorded && !same_directory(*asked, *recorded)) {
         return make_error(ErrorCode::invalid_argument,
-                          catalog.path().string() + " keeps its streams in " + recorded->string() +
-                              ", not " + asked->string() + "; pass --store " + recorded->string() +
-                              " (or another --db)");
+                          catalog.location().display() + " keeps its streams in " +
+                              recorded->string() + ", not " + asked->string() + "; pass --store " +
+                              recorded->string() + " (or another --db)");
     }
     if (asked) {
         return absolute_or_same(*asked);
@@ -48,8 +48,14 @@ Result<std::filesystem::path> choose_store(Catalog& catalog, const ArchiveLocati
     if (recorded) {
         return *recorded;
     }
+    if (catalog.location().is_postgres()) {
+        // Several machines may share a server; a directory is only ever one machine's choice.
+        return make_error(ErrorCode::invalid_argument,
+                          catalog.location().display() +
+                              " records no stream store yet: pass --store or set $PMC_STORE");
+    }
     // Beside the catalog: <data>/catalog.sqlite and <data>/streams for the defaults.
-    return absolute_or_same(catalog.path()).parent_path() / "streams";
+    return absolute_or_same(catalog.location().sqlite_path()).parent_path() / "streams";
 }
 
 }  // namespace
@@ -68,16 +74,16 @@ Result<std::filesystem::path> default_data_dir() {
     return home / ".local" / "share" / "pmc";
 }
 
-Result<std::filesystem::path> resolve_db_path(const std::filesystem::path& flag) {
+Result<CatalogLocation> resolve_db_path(const CatalogLocation& flag) {
     if (!flag.empty()) {
         return flag;
     }
-    const std::filesystem::path from_environment = environment_path("PMC_DB");
-    if (!from_environment.empty()) {
-        return from_environment;
+    const char* from_environment = std::getenv("PMC_DB");
+    if (from_environment != nullptr && *from_environment != '\0') {
+        return CatalogLocation(from_environment);
     }
     PMC_TRY_ASSIGN(const std::filesystem::path data, default_data_dir());
-    return data / "catalog.sqlite";
+    return CatalogLocation(data / "catalog.sqlite");
 }
 
 std::optional<std::filesystem::path> explicit_store_dir(const std::filesystem::path& flag) {
@@ -93,18 +99,19 @@ std::optional<std::filesystem::path> explicit_store_dir(const std::filesystem::p
 
 Result<Archive> open_archive(const ArchiveLocation& location, ArchiveAccess access,
                              StreamStoreOptions store_options) {
-    PMC_TRY_ASSIGN(const std::filesystem::path db_path, resolve_db_path(location.db));
+    PMC_TRY_ASSIGN(const CatalogLocation db, resolve_db_path(location.db));
     CatalogOptions options;
     options.access = access == ArchiveAccess::write ? CatalogAccess::create : CatalogAccess::read;
-    if (access == ArchiveAccess::write && db_path.has_parent_path()) {
+    if (access == ArchiveAccess::write && !db.is_postgres() && db.sqlite_path().has_parent_path()) {
+        const std::filesystem::path parent = db.sqlite_path().parent_path();
         std::error_code ec;
-        std::filesystem::create_directories(db_path.parent_path(), ec);
+        std::filesystem::create_directories(parent, ec);
         if (ec) {
             return make_error(ErrorCode::io_error,
-                              db_path.parent_path().string() + ": cannot create: " + ec.message());
+                              parent.string() + ": cannot create: " + ec.message());
         }
     }
-    PMC_TRY_ASSIGN(Catalog catalog, Catalog::open(db_path, options));
+    PMC_TRY_ASSIGN(Catalog catalog, Catalog::open(db, options));
     PMC_TRY_ASSIGN(const std::filesystem::path store_dir, choose_store(catalog, location, access));
     store_options.access = access == ArchiveAccess::write ? StoreAccess::write : StoreAccess::read;
     PMC_TRY_ASSIGN(StreamStore store, StreamStore::open(store_dir, std::move(store_options)));

@@ -1,47 +1,22 @@
 #include "pmc/storage/statement.hpp"
 
-#include <sqlite3.h>
-
 #include <cassert>
 #include <limits>
 #include <utility>
 
-#include "pmc/storage/database.hpp"
+#include "backend.hpp"
 
 namespace pmc::storage {
 
-Statement::Statement(Statement&& other) noexcept
-    : m_db(other.m_db),
-      m_stmt(std::exchange(other.m_stmt, nullptr)),
-      m_bind_error(other.m_bind_error),
-      m_bind_error_index(other.m_bind_error_index) {}
+Statement::Statement(std::unique_ptr<detail::StatementBackend> backend)
+    : m_backend(std::move(backend)) {}
 
-Statement& Statement::operator=(Statement&& other) noexcept {
-    if (this != &other) {
-        sqlite3_finalize(m_stmt);
-        m_db = other.m_db;
-        m_stmt = std::exchange(other.m_stmt, nullptr);
-        m_bind_error = other.m_bind_error;
-        m_bind_error_index = other.m_bind_error_index;
-    }
-    return *this;
-}
-
-Statement::~Statement() {
-    sqlite3_finalize(m_stmt);
-}
-
-void Statement::note_bind(int rc, int index) {
-    // SQLITE_RANGE would be a wrong index in our own SQL: a bug, caught in tests.
-    assert(rc != SQLITE_RANGE);
-    if (rc != SQLITE_OK && m_bind_error == 0) {
-        m_bind_error = rc;
-        m_bind_error_index = index;
-    }
-}
+Statement::Statement(Statement&& other) noexcept = default;
+Statement& Statement::operator=(Statement&& other) noexcept = default;
+Statement::~Statement() = default;
 
 Statement& Statement::bind(int index, std::int64_t value) {
-    note_bind(sqlite3_bind_int64(m_stmt, index, value), index);
+    m_backend->bind_int(index, value);
     return *this;
 }
 
@@ -51,37 +26,22 @@ Statement& Statement::bind(int index, std::uint64_t value) {
 }
 
 Statement& Statement::bind(int index, double value) {
-    note_bind(sqlite3_bind_double(m_stmt, index, value), index);
+    m_backend->bind_double(index, value);
     return *this;
 }
 
 Statement& Statement::bind(int index, std::string_view value) {
-    note_bind(sqlite3_bind_text64(m_stmt, index, value.data(), value.size(), SQLITE_TRANSIENT,
-                                  SQLITE_UTF8),
-              index);
+    m_backend->bind_text(index, value);
     return *this;
 }
 
 Statement& Statement::bind_null(int index) {
-    note_bind(sqlite3_bind_null(m_stmt, index), index);
+    m_backend->bind_null(index);
     return *this;
 }
 
 Result<bool> Statement::step() {
-    if (m_bind_error != 0) {
-        return make_error(ErrorCode::internal, m_db->path().string() + ": cannot bind parameter " +
-                                                   std::to_string(m_bind_error_index) + ": " +
-                                                   sqlite3_errstr(m_bind_error));
-    }
-    const int rc = sqlite3_step(m_stmt);
-    if (rc == SQLITE_ROW) {
-        return true;
-    }
-    if (rc == SQLITE_DONE) {
-        return false;
-    }
-    const char* sql = sqlite3_sql(m_stmt);
-    return m_db->last_error(std::string("cannot run \"") + std::string(sql).substr(0, 60) + "\"");
+    return m_backend->step();
 }
 
 Status Statement::run() {
@@ -94,18 +54,15 @@ Status Statement::run() {
 }
 
 void Statement::reset() {
-    sqlite3_reset(m_stmt);
-    sqlite3_clear_bindings(m_stmt);
-    m_bind_error = 0;
-    m_bind_error_index = 0;
+    m_backend->reset();
 }
 
 bool Statement::is_null(int column) const {
-    return sqlite3_column_type(m_stmt, column) == SQLITE_NULL;
+    return m_backend->is_null(column);
 }
 
 std::int64_t Statement::column_int(int column) const {
-    return sqlite3_column_int64(m_stmt, column);
+    return m_backend->column_int(column);
 }
 
 std::uint64_t Statement::column_uint(int column) const {
@@ -115,16 +72,11 @@ std::uint64_t Statement::column_uint(int column) const {
 }
 
 double Statement::column_double(int column) const {
-    return sqlite3_column_double(m_stmt, column);
+    return m_backend->column_double(column);
 }
 
 std::string Statement::column_text(int column) const {
-    const auto* text = sqlite3_column_text(m_stmt, column);
-    const int size = sqlite3_column_bytes(m_stmt, column);
-    if (text == nullptr) {
-        return {};
-    }
-    return std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(size));
+    return m_backend->column_text(column);
 }
 
 std::optional<std::int64_t> Statement::column_optional_int(int column) const {

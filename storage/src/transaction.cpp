@@ -24,7 +24,7 @@ Result<Transaction> Transaction::begin(Database& db, TransactionKind kind) {
         PMC_TRY(db.execute("SAVEPOINT " + savepoint));
         return Transaction(db, std::move(savepoint));
     }
-    PMC_TRY(db.execute(kind == TransactionKind::write ? "BEGIN IMMEDIATE" : "BEGIN DEFERRED"));
+    PMC_TRY(db.begin(kind));
     return Transaction(db, {});
 }
 
@@ -43,11 +43,12 @@ Status Transaction::commit() {
         return make_error(ErrorCode::internal, "commit of a transaction that is not active");
     }
     Database* db = std::exchange(m_db, nullptr);
-    Status status = m_savepoint.empty() ? db->execute("COMMIT")
-                                        : db->execute("RELEASE SAVEPOINT " + m_savepoint);
+    Status status =
+        m_savepoint.empty() ? db->commit() : db->execute("RELEASE SAVEPOINT " + m_savepoint);
     if (!status.ok()) {
-        // A failed COMMIT may leave the transaction open (e.g. SQLITE_BUSY): roll it back so the
-        // connection is usable and the outcome is the old state.
+        // A failed COMMIT may leave the transaction open (e.g. SQLITE_BUSY, or an aborted
+        // PostgreSQL transaction): roll it back so the connection is usable and the outcome is
+        // the old state.
         if (m_savepoint.empty() && db->in_transaction()) {
             (void)db->execute("ROLLBACK");
         }

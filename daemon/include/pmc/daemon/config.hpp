@@ -40,7 +40,7 @@ inline constexpr std::chrono::milliseconds k_max_settle{600'000};
 // from "given as the default". parse_config_text() fills one from a file, main() from flags.
 struct Settings {
     std::vector<std::filesystem::path> watch_dirs;  // `watch` may repeat
-    std::optional<std::filesystem::path> db_path;
+    std::optional<std::filesystem::path> db_path;   // or a PostgreSQL URI, kept as given
     std::optional<std::filesystem::path> store_dir;
     std::optional<int> threads;
     std::optional<int> bits;
@@ -57,10 +57,12 @@ struct Settings {
 // The resolved configuration the daemon runs with.
 struct Config {
     std::vector<std::filesystem::path> watch_dirs;  // absolute, canonical, none inside another
-    std::filesystem::path db_path;                  // empty: storage's default (paths.hpp)
-    std::filesystem::path store_dir;                // empty: storage's default (paths.hpp)
-    int threads = 1;                                // encode tasks running at once
-    int bits = 12;                                  // quantization bits per axis
+    // Empty: storage's default (paths.hpp). A SQLite path is absolute; a PostgreSQL URI
+    // (storage::CatalogLocation) is carried untouched and never shown as it is (its password).
+    std::filesystem::path db_path;
+    std::filesystem::path store_dir;  // empty: storage's default (paths.hpp)
+    int threads = 1;                  // encode tasks running at once
+    int bits = 12;                    // quantization bits per axis
     DracoBaseline draco_baseline = DracoBaseline::yes;
     // Streams restore every coordinate bit for bit (codec::EncodeOptions::exact_positions).
     bool exact_positions = false;

@@ -1,11 +1,12 @@
 #pragma once
-// The catalog: one SQLite database holding, per archived mesh, where its stream lives, what the
-// source was and one row per LOD. This is the repository API; all SQL lives behind it.
+// The catalog: one database (a SQLite file or a PostgreSQL database: catalog_location.hpp)
+// holding, per archived mesh, where its stream lives, what the source was and one row per LOD.
+// This is the repository API; all SQL lives behind it, and behaves the same on both backends.
 //
-// Concurrency: the database is in WAL mode, so any number of readers (pmc-get, pmc list, opened
-// read-only: see database.hpp) run while one writer commits; a writer waits up to the busy timeout
-// for another writer. A Catalog object is one connection: use it from one thread at a time (open
-// one per thread).
+// Concurrency: any number of readers (pmc-get, pmc list, opened read-only: see database.hpp) run
+// while one writer commits (SQLite: WAL mode; PostgreSQL: snapshots); a writer waits up to the
+// busy timeout for another writer. A Catalog object is one connection: use it from one thread at
+// a time (open one per thread).
 //
 // Failures and re-archives (the rule `pmc list` shows): an entry's status is that of the LAST
 // attempt at archiving its source. A failed attempt records status `failed`, its error and the
@@ -22,6 +23,7 @@
 
 #include "pmc/codec/distance.hpp"
 #include "pmc/codec/status.hpp"
+#include "pmc/storage/catalog_location.hpp"
 #include "pmc/storage/database.hpp"
 #include "pmc/storage/source_stamp.hpp"
 #include "pmc/storage/transaction.hpp"
@@ -95,6 +97,7 @@ enum class CatalogAccess {
     create,  // create the file and schema when missing (writers: pmc add, pmcd)
     read,    // never write (readers: pmc-get, pmc list, pmc show): work for a user who may only
              // read the catalog and on a read-only mount; not_found when the file is missing
+             // (PostgreSQL: when no writer has created the catalog's tables yet)
 };
 
 struct CatalogOptions {
@@ -104,14 +107,15 @@ struct CatalogOptions {
 
 class Catalog {
   public:
-    // Opens (and, to write, creates or migrates to the current schema) the catalog at `path`.
-    // Errors: not_found (missing file with CatalogAccess::read), io_error, or
+    // Opens (and, to write, creates or migrates to the current schema) the catalog at
+    // `location`. Errors: not_found (missing catalog with CatalogAccess::read), io_error (also
+    // for a PostgreSQL server that cannot be reached, named in the message), or
     // unsupported_version for a catalog written by a newer pmc, or, to read, by an older one
     // that no writer has migrated yet.
-    static Result<Catalog> open(const std::filesystem::path& path,
+    static Result<Catalog> open(const CatalogLocation& location,
                                 const CatalogOptions& options = {});
 
-    // A write transaction (BEGIN IMMEDIATE: waits for other writers up to the busy timeout).
+    // A write transaction (waits for other writers up to the busy timeout: transaction.hpp).
     // The methods below that write open their own (nested: a savepoint) transaction, so they
     // can be grouped under one. The stream store's mutations run under it too (see
     // Archiver::commit), which is what makes store cleanup safe against concurrent writers.
@@ -162,7 +166,7 @@ class Catalog {
     std::size_t entry_count_hint();  // rows in `meshes` (for logs and benches); 0 on error
 
     Database& database() { return m_db; }
-    const std::filesystem::path& path() const { return m_db.path(); }
+    const CatalogLocation& location() const { return m_db.location(); }
 
   private:
     explicit Catalog(Database db) : m_db(std::move(db)) {}

@@ -4,13 +4,15 @@
 //   store:   --store flag, else $PMC_STORE, else the store the catalog recorded when it was
 //            first written, else streams/ beside the catalog (so <data>/streams by default)
 // where <data> is $XDG_DATA_HOME/pmc, else $HOME/.local/share/pmc. pmcd and the commands all
-// resolve paths here so that they agree.
+// resolve paths here so that they agree. A catalog given as a PostgreSQL URI (--db or $PMC_DB,
+// catalog_location.hpp) has nothing beside it: its first writer needs --store or $PMC_STORE.
 
 #include <filesystem>
 #include <optional>
 
 #include "pmc/codec/status.hpp"
 #include "pmc/storage/catalog.hpp"
+#include "pmc/storage/catalog_location.hpp"
 #include "pmc/storage/stream_store.hpp"
 
 namespace pmc::storage {
@@ -18,8 +20,8 @@ namespace pmc::storage {
 // <data> above; invalid_argument when neither XDG_DATA_HOME nor HOME is set.
 Result<std::filesystem::path> default_data_dir();
 
-// The catalog path from an optional flag (empty path = no flag).
-Result<std::filesystem::path> resolve_db_path(const std::filesystem::path& flag = {});
+// The catalog location from an optional flag (empty = no flag); a URI is returned untouched.
+Result<CatalogLocation> resolve_db_path(const CatalogLocation& flag = {});
 
 // The store directory asked for explicitly: the flag, else $PMC_STORE; nullopt when neither.
 std::optional<std::filesystem::path> explicit_store_dir(const std::filesystem::path& flag = {});
@@ -36,7 +38,7 @@ struct Archive {
 };
 
 struct ArchiveLocation {
-    std::filesystem::path db;     // flag value or empty
+    CatalogLocation db;           // flag value or empty
     std::filesystem::path store;  // flag value or empty
 };
 

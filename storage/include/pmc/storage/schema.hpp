@@ -1,7 +1,9 @@
 #pragma once
-// The catalog's tables, versioned through PRAGMA user_version. Version 0 is an empty database;
-// every migration k -> k+1 is one step in schema.cpp, and migrate() runs the missing ones in a
-// single write transaction, so a crash mid-migration leaves the old version intact.
+// The catalog's tables, versioned through PRAGMA user_version (SQLite) or the one-row table
+// pmc_schema (PostgreSQL). Version 0 is an empty database; every migration k -> k+1 is one step
+// in schema.cpp, written once per backend, and migrate() runs the missing ones in a single
+// write transaction (PostgreSQL: under the catalog's write lock), so a crash mid-migration
+// leaves the old version intact.
 //
 // Version 1: meshes (one row per name) and lods (one row per LOD, cascading on delete).
 // Version 2: Draco encode/decode timings and the stream's source size on meshes, an index on
@@ -9,6 +11,7 @@
 //            directory).
 // Version 3: each LOD's stored distance to the input (rms, hausdorff) on lods.
 // Version 4: meshes.not_kept, what the source held that the stream does not keep (#16).
+// Version 5: claims (source_path, worker, expires_at): leases on source files (#20).
 
 #include "pmc/codec/status.hpp"
 
@@ -16,7 +19,7 @@ namespace pmc::storage {
 
 class Database;
 
-inline constexpr int k_schema_version = 4;
+inline constexpr int k_schema_version = 5;
 
 Result<int> schema_version(Database& db);
 

@@ -1,21 +1,24 @@
 #pragma once
-// RAII over a prepared statement. Parameters are 1-based (SQLite's convention), columns
-// 0-based. Binding never fails silently: a bind error is kept and returned by the next step().
-// Unsigned 64-bit values are stored as SQLite's signed INTEGER; values above INT64_MAX are a
-// caller bug (asserted) — counts and sizes never get there.
+// RAII over a prepared statement of either backend (database.hpp). Parameters are 1-based
+// (SQLite's convention), columns 0-based. Binding never fails silently: a bind error is kept
+// and returned by the next step(). Integers are signed 64-bit on both backends: unsigned values
+// above INT64_MAX are a caller bug (asserted) — counts and sizes never get there.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
 #include "pmc/codec/status.hpp"
 
-struct sqlite3_stmt;
-
 namespace pmc::storage {
 
 class Database;
+
+namespace detail {
+class StatementBackend;
+}
 
 class Statement {
   public:
@@ -30,7 +33,7 @@ class Statement {
     Statement& bind(int index, int value) { return bind(index, std::int64_t{value}); }
     Statement& bind(int index, std::uint32_t value) { return bind(index, std::int64_t{value}); }
     Statement& bind(int index, double value);
-    Statement& bind(int index, std::string_view value);  // copied (SQLITE_TRANSIENT)
+    Statement& bind(int index, std::string_view value);  // copied
     Statement& bind(int index, const char* value) { return bind(index, std::string_view(value)); }
     Statement& bind(int index, const std::string& value) {
         return bind(index, std::string_view(value));
@@ -45,7 +48,7 @@ class Statement {
     Result<bool> step();
     // Steps to completion, ignoring rows (INSERT, UPDATE, DELETE).
     Status run();
-    // Ready to run again with new bindings.
+    // Ready to run again with new bindings (the old ones are cleared).
     void reset();
 
     bool is_null(int column) const;
@@ -60,13 +63,9 @@ class Statement {
 
   private:
     friend class Database;
-    Statement(const Database& db, sqlite3_stmt* statement) : m_db(&db), m_stmt(statement) {}
-    void note_bind(int rc, int index);
+    explicit Statement(std::unique_ptr<detail::StatementBackend> backend);
 
-    const Database* m_db = nullptr;
-    sqlite3_stmt* m_stmt = nullptr;
-    int m_bind_error = 0;  // first failed bind's result code, reported by step()
-    int m_bind_error_index = 0;
+    std::unique_ptr<detail::StatementBackend> m_backend;
 };
 
 }  // namespace pmc::storage

@@ -2,6 +2,16 @@
 // RAII transaction. A transaction that is not committed is rolled back by its destructor: a
 // destructor never commits. Opened inside another transaction it becomes a SAVEPOINT, so
 // functions that write can open their own and still be grouped by a caller.
+//
+// Both backends give a kind the same meaning:
+//   write  SQLite: BEGIN IMMEDIATE. PostgreSQL: BEGIN (read committed) then
+//          pg_advisory_xact_lock on the catalog's one key, with the busy timeout as
+//          lock_timeout. Either way one writer at a time, and a writer that got the lock sees
+//          every earlier writer's commit (Archiver::commit's store cleanup relies on that).
+//   read   SQLite: BEGIN DEFERRED. PostgreSQL: BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY.
+//          Either way a consistent snapshot across several lookups.
+// A failed statement inside a PostgreSQL transaction aborts it: commit() then fails and the
+// transaction is rolled back, as a failed COMMIT is on SQLite.
 
 #include <string>
 
@@ -12,9 +22,9 @@ namespace pmc::storage {
 class Database;
 
 enum class TransactionKind {
-    read,   // BEGIN DEFERRED: a snapshot for reading
-    write,  // BEGIN IMMEDIATE: takes the write lock now (waits up to the busy timeout), so a
-            // writer never fails half-way with SQLITE_BUSY on the read-to-write upgrade
+    read,   // a snapshot for reading
+    write,  // takes the write lock now (waits up to the busy timeout), so a writer never fails
+            // half-way with SQLITE_BUSY on the read-to-write upgrade
 };
 
 class Transaction {
