@@ -22,6 +22,7 @@
 #include "pmc/storage/paths.hpp"
 #include "pmc/storage/stream_store.hpp"
 #include "temp_dir.hpp"
+#include "test_catalogs.hpp"
 
 namespace pmc::storage {
 namespace {
@@ -32,11 +33,14 @@ void expect_same_mesh(const Mesh& a, const Mesh& b, const std::string& what) {
     EXPECT_EQ(a.face_indices, b.face_indices) << what;
 }
 
-class ArchiveEndToEnd : public pmc::test::TempDirTest {
+class ArchiveEndToEnd : public test::CatalogBackendTest {
   protected:
     void SetUp() override {
-        auto archive = open_archive({temp_path() / "catalog.sqlite", temp_path() / "streams"},
-                                    ArchiveAccess::write);
+        CatalogBackendTest::SetUp();
+        if (IsSkipped())
+            return;
+        auto archive =
+            open_archive({catalog_location(), temp_path() / "streams"}, ArchiveAccess::write);
         ASSERT_TRUE(archive.ok()) << archive.error().message;
         m_archive.emplace(std::move(archive).value());
     }
@@ -62,12 +66,17 @@ class ArchiveEndToEnd : public pmc::test::TempDirTest {
     }
 
     Catalog& catalog() { return m_archive->catalog; }
+    // The catalog as pmc-get's --db, quoted for the shell.
+    std::string db_flag() const {
+        return test::shell_quoted(is_postgres() ? catalog_location().uri()
+                                                : catalog_location().sqlite_path().string());
+    }
     StreamStore& store() { return m_archive->store; }
 
     std::optional<Archive> m_archive;
 };
 
-TEST_F(ArchiveEndToEnd, EveryLodReadsExactlyItsPrefixAndDecodesLikeTheCodec) {
+TEST_P(ArchiveEndToEnd, EveryLodReadsExactlyItsPrefixAndDecodesLikeTheCodec) {
     const auto source = write_mesh("shapes/torus.off", io::synthetic::quad_torus(24, 16));
     const ArchiveOutcome outcome = archive(source);
     ASSERT_EQ(outcome.status, EntryStatus::archived) << outcome.error->message;
@@ -108,7 +117,7 @@ TEST_F(ArchiveEndToEnd, EveryLodReadsExactlyItsPrefixAndDecodesLikeTheCodec) {
     }
 }
 
-TEST_F(ArchiveEndToEnd, ReArchivingAChangedSourceReplacesItsStream) {
+TEST_P(ArchiveEndToEnd, ReArchivingAChangedSourceReplacesItsStream) {
     const auto source = write_mesh("sphere.off", io::synthetic::triangle_sphere(2));
     ASSERT_EQ(archive(source, false).status, EntryStatus::archived);
     const CatalogEntry first = catalog().get("sphere")->value();
@@ -126,7 +135,7 @@ TEST_F(ArchiveEndToEnd, ReArchivingAChangedSourceReplacesItsStream) {
     EXPECT_TRUE(second.draco_bytes.has_value());
 }
 
-TEST_F(ArchiveEndToEnd, BadSourceIsRecordedAndAGoodOldStreamKept) {
+TEST_P(ArchiveEndToEnd, BadSourceIsRecordedAndAGoodOldStreamKept) {
     const auto source = write_mesh("cube.off", io::synthetic::quad_grid(4, 4));
     ASSERT_EQ(archive(source).status, EntryStatus::archived);
     const std::string good = catalog().get("cube")->value().stream->location;
@@ -150,7 +159,7 @@ TEST_F(ArchiveEndToEnd, BadSourceIsRecordedAndAGoodOldStreamKept) {
     EXPECT_TRUE(decode_prefix(*fetched).ok());
 }
 
-TEST_F(ArchiveEndToEnd, UnreadableSourceFailsWithItsName) {
+TEST_P(ArchiveEndToEnd, UnreadableSourceFailsWithItsName) {
     ArchiveRequest request;
     request.source = temp_path() / "missing.ply";
     request.name = "missing";
@@ -197,7 +206,7 @@ std::optional<std::uint64_t> bytes_read_in(const std::string& output) {
     return std::stoull(output.substr(start, at - start));
 }
 
-TEST_F(ArchiveEndToEnd, PmcGetBudgetEdgeCases) {
+TEST_P(ArchiveEndToEnd, PmcGetBudgetEdgeCases) {
     const std::filesystem::path pmc_get = std::filesystem::path(PMC_BINARY_DIR) / "cli" / "pmc-get";
     if (!std::filesystem::exists(pmc_get)) {
         GTEST_SKIP() << pmc_get << " is not built";
@@ -206,8 +215,7 @@ TEST_F(ArchiveEndToEnd, PmcGetBudgetEdgeCases) {
     ASSERT_EQ(archive(source).status, EntryStatus::archived);
     const CatalogEntry entry = catalog().get("grid")->value();
     ASSERT_GE(entry.lods.size(), 2u);
-    const std::string options = " --db " + (temp_path() / "catalog.sqlite").string() + " -o " +
-                                (temp_path() / "out.off").string();
+    const std::string options = " --db " + db_flag() + " -o " + (temp_path() / "out.off").string();
     const std::string base = pmc_get.string() + " grid" + options;
     for (std::uint32_t k = 0; k < entry.lods.size(); ++k) {
         const std::uint64_t end = entry.lods[k].byte_end;
@@ -233,8 +241,7 @@ TEST_F(ArchiveEndToEnd, PmcGetBudgetEdgeCases) {
     EXPECT_NE(too_small.output.find(std::to_string(entry.lods[0].byte_end)), std::string::npos)
         << too_small.output;
     // --lod and stdout.
-    RunResult to_stdout = run(pmc_get.string() + " grid --lod 0 -o - --db " +
-                              (temp_path() / "catalog.sqlite").string());
+    RunResult to_stdout = run(pmc_get.string() + " grid --lod 0 -o - --db " + db_flag());
     ASSERT_EQ(to_stdout.exit_code, 0) << to_stdout.output;
     EXPECT_NE(to_stdout.output.find("OFF"), std::string::npos);
     // Unknown name: close matches.
@@ -245,7 +252,7 @@ TEST_F(ArchiveEndToEnd, PmcGetBudgetEdgeCases) {
 
 // --max-error reads only the prefix of the LOD it picks (the catalog holds every LOD's stored
 // error), with --hausdorff the maximum; --triangulate writes triangles.
-TEST_F(ArchiveEndToEnd, PmcGetMaxErrorReadsOnlyThePrefixOfTheLodItPicks) {
+TEST_P(ArchiveEndToEnd, PmcGetMaxErrorReadsOnlyThePrefixOfTheLodItPicks) {
     const std::filesystem::path pmc_get = std::filesystem::path(PMC_BINARY_DIR) / "cli" / "pmc-get";
     if (!std::filesystem::exists(pmc_get)) {
         GTEST_SKIP() << pmc_get << " is not built";
@@ -254,8 +261,7 @@ TEST_F(ArchiveEndToEnd, PmcGetMaxErrorReadsOnlyThePrefixOfTheLodItPicks) {
     ASSERT_EQ(archive(source).status, EntryStatus::archived);
     const CatalogEntry entry = catalog().get("sphere")->value();
     ASSERT_GE(entry.lods.size(), 3u);
-    const std::string base = pmc_get.string() + " sphere --db " +
-                             (temp_path() / "catalog.sqlite").string() + " -o " +
+    const std::string base = pmc_get.string() + " sphere --db " + db_flag() + " -o " +
                              (temp_path() / "out.off").string();
     for (const bool hausdorff : {false, true}) {
         for (std::uint32_t k = 0; k < entry.lods.size(); ++k) {
@@ -288,6 +294,8 @@ TEST_F(ArchiveEndToEnd, PmcGetMaxErrorReadsOnlyThePrefixOfTheLodItPicks) {
     EXPECT_NE(impossible.exit_code, 0);
     EXPECT_NE(impossible.output.find("no LOD has"), std::string::npos) << impossible.output;
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, ArchiveEndToEnd, PMC_CATALOG_BACKENDS);
 
 }  // namespace
 }  // namespace pmc::storage

@@ -14,15 +14,19 @@
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/stream_store.hpp"
 #include "temp_dir.hpp"
+#include "test_catalogs.hpp"
 
 namespace pmc::storage {
 namespace {
 
-class ArchiverCommit : public pmc::test::TempDirTest {
+class ArchiverCommit : public test::CatalogBackendTest {
   protected:
     void SetUp() override {
-        auto catalog = Catalog::open(temp_path() / "catalog.sqlite");
-        ASSERT_TRUE(catalog.ok());
+        CatalogBackendTest::SetUp();
+        if (IsSkipped())
+            return;
+        auto catalog = Catalog::open(catalog_location());
+        ASSERT_TRUE(catalog.ok()) << catalog.error().message;
         auto store = StreamStore::open(temp_path() / "streams");
         ASSERT_TRUE(store.ok());
         m_catalog.emplace(std::move(catalog).value());
@@ -42,7 +46,7 @@ class ArchiverCommit : public pmc::test::TempDirTest {
     std::optional<Archiver> m_archiver;
 };
 
-TEST_F(ArchiverCommit, StoresTheStreamThenTheRow) {
+TEST_P(ArchiverCommit, StoresTheStreamThenTheRow) {
     const std::vector<std::uint8_t> bytes = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
     const ArchiveOutcome outcome =
         commit(test::prepared_stream("lion", temp_path() / "lion.off", bytes, {4, 10}));
@@ -63,7 +67,7 @@ TEST_F(ArchiverCommit, StoresTheStreamThenTheRow) {
 
 // The whole path from a source file: what the reader reports as not kept reaches the outcome
 // (pmc add's warning, pmcd's log line) and the catalog entry.
-TEST_F(ArchiverCommit, WhatTheSourceHoldsButTheStreamDoesNotReachesOutcomeAndCatalog) {
+TEST_P(ArchiverCommit, WhatTheSourceHoldsButTheStreamDoesNotReachesOutcomeAndCatalog) {
     std::string text = io::format_mesh(io::synthetic::tetrahedron(), io::MeshFormat::obj);
     text += "vn 0 0 1\nusemtl red\n";
     const auto source = temp_dir().write_file("cup.obj", text);
@@ -84,7 +88,7 @@ TEST_F(ArchiverCommit, WhatTheSourceHoldsButTheStreamDoesNotReachesOutcomeAndCat
 
 // A source that is not a 2-manifold, archived with exact positions: the catalog says so, and
 // its whole stream gives back the source's own numbers.
-TEST_F(ArchiverCommit, ExactPositionsOfANonManifoldSourceAreRecordedAndRestored) {
+TEST_P(ArchiverCommit, ExactPositionsOfANonManifoldSourceAreRecordedAndRestored) {
     const auto source =
         temp_dir().write_file("fins.off",
                               "OFF\n5 3 0\n0.1 0 0\n1 0.2 0\n0 1 0.3\n0 -1 0.7\n0 0.01 1\n"
@@ -113,7 +117,7 @@ TEST_F(ArchiverCommit, ExactPositionsOfANonManifoldSourceAreRecordedAndRestored)
     EXPECT_EQ(decoded->mesh.face_count(), 3u);
 }
 
-TEST_F(ArchiverCommit, ReArchiveReplacesAndRemovesTheOldStream) {
+TEST_P(ArchiverCommit, ReArchiveReplacesAndRemovesTheOldStream) {
     commit(test::prepared_stream("lion", temp_path() / "lion.off", {1, 2, 3}, {3}));
     const std::string old_location = entry("lion").stream->location;
     commit(test::prepared_stream("lion", temp_path() / "lion.off", {4, 5, 6, 7}, {2, 4}));
@@ -123,7 +127,7 @@ TEST_F(ArchiverCommit, ReArchiveReplacesAndRemovesTheOldStream) {
     EXPECT_EQ(*m_store->locations(), std::vector<std::string>{lion.stream->location});
 }
 
-TEST_F(ArchiverCommit, SharedStreamSurvivesItsFirstOwnerMoving) {
+TEST_P(ArchiverCommit, SharedStreamSurvivesItsFirstOwnerMoving) {
     commit(test::prepared_stream("a", temp_path() / "a.off", {1, 2, 3}, {3}));
     const ArchiveOutcome b =
         commit(test::prepared_stream("b", temp_path() / "b.off", {1, 2, 3}, {3}));
@@ -133,7 +137,7 @@ TEST_F(ArchiverCommit, SharedStreamSurvivesItsFirstOwnerMoving) {
     EXPECT_TRUE(m_store->contains(shared));  // b still points at it
 }
 
-TEST_F(ArchiverCommit, FailedReArchiveKeepsTheOldGoodStream) {
+TEST_P(ArchiverCommit, FailedReArchiveKeepsTheOldGoodStream) {
     commit(test::prepared_stream("lion", temp_path() / "lion.off", {1, 2, 3}, {3}));
     const std::string good = entry("lion").stream->location;
     const ArchiveOutcome outcome = commit(
@@ -147,7 +151,7 @@ TEST_F(ArchiverCommit, FailedReArchiveKeepsTheOldGoodStream) {
     EXPECT_TRUE(m_store->contains(good));
 }
 
-TEST_F(ArchiverCommit, FailureOfANewSourceIsRecordedWithoutStream) {
+TEST_P(ArchiverCommit, FailureOfANewSourceIsRecordedWithoutStream) {
     const ArchiveOutcome outcome =
         commit(test::prepared_failure("bad", temp_path() / "bad.obj", "bad.obj: not manifold"));
     EXPECT_FALSE(outcome.kept_previous_stream);
@@ -162,7 +166,7 @@ std::vector<std::uint8_t> current_stream() {
     return encoded.ok() ? encoded->bytes : std::vector<std::uint8_t>{};
 }
 
-TEST_F(ArchiverCommit, UnchangedMeansSameSizeMtimeAndHash) {
+TEST_P(ArchiverCommit, UnchangedMeansSameSizeMtimeAndHash) {
     const auto source = temp_dir().write_file("cube.off", "OFF\n0 0 0\n");
     const std::vector<std::uint8_t> stream = current_stream();
     PreparedArchive prepared = test::prepared_stream("cube", source, stream, {stream.size()});
@@ -176,7 +180,7 @@ TEST_F(ArchiverCommit, UnchangedMeansSameSizeMtimeAndHash) {
     EXPECT_FALSE(*m_archiver->is_unchanged(source, "cube"));
 }
 
-TEST_F(ArchiverCommit, AStreamThisBuildCannotReadIsNotUnchanged) {
+TEST_P(ArchiverCommit, AStreamThisBuildCannotReadIsNotUnchanged) {
     // The source is the same, but its stream was written in a format version this build does
     // not decode (by a newer pmc, or before the first stable version), or is gone from the
     // store: archiving it again is what repairs it.
@@ -234,6 +238,8 @@ TEST(ArchiveName, DotComponentsAndControlCharactersAreRefused) {
     EXPECT_FALSE(check_archive_name("").ok());
     EXPECT_TRUE(check_archive_name("statues/lion").ok());
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, ArchiverCommit, PMC_CATALOG_BACKENDS);
 
 }  // namespace
 }  // namespace pmc::storage

@@ -4,6 +4,7 @@
 
 #include "entry_builders.hpp"
 #include "temp_dir.hpp"
+#include "test_catalogs.hpp"
 
 namespace pmc::storage {
 namespace {
@@ -11,10 +12,13 @@ namespace {
 using test::archived_entry;
 using test::fake_location;
 
-class CatalogTest : public pmc::test::TempDirTest {
+class CatalogTest : public test::CatalogBackendTest {
   protected:
     void SetUp() override {
-        auto opened = Catalog::open(temp_path() / "catalog.sqlite");
+        CatalogBackendTest::SetUp();
+        if (IsSkipped())
+            return;
+        auto opened = Catalog::open(catalog_location());
         ASSERT_TRUE(opened.ok()) << opened.error().message;
         m_catalog.emplace(std::move(opened).value());
     }
@@ -35,7 +39,7 @@ class CatalogTest : public pmc::test::TempDirTest {
     std::optional<Catalog> m_catalog;
 };
 
-TEST_F(CatalogTest, UpsertStoresEveryField) {
+TEST_P(CatalogTest, UpsertStoresEveryField) {
     const CatalogEntry entry = archived_entry("statues/lion", {100, 250, 900}, fake_location(1));
     add(entry);
     CatalogEntry back = get("statues/lion");
@@ -59,7 +63,7 @@ TEST_F(CatalogTest, UpsertStoresEveryField) {
     EXPECT_EQ(back.lods, entry.lods);
 }
 
-TEST_F(CatalogTest, NotKeptItemsRoundTripAndFollowTheStream) {
+TEST_P(CatalogTest, NotKeptItemsRoundTripAndFollowTheStream) {
     CatalogEntry entry = archived_entry("cup", {100, 900}, fake_location(1));
     entry.not_kept = {"OBJ normals (vn, 1,234 lines)", "OBJ groups (g, 1 line)",
                       "PLY vertex property red (uchar)"};
@@ -80,7 +84,7 @@ TEST_F(CatalogTest, NotKeptItemsRoundTripAndFollowTheStream) {
     ASSERT_EQ(catalog().list()->size(), 1u);
 }
 
-TEST_F(CatalogTest, ReplaceKeepsTheIdAndReturnsTheOldLocation) {
+TEST_P(CatalogTest, ReplaceKeepsTheIdAndReturnsTheOldLocation) {
     add(archived_entry("lion", {100, 900}, fake_location(1)));
     const std::int64_t id = get("lion").id;
     auto replaced = catalog().upsert(archived_entry("lion", {50, 60, 70}, fake_location(2)));
@@ -97,7 +101,7 @@ TEST_F(CatalogTest, ReplaceKeepsTheIdAndReturnsTheOldLocation) {
     EXPECT_EQ(*catalog().database().query_int("SELECT count(*) FROM lods"), 3);
 }
 
-TEST_F(CatalogTest, RejectsInconsistentLodTables) {
+TEST_P(CatalogTest, RejectsInconsistentLodTables) {
     CatalogEntry entry = archived_entry("bad", {100, 200}, fake_location(1));
     entry.lods[1].byte_end = 100;  // not increasing
     EXPECT_EQ(catalog().upsert(entry).error().code, ErrorCode::invalid_argument);
@@ -110,7 +114,7 @@ TEST_F(CatalogTest, RejectsInconsistentLodTables) {
     EXPECT_EQ(catalog().entry_count_hint(), 0u);
 }
 
-TEST_F(CatalogTest, FailedReArchiveKeepsThePreviousStream) {
+TEST_P(CatalogTest, FailedReArchiveKeepsThePreviousStream) {
     add(archived_entry("lion", {100, 900}, fake_location(1)));
     CatalogEntry failed;
     failed.name = "lion";
@@ -132,7 +136,7 @@ TEST_F(CatalogTest, FailedReArchiveKeepsThePreviousStream) {
     EXPECT_TRUE(*catalog().references(fake_location(1)));
 }
 
-TEST_F(CatalogTest, FailureWithoutPreviousStreamHasNoStream) {
+TEST_P(CatalogTest, FailureWithoutPreviousStreamHasNoStream) {
     CatalogEntry failed;
     failed.name = "broken";
     failed.source_path = "/archive/broken.obj";
@@ -150,7 +154,7 @@ TEST_F(CatalogTest, FailureWithoutPreviousStreamHasNoStream) {
     EXPECT_EQ(get("broken").error, "");
 }
 
-TEST_F(CatalogTest, FindsByExactNameOrUniqueSuffix) {
+TEST_P(CatalogTest, FindsByExactNameOrUniqueSuffix) {
     add(archived_entry("statues/lion", {10}, fake_location(1)));
     add(archived_entry("statues/lioness", {10}, fake_location(2)));
     add(archived_entry("animals/cat", {10}, fake_location(3)));
@@ -165,7 +169,7 @@ TEST_F(CatalogTest, FindsByExactNameOrUniqueSuffix) {
     EXPECT_EQ(catalog().find("lion")->lods.size(), 1u);
 }
 
-TEST_F(CatalogTest, AmbiguousSuffixListsTheCandidates) {
+TEST_P(CatalogTest, AmbiguousSuffixListsTheCandidates) {
     add(archived_entry("statues/lion", {10}, fake_location(1)));
     add(archived_entry("garden/lion", {10}, fake_location(2)));
     auto found = catalog().find("lion");
@@ -176,7 +180,7 @@ TEST_F(CatalogTest, AmbiguousSuffixListsTheCandidates) {
     EXPECT_NE(found.error().message.find("statues/lion"), std::string::npos);
 }
 
-TEST_F(CatalogTest, UnknownNameSuggestsCloseMatches) {
+TEST_P(CatalogTest, UnknownNameSuggestsCloseMatches) {
     add(archived_entry("statues/lion", {10}, fake_location(1)));
     add(archived_entry("statues/horse", {10}, fake_location(2)));
     add(archived_entry("bunny", {10}, fake_location(3)));
@@ -195,7 +199,7 @@ TEST_F(CatalogTest, UnknownNameSuggestsCloseMatches) {
     EXPECT_EQ(nothing.error().message.find("did you mean"), std::string::npos);
 }
 
-TEST_F(CatalogTest, ListIsOrderedByNameWithoutLods) {
+TEST_P(CatalogTest, ListIsOrderedByNameWithoutLods) {
     add(archived_entry("b", {10}, fake_location(1)));
     add(archived_entry("a", {10, 20}, fake_location(2)));
     auto entries = catalog().list();
@@ -206,7 +210,7 @@ TEST_F(CatalogTest, ListIsOrderedByNameWithoutLods) {
     EXPECT_TRUE((*entries)[0].lods.empty());
 }
 
-TEST_F(CatalogTest, BudgetPicksTheFinestLodThatFits) {
+TEST_P(CatalogTest, BudgetPicksTheFinestLodThatFits) {
     add(archived_entry("m", {100, 250, 900}, fake_location(1)));
     const std::int64_t id = get("m").id;
     auto lod_for = [&](std::uint64_t budget) -> std::optional<std::uint32_t> {
@@ -223,7 +227,7 @@ TEST_F(CatalogTest, BudgetPicksTheFinestLodThatFits) {
     EXPECT_EQ(lod_for(UINT64_MAX), 2u);
 }
 
-TEST_F(CatalogTest, RemoveDropsTheEntryAndItsLods) {
+TEST_P(CatalogTest, RemoveDropsTheEntryAndItsLods) {
     add(archived_entry("m", {100, 250}, fake_location(1)));
     auto removed = catalog().remove("m");
     ASSERT_TRUE(removed.ok());
@@ -232,7 +236,7 @@ TEST_F(CatalogTest, RemoveDropsTheEntryAndItsLods) {
     EXPECT_EQ(catalog().remove("m").error().code, ErrorCode::not_found);
 }
 
-TEST_F(CatalogTest, ReferencesAcrossEntriesSharingAStream) {
+TEST_P(CatalogTest, ReferencesAcrossEntriesSharingAStream) {
     add(archived_entry("a", {10}, fake_location(1)));
     add(archived_entry("b", {10}, fake_location(1)));
     add(archived_entry("c", {10}, fake_location(2)));
@@ -244,7 +248,7 @@ TEST_F(CatalogTest, ReferencesAcrossEntriesSharingAStream) {
     EXPECT_FALSE(*catalog().references(fake_location(1)));
 }
 
-TEST_F(CatalogTest, UncommittedWriteTransactionLeavesNothing) {
+TEST_P(CatalogTest, UncommittedWriteTransactionLeavesNothing) {
     {
         auto transaction = catalog().begin_write();
         ASSERT_TRUE(transaction.ok());
@@ -254,7 +258,7 @@ TEST_F(CatalogTest, UncommittedWriteTransactionLeavesNothing) {
     EXPECT_FALSE(catalog().get("a")->has_value());
 }
 
-TEST_F(CatalogTest, RecordsTheStoreDirectory) {
+TEST_P(CatalogTest, RecordsTheStoreDirectory) {
     EXPECT_FALSE(catalog().recorded_store()->has_value());
     ASSERT_TRUE(catalog().record_store("/var/lib/pmc/streams").ok());
     EXPECT_EQ(**catalog().recorded_store(), "/var/lib/pmc/streams");
@@ -271,6 +275,8 @@ TEST(DegreeHistogram, FormatsAndParses) {
     EXPECT_FALSE(parse_degree_histogram("3:").ok());
     EXPECT_FALSE(parse_degree_histogram("x:1").ok());
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, CatalogTest, PMC_CATALOG_BACKENDS);
 
 }  // namespace
 }  // namespace pmc::storage

@@ -16,6 +16,7 @@
 #include "pmc/storage/fetch.hpp"
 #include "pmc/storage/stream_store.hpp"
 #include "temp_dir.hpp"
+#include "test_catalogs.hpp"
 
 namespace pmc::storage {
 namespace {
@@ -44,7 +45,7 @@ std::string model_name(int model) {
 }
 
 // The child: its own connections (never one inherited across fork()). Exit code 0 on success.
-[[noreturn]] void run_writer(const std::filesystem::path& db, const std::filesystem::path& dir) {
+[[noreturn]] void run_writer(const CatalogLocation& db, const std::filesystem::path& dir) {
     auto catalog = Catalog::open(db);
     auto store = StreamStore::open(dir);
     if (!catalog.ok() || !store.ok()) {
@@ -63,10 +64,10 @@ std::string model_name(int model) {
     ::_exit(0);
 }
 
-class ConcurrentReaders : public pmc::test::TempDirTest {};
+class ConcurrentReaders : public test::CatalogBackendTest {};
 
-TEST_F(ConcurrentReaders, ReadWhileAnotherProcessWrites) {
-    const auto db = temp_path() / "catalog.sqlite";
+TEST_P(ConcurrentReaders, ReadWhileAnotherProcessWrites) {
+    const CatalogLocation db = catalog_location();
     const auto dir = temp_path() / "streams";
     auto opened = Catalog::open(db);
     ASSERT_TRUE(opened.ok());
@@ -143,6 +144,8 @@ TEST_F(ConcurrentReaders, ReadWhileAnotherProcessWrites) {
     EXPECT_EQ(last->prefix, stream_of(k_generations));
     EXPECT_EQ(store.locations()->size(), 1u);  // all models share the last generation's bytes
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, ConcurrentReaders, PMC_CATALOG_BACKENDS);
 
 }  // namespace
 }  // namespace pmc::storage

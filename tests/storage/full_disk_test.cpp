@@ -17,6 +17,7 @@
 namespace pmc::storage {
 namespace {
 
+// SQLite only: it fills a small tmpfs under the catalog file; a server's disk is not ours to fill.
 using FullDisk = pmc::test::TempDirTest;
 
 TEST_F(FullDisk, ACatalogThatCannotGrowSaysNoSpaceAndKeepsItsLastState) {

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "temp_dir.hpp"
+#include "test_catalogs.hpp"
 
 namespace pmc::storage {
 namespace {
@@ -82,16 +83,66 @@ TEST_F(Paths, DefaultArchiveLivesInTheDataDirectory) {
     EXPECT_EQ(**archive->catalog.recorded_store(), archive->store.directory());
 }
 
-TEST_F(Paths, ReadersFindTheStoreTheCatalogRecorded) {
-    const ArchiveLocation written{temp_path() / "a" / "catalog.sqlite", temp_path() / "s"};
+TEST_F(Paths, APostgresUriPassesThroughUntouched) {
+    const std::string uri = "postgresql://pmc@/pmc_db?host=/tmp//pmc-pg&connect_timeout=3";
+    m_env.set("PMC_DB", uri);
+    const Result<CatalogLocation> from_environment = resolve_db_path();
+    ASSERT_TRUE(from_environment.ok());
+    EXPECT_TRUE(from_environment->is_postgres());
+    EXPECT_EQ(from_environment->uri(), uri);
+    // A flag parsed into a path (pmcd's) is still the URI, not a path to normalize.
+    const Result<CatalogLocation> from_flag = resolve_db_path(std::filesystem::path(uri));
+    ASSERT_TRUE(from_flag.ok());
+    EXPECT_EQ(from_flag->uri(), uri);
+    EXPECT_FALSE(resolve_db_path("relative/postgresql://x")->is_postgres());
+}
+
+// Paths of both backends: the archive opened through open_archive().
+class ArchivePaths : public test::CatalogBackendTest {
+  protected:
+    void SetUp() override {
+        CatalogBackendTest::SetUp();
+        m_env.unset("PMC_DB");
+        m_env.unset("PMC_STORE");
+        m_env.set("XDG_DATA_HOME", (temp_path() / "xdg").string());
+    }
+    ScopedEnvironment m_env;
+};
+
+INSTANTIATE_TEST_SUITE_P(Backends, ArchivePaths, PMC_CATALOG_BACKENDS);
+
+TEST_P(ArchivePaths, ReadersFindTheStoreTheCatalogRecorded) {
+    const ArchiveLocation written{catalog_location(), temp_path() / "s"};
     ASSERT_TRUE(open_archive(written, ArchiveAccess::write).ok());
-    auto reader = open_archive({temp_path() / "a" / "catalog.sqlite", {}}, ArchiveAccess::read);
+    auto reader = open_archive({catalog_location(), {}}, ArchiveAccess::read);
     ASSERT_TRUE(reader.ok()) << reader.error().message;
     EXPECT_EQ(reader->store.directory(), temp_path() / "s");
 }
 
-TEST_F(Paths, WriterWithAnotherStoreIsRefused) {
-    const auto db = temp_path() / "catalog.sqlite";
+TEST_P(ArchivePaths, AReaderBeforeAnyWriterFindsNoCatalog) {
+    auto reader = open_archive({catalog_location(), {}}, ArchiveAccess::read);
+    ASSERT_FALSE(reader.ok());
+    EXPECT_EQ(reader.error().code, ErrorCode::not_found);
+    EXPECT_NE(reader.error().message.find("no catalog at"), std::string::npos)
+        << reader.error().message;
+}
+
+// SQLite keeps the streams beside the catalog file by default; a server has no "beside".
+TEST_P(ArchivePaths, TheFirstWriterOfAPostgresCatalogNeedsAStore) {
+    auto archive = open_archive({catalog_location(), {}}, ArchiveAccess::write);
+    if (!is_postgres()) {
+        ASSERT_TRUE(archive.ok()) << archive.error().message;
+        EXPECT_EQ(archive->store.directory(), temp_path() / "streams");
+        return;
+    }
+    ASSERT_FALSE(archive.ok());
+    EXPECT_EQ(archive.error().code, ErrorCode::invalid_argument);
+    EXPECT_NE(archive.error().message.find("--store"), std::string::npos)
+        << archive.error().message;
+}
+
+TEST_P(ArchivePaths, WriterWithAnotherStoreIsRefused) {
+    const CatalogLocation db = catalog_location();
     ASSERT_TRUE(open_archive({db, temp_path() / "s1"}, ArchiveAccess::write).ok());
     auto other = open_archive({db, temp_path() / "s2"}, ArchiveAccess::write);
     ASSERT_FALSE(other.ok());

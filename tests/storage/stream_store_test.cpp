@@ -8,6 +8,7 @@
 #include "pmc/storage/archiver.hpp"
 #include "pmc/storage/catalog.hpp"
 #include "temp_dir.hpp"
+#include "test_catalogs.hpp"
 
 namespace pmc::storage {
 namespace {
@@ -24,6 +25,18 @@ class StreamStoreTest : public pmc::test::TempDirTest {
         return std::move(store).value();
     }
 };
+
+// The store beside a catalog of either backend.
+class StreamStoreWithCatalog : public test::CatalogBackendTest {
+  protected:
+    StreamStore open_store(StreamStoreOptions options = {}) {
+        auto store = StreamStore::open(temp_path() / "streams", std::move(options));
+        EXPECT_TRUE(store.ok()) << store.error().message;
+        return std::move(store).value();
+    }
+};
+
+INSTANTIATE_TEST_SUITE_P(Backends, StreamStoreWithCatalog, PMC_CATALOG_BACKENDS);
 
 TEST_F(StreamStoreTest, PutIsContentAddressedAndReadsBack) {
     StreamStore store = open_store();
@@ -87,9 +100,9 @@ TEST_F(StreamStoreTest, DamagedFileWithTheSameNameIsReplaced) {
 // A write interrupted before the rename (a crash, simulated by the fault-injection hook) leaves
 // only a temporary file: no final stream, and the catalog row that would have pointed at it is
 // never committed. Cleanup then removes the debris and keeps what is referenced.
-TEST_F(StreamStoreTest, InterruptedWriteLeavesNothingReferenced) {
-    auto opened = Catalog::open(temp_path() / "catalog.sqlite");
-    ASSERT_TRUE(opened.ok());
+TEST_P(StreamStoreWithCatalog, InterruptedWriteLeavesNothingReferenced) {
+    auto opened = Catalog::open(catalog_location());
+    ASSERT_TRUE(opened.ok()) << opened.error().message;
     Catalog catalog = std::move(opened).value();
     StreamStore good_store = open_store();
     const auto kept = bytes_of("a stream that is referenced");
