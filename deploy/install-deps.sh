@@ -13,6 +13,9 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libtbb-dev libopenmesh-dev libsqlite3-dev libspdlog-dev libgtest-dev libdraco-dev
   libcli11-dev libxxhash-dev sqlite3 libboost-dev
+  # The catalog's PostgreSQL backend (libpq) and the server its tests start
+  # (deploy/test-postgres.sh).
+  libpq-dev postgresql
   emscripten chromium
   # The fuzzers (deploy/run-fuzzers.sh): clang, its libFuzzer and sanitizer runtimes, and the
   # symbolizer that makes their reports readable.
