@@ -33,10 +33,21 @@ struct ConnectionDeleter {
 };
 using ConnectionPtr = std::unique_ptr<PGconn, ConnectionDeleter>;
 
-std::string trimmed(std::string text) {
-    while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-        text.pop_back();
-    return text;
+// libpq's messages end in a newline and put hints on lines of their own ("\n\tIs the server
+// running ..."): one line reads better inside ours.
+std::string one_line(std::string_view text) {
+    std::string line;
+    for (const char c : text) {
+        if (c == '\n' || c == '\t') {
+            if (!line.empty() && line.back() != ' ')
+                line += ' ';
+        } else {
+            line += c;
+        }
+    }
+    while (!line.empty() && line.back() == ' ')
+        line.pop_back();
+    return line;
 }
 
 // SQLite's "?N" and "?" placeholders as PostgreSQL's "$N" ("?" alone takes the next number
@@ -189,7 +200,7 @@ Result<ResultPtr> PostgresDatabase::checked(ResultPtr result, std::string_view c
     const char* primary =
         result ? PQresultErrorField(result.get(), PG_DIAG_MESSAGE_PRIMARY) : nullptr;
     m_last_sqlstate = sqlstate != nullptr ? sqlstate : "";
-    m_last_message = trimmed(primary != nullptr ? primary : PQerrorMessage(m_connection.get()));
+    m_last_message = one_line(primary != nullptr ? primary : PQerrorMessage(m_connection.get()));
     if (PQstatus(m_connection.get()) != CONNECTION_OK)
         m_last_message = "lost the connection: " + m_last_message;
     return last_error(context);
@@ -294,7 +305,7 @@ Result<std::unique_ptr<DatabaseBackend>> open_postgres(const CatalogLocation& lo
         return make_error(ErrorCode::io_error, name + ": cannot connect: out of memory");
     if (PQstatus(connection.get()) != CONNECTION_OK) {
         return make_error(ErrorCode::io_error,
-                          name + ": cannot connect: " + trimmed(PQerrorMessage(connection.get())));
+                          name + ": cannot connect: " + one_line(PQerrorMessage(connection.get())));
     }
     // Notices (NOTICE: relation exists, ...) would go to stderr; errors are what we report.
     PQsetNoticeProcessor(connection.get(), ignore_notice, nullptr);

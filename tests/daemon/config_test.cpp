@@ -114,6 +114,19 @@ TEST_F(ConfigTest, FlagsWinOverTheFileAndWatchFlagsReplaceTheFilesList) {
               (std::vector<fs::path>{fs::canonical(temp_path() / "other")}));
 }
 
+// A PostgreSQL catalog is a URI, not a path: neither relative to the config file nor made
+// absolute, and its "//" and "?host=/dir" survive both the file and the flag.
+TEST_F(ConfigTest, APostgresCatalogUriPassesThroughUntouched) {
+    const std::string uri = "postgresql://pmc@/pmc?host=/run//pg&connect_timeout=5";
+    const Settings settings = parse_config_text("db = " + uri + "\n", "test.conf", "/etc/pmc");
+    EXPECT_EQ(settings.db_path->native(), uri);
+    Settings flags;
+    flags.watch_dirs = {watched()};
+    EXPECT_EQ(resolve(settings, flags).db_path.native(), uri);
+    flags.db_path = fs::path("postgres://other@db.example/pmc");
+    EXPECT_EQ(resolve(settings, flags).db_path.native(), "postgres://other@db.example/pmc");
+}
+
 TEST_F(ConfigTest, DefaultsApplyWhenNothingIsGiven) {
     Settings flags = flags_with_db();
     flags.watch_dirs = {watched()};
