@@ -30,6 +30,10 @@ std::string backend_name(const ::testing::TestParamInfo<Backend>& info) {
     return info.param == Backend::sqlite ? "sqlite" : "postgres";
 }
 
+void PrintTo(Backend backend, std::ostream* out) {
+    *out << (backend == Backend::sqlite ? "sqlite" : "postgres");
+}
+
 std::string with_database(std::string_view base_uri, std::string_view database) {
     const std::size_t authority = base_uri.find("://");
     const std::size_t start = authority == std::string_view::npos ? 0 : authority + 3;

@@ -10,6 +10,7 @@
 // Without $PMC_TEST_POSTGRES the PostgreSQL instances skip, saying why.
 
 #include <memory>
+#include <ostream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,8 +25,9 @@ namespace pmc::storage::test {
 
 enum class Backend { sqlite, postgres };
 
-// "sqlite", "postgres": the instances' names.
+// "sqlite", "postgres": the instances' names, and how gtest prints a parameter.
 std::string backend_name(const ::testing::TestParamInfo<Backend>& info);
+void PrintTo(Backend backend, std::ostream* out);
 
 #define PMC_CATALOG_BACKENDS                                    \
     ::testing::Values(::pmc::storage::test::Backend::sqlite,    \

@@ -10,8 +10,10 @@
 //          every earlier writer's commit (Archiver::commit's store cleanup relies on that).
 //   read   SQLite: BEGIN DEFERRED. PostgreSQL: BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY.
 //          Either way a consistent snapshot across several lookups.
-// A failed statement inside a PostgreSQL transaction aborts it: commit() then fails and the
-// transaction is rolled back, as a failed COMMIT is on SQLite.
+// Where the backends differ: a failed statement inside a PostgreSQL transaction aborts all of
+// it (commit() then fails and rolls it back), where SQLite undoes only that statement; and a
+// write inside a read transaction fails on PostgreSQL (READ ONLY), where SQLite upgrades it to
+// a write (and may fail with SQLITE_BUSY). Write under begin_write() only.
 
 #include <string>
 
