@@ -338,7 +338,7 @@ Result<std::optional<std::string>> Catalog::upsert(const CatalogEntry& entry) {
         if (!returned)
             return make_error(ErrorCode::internal, m_db.name() + ": INSERT returned no id");
         id = insert.column_int(0);
-        PMC_TRY(insert.run());  // done: SQLite commits no statement left mid-way
+        PMC_TRY(insert.run());  // to its end: a SQLite statement left mid-way stays open
     }
     PMC_TRY(insert_lods(m_db, id, entry.lods));
     PMC_TRY(transaction.commit());

@@ -219,7 +219,7 @@ Status PostgresDatabase::execute(std::string_view sql) {
     const std::string text(sql);
     ResultPtr result(PQexec(m_connection.get(), text.c_str()));
     std::string context = "\"";
-    context.append(text, 0, 40).append("\"");
+    context.append(one_line(std::string_view(text).substr(0, 40))).append("\"");
     PMC_TRY(checked(std::move(result), context));
     return {};
 }

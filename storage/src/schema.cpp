@@ -171,9 +171,13 @@ Error newer_than_known(const Database& db, std::int64_t version) {
 
 Result<int> schema_version(Database& db) {
     if (db.kind() == DatabaseKind::postgres) {
+        // A scan of pg_tables, not to_regclass(): that answers from the connection's catalog
+        // cache, which still holds "no such table" from the fast path of migrate() when another
+        // writer created it while this one waited for the lock (advisory locks do not make the
+        // server process catalog invalidations; reading pg_class does).
         PMC_TRY_ASSIGN(const std::int64_t has_table,
-                       db.query_int("SELECT CASE WHEN to_regclass('pmc_schema') IS NULL THEN 0 "
-                                    "ELSE 1 END"));
+                       db.query_int("SELECT count(*) FROM pg_catalog.pg_tables WHERE schemaname "
+                                    "= current_schema() AND tablename = 'pmc_schema'"));
         if (has_table == 0)
             return 0;
     }

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+#include <vector>
+
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/database.hpp"
 #include "pmc/storage/statement.hpp"
@@ -170,6 +173,26 @@ TEST_P(Schema, ReadAccessNeverWrites) {
     EXPECT_FALSE(wrote.ok());
     EXPECT_FALSE(reader->record_store("/elsewhere").ok());
     EXPECT_FALSE(reader->recorded_store()->has_value());
+}
+
+// Several writers creating the same new catalog at once: one migrates, under the write lock,
+// and the others find it done (without the lock they would race to CREATE TABLE).
+TEST_P(Schema, WritersOpeningANewCatalogAtOnceAllSucceed) {
+    constexpr int k_writers = 4;
+    std::vector<Status> opened(k_writers);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < k_writers; ++i) {
+        threads.emplace_back([&, i] {
+            auto catalog = Catalog::open(catalog_location());
+            opened[static_cast<std::size_t>(i)] = catalog.ok() ? Status{} : Status(catalog.error());
+        });
+    }
+    for (std::thread& thread : threads)
+        thread.join();
+    for (const Status& status : opened)
+        EXPECT_TRUE(status.ok()) << status.error().message;
+    Database db = open_database();
+    EXPECT_EQ(*schema_version(db), k_schema_version);
 }
 
 TEST_P(Schema, RejectsTargetsOutsideTheKnownVersions) {
