@@ -5,9 +5,11 @@
 #include <cassert>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 #include "backend.hpp"
@@ -202,16 +204,33 @@ Status first_read(SqliteDatabase& db) {
     return row.ok() ? Status{} : Status(row.error());
 }
 
-// A writer puts the database in WAL mode (persistent: setting it again on a WAL database is a
-// no-op that takes no write lock, so readers can open while a writer works) and keeps the -wal
-// and -shm files when it closes: a reader that may not create files (another user, or a
-// read-only mount) can only open a WAL database whose -wal and -shm are there.
-Status prepare_writer(SqliteDatabase& db, const std::filesystem::path& path) {
+Status switch_to_wal(SqliteDatabase& db, const std::filesystem::path& path) {
     PMC_TRY_ASSIGN(const std::unique_ptr<StatementBackend> mode,
                    db.prepare("PRAGMA journal_mode = WAL"));
     PMC_TRY_ASSIGN(const bool has_row, mode->step());
     if (!has_row || mode->column_text(0) != "wal") {
         return make_error(ErrorCode::io_error, path.string() + ": cannot switch to WAL mode");
+    }
+    return {};
+}
+
+// A writer puts the database in WAL mode (persistent: setting it again on a WAL database is a
+// no-op that takes no write lock, so readers can open while a writer works) and keeps the -wal
+// and -shm files when it closes: a reader that may not create files (another user, or a
+// read-only mount) can only open a WAL database whose -wal and -shm are there.
+// The switch of a new file takes an exclusive lock without calling the busy handler, so
+// writers creating one catalog at once retry it themselves, up to the busy timeout.
+Status prepare_writer(SqliteDatabase& db, const std::filesystem::path& path, int busy_timeout_ms) {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(busy_timeout_ms);
+    while (true) {
+        Status switched = switch_to_wal(db, path);
+        if (switched.ok())
+            break;
+        const bool busy = (sqlite3_errcode(db.handle()) & 0xff) == SQLITE_BUSY;
+        if (!busy || std::chrono::steady_clock::now() >= deadline)
+            return switched;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     int persist = 1;
     sqlite3_file_control(db.handle(), "main", SQLITE_FCNTL_PERSIST_WAL, &persist);
@@ -250,7 +269,7 @@ Result<std::unique_ptr<DatabaseBackend>> open_sqlite(const std::filesystem::path
             SQLITE_OPEN_READWRITE | (options.mode == OpenMode::create ? SQLITE_OPEN_CREATE : 0);
         PMC_TRY_ASSIGN(std::unique_ptr<SqliteDatabase> db,
                        connect(path.string(), flags, path, options.busy_timeout_ms));
-        PMC_TRY(prepare_writer(*db, path));
+        PMC_TRY(prepare_writer(*db, path, options.busy_timeout_ms));
         return std::unique_ptr<DatabaseBackend>(std::move(db));
     }
     const int flags = SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
