@@ -1,6 +1,6 @@
 // pmc-get: one LOD of an archived model, reading only that LOD's prefix of its stream.
 //   pmc-get MODEL [--max-bytes SIZE | --lod K | --max-vertices N] [--max-error E [--hausdorff]]
-//           [--triangulate] [--no-attributes] [-o OUT | -o -] [--db PATH]
+//           [--triangulate] [--no-attributes] [-o OUT | -o -] [--db PATH|URI]
 // Finds MODEL (exact name or unique suffix), picks the finest LOD within the budget (the full
 // mesh without one; with --max-error the coarsest LOD whose stored error is at most E, or with
 // --max-bytes too the finest within the bytes, which must meet E), reads exactly
@@ -184,7 +184,7 @@ void add_options(CLI::App& app, GetArgs& args) {
     args.max_vertices_option->excludes(args.max_error_option);
     app.add_option("-o,--output", args.output,
                    "Mesh file to write (.off, .obj, .ply), or - for OFF on stdout (default)");
-    app.add_option("--db", args.db, "Catalog (default: $PMC_DB, else the per-user data dir)");
+    app.add_option("--db", args.db, "Catalog: a SQLite file or a postgresql:// URI (default: $PMC_DB, else the per-user data dir)");
     app.add_option("--store", args.store,
                    "Stream store (default: $PMC_STORE, else the one the catalog records)");
 }

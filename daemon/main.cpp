@@ -47,7 +47,7 @@ struct Flags {
 void define_flags(CLI::App& app, Flags& flags) {
     auto& s = flags.settings;
     app.add_option("--watch", flags.watch, "Directory to watch (repeatable)");
-    app.add_option("--db", flags.db, "Catalog database");
+    app.add_option("--db", flags.db, "Catalog: a SQLite file or a postgresql:// URI");
     app.add_option("--store", flags.store, "Stream store directory");
     app.add_option("--threads", s.threads, "Meshes encoded at once");
     app.add_option("--bits", s.bits, "Quantization bits per axis");
