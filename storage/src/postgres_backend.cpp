@@ -23,6 +23,13 @@ constexpr std::int64_t k_write_lock_key = 0x706d635f636174;
 
 constexpr std::string_view k_disk_full = "53100";
 
+// Parameters are sent typed by what was bound (the built-in types' OIDs, fixed since
+// PostgreSQL's first releases), as SQLite's values carry their type: "SELECT ?2 - ?1" works,
+// where the server could not infer an untyped parameter's type. NULL stays untyped (0).
+constexpr Oid k_int8_oid = 20;
+constexpr Oid k_float8_oid = 701;
+constexpr Oid k_text_oid = 25;
+
 struct ResultDeleter {
     void operator()(PGresult* result) const { PQclear(result); }
 };
@@ -91,23 +98,31 @@ class PostgresDatabase;
 class PostgresStatement final : public StatementBackend {
   public:
     PostgresStatement(PostgresDatabase& db, std::string sql, int parameters)
-        : m_db(&db), m_sql(std::move(sql)), m_values(static_cast<std::size_t>(parameters)) {}
+        : m_db(&db),
+          m_sql(std::move(sql)),
+          m_values(static_cast<std::size_t>(parameters)),
+          m_types(static_cast<std::size_t>(parameters), 0) {}
 
-    void bind_int(int index, std::int64_t value) override { set(index, std::to_string(value)); }
+    void bind_int(int index, std::int64_t value) override {
+        set(index, std::to_string(value), k_int8_oid);
+    }
     void bind_double(int index, double value) override {
         // Shortest text that reads back as the same double (the server parses it exactly).
         char text[32];
         const auto written = std::to_chars(text, text + sizeof text, value);
-        set(index, std::string(text, written.ptr));
+        set(index, std::string(text, written.ptr), k_float8_oid);
     }
-    void bind_text(int index, std::string_view value) override { set(index, std::string(value)); }
-    void bind_null(int index) override { set(index, std::nullopt); }
+    void bind_text(int index, std::string_view value) override {
+        set(index, std::string(value), k_text_oid);
+    }
+    void bind_null(int index) override { set(index, std::nullopt, 0); }
 
     Result<bool> step() override;
     void reset() override {
         m_result.reset();
         m_row = -1;
         std::fill(m_values.begin(), m_values.end(), std::nullopt);
+        std::fill(m_types.begin(), m_types.end(), 0);
         m_bind_error_index = 0;
     }
 
@@ -124,7 +139,7 @@ class PostgresStatement final : public StatementBackend {
     }
 
   private:
-    void set(int index, std::optional<std::string> value) {
+    void set(int index, std::optional<std::string> value, Oid type) {
         // An index outside the SQL's placeholders is a bug in our own SQL, caught in tests.
         assert(index >= 1 && static_cast<std::size_t>(index) <= m_values.size());
         if (index < 1 || static_cast<std::size_t>(index) > m_values.size()) {
@@ -132,11 +147,13 @@ class PostgresStatement final : public StatementBackend {
             return;
         }
         m_values[static_cast<std::size_t>(index - 1)] = std::move(value);
+        m_types[static_cast<std::size_t>(index - 1)] = type;
     }
 
     PostgresDatabase* m_db;
     std::string m_sql;
     std::vector<std::optional<std::string>> m_values;  // unbound: NULL, as in SQLite
+    std::vector<Oid> m_types;                          // 0: let the server infer (NULL)
     ResultPtr m_result;                                // of the last run; rows are read from it
     int m_row = -1;
     int m_bind_error_index = 0;  // first out-of-range parameter, reported by step()
@@ -168,8 +185,8 @@ class PostgresDatabase final : public DatabaseBackend {
 
     // Runs `sql` with text parameters; the result when it succeeded, else the error (also kept
     // for last_error()).
-    Result<ResultPtr> run(const std::string& sql, const std::vector<const char*>& values,
-                          std::string_view context);
+    Result<ResultPtr> run(const std::string& sql, const std::vector<Oid>& types,
+                          const std::vector<const char*>& values, std::string_view context);
     const std::string& name() const { return m_name; }
 
   private:
@@ -206,11 +223,11 @@ Result<ResultPtr> PostgresDatabase::checked(ResultPtr result, std::string_view c
     return last_error(context);
 }
 
-Result<ResultPtr> PostgresDatabase::run(const std::string& sql,
+Result<ResultPtr> PostgresDatabase::run(const std::string& sql, const std::vector<Oid>& types,
                                         const std::vector<const char*>& values,
                                         std::string_view context) {
     ResultPtr result(PQexecParams(m_connection.get(), sql.c_str(), static_cast<int>(values.size()),
-                                  nullptr, values.data(), nullptr, nullptr, 0));
+                                  types.data(), values.data(), nullptr, nullptr, 0));
     return checked(std::move(result), context);
 }
 
@@ -270,8 +287,8 @@ Result<bool> PostgresStatement::step() {
         values.reserve(m_values.size());
         for (const std::optional<std::string>& value : m_values)
             values.push_back(value ? value->c_str() : nullptr);
-        PMC_TRY_ASSIGN(m_result,
-                       m_db->run(m_sql, values, "cannot run \"" + m_sql.substr(0, 60) + "\""));
+        PMC_TRY_ASSIGN(m_result, m_db->run(m_sql, m_types, values,
+                                           "cannot run \"" + m_sql.substr(0, 60) + "\""));
         m_row = -1;
     }
     if (m_row + 1 >= PQntuples(m_result.get())) {
