@@ -4,7 +4,6 @@
 
 #include <cassert>
 #include <charconv>
-#include <cstdlib>
 #include <optional>
 #include <string>
 #include <utility>
@@ -131,7 +130,11 @@ class PostgresStatement final : public StatementBackend {
     }
     std::int64_t column_int(int column) const override;
     double column_double(int column) const override {
-        return std::strtod(PQgetvalue(m_result.get(), m_row, column), nullptr);
+        // from_chars, unlike strtod, ignores the locale; it reads "Infinity" and "NaN" too.
+        const char* text = PQgetvalue(m_result.get(), m_row, column);
+        double value = 0;
+        std::from_chars(text, text + PQgetlength(m_result.get(), m_row, column), value);
+        return value;
     }
     std::string column_text(int column) const override {
         return std::string(PQgetvalue(m_result.get(), m_row, column),

@@ -54,8 +54,13 @@ TEST_P(Statements, BarePlaceholdersNumberOnFromTheLargest) {
 
 TEST_P(Statements, ValuesReadBackExactly) {
     const std::int64_t big = std::numeric_limits<std::int64_t>::max();
-    const double values[] = {0.1, 1.0 / 3.0, 1e-300, -2.5e300,
-                             std::numeric_limits<double>::denorm_min()};
+    const double values[] = {0.1,
+                             1.0 / 3.0,
+                             1e-300,
+                             -2.5e300,
+                             std::numeric_limits<double>::denorm_min(),
+                             std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity()};
     const std::string text = "quote ' double \" backslash \\ and UTF-8 \xc3\xa9\xe2\x82\xac";
     auto insert = db().prepare("INSERT INTO t (i, d, s) VALUES (?1, ?2, ?3)");
     ASSERT_TRUE(insert.ok());
