@@ -7,7 +7,9 @@
 namespace pmc::cli {
 
 void add_location_options(CLI::App* command, LocationArgs& args) {
-    command->add_option("--db", args.db, "Catalog: a SQLite file or a postgresql:// URI (default: $PMC_DB, else the per-user data dir)");
+    command->add_option("--db", args.db,
+                        "Catalog: a SQLite file or a postgresql:// URI "
+                        "(default: $PMC_DB, else the per-user data dir)");
     command->add_option("--store", args.store,
                         "Stream store (default: $PMC_STORE, else the one the catalog records)");
 }

@@ -184,7 +184,9 @@ void add_options(CLI::App& app, GetArgs& args) {
     args.max_vertices_option->excludes(args.max_error_option);
     app.add_option("-o,--output", args.output,
                    "Mesh file to write (.off, .obj, .ply), or - for OFF on stdout (default)");
-    app.add_option("--db", args.db, "Catalog: a SQLite file or a postgresql:// URI (default: $PMC_DB, else the per-user data dir)");
+    app.add_option("--db", args.db,
+                   "Catalog: a SQLite file or a postgresql:// URI "
+                   "(default: $PMC_DB, else the per-user data dir)");
     app.add_option("--store", args.store,
                    "Stream store (default: $PMC_STORE, else the one the catalog records)");
 }

@@ -10,8 +10,8 @@
 // Without $PMC_TEST_POSTGRES the PostgreSQL instances skip, saying why.
 
 #include <memory>
-#include <ostream>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
