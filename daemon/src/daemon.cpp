@@ -128,7 +128,8 @@ std::unique_ptr<storage::Archive> open_archive_or_throw(const Config& config,
                                                         storage::ArchiveAccess access) {
     auto archive = storage::open_archive({config.db_path, config.store_dir}, access);
     if (!archive) {
-        throw StartupError("cannot open the archive (catalog " + config.db_path.string() +
+        throw StartupError("cannot open the archive (catalog " +
+                           storage::CatalogLocation(config.db_path).display() +
                            "): " + archive.error().message);
     }
     return std::make_unique<storage::Archive>(std::move(*archive));
@@ -225,7 +226,8 @@ Daemon::Impl::Impl(Config config_, Settings flags_)
     checker = std::make_unique<storage::Archiver>(reader_archive->catalog, reader_archive->store);
     claims_archive = open_archive_or_throw(config, storage::ArchiveAccess::write);
     claims = std::make_unique<storage::Claims>(claims_archive->catalog, storage::make_worker_id());
-    spdlog::info("catalog {}, stream store {}, worker {}", shown(writer_archive->catalog.path()),
+    spdlog::info("catalog {}, stream store {}, worker {}",
+                 shown(writer_archive->catalog.location().display()),
                  shown(writer_archive->store.directory()), shown(claims->worker()));
     cleanup_store();
     if (config.mode == RunMode::watch) {
