@@ -209,9 +209,9 @@ void write_mesh(const Mesh& mesh, const fs::path& path) {
     ASSERT_TRUE(written.ok()) << written.error().message;
 }
 
-std::map<std::string, storage::CatalogEntry> catalog_entries(const fs::path& db) {
+std::map<std::string, storage::CatalogEntry> catalog_entries(const storage::CatalogLocation& db) {
     std::map<std::string, storage::CatalogEntry> entries;
-    if (!fs::exists(db)) {
+    if (!db.is_postgres() && !fs::exists(db.sqlite_path())) {
         return entries;
     }
     storage::CatalogOptions options;
@@ -229,7 +229,7 @@ std::map<std::string, storage::CatalogEntry> catalog_entries(const fs::path& db)
     return entries;
 }
 
-void expect_consistent_archive(const fs::path& db, const fs::path& store_dir) {
+void expect_consistent_archive(const storage::CatalogLocation& db, const fs::path& store_dir) {
     storage::CatalogOptions options;
     options.access = storage::CatalogAccess::read;
     auto catalog = storage::Catalog::open(db, options);

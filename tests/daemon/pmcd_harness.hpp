@@ -85,12 +85,13 @@ TreeSnapshot snapshot_tree(const std::filesystem::path& root);
 void write_mesh(const Mesh& mesh, const std::filesystem::path& path);
 
 // name -> catalog entry; empty when the catalog does not exist yet.
-std::map<std::string, storage::CatalogEntry> catalog_entries(const std::filesystem::path& db);
+std::map<std::string, storage::CatalogEntry> catalog_entries(const storage::CatalogLocation& db);
 
 // Checks (with gtest assertions) that every entry with a stream points at a store file that
 // exists and decodes completely, and that the store holds no unreferenced and no temporary
 // file.
-void expect_consistent_archive(const std::filesystem::path& db, const std::filesystem::path& store);
+void expect_consistent_archive(const storage::CatalogLocation& db,
+                               const std::filesystem::path& store);
 
 // The fixture of the pmcd suites: a watched directory, the catalog and store beside it (not
 // inside), pmcd's log, and lookups in the catalog.

@@ -7,18 +7,21 @@
 #include <optional>
 
 #include "pmc/storage/catalog.hpp"
-#include "temp_dir.hpp"
+#include "test_catalogs.hpp"
 
 namespace pmc::storage {
 namespace {
 
 constexpr std::int64_t k_lease = 10'000;
 
-class ClaimsTest : public pmc::test::TempDirTest {
+class ClaimsTest : public test::CatalogBackendTest {
   protected:
     void SetUp() override {
+        CatalogBackendTest::SetUp();
+        if (IsSkipped())
+            return;
         for (auto* slot : {&m_first, &m_second}) {
-            auto opened = Catalog::open(temp_path() / "catalog.sqlite");
+            auto opened = Catalog::open(catalog_location());
             ASSERT_TRUE(opened.ok()) << opened.error().message;
             slot->emplace(std::move(opened).value());
         }
@@ -37,7 +40,7 @@ class ClaimsTest : public pmc::test::TempDirTest {
     std::optional<Catalog> m_first, m_second;
 };
 
-TEST_F(ClaimsTest, ASourceHeldByOneWorkerIsRefusedToAnotherUntilItsLeaseEnds) {
+TEST_P(ClaimsTest, ASourceHeldByOneWorkerIsRefusedToAnotherUntilItsLeaseEnds) {
     Claims a(first(), "host-a:1:x"), b(second(), "host-b:2:y");
     const std::int64_t t0 = 1'000'000;
     const ClaimOutcome taken = claim(a, t0);
@@ -57,7 +60,7 @@ TEST_F(ClaimsTest, ASourceHeldByOneWorkerIsRefusedToAnotherUntilItsLeaseEnds) {
     EXPECT_FALSE(claim(a, t0 + k_lease + 1).claimed);
 }
 
-TEST_F(ClaimsTest, RenewingKeepsEveryClaimOfTheWorkerAndReleasingFreesItAtOnce) {
+TEST_P(ClaimsTest, RenewingKeepsEveryClaimOfTheWorkerAndReleasingFreesItAtOnce) {
     Claims a(first(), "host-a:1:x"), b(second(), "host-b:2:y");
     const std::int64_t t0 = 5'000'000;
     ASSERT_TRUE(claim(a, t0).claimed);
@@ -82,7 +85,7 @@ TEST_F(ClaimsTest, RenewingKeepsEveryClaimOfTheWorkerAndReleasingFreesItAtOnce) 
     EXPECT_EQ(*left, 0u);
 }
 
-TEST_F(ClaimsTest, AClaimOfAProcessOfThisHostThatNoLongerRunsIsTakenOverAtOnce) {
+TEST_P(ClaimsTest, AClaimOfAProcessOfThisHostThatNoLongerRunsIsTakenOverAtOnce) {
     // A process that has exited: its pid names no running process (until reused, which the
     // test cannot rule out but which takes the whole pid space to come round).
     const pid_t child = fork();
@@ -106,6 +109,8 @@ TEST_F(ClaimsTest, AClaimOfAProcessOfThisHostThatNoLongerRunsIsTakenOverAtOnce) 
     ASSERT_TRUE(claim(live_elsewhere, t0 + 2).claimed);
     EXPECT_FALSE(claim(me, t0 + 3).claimed);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, ClaimsTest, PMC_CATALOG_BACKENDS);
 
 TEST(WorkerId, NamesTheHostAndTheProcessAndDiffersBetweenCalls) {
     const std::string id = make_worker_id();
