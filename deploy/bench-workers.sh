@@ -15,7 +15,7 @@ workers="${4:-3}"
 db="${5:-}"
 pmcd="$build/daemon/pmcd"
 scratch="$(mktemp -d)"
-trap 'rm -rf "$scratch"' EXIT
+trap "[ -n \"${PMC_BENCH_KEEP:-}\" ] || rm -rf \"$scratch\"" EXIT
 
 mapfile -t sources < <(find "$meshes" -maxdepth 1 -type f \( -iname '*.off' -o -iname '*.obj' -o -iname '*.ply' \) | sort)
 [ "${#sources[@]}" -gt 0 ] || { echo "bench-workers: no mesh in $meshes" >&2; exit 1; }
@@ -30,36 +30,52 @@ while [ "$n" -lt "$files" ]; do
     done
 done
 
-run_one() {  # label db store workers
-    local label="$1" catalog="$2" store="$3" count="$4" start end
+# One run of `count` workers at once on catalog `db` with a store of their own; prints "wall cpu"
+# in seconds, cpu being the sum of the workers' user and system time (bash's `time` of each).
+run_workers() {  # label db count
+    local label="$1" catalog="$2" count="$3" start end
     start=$(date +%s.%N)
     local pids=()
     for ((w = 0; w < count; w++)); do
-        PMC_WORKER_HOST="bench$w" "$pmcd" --watch "$scratch/tree" --db "$catalog" --store "$store" \
-            --threads 1 --no-draco-baseline --once --settle-ms 0 >"$scratch/$label.$w.log" 2>&1 &
+        PMC_WORKER_HOST="bench$w" LOG="$scratch/$label.$w.log" bash -c \
+            'TIMEFORMAT="%U %S"; { time "$@" >"$LOG" 2>&1; } 2>"$LOG.time"' _ \
+            "$pmcd" --watch "$scratch/tree" --db "$catalog" --store "$scratch/$label-streams" \
+            --threads 1 --no-draco-baseline --once --settle-ms 0 &
         pids+=("$!")
     done
     local status=0
-    for p in "${pids[@]}"; do wait "$p" || status=1; done
+    # Exit status 2 is "done, some meshes failed" (a corpus may hold bad files on purpose).
+    for p in "${pids[@]}"; do
+        wait "$p" && continue
+        [ "$?" -eq 2 ] || status=1
+    done
     end=$(date +%s.%N)
-    [ "$status" -eq 0 ] || { echo "bench-workers: a $label worker failed" >&2; tail -5 "$scratch/$label".*.log >&2; exit 1; }
-    awk -v a="$start" -v b="$end" 'BEGIN { printf "%.2f", b - a }'
+    if [ "$status" -ne 0 ]; then
+        echo "bench-workers: a $label worker failed" >&2
+        tail -n 5 "$scratch/$label".*.log >&2
+        exit 1
+    fi
+    local cpu
+    cpu=$(cat "$scratch/$label".*.log.time | awk '{ cpu += $1 + $2 } END { printf "%.2f", cpu }')
+    awk -v a="$start" -v b="$end" -v c="$cpu" 'BEGIN { printf "%.2f %s\n", b - a, c }'
 }
 
+# This machine's speed drifts between runs (a shared host): the lone worker and the group are
+# run in turns, ROUNDS times ($PMC_BENCH_ROUNDS, default 3), each ratio from neighbouring runs.
 cores=$(nproc)
-# One worker, timed by the shell's times: user + system CPU of the child.
-one_db="$scratch/one.sqlite"
-TIMEFORMAT='%R %U %S'
-read -r one_wall one_user one_sys < <( { time "$pmcd" --watch "$scratch/tree" --db "$one_db" \
-    --store "$scratch/one-streams" --threads 1 --no-draco-baseline --once --settle-ms 0 \
-    >"$scratch/one.log" 2>&1; } 2>&1 )
-one_cpu=$(awk -v a="$one_user" -v b="$one_sys" 'BEGIN { printf "%.2f", a + b }')
-many_db="${db:-$scratch/many.sqlite}"
-many_wall=$(run_one many "$many_db" "$scratch/many-streams" "$workers")
-archived=$(cat "$scratch"/many.*.log | grep -c 'archived copy' || true)
-ideal=$(awk -v a="$one_cpu" -v c="$cores" 'BEGIN { printf "%.2f", a / c }')
-ratio=$(awk -v a="$many_wall" -v b="$ideal" 'BEGIN { printf "%.3f", a / b }')
-echo "files $files, cores $cores"
-echo "one worker: wall ${one_wall} s, CPU ${one_cpu} s (user $one_user, system $one_sys)"
-echo "$workers workers: wall ${many_wall} s, $archived archive lines (each file once: $files)"
-echo "ratio: wall / (one worker's CPU / cores) = $many_wall / $ideal = $ratio"
+rounds="${PMC_BENCH_ROUNDS:-3}"
+echo "files $files, cores $cores, $workers workers against one, $rounds rounds"
+for ((r = 1; r <= rounds; r++)); do
+    read -r one_wall one_cpu < <(run_workers one$r "$scratch/one$r.sqlite" 1)
+    many_db="${db:-$scratch/many$r.sqlite}"
+    if [ -n "$db" ] && [ "$r" -gt 1 ]; then
+        echo "bench-workers: a catalog URI serves one round only (it must start empty)" >&2
+        break
+    fi
+    read -r many_wall many_cpu < <(run_workers many$r "$many_db" "$workers")
+    lines=$(cat "$scratch"/many$r.*.log | grep -c -E '\] (archived|failed) ' || true)
+    awk -v r="$r" -v ow="$one_wall" -v oc="$one_cpu" -v mw="$many_wall" -v mc="$many_cpu" \
+        -v c="$cores" -v n="$lines" -v f="$files" 'BEGIN {
+        printf "round %d: one worker wall %.2f s, CPU %.2f s; group wall %.2f s, CPU %.2f s, %d of %d files archived or failed once\n", r, ow, oc, mw, mc, n, f
+        printf "round %d: group wall / (one worker CPU / cores) = %.3f; group wall / (group CPU / cores) = %.3f\n", r, mw / (oc / c), mw / (mc / c) }'
+done
