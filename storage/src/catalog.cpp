@@ -421,13 +421,18 @@ Result<CatalogEntry> Catalog::find(std::string_view query) {
         PMC_TRY(snapshot.commit());
         return std::move(*exact);
     }
-    // Suffix at a '/' boundary; substr() and length() count characters on both sides, and the
+    // Suffix at a '/' boundary, among the names whose last component is the query's (the index
+    // of schema version 6); substr() and length() count characters on both sides, and the
     // positions are counted from the start (PostgreSQL's substr has no negative positions).
+    const std::size_t last_slash = query.rfind('/');
+    const std::string_view leaf =
+        last_slash == std::string_view::npos ? query : query.substr(last_slash + 1);
     PMC_TRY_ASSIGN(Statement suffix,
-                   m_db.prepare("SELECT name FROM meshes WHERE length(name) > length(?1) AND "
+                   m_db.prepare("SELECT name FROM meshes WHERE " + std::string(k_leaf_expression) +
+                                " = ?2 AND length(name) > length(?1) AND "
                                 "substr(name, length(name) - length(?1) + 1) = ?1 AND "
                                 "substr(name, length(name) - length(?1), 1) = '/' ORDER BY name"));
-    suffix.bind(1, query);
+    suffix.bind(1, query).bind(2, leaf);
     std::vector<std::string> matches;
     while (true) {
         PMC_TRY_ASSIGN(const bool has_row, suffix.step());

@@ -82,6 +82,12 @@ CREATE TABLE claims (
     expires_at  INTEGER NOT NULL    -- unix milliseconds; the lease is free after it
 );
 )sql",
+    // 6: the lookup of names by their last component (Catalog::find's suffix match), an index
+    // on an expression both backends evaluate alike: rtrim() strips every trailing character
+    // that is not '/', leaving the prefix up to the last '/'.
+    R"sql(
+CREATE INDEX meshes_by_leaf ON meshes (substr(name, length(rtrim(name, replace(name, '/', ''))) + 1));
+)sql",
 };
 
 // The same steps in PostgreSQL's DDL: BIGINT for INTEGER (counts and sizes are int64), DOUBLE
@@ -145,6 +151,9 @@ CREATE TABLE claims (
     worker      TEXT NOT NULL,
     expires_at  BIGINT NOT NULL
 );
+)sql",
+    R"sql(
+CREATE INDEX meshes_by_leaf ON meshes (substr(name, length(rtrim(name, replace(name, '/', ''))) + 1));
 )sql",
 };
 

@@ -97,6 +97,39 @@ TEST_P(Schema, VersionFiveAddsTheClaimsTable) {
     EXPECT_EQ(*db.query_int("SELECT expires_at FROM claims"), 1766361600000);
 }
 
+TEST_P(Schema, VersionSixIndexesEachNameByItsLastComponent) {
+    Database db = open_database();
+    ASSERT_TRUE(migrate(db, 6).ok());
+    EXPECT_EQ(*schema_version(db), 6);
+    // The expression the index is on, evaluated by the backend, against the same split in C++.
+    for (const std::string name :
+         {"lion", "statues/lion", "a/b/c/d", "m\xc3\xa9sh/\xc3\xa9t\xc3\xa9", "x.y/z-w_v"}) {
+        auto select = db.prepare("SELECT " + std::string(k_leaf_expression) +
+                                 " FROM (SELECT ?1 AS name) AS t");
+        ASSERT_TRUE(select.ok()) << select.error().message;
+        select->bind(1, name);
+        ASSERT_TRUE(*select->step());
+        EXPECT_EQ(select->column_text(0), name.substr(name.rfind('/') + 1)) << name;
+    }
+    // A lookup by last component uses the index, not a scan of every name.
+    std::string plan;
+    if (is_postgres()) {
+        ASSERT_TRUE(db.execute("SET enable_seqscan = off").ok());
+        auto explain = db.prepare("EXPLAIN SELECT name FROM meshes WHERE " +
+                                  std::string(k_leaf_expression) + " = 'lion'");
+        ASSERT_TRUE(explain.ok()) << explain.error().message;
+        while (*explain->step())
+            plan += explain->column_text(0) + "\n";
+    } else {
+        auto explain = db.prepare("EXPLAIN QUERY PLAN SELECT name FROM meshes WHERE " +
+                                  std::string(k_leaf_expression) + " = 'lion'");
+        ASSERT_TRUE(explain.ok()) << explain.error().message;
+        while (*explain->step())
+            plan += explain->column_text(3) + "\n";
+    }
+    EXPECT_NE(plan.find("meshes_by_leaf"), std::string::npos) << plan;
+}
+
 TEST_P(Schema, MigratesVersionOneCatalogKeepingItsRows) {
     {
         Database db = open_database();

@@ -12,6 +12,8 @@
 // Version 3: each LOD's stored distance to the input (rms, hausdorff) on lods.
 // Version 4: meshes.not_kept, what the source held that the stream does not keep (#16).
 // Version 5: claims (source_path, worker, expires_at): leases on source files (#20).
+// Version 6: meshes_by_leaf, an index on each name's last component (k_leaf_expression), which
+//            makes a suffix lookup an index lookup instead of a scan of every name.
 
 #include "pmc/codec/status.hpp"
 
@@ -19,7 +21,12 @@ namespace pmc::storage {
 
 class Database;
 
-inline constexpr int k_schema_version = 5;
+inline constexpr int k_schema_version = 6;
+
+// A name's last '/' component in SQL that both backends evaluate alike, exactly as the index of
+// version 6 is defined: a query that uses this text can use the index.
+inline constexpr const char* k_leaf_expression =
+    "substr(name, length(rtrim(name, replace(name, '/', ''))) + 1)";
 
 Result<int> schema_version(Database& db);
 
