@@ -295,6 +295,49 @@ TEST_P(ArchiveEndToEnd, PmcGetMaxErrorReadsOnlyThePrefixOfTheLodItPicks) {
     EXPECT_NE(impossible.output.find("no LOD has"), std::string::npos) << impossible.output;
 }
 
+// The commands people run, through the binary, on either backend: pmc add (and its rerun),
+// pmc list, pmc show, and pmc-get's suffix lookup with its ambiguity error.
+TEST_P(ArchiveEndToEnd, PmcAddListShowAndSuffixLookupsBehaveAlikeOnBothBackends) {
+    const std::filesystem::path bin = std::filesystem::path(PMC_BINARY_DIR) / "cli";
+    if (!std::filesystem::exists(bin / "pmc") || !std::filesystem::exists(bin / "pmc-get")) {
+        GTEST_SKIP() << "pmc and pmc-get are not built";
+    }
+    const auto lion = write_mesh("statues/lion.off", io::synthetic::quad_torus(10, 6));
+    const auto cat = write_mesh("statues/cat.off", io::synthetic::triangle_sphere(2));
+    const auto other_lion = write_mesh("garden/lion.off", io::synthetic::quad_torus(12, 6));
+    const std::string db = " --db " + db_flag();
+    const std::string add = (bin / "pmc").string() + " add --no-draco-baseline --root " +
+                            (temp_path() / "src").string() + db + " " + lion.string() + " " +
+                            cat.string() + " " + other_lion.string();
+    const RunResult added = run(add);
+    ASSERT_EQ(added.exit_code, 0) << added.output;
+    const RunResult again = run(add);
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    EXPECT_NE(again.output.find("unchanged"), std::string::npos) << again.output;
+
+    const RunResult listed = run((bin / "pmc").string() + " list" + db);
+    ASSERT_EQ(listed.exit_code, 0) << listed.output;
+    for (const char* name : {"statues/lion", "statues/cat", "garden/lion"})
+        EXPECT_NE(listed.output.find(name), std::string::npos) << name << "\n" << listed.output;
+
+    const CatalogEntry entry = catalog().get("statues/cat")->value();
+    const RunResult shown = run((bin / "pmc").string() + " show cat" + db);
+    ASSERT_EQ(shown.exit_code, 0) << shown.output;
+    EXPECT_NE(shown.output.find("statues/cat"), std::string::npos) << shown.output;
+    EXPECT_NE(shown.output.find(std::to_string(entry.lods.back().byte_end)), std::string::npos)
+        << shown.output;
+
+    const std::string out = " -o " + (temp_path() / "out.off").string();
+    const RunResult by_suffix = run((bin / "pmc-get").string() + " cat --lod 0" + db + out);
+    EXPECT_EQ(by_suffix.exit_code, 0) << by_suffix.output;
+    const RunResult by_path = run((bin / "pmc-get").string() + " statues/lion --lod 0" + db + out);
+    EXPECT_EQ(by_path.exit_code, 0) << by_path.output;
+    const RunResult ambiguous = run((bin / "pmc-get").string() + " lion --lod 0" + db + out);
+    EXPECT_NE(ambiguous.exit_code, 0);
+    EXPECT_NE(ambiguous.output.find("ambiguous: garden/lion, statues/lion"), std::string::npos)
+        << ambiguous.output;
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, ArchiveEndToEnd, PMC_CATALOG_BACKENDS);
 
 }  // namespace

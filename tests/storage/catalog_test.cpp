@@ -167,6 +167,12 @@ TEST_P(CatalogTest, FindsByExactNameOrUniqueSuffix) {
     // Suffixes only at a '/' boundary.
     EXPECT_FALSE(catalog().find("ion").ok());
     EXPECT_EQ(catalog().find("lion")->lods.size(), 1u);
+    // A suffix of several components, and one whose first component is cut mid-way.
+    add(archived_entry("campaign/site1/scan7", {10}, fake_location(5)));
+    add(archived_entry("campaign/site11/scan7", {10}, fake_location(6)));
+    EXPECT_EQ(catalog().find("site1/scan7")->name, "campaign/site1/scan7");
+    EXPECT_EQ(catalog().find("n/site11/scan7").error().code, ErrorCode::not_found);
+    EXPECT_FALSE(catalog().find("scan7").ok());  // two names end with it
 }
 
 TEST_P(CatalogTest, AmbiguousSuffixListsTheCandidates) {
