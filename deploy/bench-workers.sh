@@ -3,10 +3,13 @@
 # workers' wall time within 1.15x of the lone worker's CPU time divided by the cores).
 #   deploy/bench-workers.sh BUILD_DIR MESH_DIR [FILES [WORKERS [DB]]]
 # Copies the meshes of MESH_DIR (.off .obj .ply) into a scratch tree until it holds FILES files
-# (default 200), then archives it twice with pmcd --once --threads 1 --no-draco-baseline: once by
-# one worker (its wall and CPU time), once by WORKERS workers at once (default 3; their wall
-# time). DB is the catalog of the second run: a SQLite file in the scratch directory by default,
-# or a postgresql:// URI of an empty database. Prints the figures and the ratio.
+# (default 200), then archives it in rounds ($PMC_BENCH_ROUNDS, default 3) with pmcd --once
+# --threads 1 --no-draco-baseline: by one worker, then by WORKERS workers at once (default 3).
+# Each round prints both runs' wall and CPU times and two ratios: the group's wall time to the
+# lone worker's CPU time over the cores (the target), and to the group's own CPU time over the
+# cores. DB is the group's catalog: a SQLite file in the scratch directory by default, or a
+# postgresql:// URI of an empty database (one round only). $PMC_BENCH_KEEP keeps the scratch
+# directory and its logs.
 set -euo pipefail
 build="$(cd "$1" && pwd)"
 meshes="$(cd "$2" && pwd)"
@@ -66,12 +69,12 @@ cores=$(nproc)
 rounds="${PMC_BENCH_ROUNDS:-3}"
 echo "files $files, cores $cores, $workers workers against one, $rounds rounds"
 for ((r = 1; r <= rounds; r++)); do
-    read -r one_wall one_cpu < <(run_workers one$r "$scratch/one$r.sqlite" 1)
-    many_db="${db:-$scratch/many$r.sqlite}"
     if [ -n "$db" ] && [ "$r" -gt 1 ]; then
         echo "bench-workers: a catalog URI serves one round only (it must start empty)" >&2
         break
     fi
+    read -r one_wall one_cpu < <(run_workers one$r "$scratch/one$r.sqlite" 1)
+    many_db="${db:-$scratch/many$r.sqlite}"
     read -r many_wall many_cpu < <(run_workers many$r "$many_db" "$workers")
     lines=$(cat "$scratch"/many$r.*.log | grep -c -E '\] (archived|failed) ' || true)
     awk -v r="$r" -v ow="$one_wall" -v oc="$one_cpu" -v mw="$many_wall" -v mc="$many_cpu" \

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <charconv>
 #include <chrono>
 #include <climits>
 #include <random>
@@ -36,13 +37,12 @@ bool is_dead_local_worker(std::string_view holder) {
         first == std::string_view::npos ? first : holder.find(':', first + 1);
     if (second == std::string_view::npos || holder.substr(0, first) != host_name())
         return false;
-    long long pid = 0;
-    for (const char c : holder.substr(first + 1, second - first - 1)) {
-        if (c < '0' || c > '9' || pid > (1ll << 31))
-            return false;
-        pid = pid * 10 + (c - '0');
-    }
-    return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+    const std::string_view digits = holder.substr(first + 1, second - first - 1);
+    pid_t pid = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), pid);
+    if (error != std::errc() || end != digits.data() + digits.size() || pid <= 0)
+        return false;
+    return ::kill(pid, 0) != 0 && errno == ESRCH;
 }
 
 }  // namespace
