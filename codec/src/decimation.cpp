@@ -91,33 +91,68 @@ class StepRunner {
     }
 
     bool can_be_centre(Index v) {
-        if (m_state.fixed[v])
+        if (m_state.fixed[v] != k_vertex_free)
             return false;
         if (m_state.quadrics != nullptr && m_state.cost[v] > m_state.max_cost)
             return false;
         const Index h0 = m_mesh.vertex_halfedge(v);
         if (h0 == k_none)
             return false;
-        // Spokes, border vertices, and whether each face around v is a triangle.
+        // Spokes, border vertices, and whether each face around v is a triangle (the hole's
+        // slot counts as none: its corner is cut off by remove_centre(), not kept).
         m_spokes.clear();
         m_border.clear();
         m_triangle.clear();
+        m_hole_slot = k_no_slot;
         Index h = h0;
         do {
-            if (m_mesh.is_hole(m_mesh.face(h)))
-                return false;
+            const bool hole = m_mesh.is_hole(m_mesh.face(h));
+            if (hole) {
+                if (!m_state.boundary_centres || m_hole_slot != k_no_slot)
+                    return false;
+                m_hole_slot = m_spokes.size();
+            }
             m_spokes.push_back(h);
             m_border.push_back(m_mesh.to(h));
-            m_triangle.push_back(m_mesh.next(m_mesh.next(m_mesh.next(h))) == h);
+            m_triangle.push_back(!hole && m_mesh.next(m_mesh.next(m_mesh.next(h))) == h);
             h = m_mesh.rotate(h);
         } while (h != h0);
         const std::size_t d = m_spokes.size();
         if (d < 3)
             return false;
+        if (m_hole_slot != k_no_slot && !boundary_centre_allowed())
+            return false;
+        if (m_hole_slot != k_no_slot && m_state.quadrics != nullptr &&
+            m_state.cost[v] > m_state.max_boundary_cost)
+            return false;
         if (!border_stays_simple())
             return false;
         if (m_convex_only && d > 3 && !border_is_convex())
             return false;
+        return true;
+    }
+
+    // The rules of a boundary centre (decimation.hpp) beyond those of any centre: its hole
+    // keeps 3 corners or more, its neighbours on the hole are not vertices of the cut, and no
+    // edge of the future patch face but a-b touches a hole. Work: O(valence), and at most 4
+    // steps along the hole.
+    bool boundary_centre_allowed() const {
+        const std::size_t d = m_spokes.size();
+        const Index a = m_border[m_hole_slot], b = m_border[(m_hole_slot + 1) % d];
+        if (m_state.fixed[a] == k_vertex_cut || m_state.fixed[b] == k_vertex_cut)
+            return false;
+        const Index hole_spoke = m_spokes[m_hole_slot];
+        int corners = 1;
+        for (Index g = m_mesh.next(hole_spoke); g != hole_spoke && corners < 4; g = m_mesh.next(g))
+            ++corners;
+        if (corners < 4)
+            return false;
+        // The patch face's edge across triangle i is that triangle's third edge; across a
+        // larger face it is the edge re-edging inserts, with the rest of that face beyond it.
+        for (std::size_t i = 0; i < d; ++i) {
+            if (m_triangle[i] && m_mesh.is_hole(m_mesh.face(m_mesh.twin(m_mesh.next(m_spokes[i])))))
+                return false;
+        }
         return true;
     }
 
@@ -199,18 +234,27 @@ class StepRunner {
             return;
         }
         const std::size_t d = m_border.size();
-        // Residual against the barycentre of the future patch face (Equation 1).
-        std::int64_t sum[3] = {0, 0, 0};
-        for (const Index a : m_border) {
+        const bool boundary = m_hole_slot != k_no_slot;
+        // Residual against the barycentre of the future patch face (Equation 1), or for a
+        // boundary centre the midpoint of its hole edge, as the decoder predicts them.
+        IVec3 prediction;
+        if (boundary) {
+            prediction = midpoint(m_mesh.position(m_border[m_hole_slot]),
+                                  m_mesh.position(m_border[(m_hole_slot + 1) % d]));
+        } else {
+            std::int64_t sum[3] = {0, 0, 0};
+            for (const Index a : m_border) {
+                for (int k = 0; k < 3; ++k)
+                    sum[k] += m_mesh.position(a)[k];
+            }
             for (int k = 0; k < 3; ++k)
-                sum[k] += m_mesh.position(a)[k];
+                prediction[k] =
+                    static_cast<std::int32_t>(div_round(sum[k], static_cast<std::int64_t>(d)));
         }
         Patch patch;
         patch.centre = v;
-        for (int k = 0; k < 3; ++k) {
-            patch.residual[k] = static_cast<std::int32_t>(
-                m_mesh.position(v)[k] - div_round(sum[k], static_cast<std::int64_t>(d)));
-        }
+        for (int k = 0; k < 3; ++k)
+            patch.residual[k] = m_mesh.position(v)[k] - prediction[k];
         if (m_state.lift_sums != nullptr) {
             for (const Index a : m_border) {
                 auto& acc = (*m_state.lift_sums)[a];
@@ -218,13 +262,17 @@ class StepRunner {
                     acc[k] += patch.residual[k];
             }
         }
-        // Re-edging: cut the triangle (a_i+1, v, a_i) off every larger face around v.
+        // Re-edging: cut the triangle (a_i+1, v, a_i) off every larger face around v. The
+        // hole's corner is cut off the same way, but its edge a-b is no inserted edge: it stays
+        // between the patch face and the hole, and the decoder knows it without a symbol.
         m_inserted.clear();
         for (std::size_t i = 0; i < d; ++i) {
-            if (!m_triangle[i])
+            if (i == m_hole_slot)
+                (void)m_mesh.split_corner(m_mesh.prev(m_spokes[i]));
+            else if (!m_triangle[i])
                 m_inserted.push_back(m_mesh.split_corner(m_mesh.prev(m_spokes[i])));
         }
-        if (!m_inserted.empty()) {
+        if (!m_inserted.empty() || boundary) {
             fit_state(m_mesh, m_state);
             for (const Index inserted : m_inserted)
                 m_state.edge_inserted[inserted >> 1] = m_state.step;
@@ -234,7 +282,7 @@ class StepRunner {
             hand_on_quadric(v, m_border, *m_state.quadrics);
         auto& patches = m_state.result.patches;
         m_state.face_patch[patch.face] = {m_state.step, static_cast<Index>(patches.size()),
-                                          patch.residual};
+                                          patch.residual, boundary};
         patches.push_back(patch);
         for (const Index a : m_border)
             m_state.vertex_mark[a] = m_state.step;
@@ -251,7 +299,9 @@ class StepRunner {
     std::uint64_t m_limit;
     std::uint64_t m_dry_run_centres = 0;
     std::uint64_t m_marked = 0;  // vertices marked this step (dry runs count the locks)
+    static constexpr std::size_t k_no_slot = static_cast<std::size_t>(-1);
     std::vector<Index> m_spokes, m_border, m_inserted;
+    std::size_t m_hole_slot = k_no_slot;  // the spoke whose face is a hole, if any
     std::vector<DVec3> m_points;
     std::vector<std::uint8_t> m_triangle;
 };
@@ -269,16 +319,25 @@ void measure_removal_costs(const HalfedgeMesh& mesh, DecimationState& state, dou
         if (h0 == k_none || state.fixed[v])
             continue;
         border.clear();
-        bool hole = false;
+        std::size_t hole_slot = border.max_size(), holes = 0;
         Index h = h0;
         do {
-            hole = mesh.is_hole(mesh.face(h));
+            if (mesh.is_hole(mesh.face(h))) {
+                hole_slot = border.size();
+                ++holes;
+            }
             border.push_back(mesh.to(h));
             h = mesh.rotate(h);
-        } while (h != h0 && !hole);
-        if (hole || border.size() < 3)
+        } while (h != h0);
+        if (border.size() < 3 || holes > (state.boundary_centres ? 1 : 0))
             continue;
-        state.cost[v] = static_cast<float>(removal_cost(mesh, v, border, *state.quadrics));
+        if (holes == 0) {
+            state.cost[v] = static_cast<float>(removal_cost(mesh, v, border, *state.quadrics));
+        } else {
+            const Index a = border[hole_slot], b = border[(hole_slot + 1) % border.size()];
+            state.cost[v] =
+                static_cast<float>(boundary_removal_cost(mesh, v, a, b, *state.quadrics));
+        }
         costs.push_back(state.cost[v]);
     }
     if (costs.empty()) {

@@ -5,10 +5,19 @@
 // Centres are tried in a FIFO conquest of vertices from the departure vertices (the paper's
 // seed-and-grow order, Figure 2): a popped vertex that can be a centre is removed and the
 // vertices of its new patch face are locked for the rest of the step; either way its unvisited
-// neighbours are queued. A vertex can be a centre when it is not locked, not a departure
-// vertex, not on a boundary (hole face), has degree >= 3, and removing it keeps the mesh a
-// valid polygon mesh: no border vertex of the patch may gain an edge to another border vertex
-// beyond its two neighbours on the patch (which also forbids duplicate edges). In convex-only
+// neighbours are queued. A vertex can be a centre when it is not locked, not held (a departure
+// vertex, or a vertex the surface cut made or split), has degree >= 3, and removing it keeps
+// the mesh a valid polygon mesh: no border vertex of the patch may gain an edge to another
+// border vertex beyond its two neighbours on the patch (which also forbids duplicate edges).
+//
+// A vertex on a boundary (one of its faces a hole) is a centre too, when the step allows it
+// (DecimationState::boundary_centres): its hole gives up the corner, the edge a-b between its
+// two neighbours on the hole joins the patch face to the hole, and the patch face's other
+// edges touch no hole, so that a decoder finds the hole edge as the only one (lod_chunk.hpp).
+// The hole must keep at least 3 corners, and neither neighbour on it may be a vertex of the
+// cut: removing the corner between a seam's two sides would open a crack the restore LOD
+// closes only at the end. Such a patch's residual is taken against the midpoint of a and b,
+// where a boundary vertex nearly lies, instead of the barycentre of its border. In convex-only
 // steps the new face must also be convex. With an error gate (DecimationState::quadrics), its
 // removal must also cost at most the step's threshold (removal_cost.hpp): the conquest's order
 // and locks stay, only the costly vertices (creases, corners, curved spots) wait for a later,
@@ -31,7 +40,7 @@ namespace pmc::codec {
 struct Patch {
     Index face;      // the polygon left where the centre was
     Index centre;    // the removed vertex (encoder's vertex id)
-    IVec3 residual;  // centre - barycentre of the patch's vertices (Equation 1)
+    IVec3 residual;  // centre - prediction_point() of the patch (Equation 1)
 };
 
 enum class ConvexOnly { yes, no };
@@ -44,7 +53,14 @@ struct PatchMark {
     std::uint32_t step = 0;  // == DecimationState::step: a patch face of that step
     Index index = k_none;    // its patch's index in DecimationResult::patches
     IVec3 residual{};        // that patch's residual
+    bool boundary = false;   // its centre was a boundary vertex (the face has one hole edge)
 };
+
+// What DecimationState::fixed holds per vertex.
+inline constexpr std::uint8_t k_vertex_free = 0;
+inline constexpr std::uint8_t k_vertex_departure = 1;  // never removed
+inline constexpr std::uint8_t k_vertex_cut = 2;        // never removed, and no boundary
+                                                       // centre beside it on its hole
 
 struct DecimationResult {
     LargeVector<Patch> patches;
@@ -53,7 +69,8 @@ struct DecimationResult {
 // State kept across steps; marks are stamped with the step number, so nothing is cleared.
 struct DecimationState {
     std::uint32_t step = 0;
-    LargeVector<std::uint8_t> fixed;           // departure vertices: never removed
+    LargeVector<std::uint8_t> fixed;           // k_vertex_* per vertex slot
+    bool boundary_centres = false;             // boundary vertices may be centres (format 10)
     LargeVector<std::uint32_t> vertex_mark;    // == step: visited or locked in this step
     LargeVector<PatchMark> face_patch;         // per face slot
     LargeVector<std::uint32_t> edge_inserted;  // == step: inserted by re-edging in this step
@@ -72,11 +89,15 @@ struct DecimationState {
     Quadrics* quadrics = nullptr;
     LargeVector<float> cost;  // per vertex slot; infinite for a vertex that cannot be a centre
     float max_cost = 0;
+    // The most a boundary centre may cost. A step the gate leaves open to every interior
+    // centre may still hold back the costly boundary ones: a boundary vertex's fan is often a
+    // wide one of slivers, whose removal moves the surface far even in the finest steps.
+    float max_boundary_cost = 0;
 };
 
-// Measures what removing each vertex that could be a centre would cost (not locked by a
-// departure, off the boundary, degree >= 3) and sets state.max_cost to the given quantile of
-// those costs (0 < share <= 1): the cheapest `share` may go in this step. Needs
+// Measures what removing each vertex that could be a centre would cost (not held, off the
+// boundary unless state.boundary_centres, degree >= 3) and sets state.max_cost to the given
+// quantile of those costs (0 < share <= 1): the cheapest `share` may go in this step. Needs
 // state.quadrics. Work: O(sum of valences).
 void measure_removal_costs(const HalfedgeMesh& mesh, DecimationState& state, double share);
 

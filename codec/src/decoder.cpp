@@ -48,6 +48,7 @@ class Decoder {
         LodCodingOptions coding;
         coding.curvature_prediction = (m_header.flags & k_flag_curvature_prediction) != 0;
         coding.prediction_allowed = (m_header.flags & k_flag_connectivity_prediction) != 0;
+        coding.boundary_centres = m_header.version >= k_boundary_centres_version;
         LodContent content;
         if (Status s = code_lod_chunk(reader, m_mesh, m_departures, nullptr, coding, new_vertices,
                                       m_models, content, m_scratch);
@@ -70,7 +71,8 @@ class Decoder {
             apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_sums);
         }
         for (const PatchResidual& p : content.patches) {
-            const IVec3 b = face_barycentre(m_mesh, p.face);
+            const IVec3 b = p.hole_edge == k_none ? face_barycentre(m_mesh, p.face)
+                                                  : edge_midpoint(m_mesh, p.hole_edge);
             IVec3 pos;
             for (int a = 0; a < 3; ++a) {
                 const std::int64_t c = static_cast<std::int64_t>(b[a]) + p.residual[a];
@@ -80,6 +82,16 @@ class Decoder {
             }
             m_mesh.insert_vertex(p.face, pos);
             m_creation.push_back(static_cast<Index>(m_creation.size()));
+            if (p.hole_edge != k_none) {
+                // A boundary centre: the fan's triangle on the hole edge goes back to the hole,
+                // which regains the centre as a corner (decimation.hpp). The merge repeats no
+                // vertex (the centre is new), but a departure edge must stay.
+                if (std::binary_search(m_departure_edges.begin(), m_departure_edges.end(),
+                                       p.hole_edge >> 1)) {
+                    return corrupt_lod(k, "a departure edge is given to a hole");
+                }
+                m_mesh.remove_edge(m_mesh.twin(p.hole_edge));
+            }
         }
         for (const Index h : content.inserted_edges) {
             // Departure edges are original at every LOD; a stream that removes one is forged,
@@ -139,8 +151,11 @@ class Decoder {
         HalfedgeMesh::Renumbering& map = m_scratch.numbering;
         if (!m_mesh.compact_numbered(content.face_order, m_isolated, map))
             return;
-        for (PatchResidual& p : content.patches)
+        for (PatchResidual& p : content.patches) {
             p.face = map.face[p.face];
+            if (p.hole_edge != k_none)
+                p.hole_edge = map.halfedge[p.hole_edge];
+        }
         for (Index& h : content.inserted_edges)
             h = map.halfedge[h];
         for (Index& d : m_departures)

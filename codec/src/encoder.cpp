@@ -106,13 +106,31 @@ class Encoder {
             m_state.quadrics = &m_quadrics;
         }
         fit_state(m_mesh, m_state);
+        m_state.boundary_centres = true;
         for (const Index d : m_departures) {
-            m_state.fixed[m_mesh.from(d)] = 1;
-            m_state.fixed[m_mesh.to(d)] = 1;
+            m_state.fixed[m_mesh.from(d)] = k_vertex_departure;
+            m_state.fixed[m_mesh.to(d)] = k_vertex_departure;
         }
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
             if (m_mesh.vertex_halfedge(v) == k_none)
                 m_isolated.push_back(v);
+        }
+    }
+
+    // Holds the vertices the cut made or split (surface_cut.hpp): copies of an input vertex
+    // and the vertex they copy, which lie on the cut's boundaries (decimation.hpp). Before
+    // decimate_all().
+    void hold_cut_vertices(const SurfaceCut& cut) {
+        if (cut.copy_of.empty())
+            return;
+        const std::size_t inputs = cut.surface.positions.size() - cut.copy_of.size();
+        std::vector<std::uint8_t> split(inputs, 0);
+        for (const std::uint32_t i : cut.copy_of)
+            split[i] = 1;
+        for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
+            const Index s = m_original[v];
+            if ((s >= inputs || split[s] != 0) && m_state.fixed[v] == k_vertex_free)
+                m_state.fixed[v] = k_vertex_cut;
         }
     }
 
@@ -158,7 +176,8 @@ class Encoder {
             m_regular_pattern = step.patches.size() * k_regular_step_divisor >= 2 * live;
             if (step.patches.empty()) {
                 if (m_state.quadrics != nullptr &&
-                    m_state.max_cost != std::numeric_limits<float>::infinity()) {
+                    (m_state.max_cost != std::numeric_limits<float>::infinity() ||
+                     m_state.max_boundary_cost != std::numeric_limits<float>::infinity())) {
                     m_open_gate = true;  // the gate held back every centre: try them all
                     continue;
                 }
@@ -181,17 +200,29 @@ class Encoder {
     // left empty is made again without it (m_open_gate), so the gate never stops the
     // decimation short of where the mesh allows.
     void set_error_gate(std::uint64_t live) {
+        constexpr float open = std::numeric_limits<float>::infinity();
         if (m_open_gate || m_regular_pattern || 2 * live >= m_lods.front().vertices) {
             fit_state(m_mesh, m_state);
-            m_state.max_cost = std::numeric_limits<float>::infinity();
+            m_state.max_cost = open;
+            m_state.max_boundary_cost = open;
+            // Boundary centres pass the gate all the same (decimation.hpp), unless it opened
+            // because it held back every centre.
+            if (!m_open_gate && m_mesh.live_faces() > m_mesh.live_real_faces()) {
+                measure_removal_costs(m_mesh, m_state, k_error_gate_share);
+                m_state.max_boundary_cost = m_state.max_cost;
+                m_state.max_cost = open;
+            }
             return;
         }
         measure_removal_costs(m_mesh, m_state, k_error_gate_share);
+        m_state.max_boundary_cost = m_state.max_cost;
         // A gate that leaves too little to remove would make a LOD, a pass over the mesh and a
         // symbol for every face for a handful of vertices: it opens instead.
         const std::uint64_t enough = (live + k_min_gated_step - 1) / k_min_gated_step;
-        if (count_centres(m_mesh, m_departures, m_state, ConvexOnly::no, enough) < enough)
-            m_state.max_cost = std::numeric_limits<float>::infinity();
+        if (count_centres(m_mesh, m_departures, m_state, ConvexOnly::no, enough) < enough) {
+            m_state.max_cost = open;
+            m_state.max_boundary_cost = open;
+        }
     }
 
     // Codes the logged chunks coarsest first, as the decoder will meet them, so each starts
@@ -563,6 +594,7 @@ class Encoder {
         LodCodingOptions coding;
         coding.curvature_prediction = m_options.curvature_prediction;
         coding.prediction_allowed = m_options.connectivity_prediction;
+        coding.boundary_centres = true;
         StepChunk chunk(m_layout);
         // One entry per face and per patch edge (about 6 per patch on triangle meshes), and 6
         // per patch for its residual: reserving generously spares the log's regrowth copies on
@@ -643,6 +675,8 @@ Result<Encoded> encode_surface(const Mesh& mesh, LargeVector<Index>& twins,
     Encoder encoder(std::move(hm), mesh, grid, options, volume, order.component_starts,
                     std::move(original));
     encoder.set_attributes(attributes);
+    if (restore != nullptr && restore->cut != nullptr)
+        encoder.hold_cut_vertices(*restore->cut);
     encoder.decimate_all();
     encoder.code_logs();
     return encoder.assemble(restore);

@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 9. All integers little-endian; varint = LEB128 (7 bits a byte);
+// The pmc stream, version 10. All integers little-endian; varint = LEB128 (7 bits a byte);
 // zigzag = a signed value as a varint (0, -1, 1, -2, ... as 0, 1, 2, 3, ...).
 //
 //   stream      := header lod_record{lod_count}
@@ -70,7 +70,10 @@
 // reads each chunk without its attributes' part.
 //
 // LOD 0's chunk is the base mesh (base_mesh.hpp); chunk k > 0 turns LOD k-1 into LOD k
-// (lod_chunk.hpp), but for a restore LOD's (restore_chunk.hpp).
+// (lod_chunk.hpp), but for a restore LOD's (restore_chunk.hpp). From version 10 a chunk may put
+// vertices back on boundaries: a patch face with exactly one edge on a hole carries one more
+// symbol, and a boundary centre is predicted at that edge's midpoint and goes back into the
+// hole's loop (lod_chunk.hpp).
 //
 // Restore LOD: an input that is not a 2-manifold surface (non-manifold edges or vertices,
 // inconsistent orientation, faces of fewer than 3 vertices or with a vertex twice, lines,
@@ -115,8 +118,11 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // prefix holds no entry of a finer one), counts as changes, distortion flagged (bit 7).
 // 9: the base mesh's faces entered by a gate leave their first two corners to the gate queue
 // (base_mesh.hpp's BaseCoding::gates).
+// 10: boundary vertices removed as centres, each patch face with one hole edge saying whether
+// its centre was on it (lod_chunk.hpp, decimation.hpp).
 // Versions before 8 would decode to different symbols, so they are refused.
-inline constexpr std::uint16_t k_format_version = 9;
+inline constexpr std::uint16_t k_format_version = 10;
+inline constexpr std::uint16_t k_boundary_centres_version = 10;
 // Stability: version 8 is the first stable version. Every later build decodes every version
 // from k_first_stable_version to k_format_version, byte for byte as the build that wrote it
 // (tests/codec/golden/stable holds streams of each with what they decode to, and never

@@ -26,6 +26,15 @@ IVec3 face_barycentre(const HalfedgeMesh& mesh, Index f) {
     return b;
 }
 
+IVec3 midpoint(const IVec3& a, const IVec3& b) {
+    IVec3 m;
+    for (int k = 0; k < 3; ++k) {
+        m[k] = static_cast<std::int32_t>(
+            div_round(static_cast<std::int64_t>(a[k]) + static_cast<std::int64_t>(b[k]), 2));
+    }
+    return m;
+}
+
 DVec3 newell_normal(const HalfedgeMesh& mesh, Index start) {
     DVec3 n{0, 0, 0};
     const Index h0 = start;

@@ -32,6 +32,12 @@ std::int64_t round_to_int(double x);
 
 // Barycentre of face f's vertices, rounded to the grid.
 IVec3 face_barycentre(const HalfedgeMesh& mesh, Index f);
+// Midpoint of two grid points, rounded as face_barycentre() rounds; and of halfedge h's two
+// vertices (a boundary centre's prediction, decimation.hpp).
+IVec3 midpoint(const IVec3& a, const IVec3& b);
+inline IVec3 edge_midpoint(const HalfedgeMesh& mesh, Index h) {
+    return midpoint(mesh.position(mesh.from(h)), mesh.position(mesh.to(h)));
+}
 
 // Floating-point sums depend on their order, so everything the decoder recomputes in double
 // walks the face from a halfedge both sides agree on (the conquest gate), never from

@@ -16,6 +16,7 @@ namespace pmc::codec {
 struct PatchResidual {
     Index face;
     IVec3 residual;
+    Index hole_edge = k_none;  // a boundary centre's: the face's halfedge on the hole
 };
 
 enum class LiftDirection { forward, inverse };

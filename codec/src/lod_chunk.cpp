@@ -107,11 +107,14 @@ bool code_local(Io& io, LodModels& models, IVec3& local) {
 }
 
 // The residual in the patch's frame, minus the curvature prediction.
+// A boundary centre's residual has no curvature prediction: the Laplacians of a ring cut open
+// by its hole do not point where the boundary bends.
 template <typename Io>
 bool code_residual(Io& io, LodModels& models, const HalfedgeMesh& mesh, Index gate,
-                   const DVec3& normal, const LodCodingOptions& options, LaplacianCache& laplacians,
-                   IVec3& residual) {
-    const IVec3 pred = curvature_prediction(mesh, gate, options.curvature_prediction, laplacians);
+                   const DVec3& normal, const LodCodingOptions& options, bool boundary,
+                   LaplacianCache& laplacians, IVec3& residual) {
+    const IVec3 pred =
+        curvature_prediction(mesh, gate, options.curvature_prediction && !boundary, laplacians);
     const IntegerRotation rot = patch_rotation(mesh, gate, normal);
     IVec3 local{};
     if constexpr (!Io::k_decoding) {
@@ -171,6 +174,22 @@ bool code_edge(Io& io, const LodScratch::PatchEdge& e, const LodTruth* truth, in
     if (inserted)
         content.inserted_edges.push_back(e.halfedge);
     return true;
+}
+
+// The halfedge of the face of `gate` whose twin lies in a hole, when exactly one does; else
+// k_none. O(face degree).
+Index only_hole_edge(const HalfedgeMesh& mesh, Index gate) {
+    Index found = k_none;
+    Index h = gate;
+    do {
+        if (mesh.is_hole(mesh.face(mesh.twin(h)))) {
+            if (found != k_none)
+                return k_none;
+            found = h;
+        }
+        h = mesh.next(h);
+    } while (h != gate);
+    return found;
 }
 
 // Records the edges of patch face f that carry a symbol and no earlier patch face recorded,
@@ -296,13 +315,27 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 residual = mark.residual;
                 content.patch_truth_index.push_back(mark.index);
             }
-            if (!code_residual(io, models, mesh, gate, face_normal(), options, scratch.laplacians,
-                               residual)) {
+            Index hole_edge = k_none;
+            if (options.boundary_centres) {
+                const Index only = only_hole_edge(mesh, gate);
+                int boundary = 0;
+                if constexpr (!Io::k_decoding)
+                    boundary = truth->face_patch[f].boundary ? 1 : 0;
+                if (only != k_none && !io.bit(models.boundary[degree == 3 ? 0 : 1], boundary)) {
+                    failed = true;
+                    failure = "face symbols run past the chunk";
+                    return;
+                }
+                if (boundary)
+                    hole_edge = only;
+            }
+            if (!code_residual(io, models, mesh, gate, face_normal(), options, hole_edge != k_none,
+                               scratch.laplacians, residual)) {
                 failed = true;
                 failure = "residual out of range";
                 return;
             }
-            content.patches.push_back({f, residual});
+            content.patches.push_back({f, residual, hole_edge});
             record_patch_edges(mesh, f, gate, predict, scratch);
         });
     if (failed)

@@ -2,9 +2,10 @@
 // One LOD chunk (Sections 3.1.2-3.1.4, 4.2): the symbols that turn LOD l-1 into LOD l, coded
 // on the mesh of LOD l-1 by the same template for both directions (symbol_io.hpp):
 //   1. face conquest: per non-hole face, "has a removed centre" (context: face degree and the
-//      state of the face across the gate); for those faces the residual minus the curvature
-//      prediction, rotated into the patch's Frenet frame (tangential and normal components
-//      modelled separately);
+//      state of the face across the gate); for those faces, when boundary centres are allowed
+//      and the face has exactly one hole edge, "the centre was on that edge" (decimation.hpp);
+//      then the residual minus the curvature prediction (none for a boundary centre), rotated
+//      into the patch's Frenet frame (tangential and normal components modelled separately);
 //   2. edge symbols: per edge with a patch face on a side and no hole face, "was inserted by
 //      re-edging" (context: the degrees of both faces, whether both are patches). They come in
 //      the face conquest's order: each patch face's edges from its gate, each edge at the
@@ -37,6 +38,9 @@ struct LodCodingOptions {
     // whether this chunk uses it (Section 4.1's per-LOD switch). The encoder logs both choices
     // and writes the bit when it codes the log (decision_log.hpp).
     bool prediction_allowed = false;
+    // Boundary vertices may be centres (format 10): a patch face with exactly one hole edge
+    // carries a symbol saying whether its centre sits on that edge.
+    bool boundary_centres = false;
 };
 
 // What the encoder knows about the step it is coding (nullptr when decoding).

@@ -26,6 +26,9 @@ inline constexpr int k_edge_patch_contexts = 3;  // the patch face's degree: 3-4
 struct LodModels {
     std::array<BitModel, k_degree_contexts * k_across_contexts * k_prediction_contexts> face{};
     std::array<BitModel, k_edge_patch_contexts * k_edge_contexts * k_prediction_contexts> edge{};
+    // Whether a patch face with one hole edge lost a boundary vertex (format 10): its context
+    // is whether the face is a triangle.
+    std::array<BitModel, 2> boundary{};
     // One model for both tangential components, one for the normal (Section 3.1.4). Measured
     // on the corpus: separate t1/t2 models or per-degree contexts dilute the statistics and
     // cost 0.1-0.6 bpv.

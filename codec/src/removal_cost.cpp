@@ -53,7 +53,43 @@ void initial_quadrics(const HalfedgeMesh& mesh, Quadrics& quadrics) {
             quadrics[mesh.to(h)].add(share);
             h = mesh.next(h);
         } while (h != h0);
+        // Boundary constraints along this face's edges on a hole.
+        h = h0;
+        do {
+            if (mesh.is_hole(mesh.face(mesh.twin(h)))) {
+                const DVec3 p = to_double(mesh.position(mesh.from(h)));
+                const DVec3 q = to_double(mesh.position(mesh.to(h)));
+                const DVec3 e{q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+                const DVec3 m{e[1] * unit[2] - e[2] * unit[1], e[2] * unit[0] - e[0] * unit[2],
+                              e[0] * unit[1] - e[1] * unit[0]};
+                const double m_len = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+                if (m_len > 0) {
+                    const DVec3 side{m[0] / m_len, m[1] / m_len, m[2] / m_len};
+                    const double side_d = -(side[0] * p[0] + side[1] * p[1] + side[2] * p[2]);
+                    const double length2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+                    const Quadric edge = Quadric::plane(side, side_d, length2);
+                    quadrics[mesh.from(h)].add(edge);
+                    quadrics[mesh.to(h)].add(edge);
+                }
+            }
+            h = mesh.next(h);
+        } while (h != h0);
     }
+}
+
+double boundary_removal_cost(const HalfedgeMesh& mesh, Index v, Index a, Index b,
+                             const Quadrics& quadrics) {
+    const DVec3 x = to_double(mesh.position(v));
+    const DVec3 p = to_double(mesh.position(a));
+    const DVec3 q = to_double(mesh.position(b));
+    const DVec3 e{q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+    const double length2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    double t = 0.5;
+    if (length2 > 0) {
+        t = ((x[0] - p[0]) * e[0] + (x[1] - p[1]) * e[1] + (x[2] - p[2]) * e[2]) / length2;
+        t = t < 0 ? 0 : t > 1 ? 1 : t;
+    }
+    return quadrics[v].evaluate({p[0] + t * e[0], p[1] + t * e[1], p[2] + t * e[2]});
 }
 
 double removal_cost(const HalfedgeMesh& mesh, Index v, std::span<const Index> border,

@@ -12,6 +12,12 @@
 // barycentre). Flat regions cost nothing; curved regions, creases and corners cost in
 // proportion to how far the patch face lies from the planes v stands for, weighted by their
 // area, as the RMS distance the issue measures is.
+//
+// A boundary vertex also stands for the planes through its boundary edges at right angles to
+// their faces (Garland and Heckbert's boundary constraints), weighted by the edge's squared
+// length: without them a boundary could shrink along its own surface at no cost. Removing a
+// boundary vertex leaves the edge between its neighbours on the hole, so its cost is its
+// quadric at the nearest point of that edge.
 
 #include <array>
 #include <span>
@@ -34,14 +40,18 @@ struct Quadric {
 
 using Quadrics = LargeVector<Quadric>;
 
-// One quadric per vertex slot from the mesh's non-hole faces; vertices without faces get zero.
-// Work: O(halfedges).
+// One quadric per vertex slot from the mesh's non-hole faces and boundary edges; vertices
+// without faces get zero. Work: O(halfedges).
 void initial_quadrics(const HalfedgeMesh& mesh, Quadrics& quadrics);
 
 // The cost of removing v given its border (the `to` vertices of its outgoing halfedges, in
 // rotation order), which the caller has walked. Does not check that v can be removed.
 double removal_cost(const HalfedgeMesh& mesh, Index v, std::span<const Index> border,
                     const Quadrics& quadrics);
+
+// The cost of removing boundary vertex v, whose neighbours on its hole are a and b.
+double boundary_removal_cost(const HalfedgeMesh& mesh, Index v, Index a, Index b,
+                             const Quadrics& quadrics);
 
 // After v's removal: its quadric in equal shares to its border vertices, and zero for v.
 void hand_on_quadric(Index v, std::span<const Index> border, Quadrics& quadrics);

@@ -1,12 +1,21 @@
 #include "pmc/storage/fetch.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <string>
+#include <thread>
 
 namespace pmc::storage {
 
 namespace {
 
-constexpr int k_lookup_attempts = 4;
+// A writer that replaces a model removes its old stream right after its commit, so a reader
+// whose snapshot names the old stream finds no file and looks again. Several replacements in a
+// row can beat a slow reader (seen on a loaded 2-core machine with 4 immediate attempts), so
+// later attempts wait a little longer each time: 1, 2, 4, ... ms, at most 64 ms, about 0.4 s
+// in all before the reader gives up.
+constexpr int k_lookup_attempts = 12;
+constexpr int k_max_backoff_ms = 64;
 
 // `vanished` is set when the entry was found but its stream file was not: a concurrent writer
 // replaced the entry and removed the old stream after our snapshot.
@@ -61,6 +70,10 @@ Result<FetchedPrefix> fetch_prefix(Catalog& catalog, const StreamStore& store,
         auto fetched = fetch_once(catalog, store, model, choose, vanished);
         if (!vanished || attempt == k_lookup_attempts) {
             return fetched;
+        }
+        if (attempt > 1) {
+            const int ms = std::min(k_max_backoff_ms, 1 << std::min(attempt - 2, 6));
+            std::this_thread::sleep_for(std::chrono::milliseconds(ms));
         }
     }
 }

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "decimation.hpp"
@@ -121,6 +123,104 @@ TEST(Decimation, StepAddsTheLiftingSumsOfItsPatchFaces) {
             for (const auto& sum : dry)
                 EXPECT_EQ(sum, (std::array<std::int64_t, 3>{0, 0, 0}));
         }
+    }
+}
+
+// The corners of every hole face, and the number of boundary vertices.
+std::size_t hole_corners(const HalfedgeMesh& mesh) {
+    std::size_t corners = 0;
+    for (Index f = 0; f < mesh.face_slots(); ++f) {
+        if (!mesh.face_alive(f) || !mesh.is_hole(f))
+            continue;
+        const Index h0 = mesh.face_halfedge(f);
+        Index h = h0;
+        do {
+            ++corners;
+            h = mesh.next(h);
+        } while (h != h0);
+    }
+    return corners;
+}
+
+// How many edges of face f lie on a hole.
+int hole_edges(const HalfedgeMesh& mesh, Index f) {
+    int count = 0;
+    const Index h0 = mesh.face_halfedge(f);
+    Index h = h0;
+    do {
+        count += mesh.is_hole(mesh.face(mesh.twin(h))) ? 1 : 0;
+        h = mesh.next(h);
+    } while (h != h0);
+    return count;
+}
+
+TEST(Decimation, BoundaryCentresLeaveOneHoleEdgePerPatchAndShortenTheHole) {
+    const std::pair<const char*, Mesh> inputs[] = {
+        {"quad grid", io::synthetic::quad_grid(12, 9)},
+        {"hexagon patch", io::synthetic::hexagon_patch(4)},
+        {"grid with holes", io::synthetic::grid_with_holes(14, 3)}};
+    for (const auto& [name, input] : inputs) {
+        SCOPED_TRACE(name);
+        for (const ConvexOnly convex : {ConvexOnly::yes, ConvexOnly::no}) {
+            StepSetup setup(input);
+            auto& [mesh, departures, state] = setup;
+            state.boundary_centres = true;
+            const std::size_t corners_before = hole_corners(mesh);
+            std::vector<std::uint8_t> was_boundary(mesh.vertex_slots());
+            for (Index v = 0; v < mesh.vertex_slots(); ++v)
+                was_boundary[v] = mesh.is_boundary_vertex(v) ? 1 : 0;
+            const DecimationResult step = decimation_step(mesh, departures, state, convex);
+            std::size_t boundary_centres = 0;
+            for (const Patch& p : step.patches) {
+                const bool boundary = state.face_patch[p.face].boundary;
+                EXPECT_EQ(boundary, was_boundary[p.centre] != 0);
+                if (boundary) {
+                    ++boundary_centres;
+                    EXPECT_EQ(hole_edges(mesh, p.face), 1) << "centre " << p.centre;
+                }
+                EXPECT_EQ(mesh.vertex_halfedge(p.centre), k_none);
+            }
+            // Along the hexagon patch's border every face has several hole edges: none goes.
+            if (convex == ConvexOnly::no && std::string(name) != "hexagon patch")
+                EXPECT_GT(boundary_centres, 0u);
+            EXPECT_EQ(hole_corners(mesh), corners_before - boundary_centres);
+        }
+    }
+}
+
+TEST(Decimation, BoundaryVerticesStayWithoutBoundaryCentresOrBesideACutVertex) {
+    const Mesh input = io::synthetic::quad_grid(12, 9);
+    {
+        StepSetup setup(input);  // boundary centres not allowed (formats before 10)
+        auto& [mesh, departures, state] = setup;
+        const std::size_t corners_before = hole_corners(mesh);
+        const DecimationResult step = decimation_step(mesh, departures, state, ConvexOnly::no);
+        EXPECT_GT(step.patches.size(), 0u);
+        EXPECT_EQ(hole_corners(mesh), corners_before);
+    }
+    {
+        // Every other boundary vertex is a vertex of the cut: each of the others has one beside
+        // it on the hole, so no boundary vertex may go.
+        StepSetup setup(input);
+        auto& [mesh, departures, state] = setup;
+        state.boundary_centres = true;
+        for (Index f = 0; f < mesh.face_slots(); ++f) {
+            if (!mesh.face_alive(f) || !mesh.is_hole(f))
+                continue;
+            const Index h0 = mesh.face_halfedge(f);
+            Index h = h0;
+            bool cut = true;
+            do {
+                if (cut && state.fixed[mesh.to(h)] == k_vertex_free)
+                    state.fixed[mesh.to(h)] = k_vertex_cut;
+                cut = !cut;
+                h = mesh.next(h);
+            } while (h != h0);
+        }
+        const std::size_t corners_before = hole_corners(mesh);
+        const DecimationResult step = decimation_step(mesh, departures, state, ConvexOnly::no);
+        EXPECT_GT(step.patches.size(), 0u);
+        EXPECT_EQ(hole_corners(mesh), corners_before);
     }
 }
 

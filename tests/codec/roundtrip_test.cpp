@@ -92,6 +92,18 @@ TEST(CodecRoundTrip, DecimatesLargeMeshesDeeply) {
     EXPECT_LT(lods.front().vertices * 10, lods.back().vertices);
 }
 
+TEST(CodecRoundTrip, OpenSurfacesDecimateTheirBoundariesToo) {
+    // A 40 x 30 quad grid has 140 boundary vertices; with boundary centres (format 10) the base
+    // mesh keeps a small part of them, and every LOD still decodes (expect_round_trip).
+    const NamedMesh grid{"quad grid 40 x 30", io::synthetic::quad_grid(40, 30)};
+    auto encoded = encode(grid.mesh);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    EXPECT_LT(encoded->info.lods.front().vertices, 140u / 4);
+    expect_round_trip(grid, {});
+    const NamedMesh holes{"grid with holes", io::synthetic::grid_with_holes(30, 4)};
+    expect_round_trip(holes, {});
+}
+
 TEST(CodecRoundTrip, AdaptiveQuantizationInterleavesRefinementLods) {
     // At 16 bits Lee's rule wants far fewer bits for the coarse LODs.
     EncodeOptions options;
