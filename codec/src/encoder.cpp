@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 #include "adaptive_quantization.hpp"
 #include "attribute_layout.hpp"
@@ -117,20 +118,56 @@ class Encoder {
         }
     }
 
-    // Holds the vertices the cut made or split (surface_cut.hpp): copies of an input vertex
-    // and the vertex they copy, which lie on the cut's boundaries (decimation.hpp). Before
-    // decimate_all().
-    void hold_cut_vertices(const SurfaceCut& cut) {
-        if (cut.copy_of.empty())
+    // Holds the vertices of the cut (surface_cut.hpp): copies of an input vertex, the vertex
+    // they copy, and both ends of every boundary edge the cut made (an input edge that more
+    // than one face uses: a seam's tip has no copy), so that no boundary centre opens a seam
+    // the restore LOD closes only at the end (decimation.hpp). Before decimate_all().
+    // Work: O(input corners) with a hash table of the input's edges.
+    void hold_cut_vertices(const Mesh& input, const SurfaceCut& cut) {
+        if (cut.cut_edges == 0 && cut.copy_of.empty())
             return;
         const std::size_t inputs = cut.surface.positions.size() - cut.copy_of.size();
-        std::vector<std::uint8_t> split(inputs, 0);
-        for (const std::uint32_t i : cut.copy_of)
-            split[i] = 1;
-        for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
+        auto input_vertex = [&](Index v) -> std::uint32_t {
             const Index s = m_original[v];
-            if ((s >= inputs || split[s] != 0) && m_state.fixed[v] == k_vertex_free)
+            return s < inputs ? s : cut.copy_of[s - inputs];
+        };
+        auto edge_key = [](std::uint64_t a, std::uint64_t b) {
+            return a < b ? a << 32 | b : b << 32 | a;
+        };
+        std::unordered_map<std::uint64_t, std::uint32_t> uses;
+        uses.reserve(input.face_indices.size());
+        for (std::size_t f = 0; f + 1 < input.face_offsets.size(); ++f) {
+            const std::uint32_t begin = input.face_offsets[f], end = input.face_offsets[f + 1];
+            for (std::uint32_t c = begin; c < end; ++c) {
+                const std::uint32_t next = c + 1 == end ? begin : c + 1;
+                ++uses[edge_key(input.face_indices[c], input.face_indices[next])];
+            }
+        }
+        std::vector<std::uint8_t> copied(inputs, 0);
+        for (const std::uint32_t i : cut.copy_of)
+            copied[i] = 1;
+        auto hold = [&](Index v) {
+            if (m_state.fixed[v] == k_vertex_free)
                 m_state.fixed[v] = k_vertex_cut;
+        };
+        for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
+            if (m_original[v] >= inputs || copied[m_original[v]] != 0)
+                hold(v);
+        }
+        for (Index f = 0; f < m_mesh.face_slots(); ++f) {
+            if (!m_mesh.face_alive(f) || !m_mesh.is_hole(f))
+                continue;
+            const Index h0 = m_mesh.face_halfedge(f);
+            Index h = h0;
+            do {
+                const Index u = m_mesh.from(h), w = m_mesh.to(h);
+                const auto found = uses.find(edge_key(input_vertex(u), input_vertex(w)));
+                if (found != uses.end() && found->second > 1) {
+                    hold(u);
+                    hold(w);
+                }
+                h = m_mesh.next(h);
+            } while (h != h0);
         }
     }
 
@@ -676,7 +713,7 @@ Result<Encoded> encode_surface(const Mesh& mesh, LargeVector<Index>& twins,
                     std::move(original));
     encoder.set_attributes(attributes);
     if (restore != nullptr && restore->cut != nullptr)
-        encoder.hold_cut_vertices(*restore->cut);
+        encoder.hold_cut_vertices(restore->input, *restore->cut);
     encoder.decimate_all();
     encoder.code_logs();
     return encoder.assemble(restore);
