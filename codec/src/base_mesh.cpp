@@ -101,7 +101,7 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
                                            std::span<const Index> departures,
                                            std::span<const Index> isolated,
                                            Coincidences coincidences, bool gates_bit,
-                                           bool implied_corners) {
+                                           bool implied_corners, std::span<const Index> copy_key) {
     EncodedBaseMesh out;
     std::vector<Index> base_id(mesh.vertex_slots(), k_none);
     StampSet conquered;
@@ -175,11 +175,18 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
     }
     // The last vertex at each position (hashed; a hash collision is checked against the
     // position itself, so it only costs a residual).
+    // With copy keys, the last vertex of each key instead; a vertex without a key is never
+    // coincident then.
     std::unordered_map<std::uint64_t, Index> last_at;
     for (std::size_t i = 0; i < out.vertex_order.size(); ++i) {
-        const IVec3& p = mesh.position(out.vertex_order[i]);
-        if (coincidences == Coincidences::coded) {
-            const auto [it, added] = last_at.try_emplace(position_key(p), static_cast<Index>(i));
+        const Index v = out.vertex_order[i];
+        const IVec3& p = mesh.position(v);
+        if (coincidences == Coincidences::coded && !copy_key.empty() && copy_key[v] == k_none) {
+            int same = 0;
+            w.bit(models.coincident, same);
+        } else if (coincidences == Coincidences::coded) {
+            const std::uint64_t key = copy_key.empty() ? position_key(p) : copy_key[v];
+            const auto [it, added] = last_at.try_emplace(key, static_cast<Index>(i));
             int same = !added && mesh.position(out.vertex_order[it->second]) == p ? 1 : 0;
             w.bit(models.coincident, same);
             if (same) {
@@ -209,18 +216,18 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
 
 EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
                                  std::span<const Index> isolated, Coincidences coincidences,
-                                 BaseCoding coding) {
+                                 BaseCoding coding, std::span<const Index> copy_key) {
     if (coding == BaseCoding::listed)
-        return *encode_with(mesh, departures, isolated, coincidences, false, false);
+        return *encode_with(mesh, departures, isolated, coincidences, false, false, copy_key);
     // The decoder's gate queue knows edges by their vertices, so two edges between the same
     // vertices (the surface cut can leave them) would confuse it: such a mesh lists every
     // corner, and the first bit says which way the faces are coded.
     if (!has_parallel_edges(mesh)) {
         if (std::optional<EncodedBaseMesh> out =
-                encode_with(mesh, departures, isolated, coincidences, true, true))
+                encode_with(mesh, departures, isolated, coincidences, true, true, copy_key))
             return std::move(*out);
     }
-    return *encode_with(mesh, departures, isolated, coincidences, true, false);
+    return *encode_with(mesh, departures, isolated, coincidences, true, false, copy_key);
 }
 
 Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
@@ -319,6 +326,9 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
         predictor.push_back(id > 0 ? static_cast<Index>(id - 1) : k_none);
     }
     std::vector<IVec3> positions(vertex_count);
+    std::vector<std::uint8_t> coincident;
+    if (coincidences == Coincidences::coded)
+        coincident.assign(vertex_count, 0);
     for (std::size_t i = 0; i < positions.size(); ++i) {
         if (coincidences == Coincidences::coded) {
             int same;
@@ -329,6 +339,7 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                 if (!r.uint(models.coincident_back, back) || back >= i)
                     return corrupt("coincident vertex reference out of range");
                 positions[i] = positions[i - 1 - back];
+                coincident[i] = coincident[i - 1 - back] = 1;
                 continue;
             }
         }
@@ -356,7 +367,11 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
         return corrupt("open edges outside hole faces");
     PMC_TRY_ASSIGN(HalfedgeMesh mesh,
                    HalfedgeMesh::build(std::move(positions), offsets, indices, holes));
-    DecodedBaseMesh out{std::move(mesh), {}};
+    DecodedBaseMesh out{std::move(mesh), {}, {}};
+    for (Index v = 0; v < coincident.size(); ++v) {
+        if (coincident[v] != 0)
+            out.coincident.push_back(v);
+    }
     for (const Index f : departure_faces) {
         if (out.mesh.is_hole(f))
             return corrupt("a component starts with a hole face");

@@ -11,7 +11,9 @@
 // A coincident vertex has the position of the vertex back_reference + 1 before it that has
 // that position last: a copy the cut made, at the cost of a reference instead of a residual
 // (copies lie on the cut's boundaries, which decimation never removes, so all are base
-// vertices).
+// vertices). From version 10 a coincident vertex is exactly a copy of the vertex it refers to
+// (the encoder refers by copy, not by position), and those two are the pinned vertices that
+// lifting never moves (lifting.hpp); before, any two vertices at one position could be.
 //
 // Faces come in face-conquest order from each component's departure halfedge, each face's
 // corners starting at its gate, so corners are mostly known vertices and references are
@@ -42,17 +44,24 @@ struct EncodedBaseMesh {
     std::vector<Index> vertex_order;  // base vertex i is mesh vertex vertex_order[i]
 };
 
+// With Coincidences::coded, `copy_key` (per mesh vertex slot, or empty) names the vertex each
+// one is a copy of (k_none: none): a vertex is coded as coincident exactly when a vertex with
+// its key came before it, and copies must share their position. Empty: by position alone.
+
 enum class Coincidences { none, coded };
 enum class BaseCoding { listed, gates };
 
 // `isolated` lists the mesh's vertices that no face uses (kept, in that order).
 EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
                                  std::span<const Index> isolated, Coincidences coincidences,
-                                 BaseCoding coding = BaseCoding::gates);
+                                 BaseCoding coding = BaseCoding::gates,
+                                 std::span<const Index> copy_key = {});
 
 struct DecodedBaseMesh {
     HalfedgeMesh mesh;
     std::vector<Index> departures;
+    // Every vertex coded as coincident and every vertex one refers to, each once, ascending.
+    std::vector<Index> coincident;
 };
 
 // Decodes and validates (closed 2-manifold once holes are counted, counts as announced).

@@ -139,7 +139,7 @@ class StepRunner {
     bool boundary_centre_allowed() const {
         const std::size_t d = m_spokes.size();
         const Index a = m_border[m_hole_slot], b = m_border[(m_hole_slot + 1) % d];
-        if (m_state.fixed[a] == k_vertex_cut || m_state.fixed[b] == k_vertex_cut)
+        if (is_cut_vertex(m_state.fixed[a]) || is_cut_vertex(m_state.fixed[b]))
             return false;
         const Index hole_spoke = m_spokes[m_hole_slot];
         int corners = 1;

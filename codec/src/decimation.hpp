@@ -59,8 +59,15 @@ struct PatchMark {
 // What DecimationState::fixed holds per vertex.
 inline constexpr std::uint8_t k_vertex_free = 0;
 inline constexpr std::uint8_t k_vertex_departure = 1;  // never removed
-inline constexpr std::uint8_t k_vertex_cut = 2;        // never removed, and no boundary
-                                                       // centre beside it on its hole
+// A vertex of the cut (surface_cut.hpp): never removed, and no boundary centre beside it on
+// its hole. A copy, or a vertex with copies, is also never lifted (lifting.hpp), so all the
+// copies of a vertex keep one position in every LOD and the seams they lie on stay closed; a
+// seam's tip (no copy) is only held.
+inline constexpr std::uint8_t k_vertex_cut = 2;
+inline constexpr std::uint8_t k_vertex_copy = 3;
+inline bool is_cut_vertex(std::uint8_t fixed) {
+    return fixed >= k_vertex_cut;
+}
 
 struct DecimationResult {
     LargeVector<Patch> patches;

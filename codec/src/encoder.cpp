@@ -126,6 +126,7 @@ class Encoder {
     void hold_cut_vertices(const Mesh& input, const SurfaceCut& cut) {
         if (cut.cut_edges == 0 && cut.copy_of.empty())
             return;
+        m_cut = &cut;
         const std::size_t inputs = cut.surface.positions.size() - cut.copy_of.size();
         auto input_vertex = [&](Index v) -> std::uint32_t {
             const Index s = m_original[v];
@@ -151,8 +152,10 @@ class Encoder {
                 m_state.fixed[v] = k_vertex_cut;
         };
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
-            if (m_original[v] >= inputs || copied[m_original[v]] != 0)
-                hold(v);
+            if (m_original[v] >= inputs || copied[m_original[v]] != 0) {
+                m_state.fixed[v] = k_vertex_copy;  // departures too: they are not lifted either
+                m_pinned.push_back(v);
+            }
         }
         for (Index f = 0; f < m_mesh.face_slots(); ++f) {
             if (!m_mesh.face_alive(f) || !m_mesh.is_hole(f))
@@ -285,9 +288,20 @@ class Encoder {
     Result<Encoded> assemble(const RestoreSource* restore) {
         m_base_coincidences =
             restore != nullptr && restore->cut != nullptr && !restore->cut->copy_of.empty();
+        // Coincident base vertices are the copies (base_mesh.hpp), known by their input vertex.
+        std::vector<Index> copy_key;
+        if (m_base_coincidences && m_cut != nullptr) {
+            const std::size_t inputs = m_cut->surface.positions.size() - m_cut->copy_of.size();
+            copy_key.assign(m_mesh.vertex_slots(), k_none);
+            for (const Index v : m_pinned) {
+                const Index s = m_original[v];
+                copy_key[v] = s < inputs ? s : m_cut->copy_of[s - inputs];
+            }
+        }
         EncodedBaseMesh base =
             encode_base_mesh(m_mesh, m_departures, m_isolated,
-                             m_base_coincidences ? Coincidences::coded : Coincidences::none);
+                             m_base_coincidences ? Coincidences::coded : Coincidences::none,
+                             BaseCoding::gates, copy_key);
         PatchRings base_rings;
         if (m_attributes != nullptr && m_attributes->rows.channels > 0) {
             append_base_rings(m_mesh, base.vertex_order,
@@ -518,6 +532,8 @@ class Encoder {
             d = map.halfedge[d];
         for (Index& v : m_isolated)
             v = map.vertex[v];
+        for (Index& v : m_pinned)
+            v = map.vertex[v];
         m_renumbered_original.assign(m_mesh.vertex_slots(), k_none);
         m_renumbered_fixed.assign(m_mesh.vertex_slots(), 0);
         if (m_state.quadrics != nullptr)
@@ -625,7 +641,7 @@ class Encoder {
 
     StepChunk code_step(const DecimationResult& step) {
         if (m_options.lifting) {  // the step added the sums (DecimationState::lift_sums)
-            apply_lifting_sums(m_mesh, LiftDirection::forward, m_lift_sums);
+            apply_lifting_sums(m_mesh, LiftDirection::forward, m_lift_sums, m_pinned);
         }
         LodTruth truth{m_state.face_patch, m_state.edge_inserted, m_state.step};
         LodCodingOptions coding;
@@ -682,7 +698,9 @@ class Encoder {
     bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
     const SurfaceAttributes* m_attributes = nullptr;
     std::uint64_t m_base_attribute_bytes = 0, m_restore_attribute_bytes = 0;
-    bool m_base_coincidences = false;  // the surface has copies (assemble())
+    bool m_base_coincidences = false;   // the surface has copies (assemble())
+    const SurfaceCut* m_cut = nullptr;  // hold_cut_vertices()'s
+    std::vector<Index> m_pinned;        // the cut's copies and their vertices (lifting.hpp)
 };
 
 // `mesh` is a 2-manifold surface (the input, or the surface cut from it); `twins` its corner

@@ -119,7 +119,8 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // 9: the base mesh's faces entered by a gate leave their first two corners to the gate queue
 // (base_mesh.hpp's BaseCoding::gates).
 // 10: boundary vertices removed as centres, each patch face with one hole edge saying whether
-// its centre was on it (lod_chunk.hpp, decimation.hpp).
+// its centre was on it (lod_chunk.hpp, decimation.hpp); the base mesh's coincident vertices
+// are exactly the cut's copies, and lifting never moves them (base_mesh.hpp, lifting.hpp).
 // Versions before 8 would decode to different symbols, so they are refused.
 inline constexpr std::uint16_t k_format_version = 10;
 inline constexpr std::uint16_t k_boundary_centres_version = 10;

@@ -22,7 +22,12 @@ void add_lifting_sums(const HalfedgeMesh& mesh, std::span<const PatchResidual> p
     }
 }
 
-void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums) {
+void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums,
+                        std::span<const Index> pinned) {
+    for (const Index v : pinned) {
+        if (v < sums.size())
+            sums[v] = {0, 0, 0};
+    }
     // Each vertex's update depends only on its own sum and valence, so the order of updates
     // does not matter: they are applied in id order, which walks the vertex rings (for the
     // valence) mostly forwards in memory -- in the order the patches listed them, the ring

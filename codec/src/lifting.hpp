@@ -31,16 +31,19 @@ void add_lifting_sums(const HalfedgeMesh& mesh, std::span<const PatchResidual> p
                       LiftSums& sums);
 
 // Moves every vertex with a non-zero sum by round(sum / (2 |F_j|)) (subtracts it for
-// `inverse`) and zeroes the sums. Work: O(vertex slots + valences of the moved vertices).
-void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums);
+// `inverse`) and zeroes the sums. The vertices in `pinned` (the copies a surface cut made and
+// the vertices they copy, format 10) do not move: copies keep one position in every LOD.
+// Work: O(vertex slots + pinned + valences of the moved vertices).
+void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums,
+                        std::span<const Index> pinned = {});
 
 // Both, for the decoder, which learns the patches from the chunk. The encoder adds the sums
 // while it decimates, when the border vertices are at hand (decimation.hpp), and only applies
 // them. `sums` is all zero between calls.
 inline void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
-                          LiftDirection dir, LiftSums& sums) {
+                          LiftDirection dir, LiftSums& sums, std::span<const Index> pinned = {}) {
     add_lifting_sums(mesh, patches, sums);
-    apply_lifting_sums(mesh, dir, sums);
+    apply_lifting_sums(mesh, dir, sums, pinned);
 }
 
 }  // namespace pmc::codec

@@ -7,9 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "attribute_compare.hpp"
 #include "mesh_compare.hpp"
@@ -290,6 +293,64 @@ TEST(Attributes, NonManifoldMeshesKeepThemThroughTheCut) {
         mesh.attributes = {colour, label, corner};
         expect_round_trip(mesh, {});
     }
+}
+
+TEST(Attributes, SeamsStayClosedAtEveryLod) {
+    // A bumpy sphere whose texture coordinates have two charts, split by the plane x = 0: the
+    // cut opens the seam between them, and every LOD before the restore LOD has its two sides
+    // as boundaries. The copies on the two sides must keep one position at every LOD (no
+    // crack), however the decimation and the lifting move the vertices around them.
+    Mesh mesh = io::synthetic::bumpy_sphere(3, 11);
+    MeshAttribute uv =
+        attribute("vt", AttributeMeaning::texcoord, AttributeScope::corner, ScalarType::f32, 2);
+    std::map<std::pair<std::uint32_t, int>, std::uint32_t> row_of;
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+        double x = 0;
+        for (const std::uint32_t v : mesh.face(f))
+            x += mesh.positions[v][0];
+        const int chart = x > 0 ? 1 : 0;
+        for (const std::uint32_t v : mesh.face(f)) {
+            auto [it, added] =
+                row_of.try_emplace({v, chart}, static_cast<std::uint32_t>(uv.rows()));
+            if (added) {
+                uv.values.push_back(static_cast<float>(0.5 * chart + 0.2 * mesh.positions[v][1]));
+                uv.values.push_back(static_cast<float>(0.5 + 0.4 * mesh.positions[v][2]));
+            }
+            uv.corners.push_back(it->second);
+        }
+    }
+    mesh.attributes = {uv};
+    auto encoded = encode(mesh);
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    const auto& lods = encoded->info.lods;
+    ASSERT_GT(lods.size(), 3u);
+    std::size_t lods_with_seams = 0;
+    for (std::size_t k = 0; k + 1 < lods.size(); ++k) {
+        SCOPED_TRACE("LOD " + std::to_string(k));
+        auto lod = decode(std::span(encoded->bytes).first(lods[k].byte_end));
+        ASSERT_TRUE(lod.ok()) << lod.error().message;
+        const Mesh& m = lod->mesh;
+        std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+        for (std::size_t f = 0; f < m.face_count(); ++f) {
+            const auto face = m.face(f);
+            for (std::size_t j = 0; j < face.size(); ++j)
+                ++edges[{face[j], face[(j + 1) % face.size()]}];
+        }
+        std::map<std::array<double, 3>, int> boundary_at;
+        std::vector<std::uint32_t> boundary;
+        for (const auto& [edge, count] : edges) {
+            if (edges.count({edge.second, edge.first}) == 0)
+                boundary.push_back(edge.first);
+        }
+        for (const std::uint32_t v : boundary)
+            ++boundary_at[{m.positions[v][0], m.positions[v][1], m.positions[v][2]}];
+        lods_with_seams += boundary.empty() ? 0 : 1;
+        for (const std::uint32_t v : boundary) {
+            EXPECT_GE((boundary_at[{m.positions[v][0], m.positions[v][1], m.positions[v][2]}]), 2)
+                << "boundary vertex " << v << " has no twin across the seam";
+        }
+    }
+    EXPECT_EQ(lods_with_seams, lods.size() - 1);
 }
 
 TEST(Attributes, DamagedStreamsGiveAnErrorOrAValidMesh) {
