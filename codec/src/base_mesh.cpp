@@ -326,9 +326,6 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
         predictor.push_back(id > 0 ? static_cast<Index>(id - 1) : k_none);
     }
     std::vector<IVec3> positions(vertex_count);
-    std::vector<std::uint8_t> coincident;
-    if (coincidences == Coincidences::coded)
-        coincident.assign(vertex_count, 0);
     for (std::size_t i = 0; i < positions.size(); ++i) {
         if (coincidences == Coincidences::coded) {
             int same;
@@ -339,7 +336,6 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                 if (!r.uint(models.coincident_back, back) || back >= i)
                     return corrupt("coincident vertex reference out of range");
                 positions[i] = positions[i - 1 - back];
-                coincident[i] = coincident[i - 1 - back] = 1;
                 continue;
             }
         }
@@ -367,11 +363,7 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
         return corrupt("open edges outside hole faces");
     PMC_TRY_ASSIGN(HalfedgeMesh mesh,
                    HalfedgeMesh::build(std::move(positions), offsets, indices, holes));
-    DecodedBaseMesh out{std::move(mesh), {}, {}};
-    for (Index v = 0; v < coincident.size(); ++v) {
-        if (coincident[v] != 0)
-            out.coincident.push_back(v);
-    }
+    DecodedBaseMesh out{std::move(mesh), {}};
     for (const Index f : departure_faces) {
         if (out.mesh.is_hole(f))
             return corrupt("a component starts with a hole face");

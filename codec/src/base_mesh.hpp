@@ -11,9 +11,9 @@
 // A coincident vertex has the position of the vertex back_reference + 1 before it that has
 // that position last: a copy the cut made, at the cost of a reference instead of a residual
 // (copies lie on the cut's boundaries, which decimation never removes, so all are base
-// vertices). From version 10 a coincident vertex is exactly a copy of the vertex it refers to
-// (the encoder refers by copy, not by position), and those two are the pinned vertices that
-// lifting never moves (lifting.hpp); before, any two vertices at one position could be.
+// vertices). From version 10 the encoder refers by copy, not by position: a coincident vertex
+// is a copy of the vertex it refers to (copies keep their position: boundary vertices are not
+// lifted, lifting.hpp); before, any vertex at an earlier vertex's position could be.
 //
 // Faces come in face-conquest order from each component's departure halfedge, each face's
 // corners starting at its gate, so corners are mostly known vertices and references are
@@ -60,8 +60,6 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
 struct DecodedBaseMesh {
     HalfedgeMesh mesh;
     std::vector<Index> departures;
-    // Every vertex coded as coincident and every vertex one refers to, each once, ascending.
-    std::vector<Index> coincident;
 };
 
 // Decodes and validates (closed 2-manifold once holes are counted, counts as announced).

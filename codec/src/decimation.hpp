@@ -60,9 +60,8 @@ struct PatchMark {
 inline constexpr std::uint8_t k_vertex_free = 0;
 inline constexpr std::uint8_t k_vertex_departure = 1;  // never removed
 // A vertex of the cut (surface_cut.hpp): never removed, and no boundary centre beside it on
-// its hole. A copy, or a vertex with copies, is also never lifted (lifting.hpp), so all the
-// copies of a vertex keep one position in every LOD and the seams they lie on stay closed; a
-// seam's tip (no copy) is only held.
+// its hole; k_vertex_copy marks a copy or a vertex with copies (the base mesh refers copies to
+// each other, base_mesh.hpp), k_vertex_cut a seam's tip, which has none.
 inline constexpr std::uint8_t k_vertex_cut = 2;
 inline constexpr std::uint8_t k_vertex_copy = 3;
 inline bool is_cut_vertex(std::uint8_t fixed) {

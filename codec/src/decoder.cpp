@@ -68,7 +68,9 @@ class Decoder {
                                *rings);
         }
         if ((m_header.flags & k_flag_lifting) != 0) {
-            apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_sums, m_pinned);
+            apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_sums,
+                          m_header.version >= k_boundary_centres_version ? LiftBoundaries::still
+                                                                         : LiftBoundaries::move);
         }
         for (const PatchResidual& p : content.patches) {
             const IVec3 b = p.hole_edge == k_none ? face_barycentre(m_mesh, p.face)
@@ -163,8 +165,6 @@ class Decoder {
         sort_departure_edges();
         for (Index& v : m_isolated)
             v = map.vertex[v];
-        for (Index& v : m_pinned)
-            v = map.vertex[v];
         m_renumbered_creation.assign(m_mesh.vertex_slots(), 0);
         for (Index v = 0; v < map.vertex.size(); ++v) {
             if (map.vertex[v] != k_none)  // the decoder never drops a vertex: all are kept
@@ -173,12 +173,6 @@ class Decoder {
         std::swap(m_creation, m_renumbered_creation);
     }
 
-  public:
-    // From version 10: the base mesh's coincident vertices, which lifting never moves
-    // (lifting.hpp). Never removed, so renumbering keeps every one.
-    void set_pinned(std::vector<Index> pinned) { m_pinned = std::move(pinned); }
-
-  private:
     const Header& m_header;
     HalfedgeMesh m_mesh;
     std::vector<Index> m_departures;
@@ -187,7 +181,6 @@ class Decoder {
     LodModels m_models;  // carried from chunk to chunk (lod_models.hpp)
     LiftSums m_lift_sums;
     std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)
-    std::vector<Index> m_pinned;    // see set_pinned()
     LargeVector<Index> m_creation;  // creation index (output number) of every vertex id
     LargeVector<Index> m_renumbered_creation;
 };
@@ -260,8 +253,6 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
         base.mesh.reserve(v, f + f / 8 + 16, 2 * (v + f) + 64);
     }
     Decoder decoder(header, std::move(base.mesh), std::move(base.departures));
-    if (header.version >= k_boundary_centres_version)
-        decoder.set_pinned(std::move(base.coincident));
     // The restore LOD is the last (read_header() checked): it applies to the output mesh.
     const bool restore = (header.chunks[reachable - 1].flags & k_lod_restore) != 0;
     for (std::size_t k = 1; k + (restore ? 1 : 0) < reachable; ++k) {

@@ -152,10 +152,8 @@ class Encoder {
                 m_state.fixed[v] = k_vertex_cut;
         };
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
-            if (m_original[v] >= inputs || copied[m_original[v]] != 0) {
-                m_state.fixed[v] = k_vertex_copy;  // departures too: they are not lifted either
-                m_pinned.push_back(v);
-            }
+            if (m_original[v] >= inputs || copied[m_original[v]] != 0)
+                m_state.fixed[v] = k_vertex_copy;
         }
         for (Index f = 0; f < m_mesh.face_slots(); ++f) {
             if (!m_mesh.face_alive(f) || !m_mesh.is_hole(f))
@@ -293,7 +291,9 @@ class Encoder {
         if (m_base_coincidences && m_cut != nullptr) {
             const std::size_t inputs = m_cut->surface.positions.size() - m_cut->copy_of.size();
             copy_key.assign(m_mesh.vertex_slots(), k_none);
-            for (const Index v : m_pinned) {
+            for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
+                if (m_state.fixed[v] != k_vertex_copy)
+                    continue;
                 const Index s = m_original[v];
                 copy_key[v] = s < inputs ? s : m_cut->copy_of[s - inputs];
             }
@@ -532,8 +532,6 @@ class Encoder {
             d = map.halfedge[d];
         for (Index& v : m_isolated)
             v = map.vertex[v];
-        for (Index& v : m_pinned)
-            v = map.vertex[v];
         m_renumbered_original.assign(m_mesh.vertex_slots(), k_none);
         m_renumbered_fixed.assign(m_mesh.vertex_slots(), 0);
         if (m_state.quadrics != nullptr)
@@ -641,7 +639,7 @@ class Encoder {
 
     StepChunk code_step(const DecimationResult& step) {
         if (m_options.lifting) {  // the step added the sums (DecimationState::lift_sums)
-            apply_lifting_sums(m_mesh, LiftDirection::forward, m_lift_sums, m_pinned);
+            apply_lifting_sums(m_mesh, LiftDirection::forward, m_lift_sums, LiftBoundaries::still);
         }
         LodTruth truth{m_state.face_patch, m_state.edge_inserted, m_state.step};
         LodCodingOptions coding;
@@ -700,7 +698,6 @@ class Encoder {
     std::uint64_t m_base_attribute_bytes = 0, m_restore_attribute_bytes = 0;
     bool m_base_coincidences = false;   // the surface has copies (assemble())
     const SurfaceCut* m_cut = nullptr;  // hold_cut_vertices()'s
-    std::vector<Index> m_pinned;        // the cut's copies and their vertices (lifting.hpp)
 };
 
 // `mesh` is a 2-manifold surface (the input, or the surface cut from it); `twins` its corner

@@ -23,11 +23,7 @@ void add_lifting_sums(const HalfedgeMesh& mesh, std::span<const PatchResidual> p
 }
 
 void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums,
-                        std::span<const Index> pinned) {
-    for (const Index v : pinned) {
-        if (v < sums.size())
-            sums[v] = {0, 0, 0};
-    }
+                        LiftBoundaries boundaries) {
     // Each vertex's update depends only on its own sum and valence, so the order of updates
     // does not matter: they are applied in id order, which walks the vertex rings (for the
     // valence) mostly forwards in memory -- in the order the patches listed them, the ring
@@ -37,7 +33,19 @@ void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums,
         auto& acc = sums[v];
         if (acc[0] == 0 && acc[1] == 0 && acc[2] == 0)
             continue;
-        const std::int64_t faces = mesh.vertex_valence(v);
+        std::int64_t faces = 0;
+        bool boundary = false;
+        const Index h0 = mesh.vertex_halfedge(v);
+        Index h = h0;
+        do {
+            ++faces;
+            boundary = boundary || mesh.is_hole(mesh.face(h));
+            h = mesh.rotate(h);
+        } while (h != h0);
+        if (boundary && boundaries == LiftBoundaries::still) {
+            acc = {0, 0, 0};
+            continue;
+        }
         IVec3& p = mesh.position(v);
         for (int k = 0; k < 3; ++k) {
             const std::int64_t delta = div_round(acc[k], 2 * faces);

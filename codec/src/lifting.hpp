@@ -30,20 +30,24 @@ using LiftSums = LargeVector<std::array<std::int64_t, 3>>;
 void add_lifting_sums(const HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
                       LiftSums& sums);
 
+// Whether boundary vertices move (format 10 on: they do not). A vertex on a hole is either on
+// the input's boundary or on a cut (surface_cut.hpp), whose copies of one vertex must keep one
+// position in every LOD, or the seam they lie on would open between them; both sides decide
+// it on the same mesh (the coarser LOD), so it needs no data.
+enum class LiftBoundaries { move, still };
+
 // Moves every vertex with a non-zero sum by round(sum / (2 |F_j|)) (subtracts it for
-// `inverse`) and zeroes the sums. The vertices in `pinned` (the copies a surface cut made and
-// the vertices they copy, format 10) do not move: copies keep one position in every LOD.
-// Work: O(vertex slots + pinned + valences of the moved vertices).
+// `inverse`) and zeroes the sums. Work: O(vertex slots + valences of the moved vertices).
 void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums,
-                        std::span<const Index> pinned = {});
+                        LiftBoundaries boundaries);
 
 // Both, for the decoder, which learns the patches from the chunk. The encoder adds the sums
 // while it decimates, when the border vertices are at hand (decimation.hpp), and only applies
 // them. `sums` is all zero between calls.
 inline void apply_lifting(HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
-                          LiftDirection dir, LiftSums& sums, std::span<const Index> pinned = {}) {
+                          LiftDirection dir, LiftSums& sums, LiftBoundaries boundaries) {
     add_lifting_sums(mesh, patches, sums);
-    apply_lifting_sums(mesh, dir, sums, pinned);
+    apply_lifting_sums(mesh, dir, sums, boundaries);
 }
 
 }  // namespace pmc::codec
