@@ -10,8 +10,8 @@
 //                 coincident:bit [back_reference:uint | delta x, y, z:sint]
 // A coincident vertex has the position of the vertex back_reference + 1 before it that has
 // that position last: a copy the cut made, at the cost of a reference instead of a residual
-// (copies lie on the cut's boundaries, which decimation never removes, so all are base
-// vertices). From version 10 the encoder refers by copy, not by position: a coincident vertex
+// (copies lie on the cut's boundaries, where decimation removes only seam pairs, so most are
+// base vertices). From version 10 the encoder refers by copy, not by position: a coincident vertex
 // is a copy of the vertex it refers to (copies keep their position: boundary vertices are not
 // lifted, lifting.hpp); before, any vertex at an earlier vertex's position could be.
 //

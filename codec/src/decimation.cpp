@@ -42,6 +42,9 @@ class StepRunner {
                 remove_centre(v);
                 if (m_dry_run && m_dry_run_centres >= m_limit)
                     return;
+            } else if (m_state.fixed[v] == k_vertex_copy && remove_seam_pair(v)) {
+                if (m_dry_run && m_dry_run_centres >= m_limit)
+                    return;
             } else {
                 queue_neighbours(v);
             }
@@ -91,7 +94,7 @@ class StepRunner {
     }
 
     bool can_be_centre(Index v) {
-        if (m_state.fixed[v] != k_vertex_free)
+        if (m_state.fixed[v] != k_vertex_free && !(m_pairing && m_state.fixed[v] == k_vertex_copy))
             return false;
         if (m_state.quadrics != nullptr && m_state.cost[v] > m_state.max_cost)
             return false;
@@ -139,7 +142,7 @@ class StepRunner {
     bool boundary_centre_allowed() const {
         const std::size_t d = m_spokes.size();
         const Index a = m_border[m_hole_slot], b = m_border[(m_hole_slot + 1) % d];
-        if (is_cut_vertex(m_state.fixed[a]) || is_cut_vertex(m_state.fixed[b]))
+        if (!m_pairing && (is_cut_vertex(m_state.fixed[a]) || is_cut_vertex(m_state.fixed[b])))
             return false;
         const Index hole_spoke = m_spokes[m_hole_slot];
         int corners = 1;
@@ -153,6 +156,90 @@ class StepRunner {
             if (m_triangle[i] && m_mesh.is_hole(m_mesh.face(m_mesh.twin(m_mesh.next(m_spokes[i])))))
                 return false;
         }
+        return true;
+    }
+
+    // The scratch can_be_centre() fills, saved while the other half of a seam pair is tested.
+    struct Candidate {
+        std::vector<Index> spokes, border;
+        std::vector<std::uint8_t> triangle;
+        std::size_t hole_slot = k_no_slot;
+    };
+    void save(Candidate& c) const {
+        c.spokes = m_spokes;
+        c.border = m_border;
+        c.triangle = m_triangle;
+        c.hole_slot = m_hole_slot;
+    }
+    void load(const Candidate& c) {
+        m_spokes = c.spokes;
+        m_border = c.border;
+        m_triangle = c.triangle;
+        m_hole_slot = c.hole_slot;
+    }
+
+    // A seam pair (decimation.hpp): v, a copy with exactly one partner w, goes with w in the
+    // same step as two boundary centres, when each could be a centre were it not a copy, their
+    // neighbours on their holes are partners of each other's (so the new hole edges are copies
+    // of one edge, and the residuals, from their midpoints, are equal), their borders share no
+    // vertex (so removing one changes nothing the other's tests read) and a hole they share
+    // keeps 3 corners after both. Removes both and returns true, or changes nothing.
+    bool remove_seam_pair(Index v) {
+        if (!m_state.boundary_centres || v >= m_state.partner.size())
+            return false;
+        const Index w = m_state.partner[v];
+        if (w == k_none || m_state.vertex_mark[w] == m_state.step)
+            return false;
+        m_pairing = true;
+        const bool w_ok = can_be_centre(w) && m_hole_slot != k_no_slot;
+        if (w_ok)
+            save(m_pair);
+        const bool v_ok = w_ok && can_be_centre(v) && m_hole_slot != k_no_slot;
+        m_pairing = false;
+        if (!v_ok)
+            return false;
+        auto hole_neighbours = [](const Candidate& c) {
+            const std::size_t d = c.border.size();
+            return std::pair<Index, Index>{c.border[c.hole_slot], c.border[(c.hole_slot + 1) % d]};
+        };
+        save(m_first);
+        const auto [av, bv] = hole_neighbours(m_first);
+        const auto [aw, bw] = hole_neighbours(m_pair);
+        auto partner_of = [&](Index x) {
+            return x < m_state.partner.size() ? m_state.partner[x] : k_none;
+        };
+        const Index pa = partner_of(av), pb = partner_of(bv);
+        if (pa == k_none || pb == k_none || !((pa == aw && pb == bw) || (pa == bw && pb == aw)))
+            return false;
+        if (++m_state.tag_value == 0) {
+            std::fill(m_state.tag.begin(), m_state.tag.end(), 0);
+            m_state.tag_value = 1;
+        }
+        const std::uint32_t tag = m_state.tag_value;
+        m_state.tag[w] = tag;
+        for (const Index a : m_pair.border)
+            m_state.tag[a] = tag;
+        if (m_state.tag[v] == tag)
+            return false;
+        for (const Index a : m_first.border) {
+            if (m_state.tag[a] == tag)
+                return false;
+        }
+        const Index hole_v = m_mesh.face(m_first.spokes[m_first.hole_slot]);
+        const Index hole_w = m_mesh.face(m_pair.spokes[m_pair.hole_slot]);
+        if (hole_v == hole_w) {
+            const Index start = m_mesh.face_halfedge(hole_v);
+            int corners = 1;
+            for (Index g = m_mesh.next(start); g != start && corners < 5; g = m_mesh.next(g))
+                ++corners;
+            if (corners < 5)
+                return false;
+        }
+        remove_centre(v);
+        load(m_pair);
+        m_marked += m_state.vertex_mark[w] != m_state.step;
+        m_state.vertex_mark[w] = m_state.step;
+        remove_centre(w);
         return true;
     }
 
@@ -302,6 +389,8 @@ class StepRunner {
     static constexpr std::size_t k_no_slot = static_cast<std::size_t>(-1);
     std::vector<Index> m_spokes, m_border, m_inserted;
     std::size_t m_hole_slot = k_no_slot;  // the spoke whose face is a hole, if any
+    bool m_pairing = false;               // testing a seam pair's halves (remove_seam_pair())
+    Candidate m_pair, m_first;
     std::vector<DVec3> m_points;
     std::vector<std::uint8_t> m_triangle;
 };
@@ -316,7 +405,10 @@ void measure_removal_costs(const HalfedgeMesh& mesh, DecimationState& state, dou
     for (Index v = 0; v < mesh.vertex_slots(); ++v) {
         state.cost[v] = std::numeric_limits<float>::infinity();
         const Index h0 = mesh.vertex_halfedge(v);
-        if (h0 == k_none || state.fixed[v])
+        // A copy may go only with its partner (a seam pair), and is measured for that.
+        const bool pairable = state.fixed[v] == k_vertex_copy && v < state.partner.size() &&
+                              state.partner[v] != k_none;
+        if (h0 == k_none || (state.fixed[v] != k_vertex_free && !pairable))
             continue;
         border.clear();
         std::size_t hole_slot = border.max_size(), holes = 0;
@@ -358,6 +450,8 @@ void fit_state(const HalfedgeMesh& mesh, DecimationState& state) {
         state.fixed.resize(mesh.vertex_slots(), 0);
         state.tag.resize(mesh.vertex_slots(), 0);
     }
+    if (!state.partner.empty() && state.partner.size() < mesh.vertex_slots())
+        state.partner.resize(mesh.vertex_slots(), k_none);
     if (state.quadrics != nullptr && state.cost.size() < mesh.vertex_slots())
         state.cost.resize(mesh.vertex_slots(), 0);
     if (state.face_patch.size() < mesh.face_slots()) {

@@ -16,12 +16,15 @@
 // edges touch no hole, so that a decoder finds the hole edge as the only one (lod_chunk.hpp).
 // The hole must keep at least 3 corners, and neither neighbour on it may be a vertex of the
 // cut: removing the corner between a seam's two sides would open a crack the restore LOD
-// closes only at the end. Such a patch's residual is taken against the midpoint of a and b,
-// where a boundary vertex nearly lies, instead of the barycentre of its border. In convex-only
-// steps the new face must also be convex. With an error gate (DecimationState::quadrics), its
-// removal must also cost at most the step's threshold (removal_cost.hpp): the conquest's order
-// and locks stay, only the costly vertices (creases, corners, curved spots) wait for a later,
-// coarser step.
+// closes only at the end: the two sides of a seam go together instead, as a seam pair of
+// boundary centres, each the copy of the other, removed in the same step where both may go
+// and their neighbours on their holes are copies of each other's (remove_seam_pair()), so that
+// the seam stays closed in every LOD. Such a patch's residual is taken against the midpoint of a
+// and b, where a boundary vertex nearly lies, instead of the barycentre of its border. In
+// convex-only steps the new face must also be convex. With an error gate
+// (DecimationState::quadrics), its removal must also cost at most the step's threshold
+// (removal_cost.hpp): the conquest's order and locks stay, only the costly vertices (creases,
+// corners, curved spots) wait for a later, coarser step.
 //
 // The decoder never sees this order: it only needs the faces and edges the step marked.
 
@@ -75,7 +78,10 @@ struct DecimationResult {
 // State kept across steps; marks are stamped with the step number, so nothing is cleared.
 struct DecimationState {
     std::uint32_t step = 0;
-    LargeVector<std::uint8_t> fixed;           // k_vertex_* per vertex slot
+    LargeVector<std::uint8_t> fixed;  // k_vertex_* per vertex slot
+    // Per vertex slot, or empty: a copy's one other copy (k_none: none, or more than one),
+    // with which it may go as a seam pair.
+    LargeVector<Index> partner;
     bool boundary_centres = false;             // boundary vertices may be centres (format 10)
     LargeVector<std::uint32_t> vertex_mark;    // == step: visited or locked in this step
     LargeVector<PatchMark> face_patch;         // per face slot

@@ -144,16 +144,30 @@ class Encoder {
                 ++uses[edge_key(input.face_indices[c], input.face_indices[next])];
             }
         }
-        std::vector<std::uint8_t> copied(inputs, 0);
+        // The surface vertices of each input vertex: one, or more where the cut made copies.
+        std::vector<std::uint32_t> count(inputs, 1);
         for (const std::uint32_t i : cut.copy_of)
-            copied[i] = 1;
+            ++count[i];
+        std::vector<Index> first(inputs, k_none);
+        m_state.partner.assign(m_mesh.vertex_slots(), k_none);
         auto hold = [&](Index v) {
             if (m_state.fixed[v] == k_vertex_free)
                 m_state.fixed[v] = k_vertex_cut;
         };
         for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
-            if (m_original[v] >= inputs || copied[m_original[v]] != 0)
+            const std::uint32_t i = input_vertex(v);
+            if (count[i] < 2)
+                continue;
+            if (m_state.fixed[v] == k_vertex_free)
                 m_state.fixed[v] = k_vertex_copy;
+            if (count[i] != 2)
+                continue;
+            if (first[i] == k_none) {
+                first[i] = v;
+            } else {
+                m_state.partner[v] = first[i];
+                m_state.partner[first[i]] = v;
+            }
         }
         for (Index f = 0; f < m_mesh.face_slots(); ++f) {
             if (!m_mesh.face_alive(f) || !m_mesh.is_hole(f))
@@ -290,11 +304,14 @@ class Encoder {
         std::vector<Index> copy_key;
         if (m_base_coincidences && m_cut != nullptr) {
             const std::size_t inputs = m_cut->surface.positions.size() - m_cut->copy_of.size();
+            std::vector<std::uint8_t> copied(inputs, 0);
+            for (const std::uint32_t i : m_cut->copy_of)
+                copied[i] = 1;
             copy_key.assign(m_mesh.vertex_slots(), k_none);
             for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
-                if (m_state.fixed[v] != k_vertex_copy)
-                    continue;
                 const Index s = m_original[v];
+                if (s == k_none || (s < inputs && copied[s] == 0))
+                    continue;
                 copy_key[v] = s < inputs ? s : m_cut->copy_of[s - inputs];
             }
         }
@@ -534,6 +551,8 @@ class Encoder {
             v = map.vertex[v];
         m_renumbered_original.assign(m_mesh.vertex_slots(), k_none);
         m_renumbered_fixed.assign(m_mesh.vertex_slots(), 0);
+        if (!m_state.partner.empty())
+            m_renumbered_partner.assign(m_mesh.vertex_slots(), k_none);
         if (m_state.quadrics != nullptr)
             m_renumbered_quadrics.assign(m_mesh.vertex_slots(), Quadric{});
         for (Index v = 0; v < map.vertex.size(); ++v) {
@@ -542,6 +561,10 @@ class Encoder {
                 continue;
             m_renumbered_original[n] = m_original[v];
             m_renumbered_fixed[n] = m_state.fixed[v];
+            if (!m_state.partner.empty()) {
+                const Index p = m_state.partner[v];
+                m_renumbered_partner[n] = p == k_none ? k_none : map.vertex[p];
+            }
             if (m_state.quadrics != nullptr)
                 m_renumbered_quadrics[n] = m_quadrics[v];
         }
@@ -549,6 +572,10 @@ class Encoder {
         if (m_state.quadrics != nullptr)
             std::swap(m_quadrics, m_renumbered_quadrics);
         std::copy(m_renumbered_fixed.begin(), m_renumbered_fixed.end(), m_state.fixed.begin());
+        if (!m_state.partner.empty()) {
+            std::copy(m_renumbered_partner.begin(), m_renumbered_partner.end(),
+                      m_state.partner.begin());
+        }
     }
 
     // One departure halfedge per connected component: the first halfedge of the component's
@@ -689,6 +716,7 @@ class Encoder {
     LargeVector<Index> m_original;  // input id of every current vertex id (renumber())
     LargeVector<Index> m_renumbered_original;
     LargeVector<std::uint8_t> m_renumbered_fixed;
+    LargeVector<Index> m_renumbered_partner;
     LiftSums m_lift_sums;
     LodScratch m_scratch;
     Quadrics m_quadrics, m_renumbered_quadrics;  // the error gate's (decimation.hpp)

@@ -210,6 +210,25 @@ void record_patch_edges(const HalfedgeMesh& mesh, Index f, Index gate, int predi
 
 }  // namespace
 
+BoundaryTwins::Entry* BoundaryTwins::find_or_add(const IVec3& a, const IVec3& b) {
+    const bool a_first = a < b;
+    const IVec3& low = a_first ? a : b;
+    const IVec3& high = a_first ? b : a;
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (const std::int32_t c : {low[0], low[1], low[2], high[0], high[1], high[2]})
+        h = (h ^ static_cast<std::uint32_t>(c)) * 0x100000001b3ull;
+    m_last = k_none;
+    const auto [it, added] = m_slots.try_emplace(h, static_cast<Index>(m_entries.size()));
+    if (!added) {
+        Entry& e = m_entries[it->second];
+        // A hash shared by another edge: not a twin (both sides see the same collision).
+        return e.low == low && e.high == high ? &e : nullptr;
+    }
+    m_entries.push_back({low, high, {0, 0, 0}});
+    m_last = it->second;
+    return nullptr;
+}
+
 template <typename Io>
 Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> departures,
                       const LodTruth* truth, const LodCodingOptions& options,
@@ -226,6 +245,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
     mesh.start_numbering(scratch.numbering);
     if (options.curvature_prediction)
         scratch.laplacians.reset(mesh.vertex_slots());
+    scratch.twins.clear();
     if (scratch.face_degree.size() < mesh.face_slots())
         scratch.face_degree.resize(mesh.face_slots());
     bool failed = false;
@@ -329,12 +349,38 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 if (boundary)
                     hole_edge = only;
             }
+            // A boundary centre whose hole edge has the positions of an earlier one's in this
+            // chunk (the other half of a seam pair, decimation.hpp) says whether it also has
+            // that one's residual, and then codes none.
+            BoundaryTwins::Entry* twin = nullptr;
+            if (hole_edge != k_none) {
+                twin = scratch.twins.find_or_add(mesh.position(mesh.from(hole_edge)),
+                                                 mesh.position(mesh.to(hole_edge)));
+                if (twin != nullptr) {
+                    int same = 0;
+                    if constexpr (!Io::k_decoding)
+                        same = twin->residual == residual ? 1 : 0;
+                    if (!io.bit(models.boundary_twin[0], same)) {
+                        failed = true;
+                        failure = "face symbols run past the chunk";
+                        return;
+                    }
+                    if (same) {
+                        residual = twin->residual;
+                        content.patches.push_back({f, residual, hole_edge});
+                        record_patch_edges(mesh, f, gate, predict, scratch);
+                        return;
+                    }
+                }
+            }
             if (!code_residual(io, models, mesh, gate, face_normal(), options, hole_edge != k_none,
                                scratch.laplacians, residual)) {
                 failed = true;
                 failure = "residual out of range";
                 return;
             }
+            if (hole_edge != k_none)
+                scratch.twins.set_residual(residual);
             content.patches.push_back({f, residual, hole_edge});
             record_patch_edges(mesh, f, gate, predict, scratch);
         });

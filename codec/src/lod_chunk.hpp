@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "decimation.hpp"
@@ -62,6 +63,33 @@ struct LodContent {
     bool all_convex = true;
 };
 
+// The boundary centres a chunk has coded, by the positions of their hole edge's ends (either
+// way round): a seam pair's second half finds its first (lod_chunk.hpp). Both sides walk the
+// same conquest, so both find the same entries.
+class BoundaryTwins {
+  public:
+    struct Entry {
+        IVec3 low, high, residual;
+    };
+    void clear() {
+        m_slots.clear();
+        m_entries.clear();
+        m_last = k_none;
+    }
+    // The entry of the edge (a, b) if an earlier centre had it; else adds it (its residual
+    // comes with set_residual()) and returns nullptr.
+    Entry* find_or_add(const IVec3& a, const IVec3& b);
+    void set_residual(const IVec3& residual) {
+        if (m_last != k_none)
+            m_entries[m_last].residual = residual;
+    }
+
+  private:
+    std::unordered_map<std::uint64_t, Index> m_slots;  // hash of the edge -> its entry
+    std::vector<Entry> m_entries;
+    Index m_last = k_none;  // the entry find_or_add() added last
+};
+
 struct LodScratch {
     StampSet conquered, edge_done, vertex_done, face_patch;
     LargeVector<Index> queue;
@@ -80,6 +108,7 @@ struct LodScratch {
     HalfedgeMesh::Renumbering numbering;
     LargeVector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
     LaplacianCache laplacians;               // curvature prediction, per chunk
+    BoundaryTwins twins;
 };
 
 class LogWriter;

@@ -29,6 +29,9 @@ struct LodModels {
     // Whether a patch face with one hole edge lost a boundary vertex (format 10): its context
     // is whether the face is a triangle.
     std::array<BitModel, 2> boundary{};
+    // Whether a boundary centre has the residual of the earlier one whose hole edge has its
+    // hole edge's positions (a seam pair's second half, lod_chunk.hpp).
+    std::array<BitModel, 1> boundary_twin{};
     // One model for both tangential components, one for the normal (Section 3.1.4). Measured
     // on the corpus: separate t1/t2 models or per-degree contexts dilute the statistics and
     // cost 0.1-0.6 bpv.

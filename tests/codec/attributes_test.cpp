@@ -299,7 +299,8 @@ TEST(Attributes, SeamsStayClosedAtEveryLod) {
     // A bumpy sphere whose texture coordinates have two charts, split by the plane x = 0: the
     // cut opens the seam between them, and every LOD before the restore LOD has its two sides
     // as boundaries. The copies on the two sides must keep one position at every LOD (no
-    // crack), however the decimation and the lifting move the vertices around them.
+    // crack), however the decimation and the lifting move the vertices around them, and the
+    // seam's vertices are decimated with the rest.
     Mesh mesh = io::synthetic::bumpy_sphere(3, 11);
     MeshAttribute uv =
         attribute("vt", AttributeMeaning::texcoord, AttributeScope::corner, ScalarType::f32, 2);
@@ -325,6 +326,7 @@ TEST(Attributes, SeamsStayClosedAtEveryLod) {
     const auto& lods = encoded->info.lods;
     ASSERT_GT(lods.size(), 3u);
     std::size_t lods_with_seams = 0;
+    std::vector<std::size_t> seam_vertices;  // per LOD
     for (std::size_t k = 0; k + 1 < lods.size(); ++k) {
         SCOPED_TRACE("LOD " + std::to_string(k));
         auto lod = decode(std::span(encoded->bytes).first(lods[k].byte_end));
@@ -345,12 +347,15 @@ TEST(Attributes, SeamsStayClosedAtEveryLod) {
         for (const std::uint32_t v : boundary)
             ++boundary_at[{m.positions[v][0], m.positions[v][1], m.positions[v][2]}];
         lods_with_seams += boundary.empty() ? 0 : 1;
+        seam_vertices.push_back(boundary.size());
         for (const std::uint32_t v : boundary) {
             EXPECT_GE((boundary_at[{m.positions[v][0], m.positions[v][1], m.positions[v][2]}]), 2)
                 << "boundary vertex " << v << " has no twin across the seam";
         }
     }
     EXPECT_EQ(lods_with_seams, lods.size() - 1);
+    // The seam is decimated too, both sides together (seam pairs, decimation.hpp).
+    EXPECT_LT(4 * seam_vertices.front(), seam_vertices.back());
 }
 
 TEST(Attributes, DamagedStreamsGiveAnErrorOrAValidMesh) {
