@@ -73,7 +73,10 @@
 // (lod_chunk.hpp), but for a restore LOD's (restore_chunk.hpp). From version 10 a chunk may put
 // vertices back on boundaries: a patch face with exactly one edge on a hole carries one more
 // symbol, and a boundary centre is predicted at that edge's midpoint and goes back into the
-// hole's loop (lod_chunk.hpp).
+// hole's loop; a boundary centre whose hole edge repeats an earlier one's positions (a seam
+// pair) may take that one's residual with one symbol (lod_chunk.hpp). Vertices on holes are
+// not lifted (lifting.hpp), and the base mesh refers copies to each other by copy
+// (base_mesh.hpp).
 //
 // Restore LOD: an input that is not a 2-manifold surface (non-manifold edges or vertices,
 // inconsistent orientation, faces of fewer than 3 vertices or with a vertex twice, lines,

@@ -4,8 +4,11 @@
 //   1. face conquest: per non-hole face, "has a removed centre" (context: face degree and the
 //      state of the face across the gate); for those faces, when boundary centres are allowed
 //      and the face has exactly one hole edge, "the centre was on that edge" (decimation.hpp);
-//      then the residual minus the curvature prediction (none for a boundary centre), rotated
-//      into the patch's Frenet frame (tangential and normal components modelled separately);
+//      a boundary centre whose hole edge has the end positions of an earlier one's in this
+//      chunk (a seam pair's second half) then says "same residual as that one" and, when so,
+//      codes none; otherwise the residual minus the curvature prediction (none for a boundary
+//      centre), rotated into the patch's Frenet frame (tangential and normal components
+//      modelled separately);
 //   2. edge symbols: per edge with a patch face on a side and no hole face, "was inserted by
 //      re-edging" (context: the degrees of both faces, whether both are patches). They come in
 //      the face conquest's order: each patch face's edges from its gate, each edge at the
