@@ -120,9 +120,10 @@ const DecimationResult& decimation_step(HalfedgeMesh& mesh, std::span<const Inde
                                         DecimationState& state, ConvexOnly convex_only);
 
 // How many centres decimation_step would remove, without changing the mesh: the same FIFO and
-// the same locks, every test made on the mesh as it is. Exact on a mesh of triangles (a
+// the same locks, every test made on the mesh as it is. Exact on a closed mesh of triangles (a
 // removal there changes no face an unlocked vertex has); on polygons, where re-edging cuts
-// faces beyond the patch, an estimate. Stops once `limit` are found, so it returns
+// faces beyond the patch, and on open meshes, whose boundary centres shorten a hole that
+// unlocked vertices share, an estimate. Stops once `limit` are found, so it returns
 // min(count, limit). Work: that of a step up to where it stops, less the removals. The encoder
 // asks convex_step_pays() instead; this exact count is what the tests check the dry run by.
 std::uint64_t count_centres(HalfedgeMesh& mesh, std::span<const Index> departures,

@@ -36,6 +36,10 @@ void apply_lifting_sums(HalfedgeMesh& mesh, LiftDirection dir, LiftSums& sums,
         std::int64_t faces = 0;
         bool boundary = false;
         const Index h0 = mesh.vertex_halfedge(v);
+        if (h0 == k_none) {  // only patch corners get sums, and they have faces
+            acc = {0, 0, 0};
+            continue;
+        }
         Index h = h0;
         do {
             ++faces;
