@@ -126,6 +126,15 @@ Status check_plan(const AttributePlan& p) {
             for (std::uint32_t c = 0; c < i.components; ++c) {
                 if (!std::isfinite(p.min[c]) || !std::isfinite(p.step[c]) || p.step[c] < 0)
                     return bad_description("attribute " + i.name + ": bad range");
+                // Every node of the grid must be a value of the type: the nodes grow with the
+                // code, so the two ends decide (a forged step can reach infinity).
+                const double top = p.min[c] + grid_nodes(i.bits) * p.step[c];
+                const bool fits = i.type == ScalarType::f32
+                                      ? std::isfinite(static_cast<float>(p.min[c])) &&
+                                            std::isfinite(static_cast<float>(top))
+                                      : std::isfinite(top);
+                if (!fits)
+                    return bad_description("attribute " + i.name + ": range beyond its type");
             }
             break;
         case AttributeCoding::octahedral:

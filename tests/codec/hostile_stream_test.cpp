@@ -266,7 +266,7 @@ TEST(HostileStream, ForgedAttributeDescriptionsAreSafe) {
         for (int trial = 0; trial < trials(200); ++trial) {
             Header h = *header;
             AttributePlan& p = h.attributes[next_random(seed) % h.attributes.size()];
-            switch (next_random(seed) % 6) {
+            switch (next_random(seed) % 7) {
                 case 0:
                     p.labels.clear();
                     break;
@@ -284,6 +284,12 @@ TEST(HostileStream, ForgedAttributeDescriptionsAreSafe) {
                 case 4:
                     p.info.progressive = !p.info.progressive;
                     break;
+                case 5:  // a grid whose far end is beyond a float (found by the fuzzer)
+                    if (p.info.coding == AttributeCoding::quantized) {
+                        p.min.assign(p.info.components, 3.0e38);
+                        p.step.assign(p.info.components, 1e36);
+                    }
+                    break;
                 default:
                     p.info.type = static_cast<ScalarType>(next_random(seed) % 8);
                     break;
@@ -292,6 +298,30 @@ TEST(HostileStream, ForgedAttributeDescriptionsAreSafe) {
         }
     }
     EXPECT_GT(with_attributes, 0u);
+}
+
+TEST(HostileStream, AQuantizedRangeBeyondItsTypeIsRefused) {
+    // The fuzzer's finding: an f32 attribute's grid forged to end past the largest float decoded
+    // to infinite texture coordinates.
+    std::size_t forged = 0;
+    for (const auto& stream : sample_streams()) {
+        auto header = read_header(stream);
+        ASSERT_TRUE(header.ok());
+        for (std::size_t a = 0; a < header->attributes.size(); ++a) {
+            if (header->attributes[a].info.coding != AttributeCoding::quantized)
+                continue;
+            Header h = *header;
+            AttributePlan& p = h.attributes[a];
+            p.step.assign(p.info.components, p.info.type == ScalarType::f32 ? 1e36 : 1e305);
+            const auto d = decode(reassemble(h, split_chunks(stream, *header)));
+            ASSERT_FALSE(d.ok()) << p.info.name;
+            EXPECT_EQ(d.error().code, ErrorCode::corrupt_stream);
+            EXPECT_NE(d.error().message.find("range beyond its type"), std::string::npos)
+                << d.error().message;
+            ++forged;
+        }
+    }
+    EXPECT_GT(forged, 0u);
 }
 
 TEST(HostileStream, ForgedHeadersAreRejectedBeforeAllocating) {
