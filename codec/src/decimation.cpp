@@ -144,11 +144,7 @@ class StepRunner {
         const Index a = m_border[m_hole_slot], b = m_border[(m_hole_slot + 1) % d];
         if (!m_pairing && (is_cut_vertex(m_state.fixed[a]) || is_cut_vertex(m_state.fixed[b])))
             return false;
-        const Index hole_spoke = m_spokes[m_hole_slot];
-        int corners = 1;
-        for (Index g = m_mesh.next(hole_spoke); g != hole_spoke && corners < 4; g = m_mesh.next(g))
-            ++corners;
-        if (corners < 4)
+        if (!has_corners(m_spokes[m_hole_slot], 4))
             return false;
         // The patch face's edge across triangle i is that triangle's third edge; across a
         // larger face it is the edge re-edging inserts, with the rest of that face beyond it.
@@ -211,11 +207,7 @@ class StepRunner {
         const Index pa = partner_of(av), pb = partner_of(bv);
         if (pa == k_none || pb == k_none || !((pa == aw && pb == bw) || (pa == bw && pb == aw)))
             return false;
-        if (++m_state.tag_value == 0) {
-            std::fill(m_state.tag.begin(), m_state.tag.end(), 0);
-            m_state.tag_value = 1;
-        }
-        const std::uint32_t tag = m_state.tag_value;
+        const std::uint32_t tag = next_tag();
         m_state.tag[w] = tag;
         for (const Index a : m_pair.border)
             m_state.tag[a] = tag;
@@ -227,14 +219,8 @@ class StepRunner {
         }
         const Index hole_v = m_mesh.face(m_first.spokes[m_first.hole_slot]);
         const Index hole_w = m_mesh.face(m_pair.spokes[m_pair.hole_slot]);
-        if (hole_v == hole_w) {
-            const Index start = m_mesh.face_halfedge(hole_v);
-            int corners = 1;
-            for (Index g = m_mesh.next(start); g != start && corners < 5; g = m_mesh.next(g))
-                ++corners;
-            if (corners < 5)
-                return false;
-        }
+        if (hole_v == hole_w && !has_corners(m_mesh.face_halfedge(hole_v), 5))
+            return false;
         remove_centre(v);
         load(m_pair);
         m_marked += m_state.vertex_mark[w] != m_state.step;
@@ -243,15 +229,29 @@ class StepRunner {
         return true;
     }
 
-    // face(spoke i) lies between border vertices i and i+1. Border vertex i keeps exactly its two
-    // patch neighbours: the existing edges it has to other border vertices must be exactly
-    // those of its triangle faces around v (the others are inserted by re-edging).
-    bool border_stays_simple() {
+    // Whether the face of halfedge h has at least n corners; at most n steps along it (a hole
+    // can be a long loop).
+    bool has_corners(Index h, int n) const {
+        int corners = 1;
+        for (Index g = m_mesh.next(h); g != h && corners < n; g = m_mesh.next(g))
+            ++corners;
+        return corners >= n;
+    }
+
+    // A tag value no vertex has yet in m_state.tag (for sets of a few vertices).
+    std::uint32_t next_tag() {
         if (++m_state.tag_value == 0) {
             std::fill(m_state.tag.begin(), m_state.tag.end(), 0);
             m_state.tag_value = 1;
         }
-        const std::uint32_t tag = m_state.tag_value;
+        return m_state.tag_value;
+    }
+
+    // face(spoke i) lies between border vertices i and i+1. Border vertex i keeps exactly its two
+    // patch neighbours: the existing edges it has to other border vertices must be exactly
+    // those of its triangle faces around v (the others are inserted by re-edging).
+    bool border_stays_simple() {
+        const std::uint32_t tag = next_tag();
         for (const Index a : m_border)
             m_state.tag[a] = tag;
         const std::size_t d = m_border.size();

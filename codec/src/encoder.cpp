@@ -127,11 +127,7 @@ class Encoder {
         if (cut.cut_edges == 0 && cut.copy_of.empty())
             return;
         m_cut = &cut;
-        const std::size_t inputs = cut.surface.positions.size() - cut.copy_of.size();
-        auto input_vertex = [&](Index v) -> std::uint32_t {
-            const Index s = m_original[v];
-            return s < inputs ? s : cut.copy_of[s - inputs];
-        };
+        auto input_vertex = [&](Index v) { return cut.input_vertex(m_original[v]); };
         auto edge_key = [](std::uint64_t a, std::uint64_t b) {
             return a < b ? a << 32 | b : b << 32 | a;
         };
@@ -145,10 +141,11 @@ class Encoder {
             }
         }
         // The surface vertices of each input vertex: one, or more where the cut made copies.
-        std::vector<std::uint32_t> count(inputs, 1);
+        std::vector<std::uint32_t>& count = m_surface_vertices;
+        count.assign(cut.input_vertex_count(), 1);
         for (const std::uint32_t i : cut.copy_of)
             ++count[i];
-        std::vector<Index> first(inputs, k_none);
+        std::vector<Index> first(count.size(), k_none);
         m_state.partner.assign(m_mesh.vertex_slots(), k_none);
         auto hold = [&](Index v) {
             if (m_state.fixed[v] == k_vertex_free)
@@ -302,17 +299,12 @@ class Encoder {
             restore != nullptr && restore->cut != nullptr && !restore->cut->copy_of.empty();
         // Coincident base vertices are the copies (base_mesh.hpp), known by their input vertex.
         std::vector<Index> copy_key;
-        if (m_base_coincidences && m_cut != nullptr) {
-            const std::size_t inputs = m_cut->surface.positions.size() - m_cut->copy_of.size();
-            std::vector<std::uint8_t> copied(inputs, 0);
-            for (const std::uint32_t i : m_cut->copy_of)
-                copied[i] = 1;
+        if (m_base_coincidences) {  // then hold_cut_vertices() has counted the copies
             copy_key.assign(m_mesh.vertex_slots(), k_none);
             for (Index v = 0; v < m_mesh.vertex_slots(); ++v) {
-                const Index s = m_original[v];
-                if (s == k_none || (s < inputs && copied[s] == 0))
-                    continue;
-                copy_key[v] = s < inputs ? s : m_cut->copy_of[s - inputs];
+                const std::uint32_t i = m_cut->input_vertex(m_original[v]);
+                if (m_surface_vertices[i] > 1)
+                    copy_key[v] = i;
             }
         }
         EncodedBaseMesh base =
@@ -724,8 +716,9 @@ class Encoder {
     bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
     const SurfaceAttributes* m_attributes = nullptr;
     std::uint64_t m_base_attribute_bytes = 0, m_restore_attribute_bytes = 0;
-    bool m_base_coincidences = false;   // the surface has copies (assemble())
-    const SurfaceCut* m_cut = nullptr;  // hold_cut_vertices()'s
+    bool m_base_coincidences = false;               // the surface has copies (assemble())
+    const SurfaceCut* m_cut = nullptr;              // hold_cut_vertices()'s
+    std::vector<std::uint32_t> m_surface_vertices;  // per input vertex: itself and its copies
 };
 
 // `mesh` is a 2-manifold surface (the input, or the surface cut from it); `twins` its corner

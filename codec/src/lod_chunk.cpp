@@ -210,7 +210,7 @@ void record_patch_edges(const HalfedgeMesh& mesh, Index f, Index gate, int predi
 
 }  // namespace
 
-BoundaryTwins::Entry* BoundaryTwins::find_or_add(const IVec3& a, const IVec3& b) {
+const BoundaryTwins::Entry* BoundaryTwins::find_or_add(const IVec3& a, const IVec3& b) {
     const bool a_first = a < b;
     const IVec3& low = a_first ? a : b;
     const IVec3& high = a_first ? b : a;
@@ -220,7 +220,7 @@ BoundaryTwins::Entry* BoundaryTwins::find_or_add(const IVec3& a, const IVec3& b)
     m_last = k_none;
     const auto [it, added] = m_slots.try_emplace(h, static_cast<Index>(m_entries.size()));
     if (!added) {
-        Entry& e = m_entries[it->second];
+        const Entry& e = m_entries[it->second];
         // A hash shared by another edge: not a twin (both sides see the same collision).
         return e.low == low && e.high == high ? &e : nullptr;
     }
@@ -352,12 +352,10 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             // A boundary centre whose hole edge has the positions of an earlier one's in this
             // chunk (the other half of a seam pair, decimation.hpp) says whether it also has
             // that one's residual, and then codes none.
-            BoundaryTwins::Entry* twin = nullptr;
+            int same = 0;
             if (hole_edge != k_none) {
-                twin = scratch.twins.find_or_add(mesh.position(mesh.from(hole_edge)),
-                                                 mesh.position(mesh.to(hole_edge)));
-                if (twin != nullptr) {
-                    int same = 0;
+                if (const BoundaryTwins::Entry* twin = scratch.twins.find_or_add(
+                        mesh.position(mesh.from(hole_edge)), mesh.position(mesh.to(hole_edge)))) {
                     if constexpr (!Io::k_decoding)
                         same = twin->residual == residual ? 1 : 0;
                     if (!io.bit(models.boundary_twin[0], same)) {
@@ -365,22 +363,20 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                         failure = "face symbols run past the chunk";
                         return;
                     }
-                    if (same) {
+                    if (same)
                         residual = twin->residual;
-                        content.patches.push_back({f, residual, hole_edge});
-                        record_patch_edges(mesh, f, gate, predict, scratch);
-                        return;
-                    }
                 }
             }
-            if (!code_residual(io, models, mesh, gate, face_normal(), options, hole_edge != k_none,
-                               scratch.laplacians, residual)) {
-                failed = true;
-                failure = "residual out of range";
-                return;
+            if (!same) {
+                if (!code_residual(io, models, mesh, gate, face_normal(), options,
+                                   hole_edge != k_none, scratch.laplacians, residual)) {
+                    failed = true;
+                    failure = "residual out of range";
+                    return;
+                }
+                if (hole_edge != k_none)
+                    scratch.twins.set_residual(residual);
             }
-            if (hole_edge != k_none)
-                scratch.twins.set_residual(residual);
             content.patches.push_back({f, residual, hole_edge});
             record_patch_edges(mesh, f, gate, predict, scratch);
         });

@@ -81,7 +81,7 @@ class BoundaryTwins {
     }
     // The entry of the edge (a, b) if an earlier centre had it; else adds it (its residual
     // comes with set_residual()) and returns nullptr.
-    Entry* find_or_add(const IVec3& a, const IVec3& b);
+    const Entry* find_or_add(const IVec3& a, const IVec3& b);
     void set_residual(const IVec3& residual) {
         if (m_last != k_none)
             m_entries[m_last].residual = residual;

@@ -50,6 +50,13 @@ struct SurfaceCut {
     std::uint64_t cut_edges = 0;       // input edges whose faces were separated
     std::uint64_t seam_edges = 0;      // of those, the ones cut only for their corner keys
     std::uint64_t detached_faces = 0;  // faces cut from all their neighbours
+
+    std::size_t input_vertex_count() const { return surface.positions.size() - copy_of.size(); }
+    // The input vertex that surface vertex s is, or is a copy of.
+    std::uint32_t input_vertex(std::uint32_t s) const {
+        const std::size_t n = input_vertex_count();
+        return s < n ? s : copy_of[s - n];
+    }
 };
 
 // `input` must pass check_mesh_elements() (validate.hpp). `corner_keys`, when given, holds one
