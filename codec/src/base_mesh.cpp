@@ -26,6 +26,7 @@ struct BaseModels {
     BitModel coincident;
     UnsignedModel coincident_back;
     BitModel gates;  // version 9 on: the faces leave their gate's corners implied
+    BitModel mean;   // version 11 on: positions predicted by the neighbours' mean
 };
 
 // Whether two edges join the same two vertices.
@@ -90,6 +91,56 @@ class GateQueue {
     std::size_t m_head = 0;
 };
 
+// Each base vertex's earlier neighbours: the corners that follow it in the faces (hole faces
+// included) and have a smaller number. Work: O(corners).
+struct EarlierNeighbours {
+    std::vector<std::uint32_t> offsets;  // vertex i's are ids[offsets[i] .. offsets[i + 1])
+    std::vector<std::uint32_t> ids;
+};
+
+EarlierNeighbours earlier_neighbours(std::span<const std::uint32_t> face_offsets,
+                                     std::span<const std::uint32_t> corners,
+                                     std::size_t vertex_count) {
+    EarlierNeighbours n;
+    n.offsets.assign(vertex_count + 1, 0);
+    auto each = [&](auto&& visit) {
+        for (std::size_t f = 0; f + 1 < face_offsets.size(); ++f) {
+            const std::uint32_t begin = face_offsets[f], end = face_offsets[f + 1];
+            for (std::uint32_t c = begin; c < end; ++c) {
+                const std::uint32_t v = corners[c];
+                const std::uint32_t next = corners[c + 1 < end ? c + 1 : begin];
+                if (next < v)
+                    visit(v, next);
+            }
+        }
+    };
+    each([&](std::uint32_t v, std::uint32_t) { ++n.offsets[v + 1]; });
+    for (std::size_t i = 0; i < vertex_count; ++i)
+        n.offsets[i + 1] += n.offsets[i];
+    n.ids.resize(n.offsets[vertex_count]);
+    std::vector<std::uint32_t> fill(n.offsets.begin(), n.offsets.end() - 1);
+    each([&](std::uint32_t v, std::uint32_t u) { n.ids[fill[v]++] = u; });
+    return n;
+}
+
+// Vertex i's prediction (base_mesh.hpp): the rounded mean of its earlier neighbours'
+// `positions`, or `fallback` when it has none.
+IVec3 neighbour_mean(const EarlierNeighbours& n, std::size_t i, std::span<const IVec3> positions,
+                     const IVec3& fallback) {
+    const std::uint32_t begin = n.offsets[i], end = n.offsets[i + 1];
+    if (begin == end)
+        return fallback;
+    std::int64_t sum[3] = {0, 0, 0};
+    for (std::uint32_t j = begin; j < end; ++j) {
+        for (int k = 0; k < 3; ++k)
+            sum[k] += positions[n.ids[j]][k];
+    }
+    IVec3 mean;
+    for (int k = 0; k < 3; ++k)
+        mean[k] = static_cast<std::int32_t>(div_round(sum[k], end - begin));
+    return mean;
+}
+
 }  // namespace
 
 namespace {
@@ -101,7 +152,8 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
                                            std::span<const Index> departures,
                                            std::span<const Index> isolated,
                                            Coincidences coincidences, bool gates_bit,
-                                           bool implied_corners, std::span<const Index> copy_key) {
+                                           bool implied_corners, std::span<const Index> copy_key,
+                                           BasePositions prediction, bool prediction_bit) {
     EncodedBaseMesh out;
     std::vector<Index> base_id(mesh.vertex_slots(), k_none);
     StampSet conquered;
@@ -116,11 +168,16 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
         w.bit(models.gates, gates);
         coding = implied_corners ? BaseCoding::gates : BaseCoding::listed;
     }
+    if (prediction_bit) {
+        int mean = prediction == BasePositions::neighbour_mean ? 1 : 0;
+        w.bit(models.mean, mean);
+    }
     bool follows = true;
     // The decoder's queue, run here too: a face it has a gate for leaves that gate's corners
     // implied (without parallel edges, its gates are the conquest's).
     GateQueue gates;
     std::vector<std::uint32_t> corners;
+    std::vector<std::uint32_t> face_offsets{0}, all_corners;  // every face's, in base ids
     face_conquest(mesh, departures, conquered, queue, [&](Index f, Index gate) {
         ++face_count;
         int hole = mesh.is_hole(f) ? 1 : 0;
@@ -165,6 +222,8 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
         } while (h != gate);
         if (coding == BaseCoding::gates && !gates.add_face(corners))
             follows = false;
+        all_corners.insert(all_corners.end(), corners.begin(), corners.end());
+        face_offsets.push_back(static_cast<std::uint32_t>(all_corners.size()));
     });
     if (!follows)
         return std::nullopt;
@@ -178,6 +237,12 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
     // With copy keys, the last vertex of each key instead; a vertex without a key is never
     // coincident then.
     std::unordered_map<std::uint64_t, Index> last_at;
+    std::vector<IVec3> positions(out.vertex_order.size());
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        positions[i] = mesh.position(out.vertex_order[i]);
+    EarlierNeighbours neighbours;
+    if (prediction == BasePositions::neighbour_mean)
+        neighbours = earlier_neighbours(face_offsets, all_corners, positions.size());
     for (std::size_t i = 0; i < out.vertex_order.size(); ++i) {
         const Index v = out.vertex_order[i];
         const IVec3& p = mesh.position(v);
@@ -197,8 +262,10 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
             if (same)
                 continue;
         }
-        const IVec3 q =
-            predictor[i] == k_none ? IVec3{0, 0, 0} : mesh.position(out.vertex_order[predictor[i]]);
+        const IVec3 fallback = predictor[i] == k_none ? IVec3{0, 0, 0} : positions[predictor[i]];
+        const IVec3 q = prediction == BasePositions::neighbour_mean
+                            ? neighbour_mean(neighbours, i, positions, fallback)
+                            : fallback;
         for (int k = 0; k < 3; ++k) {
             std::int32_t d = p[k] - q[k];
             w.sint(models.delta[k], d);
@@ -216,24 +283,40 @@ std::optional<EncodedBaseMesh> encode_with(const HalfedgeMesh& mesh,
 
 EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index> departures,
                                  std::span<const Index> isolated, Coincidences coincidences,
-                                 BaseCoding coding, std::span<const Index> copy_key) {
-    if (coding == BaseCoding::listed)
-        return *encode_with(mesh, departures, isolated, coincidences, false, false, copy_key);
+                                 BaseCoding coding, std::span<const Index> copy_key,
+                                 std::optional<BasePositions> prediction) {
+    if (coding == BaseCoding::listed) {
+        return *encode_with(mesh, departures, isolated, coincidences, false, false, copy_key,
+                            BasePositions::previous_corner, false);
+    }
     // The decoder's gate queue knows edges by their vertices, so two edges between the same
     // vertices (the surface cut can leave them) would confuse it: such a mesh lists every
-    // corner, and the first bit says which way the faces are coded.
-    if (!has_parallel_edges(mesh)) {
-        if (std::optional<EncodedBaseMesh> out =
-                encode_with(mesh, departures, isolated, coincidences, true, true, copy_key))
-            return std::move(*out);
+    // corner, and the first bit says which way the faces are coded. The second says which
+    // prediction the positions take: the cheaper (a fine mesh, as a LOD 0 that barely
+    // decimates is, codes better from the previous corner, a coarse one from the mean).
+    const bool implied = !has_parallel_edges(mesh);
+    std::optional<EncodedBaseMesh> best;
+    for (const BasePositions rule :
+         {BasePositions::neighbour_mean, BasePositions::previous_corner}) {
+        if (prediction && rule != *prediction)
+            continue;
+        std::optional<EncodedBaseMesh> out;
+        if (implied)
+            out = encode_with(mesh, departures, isolated, coincidences, true, true, copy_key, rule,
+                              true);
+        if (!out)
+            out = encode_with(mesh, departures, isolated, coincidences, true, false, copy_key, rule,
+                              true);
+        if (!best || out->bytes.size() < best->bytes.size())
+            best = std::move(out);
     }
-    return *encode_with(mesh, departures, isolated, coincidences, true, false, copy_key);
+    return std::move(*best);
 }
 
 Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                                          std::uint64_t expected_vertices,
                                          std::uint64_t expected_faces, Coincidences coincidences,
-                                         BaseCoding coding) {
+                                         BaseCoding coding, bool prediction_bit) {
     ByteReader head(chunk);
     std::uint64_t vertex_count, face_count;
     if (!head.varint(vertex_count) || !head.varint(face_count))
@@ -250,6 +333,13 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
         if (!r.bit(models.gates, gates))
             return corrupt("missing coding bit");
         coding = gates ? BaseCoding::gates : BaseCoding::listed;
+    }
+    BasePositions prediction = BasePositions::previous_corner;
+    if (prediction_bit) {
+        int mean = 0;
+        if (!r.bit(models.mean, mean))
+            return corrupt("missing prediction bit");
+        prediction = mean ? BasePositions::neighbour_mean : BasePositions::previous_corner;
     }
     std::vector<std::uint32_t> offsets{0}, indices;
     std::vector<std::uint8_t> holes;
@@ -326,6 +416,9 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
         predictor.push_back(id > 0 ? static_cast<Index>(id - 1) : k_none);
     }
     std::vector<IVec3> positions(vertex_count);
+    EarlierNeighbours neighbours;
+    if (prediction == BasePositions::neighbour_mean)
+        neighbours = earlier_neighbours(offsets, indices, positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
         if (coincidences == Coincidences::coded) {
             int same;
@@ -339,8 +432,11 @@ Result<DecodedBaseMesh> decode_base_mesh(std::span<const std::uint8_t> chunk,
                 continue;
             }
         }
-        // Predictors always precede the vertex they predict, so they are decoded already.
-        const IVec3 q = predictor[i] == k_none ? IVec3{0, 0, 0} : positions[predictor[i]];
+        // Predictors and earlier neighbours precede the vertex, so they are decoded already.
+        const IVec3 fallback = predictor[i] == k_none ? IVec3{0, 0, 0} : positions[predictor[i]];
+        const IVec3 q = prediction == BasePositions::neighbour_mean
+                            ? neighbour_mean(neighbours, i, positions, fallback)
+                            : fallback;
         for (int k = 0; k < 3; ++k) {
             std::int32_t d;
             if (!r.sint(models.delta[k], d))

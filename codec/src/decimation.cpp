@@ -136,9 +136,9 @@ class StepRunner {
     }
 
     // The rules of a boundary centre (decimation.hpp) beyond those of any centre: its hole
-    // keeps 3 corners or more, its neighbours on the hole are not vertices of the cut, and no
-    // edge of the future patch face but a-b touches a hole. Work: O(valence), and at most 4
-    // steps along the hole.
+    // keeps 3 corners or more, its neighbours on the hole are not vertices of the cut, and
+    // (unless DecimationState::several_hole_edges) no edge of the future patch face but a-b
+    // touches a hole. Work: O(valence), and at most 4 steps along the hole.
     bool boundary_centre_allowed() const {
         const std::size_t d = m_spokes.size();
         const Index a = m_border[m_hole_slot], b = m_border[(m_hole_slot + 1) % d];
@@ -146,6 +146,8 @@ class StepRunner {
             return false;
         if (!has_corners(m_spokes[m_hole_slot], 4))
             return false;
+        if (m_state.several_hole_edges)
+            return true;
         // The patch face's edge across triangle i is that triangle's third edge; across a
         // larger face it is the edge re-edging inserts, with the rest of that face beyond it.
         for (std::size_t i = 0; i < d; ++i) {
@@ -353,9 +355,10 @@ class StepRunner {
         // hole's corner is cut off the same way, but its edge a-b is no inserted edge: it stays
         // between the patch face and the hole, and the decoder knows it without a symbol.
         m_inserted.clear();
+        Index hole_edge = k_none;
         for (std::size_t i = 0; i < d; ++i) {
             if (i == m_hole_slot)
-                (void)m_mesh.split_corner(m_mesh.prev(m_spokes[i]));
+                hole_edge = m_mesh.split_corner(m_mesh.prev(m_spokes[i])) >> 1;
             else if (!m_triangle[i])
                 m_inserted.push_back(m_mesh.split_corner(m_mesh.prev(m_spokes[i])));
         }
@@ -369,7 +372,7 @@ class StepRunner {
             hand_on_quadric(v, m_border, *m_state.quadrics);
         auto& patches = m_state.result.patches;
         m_state.face_patch[patch.face] = {m_state.step, static_cast<Index>(patches.size()),
-                                          patch.residual, boundary};
+                                          patch.residual, boundary, hole_edge};
         patches.push_back(patch);
         for (const Index a : m_border)
             m_state.vertex_mark[a] = m_state.step;

@@ -12,8 +12,10 @@
 //
 // A vertex on a boundary (one of its faces a hole) is a centre too, when the step allows it
 // (DecimationState::boundary_centres): its hole gives up the corner, the edge a-b between its
-// two neighbours on the hole joins the patch face to the hole, and the patch face's other
-// edges touch no hole, so that a decoder finds the hole edge as the only one (lod_chunk.hpp).
+// two neighbours on the hole joins the patch face to the hole. Before format 11 the patch
+// face's other edges also had to touch no hole, so that a decoder found the hole edge as the
+// only one; from 11 the chunk says which of the face's hole edges it is (lod_chunk.hpp), and
+// DecimationState::several_hole_edges lifts that rule.
 // The hole must keep at least 3 corners, and neither neighbour on it may be a vertex of the
 // cut: removing the corner between a seam's two sides would open a crack the restore LOD
 // closes only at the end: the two sides of a seam go together instead, as a seam pair of
@@ -53,10 +55,11 @@ enum class ConvexOnly { yes, no };
 // made the patches in, so whether a face is a patch and its residual come with one random
 // read (before: a stamp array, an index array and the residual list, three).
 struct PatchMark {
-    std::uint32_t step = 0;  // == DecimationState::step: a patch face of that step
-    Index index = k_none;    // its patch's index in DecimationResult::patches
-    IVec3 residual{};        // that patch's residual
-    bool boundary = false;   // its centre was a boundary vertex (the face has one hole edge)
+    std::uint32_t step = 0;    // == DecimationState::step: a patch face of that step
+    Index index = k_none;      // its patch's index in DecimationResult::patches
+    IVec3 residual{};          // that patch's residual
+    bool boundary = false;     // its centre was a boundary vertex
+    Index hole_edge = k_none;  // then: the edge (halfedge >> 1) its hole gave up the corner to
 };
 
 // What DecimationState::fixed holds per vertex.
@@ -83,6 +86,8 @@ struct DecimationState {
     // with which it may go as a seam pair.
     LargeVector<Index> partner;
     bool boundary_centres = false;             // boundary vertices may be centres (format 10)
+    bool several_hole_edges = false;           // a boundary centre's patch face may have other
+                                               // hole edges (format 11)
     LargeVector<std::uint32_t> vertex_mark;    // == step: visited or locked in this step
     LargeVector<PatchMark> face_patch;         // per face slot
     LargeVector<std::uint32_t> edge_inserted;  // == step: inserted by re-edging in this step

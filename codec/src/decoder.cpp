@@ -49,6 +49,7 @@ class Decoder {
         coding.curvature_prediction = (m_header.flags & k_flag_curvature_prediction) != 0;
         coding.prediction_allowed = (m_header.flags & k_flag_connectivity_prediction) != 0;
         coding.boundary_centres = m_header.version >= k_boundary_centres_version;
+        coding.several_hole_edges = m_header.version >= k_several_hole_edges_version;
         LodContent content;
         if (Status s = code_lod_chunk(reader, m_mesh, m_departures, nullptr, coding, new_vertices,
                                       m_models, content, m_scratch);
@@ -67,7 +68,9 @@ class Decoder {
                                std::span<const Index>(m_creation.data(), m_creation.size()),
                                *rings);
         }
-        if ((m_header.flags & k_flag_lifting) != 0) {
+        // A step the encoder left unlifted (k_lod_unlifted, encoder.cpp's lift_step()) has
+        // nothing to undo.
+        if ((m_header.flags & k_flag_lifting) != 0 && (entry.flags & k_lod_unlifted) == 0) {
             apply_lifting(m_mesh, content.patches, LiftDirection::inverse, m_lift_sums,
                           m_header.version >= k_boundary_centres_version ? LiftBoundaries::still
                                                                          : LiftBoundaries::move);
@@ -221,7 +224,8 @@ Result<Decoded> decode(std::span<const std::uint8_t> prefix, const DecodeLimits&
         decode_base_mesh(geometry_bytes(0), header.chunks[0].vertices, header.chunks[0].faces,
                          (header.flags & k_flag_base_coincidences) != 0 ? Coincidences::coded
                                                                         : Coincidences::none,
-                         header.version >= 9 ? BaseCoding::gates : BaseCoding::listed));
+                         header.version >= 9 ? BaseCoding::gates : BaseCoding::listed,
+                         header.version >= k_base_neighbour_mean_version));
     // The progressive attributes' rows of every decoded vertex, in creation order.
     const bool attributes = limits.attributes && (header.flags & k_flag_attributes) != 0;
     CodeRows rows;

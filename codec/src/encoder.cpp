@@ -38,6 +38,14 @@ namespace {
 constexpr std::uint64_t k_convex_phase_divisor = 8;
 // The share of the candidate centres a gated step lets go, cheapest first (set_error_gate()).
 constexpr double k_error_gate_share = 0.5;
+// The share a step above half the input's vertices lets go, but the finest (set_error_gate()).
+constexpr double k_fine_gate_share = 0.9;
+// In an input of fewer than k_small_input_vertices, a step among fewer live vertices than
+// k_small_lod_vertices is made only when it removes at least k_min_step_centres
+// (decimate_all()).
+constexpr std::uint64_t k_small_input_vertices = 4096;
+constexpr std::uint64_t k_small_lod_vertices = 256;
+constexpr std::uint64_t k_min_step_centres = 6;
 // A step that removes at least 2 / k_regular_step_divisor of the live vertices (a quad mesh's
 // every other vertex) follows a regular pattern, which the gate would break.
 constexpr std::uint64_t k_regular_step_divisor = 5;
@@ -72,6 +80,7 @@ struct StepChunk {
     explicit StepChunk(const LodModels& layout) : log(layout) {}
     std::vector<std::uint8_t> bytes;  // refinement chunks at once, the others by code_logs()
     bool refinement = false;          // an adaptive-quantization LOD (one more bit of precision)
+    bool lifted = false;              // its step's lifting was applied (lifting.hpp)
     DecisionLog log;                  // a decimation chunk until it is coded
     LargeVector<Index> inserted_vertices;  // input vertex ids, in decoder insertion order
     std::uint64_t connectivity_bits = 0, geometry_bits = 0;
@@ -108,6 +117,7 @@ class Encoder {
         }
         fit_state(m_mesh, m_state);
         m_state.boundary_centres = true;
+        m_state.several_hole_edges = true;
         for (const Index d : m_departures) {
             m_state.fixed[m_mesh.from(d)] = k_vertex_departure;
             m_state.fixed[m_mesh.to(d)] = k_vertex_departure;
@@ -215,6 +225,23 @@ class Encoder {
                 if (!convex_step_pays(m_mesh, m_departures, m_state, enough))
                     phase = ConvexOnly::no;
             }
+            // In a small mesh, a step near the base mesh that the gate leaves open to every
+            // interior vertex must remove at least k_min_step_centres vertices (by a dry run):
+            // each LOD's record (its entry, checksum and coder flush) costs about as much as a
+            // few base mesh vertices, so a smaller step makes the stream larger for a LOD barely
+            // coarser than the one after it. A gated step is made however small, so that the
+            // costly vertices still wait for the last steps; and a large mesh keeps such steps:
+            // its stream is long enough that a small LOD 0 (the first thing a viewer fetches)
+            // is worth a few bytes more in all.
+            if (m_lods.front().vertices < k_small_input_vertices && live < k_small_lod_vertices &&
+                (m_state.quadrics == nullptr ||
+                 m_state.max_cost == std::numeric_limits<float>::infinity()) &&
+                count_centres(m_mesh, m_departures, m_state, phase, k_min_step_centres) <
+                    k_min_step_centres) {
+                if (!widen_step(phase))
+                    break;
+                continue;
+            }
             const DecimationResult& step = decimation_step(m_mesh, m_departures, m_state, phase);
             // After a convex step that removed at least twice the threshold, the next one is
             // made without a dry run: on regular meshes the convex rule keeps removing about
@@ -224,30 +251,41 @@ class Encoder {
                                        step.patches.size() * k_convex_phase_divisor >= 2 * live;
             m_regular_pattern = step.patches.size() * k_regular_step_divisor >= 2 * live;
             if (step.patches.empty()) {
-                if (m_state.quadrics != nullptr &&
-                    (m_state.max_cost != std::numeric_limits<float>::infinity() ||
-                     m_state.max_boundary_cost != std::numeric_limits<float>::infinity())) {
-                    m_open_gate = true;  // the gate held back every centre: try them all
-                    continue;
-                }
-                if (phase == ConvexOnly::no)
+                if (!widen_step(phase))
                     break;
-                phase = ConvexOnly::no;
                 continue;
             }
             m_open_gate = false;
             m_chunks.push_back(code_step(step));
+            m_decimated = true;
             m_lods.push_back(record_coded());
         }
     }
 
+    // After a step that found (too) few centres: the next tries more, with the gate open if it
+    // held some back, else without the convex rule; false when there is nothing left to try.
+    bool widen_step(ConvexOnly& phase) {
+        if (m_state.quadrics != nullptr &&
+            (m_state.max_cost != std::numeric_limits<float>::infinity() ||
+             m_state.max_boundary_cost != std::numeric_limits<float>::infinity())) {
+            m_open_gate = true;
+            return true;
+        }
+        if (phase == ConvexOnly::no)
+            return false;
+        phase = ConvexOnly::no;
+        return true;
+    }
+
     // The error gate of the next step (decimation.hpp, removal_cost.hpp): once fewer than half
-    // the input's vertices are left, only the cheapest half of the candidates may go. The
-    // finest steps stay ungated: they hold most of the stream's bits, and the regular pattern
-    // of centres the conquest finds there codes cheapest, while the surface each of their
-    // removals moves is small. The quadrics follow every removal all the same. A step the gate
-    // left empty is made again without it (m_open_gate), so the gate never stops the
-    // decimation short of where the mesh allows.
+    // the input's vertices are left, only the cheapest half of the candidates may go. Above
+    // that the steps hold back only the costliest tenth (k_fine_gate_share), and the finest
+    // step nothing: the fine steps hold most of the stream's bits, and the regular pattern of
+    // centres the conquest finds there codes cheapest, while the surface each of their
+    // removals moves is small; but a crease or a corner removed there is missing from every
+    // LOD but the last. The quadrics follow every removal all the same. A step the gate left
+    // empty is made again without it (m_open_gate), so the gate never stops the decimation
+    // short of where the mesh allows.
     void set_error_gate(std::uint64_t live) {
         constexpr float open = std::numeric_limits<float>::infinity();
         if (m_open_gate || m_regular_pattern || 2 * live >= m_lods.front().vertices) {
@@ -260,6 +298,11 @@ class Encoder {
                 measure_removal_costs(m_mesh, m_state, k_error_gate_share);
                 m_state.max_boundary_cost = m_state.max_cost;
                 m_state.max_cost = open;
+            }
+            if (!m_open_gate && !m_regular_pattern && m_decimated) {
+                const float boundary = m_state.max_boundary_cost;
+                measure_removal_costs(m_mesh, m_state, k_fine_gate_share);
+                m_state.max_boundary_cost = boundary;
             }
             return;
         }
@@ -481,6 +524,8 @@ class Encoder {
             if (k > 0 && m_chunks[lod_count - 1 - k].refinement) {
                 e.flags |= k_lod_refinement;
                 ++header.refinements;
+            } else if (k > 0 && m_options.lifting && !m_chunks[lod_count - 1 - k].lifted) {
+                e.flags |= k_lod_unlifted;
             }
             e.distortion = lod.distortion;
             e.attribute_bytes =
@@ -656,16 +701,50 @@ class Encoder {
         return f;
     }
 
-    StepChunk code_step(const DecimationResult& step) {
-        if (m_options.lifting) {  // the step added the sums (DecimationState::lift_sums)
+    // Applies the lifting sums the step added (DecimationState::lift_sums), unless that makes
+    // the moved vertices' quadrics (the planes of the input faces each stands for,
+    // removal_cost.hpp) sum to more than before: lifting pulls a coarse vertex towards its
+    // removed neighbours, which on a smooth region brings the coarse surface nearer the input,
+    // and near creases and fine detail pushes it off. Then the vertices go back and the LOD
+    // says so (k_lod_unlifted). Without the quadrics (plain decimation) every step is lifted.
+    // Returns whether the step stays lifted. Work: O(vertex slots + valences of the moved
+    // vertices).
+    bool lift_step() {
+        if (m_state.quadrics == nullptr) {
             apply_lifting_sums(m_mesh, LiftDirection::forward, m_lift_sums, LiftBoundaries::still);
+            return true;
         }
+        m_lift_moved.clear();
+        for (Index v = 0; v < m_lift_sums.size(); ++v) {
+            const auto& s = m_lift_sums[v];
+            if (s[0] != 0 || s[1] != 0 || s[2] != 0)
+                m_lift_moved.push_back({v, m_mesh.position(v)});
+        }
+        apply_lifting_sums(m_mesh, LiftDirection::forward, m_lift_sums, LiftBoundaries::still);
+        double before = 0, after = 0;
+        const Quadrics& quadrics = *m_state.quadrics;
+        for (const auto& [v, old] : m_lift_moved) {
+            const IVec3& now = m_mesh.position(v);
+            before += quadrics[v].evaluate({double(old[0]), double(old[1]), double(old[2])});
+            after += quadrics[v].evaluate({double(now[0]), double(now[1]), double(now[2])});
+        }
+        if (after <= before)
+            return true;
+        for (const auto& [v, old] : m_lift_moved)
+            m_mesh.position(v) = old;
+        return false;
+    }
+
+    StepChunk code_step(const DecimationResult& step) {
+        const bool lifted = m_options.lifting && lift_step();
         LodTruth truth{m_state.face_patch, m_state.edge_inserted, m_state.step};
         LodCodingOptions coding;
         coding.curvature_prediction = m_options.curvature_prediction;
         coding.prediction_allowed = m_options.connectivity_prediction;
         coding.boundary_centres = true;
+        coding.several_hole_edges = true;
         StepChunk chunk(m_layout);
+        chunk.lifted = lifted;
         // One entry per face and per patch edge (about 6 per patch on triangle meshes), and 6
         // per patch for its residual: reserving generously spares the log's regrowth copies on
         // large meshes; pages reserved but never written are never faulted in.
@@ -710,9 +789,11 @@ class Encoder {
     LargeVector<std::uint8_t> m_renumbered_fixed;
     LargeVector<Index> m_renumbered_partner;
     LiftSums m_lift_sums;
+    std::vector<std::pair<Index, IVec3>> m_lift_moved;  // lift_step()'s
     LodScratch m_scratch;
     Quadrics m_quadrics, m_renumbered_quadrics;  // the error gate's (decimation.hpp)
     bool m_open_gate = false;                    // see set_error_gate()
+    bool m_decimated = false;                    // a decimation step has been coded
     bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
     const SurfaceAttributes* m_attributes = nullptr;
     std::uint64_t m_base_attribute_bytes = 0, m_restore_attribute_bytes = 0;

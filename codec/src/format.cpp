@@ -18,6 +18,7 @@ constexpr int k_distance_bias = 60;
 
 constexpr std::uint64_t k_max_chunk_bytes = 1ull << 48;
 constexpr std::uint8_t k_known_lod_flags = k_lod_convex | k_lod_refinement | k_lod_restore;
+constexpr std::uint8_t k_known_lod_flags_v11 = k_known_lod_flags | k_lod_unlifted | k_lod_sections;
 
 Error truncated(const char* what) {
     return make_error(ErrorCode::truncated_stream,
@@ -182,7 +183,7 @@ std::vector<std::uint8_t> write_entry(std::uint16_t flags, const ChunkEntry& ent
     }
     if ((flags & k_flag_attributes) != 0)
         w.varint(entry.attribute_bytes);
-    w.varint(0);  // no section
+    assert((entry.flags & k_lod_sections) == 0);  // no section, hence no terminator
     return std::move(w.data());
 }
 
@@ -201,7 +202,7 @@ std::size_t append_record(std::vector<std::uint8_t>& stream, std::uint16_t flags
     return bytes.size() + 4;
 }
 
-Status read_entry(std::uint16_t flags, std::span<const std::uint8_t> bytes,
+Status read_entry(std::uint16_t version, std::uint16_t flags, std::span<const std::uint8_t> bytes,
                   const ChunkEntry* previous, std::size_t k, ChunkEntry& entry,
                   std::size_t& entry_size) {
     ByteReader r(bytes);
@@ -214,9 +215,14 @@ Status read_entry(std::uint16_t flags, std::span<const std::uint8_t> bytes,
         return ran_out;
     if (entry.bytes == 0 || entry.bytes > k_max_chunk_bytes)
         return corrupt_entry(k, "chunk size out of range");
-    if ((entry.flags & ~k_known_lod_flags) != 0 ||
+    const bool v11 = version >= k_unlifted_steps_version;
+    if ((entry.flags & ~(v11 ? k_known_lod_flags_v11 : k_known_lod_flags)) != 0 ||
         ((entry.flags & k_lod_restore) != 0 && (entry.flags & k_lod_refinement) != 0))
         return corrupt_entry(k, "bad flags");
+    if ((entry.flags & k_lod_unlifted) != 0 &&
+        (previous == nullptr || (flags & k_flag_lifting) == 0 ||
+         (entry.flags & (k_lod_refinement | k_lod_restore)) != 0))
+        return corrupt_entry(k, "an unlifted LOD that is not a lifted stream's decimation LOD");
     if (previous == nullptr && (entry.flags & (k_lod_refinement | k_lod_restore)) != 0)
         return corrupt_entry(k, "the base mesh cannot be a refinement or restore LOD");
     if (previous != nullptr && (previous->flags & k_lod_restore) != 0)
@@ -244,11 +250,13 @@ Status read_entry(std::uint16_t flags, std::span<const std::uint8_t> bytes,
             ((entry.flags & k_lod_refinement) != 0 && entry.attribute_bytes != 0))
             return corrupt_entry(k, "attribute bytes out of range");
     }
-    bool ran_out_in_sections = false;
-    PMC_TRY(skip_sections(r, ran_out_in_sections,
-                          [k](std::string what) { return corrupt_entry(k, what); }));
-    if (ran_out_in_sections)
-        return ran_out;
+    if (!v11 || (entry.flags & k_lod_sections) != 0) {
+        bool ran_out_in_sections = false;
+        PMC_TRY(skip_sections(r, ran_out_in_sections,
+                              [k](std::string what) { return corrupt_entry(k, what); }));
+        if (ran_out_in_sections)
+            return ran_out;
+    }
     entry_size = r.position();
     return {};
 }
@@ -337,8 +345,9 @@ Result<Header> read_header(std::span<const std::uint8_t> prefix) {
         const std::size_t k = h.chunks.size();
         ChunkEntry e;
         std::size_t entry_size = 0;
-        const Status s = read_entry(h.flags, prefix.subspan(static_cast<std::size_t>(offset)),
-                                    k == 0 ? nullptr : &h.chunks.back(), k, e, entry_size);
+        const Status s =
+            read_entry(h.version, h.flags, prefix.subspan(static_cast<std::size_t>(offset)),
+                       k == 0 ? nullptr : &h.chunks.back(), k, e, entry_size);
         if (!s.ok()) {
             if (s.error().code == ErrorCode::truncated_stream)
                 break;
@@ -477,6 +486,7 @@ Result<LodTableReader> LodTableReader::start(std::span<const std::uint8_t> prefi
     PMC_TRY_ASSIGN(const Header h, read_header_alone(prefix));
     LodTableReader reader;
     reader.m_flags = h.flags;
+    reader.m_version = h.version;
     reader.m_header_refinements = h.refinements;
     reader.m_info = stream_info(h);
     reader.m_next = h.size;
@@ -497,7 +507,7 @@ Status LodTableReader::read_next(std::span<const std::uint8_t> bytes) {
     }
     ChunkEntry e;
     std::size_t entry_size = 0;
-    PMC_TRY(read_entry(m_flags, bytes, k == 0 ? nullptr : &previous, k, e, entry_size));
+    PMC_TRY(read_entry(m_version, m_flags, bytes, k == 0 ? nullptr : &previous, k, e, entry_size));
     if ((e.flags & k_lod_restore) != 0 && k + 1 != m_info.lod_count)
         return corrupt_entry(k, "a restore LOD before the last");
     m_refinements += (e.flags & k_lod_refinement) != 0 ? 1 : 0;

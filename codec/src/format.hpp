@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 10. All integers little-endian; varint = LEB128 (7 bits a byte);
+// The pmc stream, version 11. All integers little-endian; varint = LEB128 (7 bits a byte);
 // zigzag = a signed value as a varint (0, -1, 1, -2, ... as 0, 1, 2, 3, ...).
 //
 //   stream      := header lod_record{lod_count}
@@ -15,7 +15,8 @@
 //   lod_entry   := chunk_bytes:varint vertex_change:zigzag face_change:zigzag lod_flags:u8
 //                  [rms:u16 hausdorff:u16]                  (flags bit 7)
 //                  [attribute_bytes:varint]                 (flags bit 5)
-//                  section* 0:varint
+//                  [section* 0:varint]                      (lod_flags bit 7; before version
+//                                                            11 always there)
 //   section     := tag:varint (> 0) length:varint payload[length]
 //   description := attribute_count:varint attribute{attribute_count}
 //                  metadata_count:varint (keyword:text text:text){metadata_count}
@@ -29,6 +30,9 @@
 //   lod_flags   := bit 0: every face of this LOD is convex
 //                  bit 1: this LOD refines precision by one bit (adaptive quantization)
 //                  bit 2: this LOD restores the input (the last LOD only; see below)
+//                  bit 3: this LOD's step was not lifted (version 11 on; flags bit 2 set,
+//                         a decimation chunk only: lifting.hpp)
+//                  bit 7: the entry has sections (version 11 on)
 //   flags       := bit 0: connectivity prediction allowed, bit 1: curvature prediction,
 //                  bit 2: lifting, bit 3: adaptive quantization, bit 4: exact positions (the
 //                  restore LOD carries the input's coordinates bit for bit), bit 5: attributes,
@@ -72,11 +76,11 @@
 // LOD 0's chunk is the base mesh (base_mesh.hpp); chunk k > 0 turns LOD k-1 into LOD k
 // (lod_chunk.hpp), but for a restore LOD's (restore_chunk.hpp). From version 10 a chunk may put
 // vertices back on boundaries: a patch face with exactly one edge on a hole carries one more
-// symbol, and a boundary centre is predicted at that edge's midpoint and goes back into the
-// hole's loop; a boundary centre whose hole edge repeats an earlier one's positions (a seam
-// pair) may take that one's residual with one symbol (lod_chunk.hpp). Vertices on holes are
-// not lifted (lifting.hpp), and the base mesh refers copies to each other by copy
-// (base_mesh.hpp).
+// symbol (from version 11 one with any, and with several, which), and a boundary centre is
+// predicted at that edge's midpoint and goes back into the hole's loop; a boundary centre whose
+// hole edge repeats an earlier one's positions (a seam pair) may take that one's residual with one
+// symbol (lod_chunk.hpp). Vertices on holes are not lifted (lifting.hpp), and the base mesh refers
+// copies to each other by copy (base_mesh.hpp).
 //
 // Restore LOD: an input that is not a 2-manifold surface (non-manifold edges or vertices,
 // inconsistent orientation, faces of fewer than 3 vertices or with a vertex twice, lines,
@@ -124,9 +128,17 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // 10: boundary vertices removed as centres, each patch face with one hole edge saying whether
 // its centre was on it (lod_chunk.hpp, decimation.hpp); the base mesh's coincident vertices
 // are exactly the cut's copies, and lifting never moves them (base_mesh.hpp, lifting.hpp).
+// 11: a LOD's flags may say its step was not lifted (bit 3; the encoder lifts a step only
+// where it brings the coarse vertices nearer the input), an entry has sections only when its
+// flags say so (bit 7), so no terminator; the base mesh may predict a position by the mean
+// of its neighbours decoded before it (base_mesh.hpp); a boundary centre's patch face may have
+// other hole edges, and the chunk says which is its (lod_chunk.hpp).
 // Versions before 8 would decode to different symbols, so they are refused.
-inline constexpr std::uint16_t k_format_version = 10;
+inline constexpr std::uint16_t k_format_version = 11;
 inline constexpr std::uint16_t k_boundary_centres_version = 10;
+inline constexpr std::uint16_t k_unlifted_steps_version = 11;
+inline constexpr std::uint16_t k_base_neighbour_mean_version = 11;
+inline constexpr std::uint16_t k_several_hole_edges_version = 11;
 // Stability: version 8 is the first stable version. Every later build decodes every version
 // from k_first_stable_version to k_format_version, byte for byte as the build that wrote it
 // (tests/codec/golden/stable holds streams of each with what they decode to, and never
@@ -147,6 +159,10 @@ inline constexpr std::uint16_t k_known_flags = 0xff;
 inline constexpr std::uint8_t k_lod_convex = 1u << 0;
 inline constexpr std::uint8_t k_lod_refinement = 1u << 1;
 inline constexpr std::uint8_t k_lod_restore = 1u << 2;
+// Version 11 on: the chunk's step was not lifted (only in a stream with lifting, on a
+// decimation chunk), and the entry's sections follow its fixed fields (else it has none).
+inline constexpr std::uint8_t k_lod_unlifted = 1u << 3;
+inline constexpr std::uint8_t k_lod_sections = 1u << 7;
 
 // Distances as 16-bit codes: 0 is zero, 0xffff infinity (a LOD with no surface where the
 // input has one), and c in 1..64512 is (1024 + m) * 2^(e - 60) with e * 1024 + m = c - 1:
@@ -192,7 +208,8 @@ struct Header {
 
 // The header; then each LOD's record, by append_record().
 std::vector<std::uint8_t> write_header(const Header& header);
-// LOD k's entry (`previous` is LOD k - 1's, null for LOD 0), without sections.
+// LOD k's entry (`previous` is LOD k - 1's, null for LOD 0), without sections (its flags
+// must not have k_lod_sections).
 std::vector<std::uint8_t> write_entry(std::uint16_t flags, const ChunkEntry& entry,
                                       const ChunkEntry* previous);
 // Appends LOD k's record (its entry, `chunk` and their CRC) to `stream`, and sets the entry's
@@ -211,7 +228,7 @@ Result<Header> read_header_alone(std::span<const std::uint8_t> prefix);
 // Parses the entry at the start of `bytes` (which may run on into its chunk), checked against
 // the LOD before it (`previous`, null for LOD 0). truncated_stream when `bytes` ends inside it;
 // *entry_size is the entry's length.
-Status read_entry(std::uint16_t flags, std::span<const std::uint8_t> bytes,
+Status read_entry(std::uint16_t version, std::uint16_t flags, std::span<const std::uint8_t> bytes,
                   const ChunkEntry* previous, std::size_t k, ChunkEntry& entry,
                   std::size_t& entry_size);
 

@@ -3,7 +3,9 @@
 // a patch face moves by round(sum of the residuals of its patch faces / (2 |F_j|)), where F_j
 // are all the faces around v_j (faces without a removed centre count with r = 0). The encoder
 // adds the update after a decimation step; the decoder subtracts the identical integer update
-// before inserting the centres, so the transform is exactly invertible.
+// before inserting the centres, so the transform is exactly invertible. From format 11 the
+// encoder may leave a step unlifted (encoder.cpp's lift_step()), and that LOD's flags say so
+// (format.hpp's k_lod_unlifted): the decoder then has nothing to subtract.
 
 #include <span>
 #include <vector>

@@ -336,7 +336,44 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 content.patch_truth_index.push_back(mark.index);
             }
             Index hole_edge = k_none;
-            if (options.boundary_centres) {
+            if (options.several_hole_edges) {
+                // Format 11: any patch face with hole edges says whether its centre was on one,
+                // and with several, which (each "is it this one?" in turn from the gate).
+                scratch.hole_edges.clear();
+                Index h = gate;
+                do {
+                    if (mesh.is_hole(mesh.face(mesh.twin(h))))
+                        scratch.hole_edges.push_back(h);
+                    h = mesh.next(h);
+                } while (h != gate);
+                const std::size_t count = scratch.hole_edges.size();
+                int boundary = 0;
+                std::size_t which = 0;
+                if constexpr (!Io::k_decoding) {
+                    const PatchMark& mark = truth->face_patch[f];
+                    boundary = mark.boundary ? 1 : 0;
+                    while (boundary && (scratch.hole_edges[which] >> 1) != mark.hole_edge)
+                        ++which;
+                }
+                const int context = count > 1 ? 2 : degree == 3 ? 0 : 1;
+                bool ok = count == 0 || io.bit(models.boundary[context], boundary);
+                std::size_t chosen = boundary ? count - 1 : 0;
+                for (std::size_t i = 0; ok && boundary && i + 1 < count; ++i) {
+                    int here = which == i ? 1 : 0;
+                    ok = io.bit(models.boundary_which[0], here);
+                    if (here) {
+                        chosen = i;
+                        break;
+                    }
+                }
+                if (!ok) {
+                    failed = true;
+                    failure = "face symbols run past the chunk";
+                    return;
+                }
+                if (boundary)
+                    hole_edge = scratch.hole_edges[chosen];
+            } else if (options.boundary_centres) {
                 const Index only = only_hole_edge(mesh, gate);
                 int boundary = 0;
                 if constexpr (!Io::k_decoding)

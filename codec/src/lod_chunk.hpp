@@ -3,7 +3,9 @@
 // on the mesh of LOD l-1 by the same template for both directions (symbol_io.hpp):
 //   1. face conquest: per non-hole face, "has a removed centre" (context: face degree and the
 //      state of the face across the gate); for those faces, when boundary centres are allowed
-//      and the face has exactly one hole edge, "the centre was on that edge" (decimation.hpp);
+//      and the face has exactly one hole edge, "the centre was on that edge" (decimation.hpp;
+//      from format 11 a face with any hole edges says "the centre was on a hole edge", and one
+//      with several then which: "is it this one?" for each but the last, from the gate);
 //      a boundary centre whose hole edge has the end positions of an earlier one's in this
 //      chunk (a seam pair's second half) then says "same residual as that one" and, when so,
 //      codes none; otherwise the residual minus the curvature prediction (none for a boundary
@@ -45,6 +47,9 @@ struct LodCodingOptions {
     // Boundary vertices may be centres (format 10): a patch face with exactly one hole edge
     // carries a symbol saying whether its centre sits on that edge.
     bool boundary_centres = false;
+    // From format 11 (boundary_centres too): every patch face with hole edges carries it, and
+    // one with several says which edge the centre sits on.
+    bool several_hole_edges = false;
 };
 
 // What the encoder knows about the step it is coding (nullptr when decoding).
@@ -112,6 +117,7 @@ struct LodScratch {
     LargeVector<std::uint32_t> face_degree;  // filled by the face conquest, read by the edges
     LaplacianCache laplacians;               // curvature prediction, per chunk
     BoundaryTwins twins;
+    std::vector<Index> hole_edges;  // a patch face's, from its gate
 };
 
 class LogWriter;

@@ -27,8 +27,10 @@ struct LodModels {
     std::array<BitModel, k_degree_contexts * k_across_contexts * k_prediction_contexts> face{};
     std::array<BitModel, k_edge_patch_contexts * k_edge_contexts * k_prediction_contexts> edge{};
     // Whether a patch face with one hole edge lost a boundary vertex (format 10): its context
-    // is whether the face is a triangle.
-    std::array<BitModel, 2> boundary{};
+    // is whether the face is a triangle; from format 11 also a face with several hole edges
+    // (context 2), which then says which edge ("is it this one?").
+    std::array<BitModel, 3> boundary{};
+    std::array<BitModel, 1> boundary_which{};
     // Whether a boundary centre has the residual of the earlier one whose hole edge has its
     // hole edge's positions (a seam pair's second half, lod_chunk.hpp).
     std::array<BitModel, 1> boundary_twin{};

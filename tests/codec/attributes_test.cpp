@@ -354,8 +354,9 @@ TEST(Attributes, SeamsStayClosedAtEveryLod) {
         }
     }
     EXPECT_EQ(lods_with_seams, lods.size() - 1);
-    // The seam is decimated too, both sides together (seam pairs, decimation.hpp).
-    EXPECT_LT(4 * seam_vertices.front(), seam_vertices.back());
+    // The seam is decimated too, both sides together (seam pairs, decimation.hpp): without
+    // them LOD 0 keeps all of its vertices.
+    EXPECT_LT(3 * seam_vertices.front(), seam_vertices.back());
 }
 
 TEST(Attributes, DamagedStreamsGiveAnErrorOrAValidMesh) {

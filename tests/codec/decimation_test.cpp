@@ -13,6 +13,7 @@
 #include "halfedge_fixture.hpp"
 #include "halfedge_mesh.hpp"
 #include "lifting.hpp"
+#include "pmc/codec/triangulate.hpp"
 #include "pmc/io/synthetic.hpp"
 
 namespace pmc::codec {
@@ -154,37 +155,70 @@ int hole_edges(const HalfedgeMesh& mesh, Index f) {
     return count;
 }
 
-TEST(Decimation, BoundaryCentresLeaveOneHoleEdgePerPatchAndShortenTheHole) {
+// Whether halfedge h's edge is `edge` (PatchMark::hole_edge: halfedge >> 1) and lies between
+// face f and a hole.
+bool is_hole_edge_of(const HalfedgeMesh& mesh, Index f, Index edge) {
+    const Index h0 = mesh.face_halfedge(f);
+    Index h = h0;
+    do {
+        if ((h >> 1) == edge && mesh.is_hole(mesh.face(mesh.twin(h))))
+            return true;
+        h = mesh.next(h);
+    } while (h != h0);
+    return false;
+}
+
+// Before format 11 a boundary centre's patch face has exactly one hole edge; from 11
+// (several_hole_edges) it may have more, and its mark names the one its hole gave up the
+// corner to. Either way the holes lose exactly one corner per boundary centre.
+TEST(Decimation, BoundaryCentresGiveTheirCornerToOneHoleEdgeAndShortenTheHole) {
     const std::pair<const char*, Mesh> inputs[] = {
         {"quad grid", io::synthetic::quad_grid(12, 9)},
         {"hexagon patch", io::synthetic::hexagon_patch(4)},
-        {"grid with holes", io::synthetic::grid_with_holes(14, 3)}};
-    for (const auto& [name, input] : inputs) {
-        SCOPED_TRACE(name);
-        for (const ConvexOnly convex : {ConvexOnly::yes, ConvexOnly::no}) {
-            StepSetup setup(input);
-            auto& [mesh, departures, state] = setup;
-            state.boundary_centres = true;
-            const std::size_t corners_before = hole_corners(mesh);
-            std::vector<std::uint8_t> was_boundary(mesh.vertex_slots());
-            for (Index v = 0; v < mesh.vertex_slots(); ++v)
-                was_boundary[v] = mesh.is_boundary_vertex(v) ? 1 : 0;
-            const DecimationResult step = decimation_step(mesh, departures, state, convex);
-            std::size_t boundary_centres = 0;
-            for (const Patch& p : step.patches) {
-                const bool boundary = state.face_patch[p.face].boundary;
-                EXPECT_EQ(boundary, was_boundary[p.centre] != 0);
-                if (boundary) {
-                    ++boundary_centres;
-                    EXPECT_EQ(hole_edges(mesh, p.face), 1) << "centre " << p.centre;
+        {"grid with holes", io::synthetic::grid_with_holes(14, 3)},
+        // Two rows of triangles: a border vertex's far edges lie on the border too.
+        {"triangle strip", triangulate(io::synthetic::quad_grid(12, 2), Triangulation::fan)}};
+    for (const bool several : {false, true}) {
+        SCOPED_TRACE(several ? "several hole edges" : "one hole edge");
+        std::size_t with_several = 0;
+        for (const auto& [name, input] : inputs) {
+            SCOPED_TRACE(name);
+            for (const ConvexOnly convex : {ConvexOnly::yes, ConvexOnly::no}) {
+                StepSetup setup(input);
+                auto& [mesh, departures, state] = setup;
+                state.boundary_centres = true;
+                state.several_hole_edges = several;
+                const std::size_t corners_before = hole_corners(mesh);
+                std::vector<std::uint8_t> was_boundary(mesh.vertex_slots());
+                for (Index v = 0; v < mesh.vertex_slots(); ++v)
+                    was_boundary[v] = mesh.is_boundary_vertex(v) ? 1 : 0;
+                const DecimationResult step = decimation_step(mesh, departures, state, convex);
+                std::size_t boundary_centres = 0;
+                for (const Patch& p : step.patches) {
+                    const PatchMark& mark = state.face_patch[p.face];
+                    EXPECT_EQ(mark.boundary, was_boundary[p.centre] != 0);
+                    if (mark.boundary) {
+                        ++boundary_centres;
+                        const int count = hole_edges(mesh, p.face);
+                        if (several)
+                            EXPECT_GE(count, 1) << "centre " << p.centre;
+                        else
+                            EXPECT_EQ(count, 1) << "centre " << p.centre;
+                        with_several += count > 1 ? 1 : 0;
+                        EXPECT_TRUE(is_hole_edge_of(mesh, p.face, mark.hole_edge))
+                            << "centre " << p.centre;
+                    }
+                    EXPECT_EQ(mesh.vertex_halfedge(p.centre), k_none);
                 }
-                EXPECT_EQ(mesh.vertex_halfedge(p.centre), k_none);
+                // Along the hexagon patch's border every face has several hole edges: with one
+                // hole edge allowed, none goes.
+                if (convex == ConvexOnly::no && (several || std::string(name) != "hexagon patch"))
+                    EXPECT_GT(boundary_centres, 0u);
+                EXPECT_EQ(hole_corners(mesh), corners_before - boundary_centres);
             }
-            // Along the hexagon patch's border every face has several hole edges: none goes.
-            if (convex == ConvexOnly::no && std::string(name) != "hexagon patch")
-                EXPECT_GT(boundary_centres, 0u);
-            EXPECT_EQ(hole_corners(mesh), corners_before - boundary_centres);
         }
+        if (several)
+            EXPECT_GT(with_several, 0u);
     }
 }
 

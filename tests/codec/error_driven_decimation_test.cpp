@@ -1,13 +1,15 @@
 // The decimation's error gate (decimation.hpp, removal_cost.hpp): on a sphere with twelve
 // spikes, the coarser LODs (below half the input's vertices, where the gate acts) keep every
 // spike the finer ones still have and lie nearer the input than the plain decimation's LODs
-// of as many vertices; and the quadric arithmetic behind the costs.
+// of as many vertices; the quadric arithmetic behind the costs; and the steps the quadrics
+// leave unlifted.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
+#include "format.hpp"
 #include "pmc/codec/codec.hpp"
 #include "pmc/io/synthetic.hpp"
 #include "removal_cost.hpp"
@@ -15,7 +17,8 @@
 namespace pmc::codec {
 namespace {
 
-// A subdivided icosahedron whose 12 original vertices (the first 12) stick out by 60%.
+// A subdivided icosahedron (642 vertices) whose 12 original vertices (the first 12) stick out by
+// 60%.
 Mesh spiky_sphere() {
     Mesh mesh = io::synthetic::triangle_sphere(3);
     for (int i = 0; i < 12; ++i) {
@@ -79,7 +82,7 @@ TEST(ErrorDrivenDecimation, CoarseLodsKeepTheSpikesAndLieNearerTheInput) {
     ASSERT_GT(spikes_at_gate, 0);
     int compared = 0;
     for (const LodShape& lod : gated) {
-        if (lod.vertices < 60 || lod.vertices >= half)
+        if (lod.vertices < 80 || lod.vertices >= half)
             continue;
         SCOPED_TRACE(std::to_string(lod.vertices) + " vertices");
         EXPECT_EQ(lod.spikes, spikes_at_gate);
@@ -94,6 +97,60 @@ TEST(ErrorDrivenDecimation, CoarseLodsKeepTheSpikesAndLieNearerTheInput) {
     for (const LodShape& lod : plain)
         lost = lost || (lod.vertices >= 60 && lod.vertices < half && lod.spikes < spikes_at_gate);
     EXPECT_TRUE(lost);
+}
+
+// The encoder lifts a step only where the error gate's quadrics say lifting brings the coarse
+// vertices nearer the input (encoder.cpp's lift_step()), and the LOD's flags say which: the
+// decoder must follow them, so a LOD after an unlifted step keeps the coarser LOD's vertices
+// where they were, and one after a lifted step moves some. Both kinds occur on these meshes
+// (smooth, spiky and bumpy), and a stream encoded without lifting flags none.
+TEST(LiftingChoice, UnliftedStepsKeepTheCoarserLodsVerticesInPlace) {
+    const std::vector<Mesh> meshes = {spiky_sphere(), io::synthetic::bumpy_sphere(3, 7),
+                                      io::synthetic::triangle_sphere(4),
+                                      io::synthetic::mixed_degree_surface(12)};
+    int unlifted = 0, lifted = 0;
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+        SCOPED_TRACE("mesh " + std::to_string(m));
+        auto encoded = encode(meshes[m]);
+        ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+        auto header = read_header(encoded->bytes);
+        ASSERT_TRUE(header.ok()) << header.error().message;
+        std::vector<Mesh> lods;
+        for (std::size_t k = 0; k < header->chunks.size(); ++k) {
+            DecodeLimits limits;
+            limits.max_lod = static_cast<std::uint32_t>(k);
+            auto decoded = decode(encoded->bytes, limits);
+            ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+            lods.push_back(std::move(decoded->mesh));
+        }
+        for (std::size_t k = 1; k < lods.size(); ++k) {
+            const std::uint8_t flags = header->chunks[k].flags;
+            if ((flags & (k_lod_refinement | k_lod_restore)) != 0)
+                continue;
+            // Vertices are numbered in creation order: LOD k - 1's are LOD k's first ones.
+            std::size_t moved = 0;
+            for (std::size_t v = 0; v < lods[k - 1].vertex_count(); ++v)
+                moved += lods[k - 1].positions[v] != lods[k].positions[v];
+            SCOPED_TRACE("LOD " + std::to_string(k));
+            if ((flags & k_lod_unlifted) != 0) {
+                EXPECT_EQ(moved, 0u);
+                ++unlifted;
+            } else {
+                EXPECT_GT(moved, 0u);
+                ++lifted;
+            }
+        }
+        EncodeOptions no_lifting;
+        no_lifting.lifting = false;
+        auto plain = encode(meshes[m], no_lifting);
+        ASSERT_TRUE(plain.ok());
+        auto plain_header = read_header(plain->bytes);
+        ASSERT_TRUE(plain_header.ok());
+        for (const ChunkEntry& c : plain_header->chunks)
+            EXPECT_EQ(c.flags & k_lod_unlifted, 0);
+    }
+    EXPECT_GT(unlifted, 0);
+    EXPECT_GT(lifted, 0);
 }
 
 TEST(RemovalCost, QuadricsMeasureSquaredDistancesToTheirPlanes) {

@@ -26,8 +26,8 @@ std::vector<std::uint8_t> sample_stream(bool distortion = true) {
     return encoded->bytes;
 }
 
-// The stream with an extra section in its header (`lod` < 0) or in LOD `lod`'s entry, the
-// checksums made to match.
+// The stream with an extra section in its header (`lod` < 0) or in LOD `lod`'s entry (its
+// flags then saying it has sections), the checksums made to match.
 std::vector<std::uint8_t> with_extra_section(const std::vector<std::uint8_t>& stream, int lod,
                                              std::uint64_t tag, std::vector<std::uint8_t> payload) {
     auto header = read_header(stream);
@@ -57,7 +57,11 @@ std::vector<std::uint8_t> with_extra_section(const std::vector<std::uint8_t>& st
         }
         std::vector<std::uint8_t> record =
             write_entry(h.flags, c, k == 0 ? nullptr : &h.chunks[k - 1]);
-        record.pop_back();  // the end marker
+        // From version 11 an entry has sections when its flags (after three varints) say so.
+        std::size_t flags_at = 0;
+        for (int varints = 0; varints < 3; ++flags_at)
+            varints += (record[flags_at] & 0x80) == 0;
+        record[flags_at] |= k_lod_sections;
         record.insert(record.end(), section.data().begin(), section.data().end());
         record.insert(record.end(), chunk.begin(), chunk.end());
         ByteWriter crc;

@@ -204,8 +204,8 @@ TEST(HostileStream, ForgedEntriesWithValidChecksumsAreSafe) {
                     e.faces = next_random(seed) % 2 ? e.faces + amount
                                                     : e.faces - std::min(e.faces, amount);
                     break;
-                case 2:
-                    e.flags = static_cast<std::uint8_t>(next_random(seed) % 8);
+                case 2:  // any flag this version knows but k_lod_sections (see below)
+                    e.flags = static_cast<std::uint8_t>(next_random(seed) % 16);
                     break;
                 case 3:
                     e.attribute_bytes = next_random(seed) % (e.bytes + 2);
@@ -217,6 +217,53 @@ TEST(HostileStream, ForgedEntriesWithValidChecksumsAreSafe) {
             }
             expect_safe(reassemble(h, chunks));
         }
+    }
+}
+
+// k_lod_unlifted (format 11) says a decimation step of a lifted stream was left unlifted: on
+// LOD 0, a restore or refinement LOD, or in a stream without lifting it is refused.
+TEST(HostileStream, UnliftedFlagsOutsideALiftedDecimationLodAreRefused) {
+    auto refused = [](const std::vector<std::uint8_t>& stream, std::size_t k) {
+        auto header = read_header(stream);
+        ASSERT_TRUE(header.ok()) << header.error().message;
+        ASSERT_LT(k, header->chunks.size());
+        Header h = *header;
+        h.chunks[k].flags |= k_lod_unlifted;
+        const auto forged = read_header(reassemble(h, split_chunks(stream, *header)));
+        ASSERT_FALSE(forged.ok()) << "LOD " << k;
+        EXPECT_NE(forged.error().message.find("unlifted"), std::string::npos)
+            << forged.error().message;
+    };
+    const Mesh sphere = io::synthetic::bumpy_sphere(3, 5);
+    auto lifted = encode(sphere);
+    ASSERT_TRUE(lifted.ok());
+    refused(lifted->bytes, 0);
+    EncodeOptions no_lifting;
+    no_lifting.lifting = false;
+    auto plain = encode(sphere, no_lifting);
+    ASSERT_TRUE(plain.ok());
+    refused(plain->bytes, 1);
+    EncodeOptions exact;
+    exact.exact_positions = true;
+    auto restore = encode(sphere, exact);
+    ASSERT_TRUE(restore.ok());
+    refused(restore->bytes, restore->info.lods.size() - 1);
+    EncodeOptions adaptive;
+    adaptive.adaptive_quantization = true;
+    auto refined = encode(sphere, adaptive);
+    ASSERT_TRUE(refined.ok());
+    std::size_t refinement = 0;
+    for (std::size_t k = 0; k < refined->info.lods.size(); ++k)
+        refinement = refined->info.lods[k].refinement ? k : refinement;
+    ASSERT_GT(refinement, 0u);
+    refused(refined->bytes, refinement);
+    // A lifted stream's decimation LOD may carry it either way: the mesh is valid both ways.
+    auto header = read_header(lifted->bytes);
+    ASSERT_TRUE(header.ok());
+    for (std::size_t k = 1; k < header->chunks.size(); ++k) {
+        Header h = *header;
+        h.chunks[k].flags ^= k_lod_unlifted;
+        expect_safe(reassemble(h, split_chunks(lifted->bytes, *header)));
     }
 }
 

@@ -6,6 +6,7 @@
 
 #include "mesh_compare.hpp"
 #include "pmc/codec/codec.hpp"
+#include "pmc/codec/triangulate.hpp"
 #include "pmc/io/synthetic.hpp"
 
 namespace pmc::codec {
@@ -92,6 +93,35 @@ TEST(CodecRoundTrip, DecimatesLargeMeshesDeeply) {
     EXPECT_LT(lods.front().vertices * 10, lods.back().vertices);
 }
 
+TEST(CodecRoundTrip, SmallMeshesMakeNoStepOfFewerThanSixVertices) {
+    // Below 4096 input vertices, an ungated step among fewer than 256 makes a LOD only when it
+    // removes 6 vertices or more (encoder.cpp: a LOD's record costs about as much as a few base
+    // vertices). Without the error gate every step is ungated; on closed triangle meshes the
+    // encoder's count is exact. A larger mesh keeps such steps, for a small LOD 0.
+    EncodeOptions plain;
+    plain.error_driven_decimation = false;
+    for (const Mesh& mesh : {io::synthetic::triangle_sphere(2), io::synthetic::bumpy_sphere(2, 4),
+                             io::synthetic::triangle_sphere(1)}) {
+        auto encoded = encode(mesh, plain);
+        ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+        const auto& lods = encoded->info.lods;
+        EXPECT_GT(lods.size(), 1u);
+        for (std::size_t k = 1; k < lods.size(); ++k) {
+            if (lods[k].refinement || lods[k].restores_input || lods[k].vertices >= 256)
+                continue;
+            EXPECT_GE(lods[k].vertices - lods[k - 1].vertices, 6u) << "LOD " << k;
+        }
+    }
+    auto large = encode(io::synthetic::bumpy_sphere(5, 4), plain);
+    ASSERT_TRUE(large.ok());
+    ASSERT_GT(large->info.lods.back().vertices, 4096u);
+    bool small_step = false;
+    for (std::size_t k = 1; k < large->info.lods.size(); ++k)
+        small_step =
+            small_step || large->info.lods[k].vertices - large->info.lods[k - 1].vertices < 6;
+    EXPECT_TRUE(small_step) << "the large sphere should keep a step of fewer than 6 vertices";
+}
+
 TEST(CodecRoundTrip, OpenSurfacesDecimateTheirBoundariesToo) {
     // A 40 x 30 quad grid has 140 boundary vertices; with boundary centres (format 10) the base
     // mesh keeps a small part of them, and every LOD still decodes (expect_round_trip).
@@ -102,6 +132,16 @@ TEST(CodecRoundTrip, OpenSurfacesDecimateTheirBoundariesToo) {
     expect_round_trip(grid, {});
     const NamedMesh holes{"grid with holes", io::synthetic::grid_with_holes(30, 4)};
     expect_round_trip(holes, {});
+    // A strip of triangles, whose border vertices' patch faces have other hole edges (format
+    // 11 says which one the centre goes back to): its base mesh keeps fewer than 1 in 20 of its
+    // vertices (26 of 404 when only a face with one hole edge may take a centre back).
+    const NamedMesh strip{"triangle strip 100 x 3",
+                          triangulate(io::synthetic::quad_grid(100, 3), Triangulation::fan)};
+    auto strip_encoded = encode(strip.mesh);
+    ASSERT_TRUE(strip_encoded.ok()) << strip_encoded.error().message;
+    EXPECT_LT(strip_encoded->info.lods.front().vertices, strip.mesh.vertex_count() / 20)
+        << strip_encoded->info.lods.front().vertices;
+    expect_round_trip(strip, {});
 }
 
 TEST(CodecRoundTrip, AdaptiveQuantizationInterleavesRefinementLods) {

@@ -215,6 +215,7 @@ class LodTableReader {
     LodTableReader() = default;
     StreamInfo m_info;
     std::uint16_t m_flags = 0;
+    std::uint16_t m_version = 0;
     std::uint64_t m_next = 0;
     std::uint64_t m_header_refinements = 0, m_refinements = 0;
 };
