@@ -74,7 +74,7 @@ void rewrite_checksums(std::vector<std::uint8_t>& stream) {
     for (std::size_t k = 0; k < header->lod_count && offset < stream.size(); ++k) {
         codec::ChunkEntry entry;
         std::size_t entry_size = 0;
-        if (!codec::read_entry(header->flags, std::span(stream).subspan(offset),
+        if (!codec::read_entry(header->version, header->flags, std::span(stream).subspan(offset),
                                k == 0 ? nullptr : &previous, k, entry, entry_size)
                  .ok())
             break;
