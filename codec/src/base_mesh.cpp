@@ -294,7 +294,9 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
     // corner, and the first bit says which way the faces are coded. The second says which
     // prediction the positions take: the cheaper (a fine mesh, as a LOD 0 that barely
     // decimates is, codes better from the previous corner, a coarse one from the mean).
-    const bool implied = !has_parallel_edges(mesh);
+    // Whether the gates imply corners depends on the faces alone, so the first rule's attempt
+    // settles it for the second.
+    bool implied = !has_parallel_edges(mesh);
     std::optional<EncodedBaseMesh> best;
     for (const BasePositions rule :
          {BasePositions::neighbour_mean, BasePositions::previous_corner}) {
@@ -304,9 +306,11 @@ EncodedBaseMesh encode_base_mesh(const HalfedgeMesh& mesh, std::span<const Index
         if (implied)
             out = encode_with(mesh, departures, isolated, coincidences, true, true, copy_key, rule,
                               true);
-        if (!out)
+        if (!out) {
+            implied = false;
             out = encode_with(mesh, departures, isolated, coincidences, true, false, copy_key, rule,
                               true);
+        }
         if (!best || out->bytes.size() < best->bytes.size())
             best = std::move(out);
     }

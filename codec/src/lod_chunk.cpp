@@ -176,22 +176,6 @@ bool code_edge(Io& io, const LodScratch::PatchEdge& e, const LodTruth* truth, in
     return true;
 }
 
-// The halfedge of the face of `gate` whose twin lies in a hole, when exactly one does; else
-// k_none. O(face degree).
-Index only_hole_edge(const HalfedgeMesh& mesh, Index gate) {
-    Index found = k_none;
-    Index h = gate;
-    do {
-        if (mesh.is_hole(mesh.face(mesh.twin(h)))) {
-            if (found != k_none)
-                return k_none;
-            found = h;
-        }
-        h = mesh.next(h);
-    } while (h != gate);
-    return found;
-}
-
 // Records the edges of patch face f that carry a symbol and no earlier patch face recorded,
 // from its gate (see LodScratch::PatchEdge).
 void record_patch_edges(const HalfedgeMesh& mesh, Index f, Index gate, int predict,
@@ -336,9 +320,11 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 content.patch_truth_index.push_back(mark.index);
             }
             Index hole_edge = k_none;
-            if (options.several_hole_edges) {
-                // Format 11: any patch face with hole edges says whether its centre was on one,
-                // and with several, which (each "is it this one?" in turn from the gate).
+            if (options.boundary_centres) {
+                // The face's hole edges, from its gate. A face with exactly one says whether its
+                // centre was on it; from format 11 (several_hole_edges) a face with any says
+                // whether its centre was on one, and one with several then which ("is it this
+                // one?" for each but the last).
                 scratch.hole_edges.clear();
                 Index h = gate;
                 do {
@@ -347,6 +333,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                     h = mesh.next(h);
                 } while (h != gate);
                 const std::size_t count = scratch.hole_edges.size();
+                const bool asked = options.several_hole_edges ? count > 0 : count == 1;
                 int boundary = 0;
                 std::size_t which = 0;
                 if constexpr (!Io::k_decoding) {
@@ -356,7 +343,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                         ++which;
                 }
                 const int context = count > 1 ? 2 : degree == 3 ? 0 : 1;
-                bool ok = count == 0 || io.bit(models.boundary[context], boundary);
+                bool ok = !asked || io.bit(models.boundary[context], boundary);
                 std::size_t chosen = boundary ? count - 1 : 0;
                 for (std::size_t i = 0; ok && boundary && i + 1 < count; ++i) {
                     int here = which == i ? 1 : 0;
@@ -373,18 +360,6 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 }
                 if (boundary)
                     hole_edge = scratch.hole_edges[chosen];
-            } else if (options.boundary_centres) {
-                const Index only = only_hole_edge(mesh, gate);
-                int boundary = 0;
-                if constexpr (!Io::k_decoding)
-                    boundary = truth->face_patch[f].boundary ? 1 : 0;
-                if (only != k_none && !io.bit(models.boundary[degree == 3 ? 0 : 1], boundary)) {
-                    failed = true;
-                    failure = "face symbols run past the chunk";
-                    return;
-                }
-                if (boundary)
-                    hole_edge = only;
             }
             // A boundary centre whose hole edge has the positions of an earlier one's in this
             // chunk (the other half of a seam pair, decimation.hpp) says whether it also has
