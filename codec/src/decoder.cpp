@@ -50,6 +50,7 @@ class Decoder {
         coding.prediction_allowed = (m_header.flags & k_flag_connectivity_prediction) != 0;
         coding.boundary_centres = m_header.version >= k_boundary_centres_version;
         coding.several_hole_edges = m_header.version >= k_several_hole_edges_version;
+        coding.edge_angles = m_header.version >= k_edge_angle_version;
         LodContent content;
         if (Status s = code_lod_chunk(reader, m_mesh, m_departures, nullptr, coding, new_vertices,
                                       m_models, content, m_scratch);

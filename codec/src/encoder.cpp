@@ -743,6 +743,7 @@ class Encoder {
         coding.prediction_allowed = m_options.connectivity_prediction;
         coding.boundary_centres = true;
         coding.several_hole_edges = true;
+        coding.edge_angles = true;
         StepChunk chunk(m_layout);
         chunk.lifted = lifted;
         // One entry per face and per patch edge (about 6 per patch on triangle meshes), and 6

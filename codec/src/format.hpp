@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 11. All integers little-endian; varint = LEB128 (7 bits a byte);
+// The pmc stream, version 12. All integers little-endian; varint = LEB128 (7 bits a byte);
 // zigzag = a signed value as a varint (0, -1, 1, -2, ... as 0, 1, 2, 3, ...).
 //
 //   stream      := header lod_record{lod_count}
@@ -133,12 +133,15 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // flags say so (bit 7), so no terminator; the base mesh may predict a position by the mean
 // of its neighbours decoded before it (base_mesh.hpp); a boundary centre's patch face may have
 // other hole edges, and the chunk says which is its (lod_chunk.hpp).
+// 12: an edge symbol's context also has the angle the edge subtends at its patch's centre
+// (lod_chunk.hpp), in eighths of a half turn.
 // Versions before 8 would decode to different symbols, so they are refused.
-inline constexpr std::uint16_t k_format_version = 11;
+inline constexpr std::uint16_t k_format_version = 12;
 inline constexpr std::uint16_t k_boundary_centres_version = 10;
 inline constexpr std::uint16_t k_unlifted_steps_version = 11;
 inline constexpr std::uint16_t k_base_neighbour_mean_version = 11;
 inline constexpr std::uint16_t k_several_hole_edges_version = 11;
+inline constexpr std::uint16_t k_edge_angle_version = 12;
 // Stability: version 8 is the first stable version. Every later build decodes every version
 // from k_first_stable_version to k_format_version, byte for byte as the build that wrote it
 // (tests/codec/golden/stable holds streams of each with what they decode to, and never

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <type_traits>
 
 #include "face_conquest.hpp"
@@ -19,19 +20,23 @@ int degree_context(std::uint32_t degree) {
     return static_cast<int>(std::min<std::uint32_t>(degree, 8) - 3);
 }
 
-// An edge symbol's context, for the edge between patch face `patch` and face `other`: the
-// degree of `other` when it is not a patch (3 .. 9+), or "both faces are patches"; times the
-// degree of the patch face (3-4, 5-6, 7+). Measured on the corpus at 10 bits, the patch
-// degree made the mean 16.98 -> 16.94 bpv and the median pmc/Draco on triangle meshes
-// 1.098 -> 1.095.
-int edge_context(std::span<const std::uint32_t> face_degree, Index patch, Index other,
-                 bool other_is_patch) {
+// An edge symbol's context, for the edge between a patch face and face `other`: the degree of
+// `other` when it is not a patch (3 .. 9+), or "both faces are patches"; times the edge's group
+// (PatchEdge::group). Measured on the corpus at 10 bits, grouping by the patch degree made the
+// mean 16.98 -> 16.94 bpv and the median pmc/Draco on triangle meshes 1.098 -> 1.095; by the
+// angle at the centre instead (format 12), the streams 0.7% smaller at median and 1.6% in
+// total at 12 bits.
+int edge_context(std::span<const std::uint32_t> face_degree, Index other, bool other_is_patch,
+                 int group) {
     int other_context = k_edge_contexts - 1;
     if (!other_is_patch)
         other_context = static_cast<int>(std::min<std::uint32_t>(face_degree[other], 9)) - 3;
-    const std::uint32_t patch_degree = face_degree[patch];
-    const int patch_context = patch_degree <= 4 ? 0 : patch_degree <= 6 ? 1 : 2;
-    return patch_context * k_edge_contexts + other_context;
+    return group * k_edge_contexts + other_context;
+}
+
+// The edge group before format 12: the patch face's degree, 3-4, 5-6 or 7+.
+int patch_degree_group(std::uint32_t degree) {
+    return degree <= 4 ? 0 : degree <= 6 ? 1 : 2;
 }
 
 // Connectivity prediction from geometry (Section 4.1): running means of a measure (face area,
@@ -157,7 +162,7 @@ bool code_edge(Io& io, const LodScratch::PatchEdge& e, const LodTruth* truth, in
                LodModels& models, ClassMeans& edge_means, LodContent& content,
                const LodScratch& scratch) {
     const int context =
-        edge_context(scratch.face_degree, e.patch, e.across, scratch.face_patch.contains(e.across));
+        edge_context(scratch.face_degree, e.across, scratch.face_patch.contains(e.across), e.group);
     int predicted = ClassMeans::k_unknown;
     if (predict)
         predicted = edge_means.predict(e.length);
@@ -177,22 +182,50 @@ bool code_edge(Io& io, const LodScratch::PatchEdge& e, const LodTruth* truth, in
 }
 
 // Records the edges of patch face f that carry a symbol and no earlier patch face recorded,
-// from its gate (see LodScratch::PatchEdge).
+// from its gate (see LodScratch::PatchEdge). The edges' group is the angle at `centre`, where
+// the face's centre goes, when there is one (format 12), and `degree_group` otherwise.
 void record_patch_edges(const HalfedgeMesh& mesh, Index f, Index gate, int predict,
-                        LodScratch& scratch) {
+                        const std::optional<DVec3>& centre, int degree_group, LodScratch& scratch) {
     Index h = gate;
     do {
         if (!scratch.edge_done.contains(h >> 1)) {
             scratch.edge_done.insert(h >> 1);
             const Index across = mesh.face(mesh.twin(h));
-            if (!mesh.is_hole(across))  // holes never change: no symbol
-                scratch.patch_edges.push_back({h, f, across, predict ? edge_length(mesh, h) : 0.0});
+            if (!mesh.is_hole(across)) {  // holes never change: no symbol
+                const int group = centre ? edge_angle_context(mesh.position(mesh.from(h)),
+                                                              mesh.position(mesh.to(h)), *centre)
+                                         : degree_group;
+                scratch.patch_edges.push_back(
+                    {h, f, across, predict ? edge_length(mesh, h) : 0.0, group});
+            }
         }
         h = mesh.next(h);
     } while (h != gate);
 }
 
 }  // namespace
+
+int edge_angle_context(const IVec3& a, const IVec3& b, const DVec3& centre) {
+    // cos(22.5 k degrees) for k = 1 .. 7: the context is the number of bounds above the cosine.
+    static constexpr double k_cosine_bounds[k_edge_angle_contexts - 1] = {
+        0.92387953251128674,  0.70710678118654757,  0.38268343236508984, 0.0,
+        -0.38268343236508984, -0.70710678118654757, -0.92387953251128674};
+    double dot = 0, aa = 0, bb = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double da = static_cast<double>(a[k]) - centre[k];
+        const double db = static_cast<double>(b[k]) - centre[k];
+        dot += da * db;
+        aa += da * da;
+        bb += db * db;
+    }
+    if (aa == 0 || bb == 0)
+        return 0;
+    const double cosine = dot / std::sqrt(aa * bb);
+    int context = 0;
+    while (context < k_edge_angle_contexts - 1 && cosine < k_cosine_bounds[context])
+        ++context;
+    return context;
+}
 
 const BoundaryTwins::Entry* BoundaryTwins::find_or_add(const IVec3& a, const IVec3& b) {
     const bool a_first = a < b;
@@ -342,8 +375,8 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                     while (boundary && (scratch.hole_edges[which] >> 1) != mark.hole_edge)
                         ++which;
                 }
-                const int context = count > 1 ? 2 : degree == 3 ? 0 : 1;
-                bool ok = !asked || io.bit(models.boundary[context], boundary);
+                const int boundary_context = count > 1 ? 2 : degree == 3 ? 0 : 1;
+                bool ok = !asked || io.bit(models.boundary[boundary_context], boundary);
                 std::size_t chosen = boundary ? count - 1 : 0;
                 for (std::size_t i = 0; ok && boundary && i + 1 < count; ++i) {
                     int here = which == i ? 1 : 0;
@@ -390,7 +423,15 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                     scratch.twins.set_residual(residual);
             }
             content.patches.push_back({f, residual, hole_edge});
-            record_patch_edges(mesh, f, gate, predict, scratch);
+            std::optional<DVec3> centre;
+            if (options.edge_angles) {
+                const IVec3 at =
+                    hole_edge == k_none ? face_barycentre(mesh, f) : edge_midpoint(mesh, hole_edge);
+                centre = DVec3{};
+                for (int k = 0; k < 3; ++k)
+                    (*centre)[k] = static_cast<double>(at[k]) + static_cast<double>(residual[k]);
+            }
+            record_patch_edges(mesh, f, gate, predict, centre, patch_degree_group(degree), scratch);
         });
     if (failed)
         return corrupt(failure);

@@ -12,7 +12,11 @@
 //      centre), rotated into the patch's Frenet frame (tangential and normal components
 //      modelled separately);
 //   2. edge symbols: per edge with a patch face on a side and no hole face, "was inserted by
-//      re-edging" (context: the degrees of both faces, whether both are patches). They come in
+//      re-edging" (context: the degree of the face across, or that both are patches; and the
+//      patch face's degree, or from format 12 the angle a-c-b at the patch face's centre c,
+//      put where its residual says, in eighths of a half turn: an edge left by re-edging cut
+//      off the corner of a polygon around c, a wide angle, where the edge of a triangle
+//      around c subtends a narrow one). They come in
 //      the face conquest's order: each patch face's edges from its gate, each edge at the
 //      first patch face that has it. The paper conquers the edges with a FIFO of their own
 //      (Section 3.1.3); only patch edges carry symbols, and that second full traversal of the
@@ -50,6 +54,8 @@ struct LodCodingOptions {
     // From format 11 (boundary_centres too): every patch face with hole edges carries it, and
     // one with several says which edge the centre sits on.
     bool several_hole_edges = false;
+    // From format 12: an edge symbol's context has the angle at its patch's centre.
+    bool edge_angles = false;
 };
 
 // What the encoder knows about the step it is coding (nullptr when decoding).
@@ -58,6 +64,12 @@ struct LodTruth {
     std::span<const std::uint32_t> edge_inserted;  // == stamp: inserted edge
     std::uint32_t stamp = 0;
 };
+
+// The angle a-c-b that patch edge a-b subtends at the patch's centre c (its prediction point
+// plus its residual, on the mesh the chunk is coded on), in eighths of a half turn: 0 for
+// under 22.5 degrees (and when c sits on a or b) to 7 for over 157.5. Only +, -, *, /, sqrt in
+// double on integer inputs, so both sides agree. O(1).
+int edge_angle_context(const IVec3& a, const IVec3& b, const DVec3& centre);
 
 // The chunk's content in conquest order (filled in both directions).
 struct LodContent {
@@ -105,10 +117,11 @@ struct LodScratch {
     // conquered and its halfedge records are in cache (an edge pass that walked the patch
     // faces again after the whole conquest missed the cache on most of them; measured: encode
     // 5-6% faster on the 1M-face meshes): a halfedge of the patch face, that face, the face
-    // across, the edge's length when connectivity prediction needs it.
+    // across, the edge's length when connectivity prediction needs it, and its angle context.
     struct PatchEdge {
         Index halfedge, patch, across;
         double length;
+        int group;  // the first part of its context (lod_models.hpp's k_edge_groups)
     };
     LargeVector<PatchEdge> patch_edges;
     // The renumbering both sides compact the mesh by after the chunk, made as the conquest

@@ -21,11 +21,16 @@ inline constexpr int k_degree_contexts = 6;      // degree 3, 4, 5, 6, 7, 8+
 inline constexpr int k_across_contexts = 3;      // face across the gate: plain, patch, hole/none
 inline constexpr int k_prediction_contexts = 3;  // predicted symbol 0, 1, or no prediction
 inline constexpr int k_edge_contexts = 8;        // other face's degree 3..9+, or both patches
-inline constexpr int k_edge_patch_contexts = 3;  // the patch face's degree: 3-4, 5-6, 7+
+// An edge's group (lod_chunk.cpp): before format 12 the patch face's degree (3-4, 5-6, 7+),
+// from 12 the angle at the patch's centre (eighths of a half turn).
+inline constexpr int k_edge_patch_groups = 3;
+inline constexpr int k_edge_angle_contexts = 8;
+inline constexpr int k_edge_groups = k_edge_angle_contexts;
+static_assert(k_edge_patch_groups <= k_edge_groups);
 
 struct LodModels {
     std::array<BitModel, k_degree_contexts * k_across_contexts * k_prediction_contexts> face{};
-    std::array<BitModel, k_edge_patch_contexts * k_edge_contexts * k_prediction_contexts> edge{};
+    std::array<BitModel, k_edge_groups * k_edge_contexts * k_prediction_contexts> edge{};
     // Whether a patch face with one hole edge lost a boundary vertex (format 10): its context
     // is whether the face is a triangle; from format 11 also a face with several hole edges
     // (context 2), which then says which edge ("is it this one?").
