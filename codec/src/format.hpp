@@ -133,8 +133,8 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // flags say so (bit 7), so no terminator; the base mesh may predict a position by the mean
 // of its neighbours decoded before it (base_mesh.hpp); a boundary centre's patch face may have
 // other hole edges, and the chunk says which is its (lod_chunk.hpp).
-// 12: an edge symbol's context also has the angle the edge subtends at its patch's centre
-// (lod_chunk.hpp), in eighths of a half turn.
+// 12: an edge symbol's context has the angle the edge subtends at its patch's centre instead
+// of the patch's degree, and the angles of the face across at the edge's ends (lod_chunk.hpp).
 // Versions before 8 would decode to different symbols, so they are refused.
 inline constexpr std::uint16_t k_format_version = 12;
 inline constexpr std::uint16_t k_boundary_centres_version = 10;

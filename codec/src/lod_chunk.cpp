@@ -20,12 +20,24 @@ int degree_context(std::uint32_t degree) {
     return static_cast<int>(std::min<std::uint32_t>(degree, 8) - 3);
 }
 
+// The cosine of the angle p-apex-q; 1 when p or q is the apex.
+double corner_cosine(const DVec3& apex, const DVec3& p, const DVec3& q) {
+    double dot = 0, pp = 0, qq = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double dp = p[k] - apex[k], dq = q[k] - apex[k];
+        dot += dp * dq;
+        pp += dp * dp;
+        qq += dq * dq;
+    }
+    if (pp == 0 || qq == 0)
+        return 1;
+    return dot / std::sqrt(pp * qq);
+}
+
 // An edge symbol's context, for the edge between a patch face and face `other`: the degree of
 // `other` when it is not a patch (3 .. 9+), or "both faces are patches"; times the edge's group
-// (PatchEdge::group). Measured on the corpus at 10 bits, grouping by the patch degree made the
-// mean 16.98 -> 16.94 bpv and the median pmc/Draco on triangle meshes 1.098 -> 1.095; by the
-// angle at the centre instead (format 12), the streams 0.7% smaller at median and 1.6% in
-// total at 12 bits.
+// (PatchEdge::group): the patch face's degree before format 12, the angle at the centre from
+// 12, which tells an edge re-edging inserted from a triangle's far better.
 int edge_context(std::span<const std::uint32_t> face_degree, Index other, bool other_is_patch,
                  int group) {
     int other_context = k_edge_contexts - 1;
@@ -169,8 +181,8 @@ bool code_edge(Io& io, const LodScratch::PatchEdge& e, const LodTruth* truth, in
     int inserted = 0;
     if constexpr (!Io::k_decoding)
         inserted = truth->edge_inserted[e.halfedge >> 1] == truth->stamp;
-    if (!code_symbol(io, models.edge[context * k_prediction_contexts + predicted],
-                     models.edge[context * k_prediction_contexts + ClassMeans::k_unknown],
+    const int base = (e.ends * k_edge_groups * k_edge_contexts + context) * k_prediction_contexts;
+    if (!code_symbol(io, models.edge[base + predicted], models.edge[base + ClassMeans::k_unknown],
                      inserted)) {
         return false;
     }
@@ -182,8 +194,9 @@ bool code_edge(Io& io, const LodScratch::PatchEdge& e, const LodTruth* truth, in
 }
 
 // Records the edges of patch face f that carry a symbol and no earlier patch face recorded,
-// from its gate (see LodScratch::PatchEdge). The edges' group is the angle at `centre`, where
-// the face's centre goes, when there is one (format 12), and `degree_group` otherwise.
+// from its gate (see LodScratch::PatchEdge). When there is a `centre`, where the face's centre
+// goes (format 12), the edges' group is the angle they subtend there, and their ends context
+// that of the face across's corners at them; otherwise `degree_group` and 0.
 void record_patch_edges(const HalfedgeMesh& mesh, Index f, Index gate, int predict,
                         const std::optional<DVec3>& centre, int degree_group, LodScratch& scratch) {
     Index h = gate;
@@ -192,11 +205,17 @@ void record_patch_edges(const HalfedgeMesh& mesh, Index f, Index gate, int predi
             scratch.edge_done.insert(h >> 1);
             const Index across = mesh.face(mesh.twin(h));
             if (!mesh.is_hole(across)) {  // holes never change: no symbol
-                const int group = centre ? edge_angle_context(mesh.position(mesh.from(h)),
-                                                              mesh.position(mesh.to(h)), *centre)
-                                         : degree_group;
+                int group = degree_group, ends = 0;
+                if (centre) {
+                    const IVec3& a = mesh.position(mesh.from(h));
+                    const IVec3& b = mesh.position(mesh.to(h));
+                    const Index t = mesh.twin(h);  // b -> a, in the face across
+                    group = edge_angle_context(a, b, *centre);
+                    ends = edge_ends_context(a, b, mesh.position(mesh.to(mesh.next(t))),
+                                             mesh.position(mesh.from(mesh.prev(t))));
+                }
                 scratch.patch_edges.push_back(
-                    {h, f, across, predict ? edge_length(mesh, h) : 0.0, group});
+                    {h, f, across, predict ? edge_length(mesh, h) : 0.0, group, ends});
             }
         }
         h = mesh.next(h);
@@ -210,21 +229,24 @@ int edge_angle_context(const IVec3& a, const IVec3& b, const DVec3& centre) {
     static constexpr double k_cosine_bounds[k_edge_angle_contexts - 1] = {
         0.92387953251128674,  0.70710678118654757,  0.38268343236508984, 0.0,
         -0.38268343236508984, -0.70710678118654757, -0.92387953251128674};
-    double dot = 0, aa = 0, bb = 0;
-    for (int k = 0; k < 3; ++k) {
-        const double da = static_cast<double>(a[k]) - centre[k];
-        const double db = static_cast<double>(b[k]) - centre[k];
-        dot += da * db;
-        aa += da * da;
-        bb += db * db;
-    }
-    if (aa == 0 || bb == 0)
-        return 0;
-    const double cosine = dot / std::sqrt(aa * bb);
+    const double cosine = corner_cosine(centre, to_double(a), to_double(b));
     int context = 0;
     while (context < k_edge_angle_contexts - 1 && cosine < k_cosine_bounds[context])
         ++context;
     return context;
+}
+
+int edge_ends_context(const IVec3& a, const IVec3& b, const IVec3& after_a, const IVec3& before_b) {
+    const DVec3 da = to_double(a), db = to_double(b);
+    const double ca = corner_cosine(da, db, to_double(after_a));
+    const double cb = corner_cosine(db, da, to_double(before_b));
+    const double sa = std::sqrt(std::max(0.0, 1 - ca * ca));
+    const double sb = std::sqrt(std::max(0.0, 1 - cb * cb));
+    // The sum s of the two angles, both in [0, pi]: cos s and sin s by the addition formulas.
+    const double cos_sum = ca * cb - sa * sb, sin_sum = sa * cb + ca * sb;
+    if (sin_sum >= 0)  // s in [0, pi]
+        return cos_sum > 0.5 ? 0 : cos_sum > -0.5 ? 1 : 2;
+    return cos_sum < -0.5 ? 3 : cos_sum < 0.5 ? 4 : 5;
 }
 
 const BoundaryTwins::Entry* BoundaryTwins::find_or_add(const IVec3& a, const IVec3& b) {

@@ -16,7 +16,8 @@
 //      patch face's degree, or from format 12 the angle a-c-b at the patch face's centre c,
 //      put where its residual says, in eighths of a half turn: an edge left by re-edging cut
 //      off the corner of a polygon around c, a wide angle, where the edge of a triangle
-//      around c subtends a narrow one). They come in
+//      around c subtends a narrow one; and from format 12 the sum of the angles of the face
+//      across at the edge's ends, which such a cut left narrow). They come in
 //      the face conquest's order: each patch face's edges from its gate, each edge at the
 //      first patch face that has it. The paper conquers the edges with a FIFO of their own
 //      (Section 3.1.3); only patch edges carry symbols, and that second full traversal of the
@@ -70,6 +71,11 @@ struct LodTruth {
 // under 22.5 degrees (and when c sits on a or b) to 7 for over 157.5. Only +, -, *, /, sqrt in
 // double on integer inputs, so both sides agree. O(1).
 int edge_angle_context(const IVec3& a, const IVec3& b, const DVec3& centre);
+// The corners the face across patch edge a-b has at its ends (format 12): the sum of its angles
+// at a (between b and `after_a`, the corner after a in that face) and at b (between a and
+// `before_b`), in sixths of a full turn, 0 to 5. Re-edging that cut the corner at the centre
+// off a polygon left it narrow corners there. Same arithmetic as edge_angle_context(); O(1).
+int edge_ends_context(const IVec3& a, const IVec3& b, const IVec3& after_a, const IVec3& before_b);
 
 // The chunk's content in conquest order (filled in both directions).
 struct LodContent {
@@ -121,7 +127,8 @@ struct LodScratch {
     struct PatchEdge {
         Index halfedge, patch, across;
         double length;
-        int group;  // the first part of its context (lod_models.hpp's k_edge_groups)
+        int group;  // parts of its context (lod_models.hpp): k_edge_groups,
+        int ends;   // k_edge_end_contexts
     };
     LargeVector<PatchEdge> patch_edges;
     // The renumbering both sides compact the mesh by after the chunk, made as the conquest

@@ -27,10 +27,15 @@ inline constexpr int k_edge_patch_groups = 3;
 inline constexpr int k_edge_angle_contexts = 8;
 inline constexpr int k_edge_groups = k_edge_angle_contexts;
 static_assert(k_edge_patch_groups <= k_edge_groups);
+// From format 12 (0 before): the angles of the face across at the edge's ends, summed, in
+// sixths of a full turn.
+inline constexpr int k_edge_end_contexts = 6;
 
 struct LodModels {
     std::array<BitModel, k_degree_contexts * k_across_contexts * k_prediction_contexts> face{};
-    std::array<BitModel, k_edge_groups * k_edge_contexts * k_prediction_contexts> edge{};
+    std::array<BitModel,
+               k_edge_end_contexts * k_edge_groups * k_edge_contexts * k_prediction_contexts>
+        edge{};
     // Whether a patch face with one hole edge lost a boundary vertex (format 10): its context
     // is whether the face is a triangle; from format 11 also a face with several hole edges
     // (context 2), which then says which edge ("is it this one?").

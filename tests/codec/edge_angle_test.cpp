@@ -1,7 +1,8 @@
-// The edge symbols' angle context (format 12, lod_chunk.hpp): the angle a patch edge
-// subtends at its centre, in eighths of a half turn. Decoders on every platform must agree on
-// it, so it must depend on the angle alone (not on scale or on where the patch is) and must
-// stay exact for the largest coordinates a stream may hold.
+// The edge symbols' geometric contexts (format 12, lod_chunk.hpp): the angle a patch edge
+// subtends at its centre, in eighths of a half turn, and the sum of the angles the face
+// across has at the edge's ends, in sixths of a full turn. Decoders on every platform must
+// agree on them, so they must depend on the angles alone (not on scale or on where the patch
+// is) and must stay exact for the largest coordinates a stream may hold.
 
 #include <gtest/gtest.h>
 
@@ -61,6 +62,44 @@ TEST(EdgeAngleContext, ACentreOnAnEndOrBetweenThemIsDecided) {
     const IVec3 c{3, 7, -2}, d{-5, 1, 9};
     const DVec3 centre{0.5, -1.25, 0.75};
     EXPECT_EQ(edge_angle_context(c, d, centre), edge_angle_context(d, c, centre));
+}
+
+// The ends context of edge a-b (a at the origin, b on the x axis) whose face across has the
+// angle `at_a` at a and `at_b` at b (degrees), its other corners `length` away.
+int ends_context_at(double at_a, double at_b, double length, const IVec3& offset) {
+    const double radians = 3.14159265358979323846 / 180.0;
+    const auto point = [&](double x, double y) {
+        return IVec3{offset[0] + static_cast<std::int32_t>(std::lround(x)),
+                     offset[1] + static_cast<std::int32_t>(std::lround(y)), offset[2]};
+    };
+    const IVec3 a = point(0, 0), b = point(length, 0);
+    const IVec3 after_a =
+        point(length * std::cos(at_a * radians), -length * std::sin(at_a * radians));
+    const IVec3 before_b =
+        point(length - length * std::cos(at_b * radians), -length * std::sin(at_b * radians));
+    return edge_ends_context(a, b, after_a, before_b);
+}
+
+TEST(EdgeEndsContext, EachSixthOfAFullTurnHasItsContext) {
+    // Sums of 30, 80, 160, 200, 270 and 340 degrees, split unevenly between the ends.
+    const double angles[6][2] = {{20, 10}, {50, 30}, {100, 60}, {110, 90}, {150, 120}, {170, 170}};
+    for (int k = 0; k < 6; ++k) {
+        EXPECT_EQ(ends_context_at(angles[k][0], angles[k][1], 1e5, {0, 0, 0}), k)
+            << angles[k][0] << " + " << angles[k][1] << " degrees";
+        EXPECT_EQ(ends_context_at(angles[k][1], angles[k][0], 1e5, {0, 0, 0}), k) << "ends swapped";
+    }
+}
+
+TEST(EdgeEndsContext, DependsOnTheAnglesAloneAtAnyScaleAndPlace) {
+    const IVec3 places[] = {{0, 0, 0}, {-123456, 98765, 4321}, {1 << 27, -(1 << 27), 1 << 27}};
+    for (const double radius : {300.0, 1e4, 1e8}) {
+        for (const IVec3& place : places) {
+            EXPECT_EQ(ends_context_at(40, 50, radius, place), 1) << radius;
+            EXPECT_EQ(ends_context_at(120, 125, radius, place), 4) << radius;
+        }
+    }
+    // A corner on its edge's end (a zero-length side) counts as no angle.
+    EXPECT_EQ(edge_ends_context({0, 0, 0}, {10, 0, 0}, {0, 0, 0}, {10, 0, 0}), 0);
 }
 
 }  // namespace
