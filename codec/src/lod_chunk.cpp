@@ -20,18 +20,19 @@ int degree_context(std::uint32_t degree) {
     return static_cast<int>(std::min<std::uint32_t>(degree, 8) - 3);
 }
 
-// The cosine of the angle p-apex-q; 1 when p or q is the apex.
-double corner_cosine(const DVec3& apex, const DVec3& p, const DVec3& q) {
+// The dot product of p - apex and q - apex, and their squared lengths.
+struct Corner {
     double dot = 0, pp = 0, qq = 0;
+};
+Corner corner(const DVec3& apex, const DVec3& p, const DVec3& q) {
+    Corner c;
     for (int k = 0; k < 3; ++k) {
         const double dp = p[k] - apex[k], dq = q[k] - apex[k];
-        dot += dp * dq;
-        pp += dp * dp;
-        qq += dq * dq;
+        c.dot += dp * dq;
+        c.pp += dp * dp;
+        c.qq += dq * dq;
     }
-    if (pp == 0 || qq == 0)
-        return 1;
-    return dot / std::sqrt(pp * qq);
+    return c;
 }
 
 // An edge symbol's context, for the edge between a patch face and face `other`: the degree of
@@ -225,28 +226,38 @@ void record_patch_edges(const HalfedgeMesh& mesh, Index f, Index gate, int predi
 }  // namespace
 
 int edge_angle_context(const IVec3& a, const IVec3& b, const DVec3& centre) {
-    // cos(22.5 k degrees) for k = 1 .. 7: the context is the number of bounds above the cosine.
+    // cos(22.5 k degrees) for k = 1 .. 7: the context is the number of bounds above the cosine,
+    // dot / sqrt(|a - c|^2 |b - c|^2), compared without the division.
     static constexpr double k_cosine_bounds[k_edge_angle_contexts - 1] = {
         0.92387953251128674,  0.70710678118654757,  0.38268343236508984, 0.0,
         -0.38268343236508984, -0.70710678118654757, -0.92387953251128674};
-    const double cosine = corner_cosine(centre, to_double(a), to_double(b));
+    const Corner c = corner(centre, to_double(a), to_double(b));
+    if (c.pp == 0 || c.qq == 0)
+        return 0;
+    const double lengths = std::sqrt(c.pp * c.qq);
     int context = 0;
-    while (context < k_edge_angle_contexts - 1 && cosine < k_cosine_bounds[context])
+    while (context < k_edge_angle_contexts - 1 && c.dot < k_cosine_bounds[context] * lengths)
         ++context;
     return context;
 }
 
 int edge_ends_context(const IVec3& a, const IVec3& b, const IVec3& after_a, const IVec3& before_b) {
     const DVec3 da = to_double(a), db = to_double(b);
-    const double ca = corner_cosine(da, db, to_double(after_a));
-    const double cb = corner_cosine(db, da, to_double(before_b));
-    const double sa = std::sqrt(std::max(0.0, 1 - ca * ca));
-    const double sb = std::sqrt(std::max(0.0, 1 - cb * cb));
-    // The sum s of the two angles, both in [0, pi]: cos s and sin s by the addition formulas.
-    const double cos_sum = ca * cb - sa * sb, sin_sum = sa * cb + ca * sb;
+    const Corner at_a = corner(da, db, to_double(after_a));
+    const Corner at_b = corner(db, da, to_double(before_b));
+    if (at_a.pp == 0 || at_a.qq == 0 || at_b.qq == 0)
+        return 0;
+    // With the edge's length l and the other sides' m, n: l m cos and l m sin of each angle
+    // (the sine by Lagrange's identity, as both angles lie in [0, pi]); then the sum s of the
+    // angles by the addition formulas, scaled by l^2 m n.
+    const double sin_a = std::sqrt(std::max(0.0, at_a.pp * at_a.qq - at_a.dot * at_a.dot));
+    const double sin_b = std::sqrt(std::max(0.0, at_b.pp * at_b.qq - at_b.dot * at_b.dot));
+    const double cos_sum = at_a.dot * at_b.dot - sin_a * sin_b;
+    const double sin_sum = sin_a * at_b.dot + at_a.dot * sin_b;
+    const double half = 0.5 * at_a.pp * std::sqrt(at_a.qq * at_b.qq);
     if (sin_sum >= 0)  // s in [0, pi]
-        return cos_sum > 0.5 ? 0 : cos_sum > -0.5 ? 1 : 2;
-    return cos_sum < -0.5 ? 3 : cos_sum < 0.5 ? 4 : 5;
+        return cos_sum > half ? 0 : cos_sum > -half ? 1 : 2;
+    return cos_sum < -half ? 3 : cos_sum < half ? 4 : 5;
 }
 
 const BoundaryTwins::Entry* BoundaryTwins::find_or_add(const IVec3& a, const IVec3& b) {
