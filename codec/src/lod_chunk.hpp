@@ -12,12 +12,12 @@
 //      centre), rotated into the patch's Frenet frame (tangential and normal components
 //      modelled separately);
 //   2. edge symbols: per edge with a patch face on a side and no hole face, "was inserted by
-//      re-edging" (context: the degree of the face across, or that both are patches; and the
-//      patch face's degree, or from format 12 the angle a-c-b at the patch face's centre c,
-//      put where its residual says, in eighths of a half turn: an edge left by re-edging cut
-//      off the corner of a polygon around c, a wide angle, where the edge of a triangle
-//      around c subtends a narrow one; and from format 12 the sum of the angles of the face
-//      across at the edge's ends, which such a cut left narrow). They come in
+//      re-edging". Context: the degree of the face across, or that both faces are patches;
+//      the patch face's degree, or from format 12 the angle a-c-b the edge subtends at the
+//      patch face's centre c (put where its residual says); from format 12 also the sum of
+//      the angles the face across has at a and b. An edge that re-edging inserted cut the
+//      corner at c off a polygon: it subtends a wide angle at c and leaves the face across
+//      narrow corners, where a triangle's edge subtends a narrow angle. The symbols come in
 //      the face conquest's order: each patch face's edges from its gate, each edge at the
 //      first patch face that has it. The paper conquers the edges with a FIFO of their own
 //      (Section 3.1.3); only patch edges carry symbols, and that second full traversal of the
@@ -68,7 +68,7 @@ struct LodTruth {
 
 // The angle a-c-b that patch edge a-b subtends at the patch's centre c (its prediction point
 // plus its residual, on the mesh the chunk is coded on), in eighths of a half turn: 0 for
-// under 22.5 degrees (and when c sits on a or b) to 7 for over 157.5. Only +, -, *, /, sqrt in
+// under 22.5 degrees (and when c sits on a or b) to 7 for over 157.5. Only +, -, *, sqrt in
 // double on integer inputs, so both sides agree. O(1).
 int edge_angle_context(const IVec3& a, const IVec3& b, const DVec3& centre);
 // The corners the face across patch edge a-b has at its ends (format 12): the sum of its angles
