@@ -118,6 +118,11 @@ class SurfaceTriangulator {
                 double best = std::numeric_limits<double>::infinity();
                 const bool root = span == m_degree - 1;
                 const double closing = root ? length(minus(m_points[0], m_points[j])) : 0.0;
+                // When no cost is below infinity (coordinates beyond about 1e154, whose
+                // squares overflow), the first apex: every sub-polygon keeps an apex strictly
+                // inside it, so emit() ends.
+                m_apex[cell(i, j)] = static_cast<std::uint32_t>(i + 1);
+                m_normal[cell(i, j)] = triangle_normal(m_points[i], m_points[i + 1], m_points[j]);
                 for (std::size_t k = i + 1; k < j; ++k) {
                     const UnitNormal n = triangle_normal(m_points[i], m_points[k], m_points[j]);
                     double cost = m_cost[cell(i, k)] + m_cost[cell(k, j)] + chord_cost(i, k, n) +

@@ -9,12 +9,14 @@
 
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "format.hpp"
 #include "mesh_compare.hpp"
 #include "pmc/codec/codec.hpp"
+#include "pmc/codec/triangulate.hpp"
 #include "pmc/codec/validate.hpp"
 #include "pmc/io/synthetic.hpp"
 
@@ -148,6 +150,29 @@ TEST(HugeBoundingBox, ABoxWiderThanTheLargestDoubleRoundTrips) {
                                                 encoded->info.step))
                 << bits;
         }
+    }
+}
+
+// Polygons whose coordinates' squares overflow (beyond about 1e154): the distortion
+// measurement's triangulation used to hang the encoder, and pmc decode --triangulate the
+// decoder. Every LOD now encodes, decodes and triangulates into its polygons' triangles.
+TEST(HugeBoundingBox, PolygonsBeyondTheRangeOfTheirSquaresEncodeAndTriangulate) {
+    Mesh mesh = io::synthetic::quad_torus(8, 6);
+    for (Vec3d& p : mesh.positions) {
+        for (double& c : p)
+            c *= 1e200;
+    }
+    const auto encoded = encode(mesh, {});
+    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    ASSERT_GT(encoded->info.lods.size(), 1u);
+    for (const auto& lod : encoded->info.lods) {
+        const auto decoded = decode(std::span(encoded->bytes).first(lod.byte_end));
+        ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+        const Mesh triangles = triangulate(decoded->mesh, Triangulation::surface);
+        std::size_t expected = 0;
+        for (std::size_t f = 0; f < decoded->mesh.face_count(); ++f)
+            expected += decoded->mesh.face_degree(f) - 2;
+        EXPECT_EQ(triangles.face_count(), expected);
     }
 }
 

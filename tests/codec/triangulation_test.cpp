@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 #include <map>
 #include <set>
 #include <vector>
@@ -51,11 +53,11 @@ std::set<std::array<std::uint32_t, 3>> triangle_set(const std::vector<std::uint3
     return out;
 }
 
-void expect_exact_cover(const std::vector<Vec3d>& p, const std::vector<std::uint32_t>& corners,
-                        const std::vector<std::uint32_t>& triangles) {
+// Every polygon edge in exactly one triangle, in the polygon's direction; every diagonal in
+// exactly two, once each way.
+void expect_cover_of_the_edges(const std::vector<std::uint32_t>& corners,
+                               const std::vector<std::uint32_t>& triangles) {
     ASSERT_EQ(triangles.size(), 3 * (corners.size() - 2));
-    // Every polygon edge in exactly one triangle, in the polygon's direction; every diagonal
-    // in exactly two, once each way.
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
     for (std::size_t i = 0; i < triangles.size(); i += 3) {
         for (int k = 0; k < 3; ++k)
@@ -72,6 +74,11 @@ void expect_exact_cover(const std::vector<Vec3d>& p, const std::vector<std::uint
         EXPECT_EQ(count, 1);
         EXPECT_EQ(directed.count({edge.second, edge.first}), 1u);
     }
+}
+
+void expect_exact_cover(const std::vector<Vec3d>& p, const std::vector<std::uint32_t>& corners,
+                        const std::vector<std::uint32_t>& triangles) {
+    expect_cover_of_the_edges(corners, triangles);
     Vec3d sum{0, 0, 0};
     for (std::size_t i = 0; i < triangles.size(); i += 3) {
         const Vec3d c = cross(minus(p[triangles[i + 1]], p[triangles[i]]),
@@ -93,6 +100,30 @@ TEST(Triangulation, BothRulesCoverEveryPolygonOnceWithItsOrientation) {
             std::vector<std::uint32_t> triangles;
             triangulate_polygon(mesh.positions, corners, rule, triangles);
             expect_exact_cover(mesh.positions, corners, triangles);
+        }
+    }
+}
+
+// Beyond about 1e154 the squares of the coordinates overflow, so every split costs infinity or
+// NaN. The programme used to pick no apex at all, and writing its triangles never ended (pmc
+// encode's distortion measurement and pmc decode --triangulate hung on such a mesh).
+TEST(Triangulation, SurfaceRuleEndsWhenEveryCostOverflows) {
+    constexpr double k_largest = std::numeric_limits<double>::max();
+    for (const double scale : {1e160, 1e200, k_largest}) {
+        SCOPED_TRACE(scale);
+        std::vector<Vec3d> p;
+        std::vector<std::uint32_t> corners;
+        for (std::uint32_t i = 0; i < 7; ++i) {
+            const double x = i < 4 ? double(i) : 6.0 - i, y = i < 4 ? 0.0 : 1.0;
+            p.push_back({x * scale / 4, y * scale, (i % 2) * scale / 8});
+            corners.push_back(i);
+        }
+        for (const std::size_t degree : {4u, 5u, 7u}) {
+            const std::vector<std::uint32_t> polygon(corners.begin(),
+                                                     corners.begin() + std::ptrdiff_t(degree));
+            std::vector<std::uint32_t> triangles;
+            triangulate_polygon(p, polygon, Triangulation::surface, triangles);
+            expect_cover_of_the_edges(polygon, triangles);
         }
     }
 }
