@@ -178,10 +178,12 @@ class StepRunner {
 
     // A seam pair (decimation.hpp): v, a copy with exactly one partner w, goes with w in the
     // same step as two boundary centres, when each could be a centre were it not a copy, their
-    // neighbours on their holes are partners of each other's (so the new hole edges are copies
-    // of one edge, and the residuals, from their midpoints, are equal), their borders share no
-    // vertex (so removing one changes nothing the other's tests read) and a hole they share
-    // keeps 3 corners after both. Removes both and returns true, or changes nothing.
+    // neighbours on their holes have each other's positions (so the new hole edges coincide,
+    // and the residuals, from their midpoints, are equal), their borders share no vertex (so
+    // removing one changes nothing the other's tests read) and a hole they share keeps 3
+    // corners after both. Removes both and returns true, or changes nothing. Positions, not
+    // partners, decide the neighbours: a neighbour where seams meet is a copy with several
+    // others, and boundary vertices are not lifted, so copies keep their vertex's position.
     bool remove_seam_pair(Index v) {
         if (!m_state.boundary_centres || v >= m_state.partner.size())
             return false;
@@ -203,11 +205,8 @@ class StepRunner {
         save(m_first);
         const auto [av, bv] = hole_neighbours(m_first);
         const auto [aw, bw] = hole_neighbours(m_pair);
-        auto partner_of = [&](Index x) {
-            return x < m_state.partner.size() ? m_state.partner[x] : k_none;
-        };
-        const Index pa = partner_of(av), pb = partner_of(bv);
-        if (pa == k_none || pb == k_none || !((pa == aw && pb == bw) || (pa == bw && pb == aw)))
+        auto same = [&](Index x, Index y) { return m_mesh.position(x) == m_mesh.position(y); };
+        if (!((same(av, aw) && same(bv, bw)) || (same(av, bw) && same(bv, aw))))
             return false;
         const std::uint32_t tag = next_tag();
         m_state.tag[w] = tag;

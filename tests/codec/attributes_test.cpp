@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -295,26 +296,36 @@ TEST(Attributes, NonManifoldMeshesKeepThemThroughTheCut) {
     }
 }
 
-TEST(Attributes, SeamsStayClosedAtEveryLod) {
-    // A bumpy sphere whose texture coordinates have two charts, split by the plane x = 0: the
-    // cut opens the seam between them, and every LOD before the restore LOD has its two sides
-    // as boundaries. The copies on the two sides must keep one position at every LOD (no
-    // crack), however the decimation and the lifting move the vertices around them, and the
-    // seam's vertices are decimated with the rest.
+// A bumpy sphere whose texture coordinates have one chart per value of chart_of(the face's
+// barycentre): the cut opens the seams between them, and every LOD before the restore LOD has
+// their sides as boundaries. Checks that the copies on the sides keep one position at every
+// LOD (no crack), however the decimation and the lifting move the vertices around them, and
+// returns each LOD's seams but the last's.
+struct LodSeams {
+    std::size_t corners = 0;  // boundary corners
+    // The positions of the boundary vertices next to a junction, where three or more boundary
+    // corners lie (seams meet there).
+    std::set<std::array<double, 3>> beside_junctions;
+};
+
+template <typename ChartOf>
+std::vector<LodSeams> seams_per_lod(ChartOf chart_of) {
     Mesh mesh = io::synthetic::bumpy_sphere(3, 11);
     MeshAttribute uv =
         attribute("vt", AttributeMeaning::texcoord, AttributeScope::corner, ScalarType::f32, 2);
     std::map<std::pair<std::uint32_t, int>, std::uint32_t> row_of;
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        double x = 0;
-        for (const std::uint32_t v : mesh.face(f))
-            x += mesh.positions[v][0];
-        const int chart = x > 0 ? 1 : 0;
+        Vec3d centre{0, 0, 0};
+        for (const std::uint32_t v : mesh.face(f)) {
+            for (int k = 0; k < 3; ++k)
+                centre[k] += mesh.positions[v][k];
+        }
+        const int chart = chart_of(centre);
         for (const std::uint32_t v : mesh.face(f)) {
             auto [it, added] =
                 row_of.try_emplace({v, chart}, static_cast<std::uint32_t>(uv.rows()));
             if (added) {
-                uv.values.push_back(static_cast<float>(0.5 * chart + 0.2 * mesh.positions[v][1]));
+                uv.values.push_back(static_cast<float>(0.25 * chart + 0.1 * mesh.positions[v][1]));
                 uv.values.push_back(static_cast<float>(0.5 + 0.4 * mesh.positions[v][2]));
             }
             uv.corners.push_back(it->second);
@@ -322,15 +333,18 @@ TEST(Attributes, SeamsStayClosedAtEveryLod) {
     }
     mesh.attributes = {uv};
     auto encoded = encode(mesh);
-    ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+    EXPECT_TRUE(encoded.ok()) << encoded.error().message;
+    if (!encoded.ok())
+        return {};
     const auto& lods = encoded->info.lods;
-    ASSERT_GT(lods.size(), 3u);
-    std::size_t lods_with_seams = 0;
-    std::vector<std::size_t> seam_vertices;  // per LOD
+    EXPECT_GT(lods.size(), 3u);
+    std::vector<LodSeams> seams;
     for (std::size_t k = 0; k + 1 < lods.size(); ++k) {
         SCOPED_TRACE("LOD " + std::to_string(k));
         auto lod = decode(std::span(encoded->bytes).first(lods[k].byte_end));
-        ASSERT_TRUE(lod.ok()) << lod.error().message;
+        EXPECT_TRUE(lod.ok()) << lod.error().message;
+        if (!lod.ok())
+            return {};
         const Mesh& m = lod->mesh;
         std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
         for (std::size_t f = 0; f < m.face_count(); ++f) {
@@ -338,25 +352,59 @@ TEST(Attributes, SeamsStayClosedAtEveryLod) {
             for (std::size_t j = 0; j < face.size(); ++j)
                 ++edges[{face[j], face[(j + 1) % face.size()]}];
         }
+        auto at = [&](std::uint32_t v) {
+            return std::array<double, 3>{m.positions[v][0], m.positions[v][1], m.positions[v][2]};
+        };
         std::map<std::array<double, 3>, int> boundary_at;
-        std::vector<std::uint32_t> boundary;
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;
         for (const auto& [edge, count] : edges) {
             if (edges.count({edge.second, edge.first}) == 0)
-                boundary.push_back(edge.first);
+                boundary.push_back(edge);
         }
-        for (const std::uint32_t v : boundary)
-            ++boundary_at[{m.positions[v][0], m.positions[v][1], m.positions[v][2]}];
-        lods_with_seams += boundary.empty() ? 0 : 1;
-        seam_vertices.push_back(boundary.size());
-        for (const std::uint32_t v : boundary) {
-            EXPECT_GE((boundary_at[{m.positions[v][0], m.positions[v][1], m.positions[v][2]}]), 2)
-                << "boundary vertex " << v << " has no twin across the seam";
+        for (const auto& edge : boundary)
+            ++boundary_at[at(edge.first)];
+        EXPECT_FALSE(boundary.empty());
+        LodSeams lod_seams;
+        lod_seams.corners = boundary.size();
+        for (const auto& [a, b] : boundary) {
+            EXPECT_GE(boundary_at[at(a)], 2)
+                << "boundary vertex " << a << " has no twin across the seam";
+            if (boundary_at[at(a)] >= 3 && boundary_at[at(b)] < 3)
+                lod_seams.beside_junctions.insert(at(b));
+            if (boundary_at[at(b)] >= 3 && boundary_at[at(a)] < 3)
+                lod_seams.beside_junctions.insert(at(a));
         }
+        seams.push_back(std::move(lod_seams));
     }
-    EXPECT_EQ(lods_with_seams, lods.size() - 1);
+    return seams;
+}
+
+TEST(Attributes, SeamsStayClosedAtEveryLod) {
+    // Two charts, split by the plane x = 0.
+    const std::vector<LodSeams> seams =
+        seams_per_lod([](const Vec3d& c) { return c[0] > 0 ? 1 : 0; });
+    ASSERT_FALSE(seams.empty());
     // The seam is decimated too, both sides together (seam pairs, decimation.hpp): without
     // them LOD 0 keeps all of its vertices.
-    EXPECT_LT(3 * seam_vertices.front(), seam_vertices.back());
+    EXPECT_LT(3 * seams.front().corners, seams.back().corners);
+}
+
+TEST(Attributes, SeamsThatMeetStayClosedAndAreDecimatedUpToWhereTheyMeet) {
+    // Four charts, the quadrants around the z axis: four seams meet at each pole, where the
+    // cut makes four copies of one vertex.
+    const std::vector<LodSeams> seams =
+        seams_per_lod([](const Vec3d& c) { return (c[0] > 0 ? 1 : 0) + (c[1] > 0 ? 2 : 0); });
+    ASSERT_FALSE(seams.empty());
+    EXPECT_LT(3 * seams.front().corners, seams.back().corners);
+    // The vertices next to a pole on each seam go too (their neighbour there, a copy with
+    // three others, has no single partner; a seam pair needs only neighbours that coincide):
+    // LOD 0 no longer has all of the full surface's.
+    const auto& finest = seams.back().beside_junctions;
+    ASSERT_EQ(finest.size(), 8u);  // two poles, four seams each
+    std::size_t kept = 0;
+    for (const auto& p : finest)
+        kept += seams.front().beside_junctions.count(p);
+    EXPECT_LT(kept, finest.size());
 }
 
 TEST(Attributes, DamagedStreamsGiveAnErrorOrAValidMesh) {
