@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "bounding_box.hpp"
+#include "unit_scale.hpp"
 
 namespace pmc::codec {
 namespace {
@@ -104,11 +105,24 @@ void sample_surface(std::span<const Vec3d> points, std::span<const std::uint32_t
     }
 }
 
-DistortionMeter::DistortionMeter(std::span<const Vec3d> points,
+std::span<const Vec3d> DistortionMeter::scaled(std::span<const Vec3d> points) {
+    if (m_scale == 1)
+        return points;
+    m_scaled.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        for (int k = 0; k < 3; ++k)
+            m_scaled[i][k] = points[i][k] * m_scale;
+    }
+    return m_scaled;
+}
+
+DistortionMeter::DistortionMeter(std::span<const Vec3d> input_points,
                                  std::span<const std::uint32_t> triangles, std::uint32_t samples)
     : m_samples(std::max<std::uint32_t>(samples, 1)),
-      m_diagonal(bounding_diagonal(points, triangles)),
+      m_scale(unit_scale(largest_magnitude(input_points, triangles))),
       m_reference_empty(triangles.empty()) {
+    const std::span<const Vec3d> points = scaled(input_points);
+    m_diagonal = bounding_diagonal(points, triangles);
     m_reference.build(points, triangles);
     sample_surface(points, triangles, m_samples, m_reference_samples);
     sample_corners(points, triangles, corner_samples(m_samples), m_reference_corners);
@@ -136,7 +150,7 @@ DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
     return out;
 }
 
-SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> points,
+SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> input_points,
                                          std::span<const std::uint32_t> triangles) {
     if (m_reference_empty || !(m_diagonal > 0))
         return {};
@@ -144,6 +158,7 @@ SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> points,
         const double inf = std::numeric_limits<double>::infinity();
         return {inf, inf};
     }
+    const std::span<const Vec3d> points = scaled(input_points);
     m_candidate.build(points, triangles);
     sample_surface(points, triangles, m_samples, m_candidate_samples);
     sample_corners(points, triangles, corner_samples(m_samples), m_candidate_corners);

@@ -17,6 +17,10 @@ namespace pmc::codec {
 void sample_surface(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles,
                     std::uint32_t count, std::vector<Vec3d>& samples);
 
+// Relative distances do not depend on the meshes' scale; a meter whose reference has
+// coordinates beyond 2^200 (or all below 2^-200) measures both surfaces multiplied by the
+// power of two that brings them near 1 (unit_scale.hpp), so such meshes get the figures
+// they would at scale 1 instead of overflowing or vanishing ones.
 class DistortionMeter {
   public:
     // `triangles`: 3 indices into `points` per triangle. `samples`: area samples per surface.
@@ -34,7 +38,12 @@ class DistortionMeter {
     static OneSided one_sided(const TriangleBvh& target, std::span<const Vec3d> area_samples,
                               std::span<const Vec3d> corner_samples);
 
+    // `points` times m_scale, in m_scaled, or `points` when m_scale is 1.
+    std::span<const Vec3d> scaled(std::span<const Vec3d> points);
+
     std::uint32_t m_samples;
+    double m_scale = 1;  // a power of two
+    std::vector<Vec3d> m_scaled;
     double m_diagonal = 0;
     bool m_reference_empty = true;
     TriangleBvh m_reference;

@@ -2,10 +2,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "pmc/codec/triangulate.hpp"
 
 #include "large_array.hpp"
+#include "unit_scale.hpp"
 
 namespace pmc::codec {
 namespace {
@@ -84,6 +86,14 @@ class SurfaceTriangulator {
             if (!outside.empty()) {
                 const Vec3d& n = outside[from];
                 m_outside[i] = {n, !(n[0] != 0 || n[1] != 0 || n[2] != 0)};
+            }
+        }
+        // Costs and normals scale with the polygon; at extreme scales they would overflow.
+        const double scale = unit_scale(largest_magnitude(positions, corners));
+        if (scale != 1) {
+            for (Vec3d& p : m_points) {
+                for (double& c : p)
+                    c *= scale;
             }
         }
         const std::size_t cells = m_degree * m_degree;
@@ -188,10 +198,15 @@ void face_normals(const Mesh& mesh, LargeVector<Vec3d>& normals) {
     normals.resize(mesh.face_count());
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         const auto face = mesh.face(f);
+        const double scale = unit_scale(largest_magnitude(mesh.positions, face));
+        auto at = [&](std::uint32_t v) {
+            const Vec3d& p = mesh.positions[v];
+            return scale == 1 ? p : Vec3d{p[0] * scale, p[1] * scale, p[2] * scale};
+        };
         Vec3d n{0, 0, 0};
         for (std::size_t i = 0; i < face.size(); ++i) {
-            const Vec3d& p = mesh.positions[face[i]];
-            const Vec3d& q = mesh.positions[face[(i + 1) % face.size()]];
+            const Vec3d p = at(face[i]);
+            const Vec3d q = at(face[(i + 1) % face.size()]);
             n[0] += (p[1] - q[1]) * (p[2] + q[2]);
             n[1] += (p[2] - q[2]) * (p[0] + q[0]);
             n[2] += (p[0] - q[0]) * (p[1] + q[1]);

@@ -90,6 +90,36 @@ TEST(LodDistortion, StoredFiguresMatchABruteForceMeasurementOfEachDecodedLod) {
     expect_stored_distortion_matches(io::synthetic::mixed_degree_surface(5));
 }
 
+// Relative figures do not depend on the scale. Meshes of coordinates beyond about 1e77 or
+// below 1e-77 used to give 0 (squares overflowed to infinity, or vanished), whatever their
+// LODs looked like; a power of two changes none of the encoder's choices, so the same mesh at
+// 2^600 and 2^-600 has the same LODs, and now the same figures, bit for bit.
+TEST(LodDistortion, TheFiguresDoNotDependOnTheMeshesScale) {
+    for (const Mesh& input :
+         {io::synthetic::bumpy_sphere(2, 5), io::synthetic::mixed_degree_surface(12)}) {
+        const auto unit = encode(input, {});
+        ASSERT_TRUE(unit.ok()) << unit.error().message;
+        const auto& lods = unit->info.lods;
+        ASSERT_GT(lods.size(), 2u);
+        EXPECT_GT(lods.front().distortion->rms, 0.0);
+        for (const int exponent : {600, -600}) {
+            SCOPED_TRACE(exponent);
+            Mesh scaled = input;
+            for (Vec3d& p : scaled.positions) {
+                for (double& c : p)
+                    c = std::ldexp(c, exponent);
+            }
+            const auto encoded = encode(scaled, {});
+            ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+            ASSERT_EQ(encoded->info.lods.size(), lods.size());
+            for (std::size_t k = 0; k < lods.size(); ++k) {
+                EXPECT_EQ(encoded->info.lods[k].vertices, lods[k].vertices) << k;
+                EXPECT_EQ(*encoded->info.lods[k].distortion, *lods[k].distortion) << k;
+            }
+        }
+    }
+}
+
 TEST(LodDistortion, TheFullLodIsWithinTheQuantizationOfTheInput) {
     const Mesh input = io::synthetic::bumpy_sphere(3, 2);
     for (const int bits : {8, 12}) {

@@ -104,12 +104,15 @@ TEST(Triangulation, BothRulesCoverEveryPolygonOnceWithItsOrientation) {
     }
 }
 
-// Beyond about 1e154 the squares of the coordinates overflow, so every split costs infinity or
-// NaN. The programme used to pick no apex at all, and writing its triangles never ended (pmc
-// encode's distortion measurement and pmc decode --triangulate hung on such a mesh).
-TEST(Triangulation, SurfaceRuleEndsWhenEveryCostOverflows) {
+// Beyond about 1e154 the squares of the coordinates overflowed, every split cost infinity or
+// NaN, the programme picked no apex at all, and writing its triangles never ended (pmc encode's
+// distortion measurement and pmc decode --triangulate hung on such a mesh). Huge polygons are
+// now triangulated at a scale near 1; a polygon with an infinite or NaN coordinate (which no
+// reader or decoder gives, but a caller may) still ends, with its first apexes.
+TEST(Triangulation, SurfaceRuleEndsWhateverTheCoordinates) {
     constexpr double k_largest = std::numeric_limits<double>::max();
-    for (const double scale : {1e160, 1e200, k_largest}) {
+    for (const double scale : {1e160, 1e200, k_largest, std::numeric_limits<double>::infinity(),
+                               std::numeric_limits<double>::quiet_NaN()}) {
         SCOPED_TRACE(scale);
         std::vector<Vec3d> p;
         std::vector<std::uint32_t> corners;
@@ -125,6 +128,24 @@ TEST(Triangulation, SurfaceRuleEndsWhenEveryCostOverflows) {
             triangulate_polygon(p, polygon, Triangulation::surface, triangles);
             expect_cover_of_the_edges(polygon, triangles);
         }
+    }
+}
+
+// The costs scale with the polygon, so the triangulation does not depend on the scale: the
+// same triangles at 2^-700 and 2^700, whose squares a double cannot hold, as at 1.
+TEST(Triangulation, SurfaceRuleDoesNotDependOnTheScale) {
+    const Mesh mesh = io::synthetic::mixed_degree_surface(6);
+    std::vector<std::uint32_t> unit;
+    Triangulator().run(mesh, Triangulation::surface, unit);
+    for (const int exponent : {-700, -300, 300, 700}) {
+        Mesh scaled = mesh;
+        for (Vec3d& q : scaled.positions) {
+            for (double& c : q)
+                c = std::ldexp(c, exponent);
+        }
+        std::vector<std::uint32_t> triangles;
+        Triangulator().run(scaled, Triangulation::surface, triangles);
+        EXPECT_EQ(triangles, unit) << exponent;
     }
 }
 
