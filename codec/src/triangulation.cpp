@@ -78,10 +78,13 @@ class SurfaceTriangulator {
         m_corners.resize(m_degree);
         m_points.resize(m_degree);
         m_outside.resize(m_degree);
+        double largest = 0;
         for (std::size_t i = 0; i < m_degree; ++i) {
             const std::size_t from = (first + i) % m_degree;
             m_corners[i] = corners[from];
             m_points[i] = positions[m_corners[i]];
+            for (const double c : m_points[i])
+                largest = std::max(largest, std::abs(c));
             m_outside[i] = UnitNormal{};
             if (!outside.empty()) {
                 const Vec3d& n = outside[from];
@@ -89,17 +92,19 @@ class SurfaceTriangulator {
             }
         }
         // Costs and normals scale with the polygon; at extreme scales they would overflow.
-        const double scale = unit_scale(largest_magnitude(positions, corners));
-        if (scale != 1) {
-            for (Vec3d& p : m_points) {
-                for (double& c : p)
-                    c *= scale;
-            }
-        }
+        if (const double scale = unit_scale(largest); scale != 1)
+            scale_points(scale);
         const std::size_t cells = m_degree * m_degree;
         m_cost.assign(cells, 0.0);
         m_apex.assign(cells, 0);
         m_normal.assign(cells, UnitNormal{});
+    }
+
+    [[gnu::noinline]] void scale_points(double scale) {
+        for (Vec3d& p : m_points) {
+            for (double& c : p)
+                c *= scale;
+        }
     }
 
     std::size_t cell(std::size_t i, std::size_t j) const { return i * m_degree + j; }
@@ -128,22 +133,26 @@ class SurfaceTriangulator {
                 double best = std::numeric_limits<double>::infinity();
                 const bool root = span == m_degree - 1;
                 const double closing = root ? length(minus(m_points[0], m_points[j])) : 0.0;
-                // When no cost is below infinity (coordinates beyond about 1e154, whose
-                // squares overflow), the first apex: every sub-polygon keeps an apex strictly
-                // inside it, so emit() ends.
-                m_apex[cell(i, j)] = static_cast<std::uint32_t>(i + 1);
-                m_normal[cell(i, j)] = triangle_normal(m_points[i], m_points[i + 1], m_points[j]);
+                UnitNormal first{};
                 for (std::size_t k = i + 1; k < j; ++k) {
                     const UnitNormal n = triangle_normal(m_points[i], m_points[k], m_points[j]);
                     double cost = m_cost[cell(i, k)] + m_cost[cell(k, j)] + chord_cost(i, k, n) +
                                   chord_cost(k, j, n);
                     if (root)  // the polygon's last edge, from corner d - 1 back to 0
                         cost += edge_cost(j, closing, n);
+                    if (k == i + 1)
+                        first = n;
                     if (cost < best) {
                         best = cost;
                         m_apex[cell(i, j)] = static_cast<std::uint32_t>(k);
                         m_normal[cell(i, j)] = n;
                     }
+                }
+                // When no cost is below infinity (a coordinate that is not finite), the first
+                // apex: every sub-polygon keeps an apex strictly inside it, so emit() ends.
+                if (!(best < std::numeric_limits<double>::infinity())) {
+                    m_apex[cell(i, j)] = static_cast<std::uint32_t>(i + 1);
+                    m_normal[cell(i, j)] = first;
                 }
                 m_cost[cell(i, j)] = best;
             }
@@ -193,24 +202,40 @@ void triangulate_with(SurfaceTriangulator& surface, std::span<const Vec3d> posit
     surface.run(positions, corners, outside, triangles);
 }
 
-// Each face's unit Newell normal (zero when degenerate), into `normals`.
+// The Newell normal of a polygon's corners, unnormalized, with the largest magnitude among
+// their coordinates; or with each coordinate multiplied by `scale` first (Scaled).
+template <bool Scaled>
+Vec3d newell_normal(std::span<const Vec3d> positions, std::span<const std::uint32_t> face,
+                    double scale, double& largest) {
+    Vec3d n{0, 0, 0};
+    largest = 0;
+    for (std::size_t i = 0; i < face.size(); ++i) {
+        Vec3d p = positions[face[i]];
+        Vec3d q = positions[face[(i + 1) % face.size()]];
+        for (int k = 0; k < 3; ++k) {
+            largest = std::max(largest, std::abs(p[k]));
+            if constexpr (Scaled) {
+                p[k] *= scale;
+                q[k] *= scale;
+            }
+        }
+        n[0] += (p[1] - q[1]) * (p[2] + q[2]);
+        n[1] += (p[2] - q[2]) * (p[0] + q[0]);
+        n[2] += (p[0] - q[0]) * (p[1] + q[1]);
+    }
+    return n;
+}
+
+// Each face's unit Newell normal (zero when degenerate), into `normals`; a face at an extreme
+// scale is measured again at one near 1 (unit_scale.hpp), which gives the normal it has there.
 void face_normals(const Mesh& mesh, LargeVector<Vec3d>& normals) {
     normals.resize(mesh.face_count());
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         const auto face = mesh.face(f);
-        const double scale = unit_scale(largest_magnitude(mesh.positions, face));
-        auto at = [&](std::uint32_t v) {
-            const Vec3d& p = mesh.positions[v];
-            return scale == 1 ? p : Vec3d{p[0] * scale, p[1] * scale, p[2] * scale};
-        };
-        Vec3d n{0, 0, 0};
-        for (std::size_t i = 0; i < face.size(); ++i) {
-            const Vec3d p = at(face[i]);
-            const Vec3d q = at(face[(i + 1) % face.size()]);
-            n[0] += (p[1] - q[1]) * (p[2] + q[2]);
-            n[1] += (p[2] - q[2]) * (p[0] + q[0]);
-            n[2] += (p[0] - q[0]) * (p[1] + q[1]);
-        }
+        double largest = 0;
+        Vec3d n = newell_normal<false>(mesh.positions, face, 1.0, largest);
+        if (const double scale = unit_scale(largest); scale != 1)
+            n = newell_normal<true>(mesh.positions, face, scale, largest);
         const double len = length(n);
         normals[f] = len > 0 ? Vec3d{n[0] / len, n[1] / len, n[2] / len} : Vec3d{0, 0, 0};
     }
