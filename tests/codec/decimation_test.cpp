@@ -201,10 +201,11 @@ TEST(Decimation, BoundaryCentresGiveTheirCornerToOneHoleEdgeAndShortenTheHole) {
                     if (mark.boundary) {
                         ++boundary_centres;
                         const int count = hole_edges(mesh, p.face);
-                        if (several)
+                        if (several) {
                             EXPECT_GE(count, 1) << "centre " << p.centre;
-                        else
+                        } else {
                             EXPECT_EQ(count, 1) << "centre " << p.centre;
+                        }
                         with_several += count > 1 ? 1 : 0;
                         EXPECT_TRUE(is_hole_edge_of(mesh, p.face, mark.hole_edge))
                             << "centre " << p.centre;
@@ -213,13 +214,15 @@ TEST(Decimation, BoundaryCentresGiveTheirCornerToOneHoleEdgeAndShortenTheHole) {
                 }
                 // Along the hexagon patch's border every face has several hole edges: with one
                 // hole edge allowed, none goes.
-                if (convex == ConvexOnly::no && (several || std::string(name) != "hexagon patch"))
+                if (convex == ConvexOnly::no && (several || std::string(name) != "hexagon patch")) {
                     EXPECT_GT(boundary_centres, 0u);
+                }
                 EXPECT_EQ(hole_corners(mesh), corners_before - boundary_centres);
             }
         }
-        if (several)
+        if (several) {
             EXPECT_GT(with_several, 0u);
+        }
     }
 }
 
