@@ -248,33 +248,35 @@ class StepRunner {
         return m_state.tag_value;
     }
 
-    // face(spoke i) lies between border vertices i and i+1. The patch face is a simple polygon
-    // with no edge twice in the mesh (decimation.hpp). Work: O(d) plus the rings of the border
-    // vertices before a face that is no triangle.
+    // face(spoke i) lies between border vertices i and i+1. Border vertex i keeps exactly its two
+    // patch neighbours: the existing edges it has to other border vertices must be exactly
+    // those of its triangle faces around v (the others are inserted by re-edging).
     bool border_stays_simple() {
         const std::uint32_t tag = next_tag();
-        for (const Index a : m_border) {
-            if (m_state.tag[a] == tag)  // a vertex twice on the border: no simple face
-                return false;
+        for (const Index a : m_border)
             m_state.tag[a] = tag;
-        }
-        // The patch face's edge between border vertices i and i + 1 is the third edge of the
-        // triangle between them, or a new one: re-edging inserts it across a larger face, and
-        // a boundary centre's hole slot gets it. A new edge must not exist yet. Edges between
-        // border vertices that are not next to each other on the border may: they stay
-        // outside the patch face, whose corners they join as a chord would.
         const std::size_t d = m_border.size();
         for (std::size_t i = 0; i < d; ++i) {
-            if (m_triangle[i])
+            const bool after = m_triangle[i], before = m_triangle[i == 0 ? d - 1 : i - 1];
+            const Index o = m_mesh.twin(m_spokes[i]);  // a -> v
+            if (after && before) {
+                // Both faces at the spoke are triangles, so the two outgoing edges next to
+                // a -> v in a's ring lead to the patch neighbours a(i+1) and a(i-1): they are
+                // the expected two, and any other border vertex in the ring fails the test.
+                // Skipping the three known edges halves the walk on triangle meshes.
+                for (Index s = m_mesh.rotate(m_mesh.rotate(o)); m_mesh.rotate(s) != o;
+                     s = m_mesh.rotate(s)) {
+                    if (m_state.tag[m_mesh.to(s)] == tag)  // the centre is never tagged
+                        return false;
+                }
                 continue;
-            const Index a = m_border[i], b = m_border[i + 1 == d ? 0 : i + 1];
-            const Index first = m_mesh.vertex_halfedge(a);
-            Index s = first;
-            do {
-                if (m_mesh.to(s) == b)
+            }
+            const int expected = (after ? 1 : 0) + (before ? 1 : 0);
+            int found = 0;
+            for (Index s = m_mesh.rotate(o); s != o; s = m_mesh.rotate(s)) {
+                if (m_state.tag[m_mesh.to(s)] == tag && ++found > expected)
                     return false;
-                s = m_mesh.rotate(s);
-            } while (s != first);
+            }
         }
         return true;
     }

@@ -7,10 +7,8 @@
 // vertices of its new patch face are locked for the rest of the step; either way its unvisited
 // neighbours are queued. A vertex can be a centre when it is not locked, not held (a departure
 // vertex, or a vertex the surface cut made or split), has degree >= 3, and removing it keeps
-// the mesh a valid polygon mesh: no vertex twice on the patch's border, and no edge the removal
-// makes (re-edging's, across a face around the centre that is no triangle; a boundary
-// centre's, on its hole) may exist already. Border vertices that are not next to each other on
-// the border may share an edge: it stays outside the patch face.
+// the mesh a valid polygon mesh: no border vertex of the patch may gain an edge to another
+// border vertex beyond its two neighbours on the patch (which also forbids duplicate edges).
 //
 // A vertex on a boundary (one of its faces a hole) is a centre too, when the step allows it
 // (DecimationState::boundary_centres): its hole gives up the corner, the edge a-b between its

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <array>
 #include <string>
 #include <utility>
@@ -260,39 +259,6 @@ TEST(Decimation, BoundaryVerticesStayWithoutBoundaryCentresOrBesideACutVertex) {
         EXPECT_GT(step.patches.size(), 0u);
         EXPECT_EQ(hole_corners(mesh), corners_before);
     }
-}
-
-// A triangular bipyramid whose poles are held: each equatorial vertex's neighbours are the two
-// poles and the other two equatorial vertices, which share an edge outside its fan. That edge
-// stays outside the patch face (a quad joining both poles), so the vertex may go: a chord
-// between border vertices that are not next to each other on the border blocked the removal
-// once, and coarse LODs kept many vertices only for that.
-TEST(Decimation, ACentreMayGoWhenNeighboursApartOnItsBorderShareAnEdge) {
-    Mesh input;
-    input.positions = {{0, 0, 10}, {0, 0, -10}, {10, 0, 0}, {-5, 9, 0}, {-5, -9, 0}};
-    input.face_indices = {0, 2, 3, 0, 3, 4, 0, 4, 2, 1, 3, 2, 1, 4, 3, 1, 2, 4};
-    input.face_offsets = {0, 3, 6, 9, 12, 15, 18};
-    StepSetup setup(input);
-    auto& [mesh, departures, state] = setup;
-    state.fixed[0] = state.fixed[1] = k_vertex_departure;  // the poles
-    const DecimationResult step = decimation_step(mesh, departures, state, ConvexOnly::no);
-    ASSERT_EQ(step.patches.size(), 1u);
-    EXPECT_EQ(mesh.live_vertices(), 4u);
-    EXPECT_EQ(mesh.live_faces(), 3u);
-    // The patch face is the quad of both poles and the two equatorial vertices left, the edge
-    // between those two is still there, and every edge has a face on each side.
-    const Index quad = step.patches[0].face;
-    std::vector<Index> corners;
-    Index h = mesh.face_halfedge(quad);
-    do {
-        corners.push_back(mesh.to(h));
-        EXPECT_NE(mesh.face(mesh.twin(h)), quad);
-        EXPECT_FALSE(mesh.is_hole(mesh.face(mesh.twin(h))));
-        h = mesh.next(h);
-    } while (h != mesh.face_halfedge(quad));
-    ASSERT_EQ(corners.size(), 4u);
-    EXPECT_EQ(std::count(corners.begin(), corners.end(), Index{0}), 1);
-    EXPECT_EQ(std::count(corners.begin(), corners.end(), Index{1}), 1);
 }
 
 }  // namespace
