@@ -21,8 +21,9 @@
 // closes only at the end: the two sides of a seam go together instead, as a seam pair of
 // boundary centres, each the copy of the other, removed in the same step where both may go
 // and their neighbours on their holes lie where each other's do (remove_seam_pair()): copies
-// of one vertex, two or more (where seams meet), or the seam's tip itself. So the seam stays
-// closed in every LOD. Such a patch's residual is taken against the midpoint of a
+// of one vertex, of which there are two, or more where seams meet. (Beside a seam's tip both
+// neighbour the tip itself, which their borders may not share.) So the seam stays closed in
+// every LOD. Such a patch's residual is taken against the midpoint of a
 // and b, where a boundary vertex nearly lies, instead of the barycentre of its border. In
 // convex-only steps the new face must also be convex. With an error gate
 // (DecimationState::quadrics), its removal must also cost at most the step's threshold
