@@ -150,13 +150,14 @@ DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
     return out;
 }
 
-SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> input_points,
-                                         std::span<const std::uint32_t> triangles) {
-    if (m_reference_empty || !(m_diagonal > 0))
-        return {};
-    if (triangles.empty()) {
-        const double inf = std::numeric_limits<double>::infinity();
-        return {inf, inf};
+void DistortionMeter::add(std::span<const Vec3d> input_points,
+                          std::span<const std::uint32_t> triangles) {
+    Queued queued;
+    queued.begin = queued.corners = queued.end = m_queued_samples.size();
+    if (m_reference_empty || !(m_diagonal > 0) || triangles.empty()) {
+        queued.infinite = !m_reference_empty && m_diagonal > 0;
+        m_queued.push_back(queued);
+        return;
     }
     const std::span<const Vec3d> points = scaled(input_points);
     m_candidate.build(points, triangles);
@@ -164,10 +165,59 @@ SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> input_points,
     sample_corners(points, triangles, corner_samples(m_samples), m_candidate_corners);
     sort_spatially(m_candidate_samples);
     sort_spatially(m_candidate_corners);
-    const OneSided forward = one_sided(m_candidate, m_reference_samples, m_reference_corners);
-    const OneSided backward = one_sided(m_reference, m_candidate_samples, m_candidate_corners);
-    return {std::max(forward.rms, backward.rms) / m_diagonal,
-            std::max(forward.max, backward.max) / m_diagonal};
+    queued.forward = one_sided(m_candidate, m_reference_samples, m_reference_corners);
+    m_queued_samples.insert(m_queued_samples.end(), m_candidate_samples.begin(),
+                            m_candidate_samples.end());
+    queued.corners = m_queued_samples.size();
+    m_queued_samples.insert(m_queued_samples.end(), m_candidate_corners.begin(),
+                            m_candidate_corners.end());
+    queued.end = m_queued_samples.size();
+    m_queued.push_back(queued);
+}
+
+std::vector<SurfaceDistance> DistortionMeter::results() {
+    // Every queued sample's squared distance to the reference, queried in spatial order.
+    std::vector<double> squared(m_queued_samples.size());
+    std::uint32_t hint = 0;
+    for (const std::uint32_t i : spatial_order(m_queued_samples))
+        squared[i] = m_reference.nearest_squared(m_queued_samples[i], hint);
+    std::vector<SurfaceDistance> out;
+    out.reserve(m_queued.size());
+    for (const Queued& q : m_queued) {
+        if (q.infinite) {
+            const double inf = std::numeric_limits<double>::infinity();
+            out.push_back({inf, inf});
+            continue;
+        }
+        if (q.begin == q.end) {  // nothing to measure against
+            out.push_back({});
+            continue;
+        }
+        // Summed in each surface's own sample order, so the figures are those of a pass over
+        // that surface alone.
+        OneSided backward;
+        double sum = 0;
+        for (std::size_t i = q.begin; i < q.corners; ++i) {
+            sum += squared[i];
+            backward.max = std::max(backward.max, squared[i]);
+        }
+        for (std::size_t i = q.corners; i < q.end; ++i)
+            backward.max = std::max(backward.max, squared[i]);
+        const std::size_t area = q.corners - q.begin;
+        backward.rms = area == 0 ? 0 : std::sqrt(sum / static_cast<double>(area));
+        backward.max = std::sqrt(backward.max);
+        out.push_back({std::max(q.forward.rms, backward.rms) / m_diagonal,
+                       std::max(q.forward.max, backward.max) / m_diagonal});
+    }
+    m_queued.clear();
+    m_queued_samples.clear();
+    return out;
+}
+
+SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> points,
+                                         std::span<const std::uint32_t> triangles) {
+    add(points, triangles);
+    return results().back();
 }
 
 SurfaceDistance surface_distance(const Mesh& reference, const Mesh& other,

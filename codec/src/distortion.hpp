@@ -1,7 +1,10 @@
 #pragma once
 // The distortion meter behind surface_distance() (distance.hpp), shaped for the encoder, which
 // measures every LOD against one reference: the reference's hierarchy and samples are made
-// once, each LOD's as it is measured.
+// once, each LOD's hierarchy as it is added. The distances from the LODs' samples back to the
+// reference are measured together, at results(): in one pass over the samples of every LOD in
+// spatial order, each query finds the reference's triangles near it still in cache from the
+// one before, where a pass per LOD, with samples far apart, finds none.
 
 #include <cstdint>
 #include <span>
@@ -27,7 +30,16 @@ class DistortionMeter {
     DistortionMeter(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles,
                     std::uint32_t samples);
 
-    // The symmetric distance from the reference to these triangles (distance.hpp).
+    // Queues the symmetric distance from the reference to these triangles (distance.hpp): the
+    // reference's samples are measured against them now (their hierarchy is not kept), their
+    // own samples are kept for results().
+    void add(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles);
+
+    // The distances of the surfaces add() queued since the last call, in the order added. The
+    // figures do not depend on how many were queued together.
+    std::vector<SurfaceDistance> results();
+
+    // One surface's distance: add(), then results().
     SurfaceDistance measure(std::span<const Vec3d> points,
                             std::span<const std::uint32_t> triangles);
 
@@ -37,6 +49,13 @@ class DistortionMeter {
     };
     static OneSided one_sided(const TriangleBvh& target, std::span<const Vec3d> area_samples,
                               std::span<const Vec3d> corner_samples);
+    // A queued surface: its samples are m_queued_samples[begin, corners) (area samples, in
+    // spatial order) and [corners, end) (vertices, for the maximum).
+    struct Queued {
+        OneSided forward;
+        std::size_t begin = 0, corners = 0, end = 0;
+        bool infinite = false;  // no triangles: infinitely far
+    };
 
     // `points` times m_scale, in m_scaled, or `points` when m_scale is 1.
     std::span<const Vec3d> scaled(std::span<const Vec3d> points);
@@ -50,6 +69,8 @@ class DistortionMeter {
     std::vector<Vec3d> m_reference_samples, m_reference_corners;
     TriangleBvh m_candidate;
     std::vector<Vec3d> m_candidate_samples, m_candidate_corners;
+    std::vector<Queued> m_queued;
+    std::vector<Vec3d> m_queued_samples;
 };
 
 }  // namespace pmc::codec

@@ -338,6 +338,7 @@ class Encoder {
     }
 
     Result<Encoded> assemble(const RestoreSource* restore) {
+        take_distortion();
         m_base_coincidences =
             restore != nullptr && restore->cut != nullptr && !restore->cut->copy_of.empty();
         // Coincident base vertices are the copies (base_mesh.hpp), known by their input vertex.
@@ -561,10 +562,11 @@ class Encoder {
         return header;
     }
 
-    // The mesh as it is now, as the decoder will output it at this LOD, against the input.
-    std::optional<SurfaceDistance> measure_distortion() {
+    // Queues the mesh as it is now, as the decoder will output it at this LOD, to be measured
+    // against the input by take_distortion().
+    void measure_distortion() {
         if (!m_meter)
-            return std::nullopt;
+            return;
         Grid grid = m_grid;
         grid.coarsening = m_options.bits - m_precision;
         m_lod_positions.resize(m_mesh.vertex_slots());
@@ -572,7 +574,19 @@ class Encoder {
             m_lod_positions[v] = grid.position(m_mesh.position(v));
         m_mesh.to_mesh(m_lod_positions, m_lod_mesh);
         m_triangulator.run(m_lod_mesh, Triangulation::surface, m_lod_triangles);
-        return m_meter->measure(m_lod_mesh.positions, m_lod_triangles);
+        m_meter->add(m_lod_mesh.positions, m_lod_triangles);
+    }
+
+    // Every LOD's distortion into its record (the meter measured them in the order m_lods
+    // holds them), and the meter's memory back.
+    void take_distortion() {
+        if (!m_meter)
+            return;
+        const std::vector<SurfaceDistance> figures = m_meter->results();
+        assert(figures.size() == m_lods.size());
+        for (std::size_t k = 0; k < m_lods.size(); ++k)
+            m_lods[k].distortion = figures[k];
+        m_meter.reset();
     }
 
     // Compacts the mesh in the conquest order the last pass over it collected and numbered
@@ -627,7 +641,7 @@ class Encoder {
             if (!is_convex_face(m_mesh, m_mesh.face_halfedge(f)))
                 r.convex = false;
         }
-        r.distortion = measure_distortion();
+        measure_distortion();
         return r;
     }
 
@@ -671,7 +685,7 @@ class Encoder {
                               r.convex = false;
                       });
         renumber();
-        r.distortion = measure_distortion();
+        measure_distortion();
         return r;
     }
 
@@ -680,7 +694,7 @@ class Encoder {
         LodRecord r{m_mesh.live_vertices(), m_mesh.live_real_faces(), m_content.all_convex,
                     std::nullopt};
         renumber();
-        r.distortion = measure_distortion();
+        measure_distortion();
         return r;
     }
 

@@ -1,6 +1,8 @@
 #include "triangle_bvh.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "bounding_box.hpp"
 
@@ -54,7 +56,7 @@ std::uint32_t morton_code(const Vec3d& p, const BoundingBox& box) {
     return code;
 }
 
-double box_squared(const Vec3d& p, const Vec3d& lo, const Vec3d& hi) {
+double box_squared(const Vec3d& p, const float (&lo)[3], const float (&hi)[3]) {
     double d = 0;
     for (int k = 0; k < 3; ++k) {
         const double below = lo[k] - p[k], above = p[k] - hi[k];
@@ -62,6 +64,21 @@ double box_squared(const Vec3d& p, const Vec3d& lo, const Vec3d& hi) {
         d += gap * gap;
     }
     return d;
+}
+
+// The largest float not above x, and the smallest not below it (the infinities beyond the
+// float range, NaN for NaN): the hierarchy's boxes in float hold the boxes they round.
+float float_at_most(double x) {
+    float f = static_cast<float>(x);
+    if (static_cast<double>(f) > x)
+        f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    return f;
+}
+float float_at_least(double x) {
+    float f = static_cast<float>(x);
+    if (static_cast<double>(f) < x)
+        f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    return f;
 }
 
 }  // namespace
@@ -113,17 +130,27 @@ double point_triangle_squared(const Vec3d& p, const Vec3d& a, const Vec3d& ab, c
     return squared_distance(p, closest_point_on_triangle(p, a, ab, ac));
 }
 
-void sort_spatially(std::vector<Vec3d>& points) {
-    if (points.size() < 2)
-        return;
+std::vector<std::uint32_t> spatial_order(std::span<const Vec3d> points) {
+    std::vector<std::uint32_t> order(points.size());
+    if (points.empty())
+        return order;
     const BoundingBox box = bounding_box(points);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
         keyed[i] = {morton_code(points[i], box), static_cast<std::uint32_t>(i)};
     std::sort(keyed.begin(), keyed.end());
-    std::vector<Vec3d> sorted(points.size());
     for (std::size_t i = 0; i < keyed.size(); ++i)
-        sorted[i] = points[keyed[i].second];
+        order[i] = keyed[i].second;
+    return order;
+}
+
+void sort_spatially(std::vector<Vec3d>& points) {
+    if (points.size() < 2)
+        return;
+    std::vector<Vec3d> sorted;
+    sorted.reserve(points.size());
+    for (const std::uint32_t i : spatial_order(points))
+        sorted.push_back(points[i]);
     points.swap(sorted);
 }
 
@@ -163,37 +190,78 @@ void TriangleBvh::build(std::span<const Vec3d> points, std::span<const std::uint
         std::swap(m_order, m_scratch);
     }
     m_triangles.resize(n);
+    BoundingBox extent = BoundingBox::around(points[triangles[0]]);
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint32_t t = m_order[i];
         const Vec3d& a = points[triangles[3 * t]];
         m_triangles[i] = {a, minus(points[triangles[3 * t + 1]], a),
                           minus(points[triangles[3 * t + 2]], a)};
         m_scratch[i] = m_codes[t];
+        for (int c = 0; c < 3; ++c)
+            extent.extend(points[triangles[3 * t + c]]);
     }
     std::swap(m_codes, m_scratch);  // codes in sorted order, for the splits
-    m_nodes.reserve(2 * (n / k_leaf_triangles) + 2);
+    set_frame(extent);
+    m_nodes.reserve(n / k_leaf_triangles + 2);
+    if (n <= k_leaf_triangles) {
+        m_nodes.push_back({});
+        set_child(m_nodes[0], 0, leaf_box(0, static_cast<std::uint32_t>(n)));
+        set_child(m_nodes[0], 1, ChildBox{});  // empty: no point is ever near it
+        return;
+    }
     build_node(0, static_cast<std::uint32_t>(n), 3 * k_morton_bits_per_axis - 1);
 }
 
-std::uint32_t TriangleBvh::build_node(std::uint32_t begin, std::uint32_t end, int bit) {
-    const auto index = static_cast<std::uint32_t>(m_nodes.size());
-    m_nodes.push_back({});
-    if (end - begin <= k_leaf_triangles) {
-        Node& leaf = m_nodes[index];
-        leaf.first = begin;
-        leaf.count = end - begin;
-        leaf.lo = leaf.hi = m_triangles[begin].a;
-        for (std::uint32_t t = begin; t < end; ++t) {
-            const Triangle& tri = m_triangles[t];
-            for (int k = 0; k < 3; ++k) {
-                for (const double c : {tri.a[k], tri.a[k] + tri.ab[k], tri.a[k] + tri.ac[k]}) {
-                    leaf.lo[k] = std::min(leaf.lo[k], c);
-                    leaf.hi[k] = std::max(leaf.hi[k], c);
-                }
+void TriangleBvh::set_frame(const BoundingBox& extent) {
+    double size = 0;
+    for (int k = 0; k < 3; ++k) {
+        m_origin[k] = 0.5 * (extent.lo[k] + extent.hi[k]);
+        size = std::max(size, extent.hi[k] - extent.lo[k]);
+    }
+    if (!std::isfinite(m_origin[0]) || !std::isfinite(m_origin[1]) || !std::isfinite(m_origin[2]) ||
+        !std::isfinite(size)) {
+        m_origin = {0, 0, 0};
+        size = 0;
+    }
+    m_slack = size * 0x1p-30;
+}
+
+TriangleBvh::ChildBox TriangleBvh::leaf_box(std::uint32_t begin, std::uint32_t end) const {
+    ChildBox leaf;
+    leaf.index = begin;
+    leaf.count = end - begin;
+    leaf.lo = leaf.hi = m_triangles[begin].a;
+    for (std::uint32_t t = begin; t < end; ++t) {
+        const Triangle& tri = m_triangles[t];
+        for (int k = 0; k < 3; ++k) {
+            for (const double c : {tri.a[k], tri.a[k] + tri.ab[k], tri.a[k] + tri.ac[k]}) {
+                leaf.lo[k] = std::min(leaf.lo[k], c);
+                leaf.hi[k] = std::max(leaf.hi[k], c);
             }
         }
-        return index;
     }
+    return leaf;
+}
+
+void TriangleBvh::set_child(Node& node, int side, const ChildBox& child) const {
+    node.child[side] = child.index;
+    node.count[side] = child.count;
+    for (int k = 0; k < 3; ++k) {
+        if (child.lo[k] > child.hi[k]) {  // the empty box
+            node.lo[side][k] = std::numeric_limits<float>::infinity();
+            node.hi[side][k] = -std::numeric_limits<float>::infinity();
+            continue;
+        }
+        node.lo[side][k] = float_at_most(child.lo[k] - m_origin[k] - m_slack);
+        node.hi[side][k] = float_at_least(child.hi[k] - m_origin[k] + m_slack);
+    }
+}
+
+TriangleBvh::ChildBox TriangleBvh::build_node(std::uint32_t begin, std::uint32_t end, int bit) {
+    if (end - begin <= k_leaf_triangles)
+        return leaf_box(begin, end);
+    const auto index = static_cast<std::uint32_t>(m_nodes.size());
+    m_nodes.push_back({});
     // Split where the highest bit that differs across the range turns on; the middle when
     // every code is the same.
     while (bit >= 0 && ((m_codes[begin] >> bit) & 1u) == ((m_codes[end - 1] >> bit) & 1u))
@@ -206,16 +274,18 @@ std::uint32_t TriangleBvh::build_node(std::uint32_t begin, std::uint32_t end, in
                                  [&](std::uint32_t c) { return (c & mask) == 0; }) -
             m_codes.begin());
     }
-    const std::uint32_t left = build_node(begin, split, bit - 1);
-    const std::uint32_t right = build_node(split, end, bit - 1);
-    Node& node = m_nodes[index];
-    node.first = right;
-    node.count = 0;
+    const ChildBox left = build_node(begin, split, bit - 1);
+    const ChildBox right = build_node(split, end, bit - 1);
+    set_child(m_nodes[index], 0, left);
+    set_child(m_nodes[index], 1, right);
+    ChildBox inner;
+    inner.index = index;
+    inner.count = 0;
     for (int k = 0; k < 3; ++k) {
-        node.lo[k] = std::min(m_nodes[left].lo[k], m_nodes[right].lo[k]);
-        node.hi[k] = std::max(m_nodes[left].hi[k], m_nodes[right].hi[k]);
+        inner.lo[k] = std::min(left.lo[k], right.lo[k]);
+        inner.hi[k] = std::max(left.hi[k], right.hi[k]);
     }
-    return index;
+    return inner;
 }
 
 double TriangleBvh::nearest_squared(const Vec3d& p, double bound) const {
@@ -235,15 +305,20 @@ double TriangleBvh::nearest_squared(const Vec3d& p, std::uint32_t& hint) const {
 double TriangleBvh::search(const Vec3d& p, double best, std::uint32_t* nearest) const {
     if (m_nodes.empty())
         return best;
-    std::uint32_t stack[128];
+    const Vec3d q = minus(p, m_origin);  // the boxes' frame
+    struct Pending {
+        std::uint32_t index, count;  // a child as its node stores it
+        double distance;             // squared, to its box
+    };
+    Pending stack[128];
     int top = 0;
-    stack[top++] = 0;
+    stack[top++] = {0, 0, 0.0};
     while (top > 0) {
-        const Node& node = m_nodes[stack[--top]];
-        if (box_squared(p, node.lo, node.hi) >= best)
+        const Pending pending = stack[--top];
+        if (pending.distance >= best)
             continue;
-        if (node.count > 0) {
-            for (std::uint32_t t = node.first; t < node.first + node.count; ++t) {
+        if (pending.count > 0) {
+            for (std::uint32_t t = pending.index; t < pending.index + pending.count; ++t) {
                 const Triangle& tri = m_triangles[t];
                 const double d = point_triangle_squared(p, tri.a, tri.ab, tri.ac);
                 if (d < best) {
@@ -254,37 +329,49 @@ double TriangleBvh::search(const Vec3d& p, double best, std::uint32_t* nearest) 
             }
             continue;
         }
-        const std::uint32_t left = static_cast<std::uint32_t>(&node - m_nodes.data()) + 1;
-        const std::uint32_t right = node.first;
-        const double dl = box_squared(p, m_nodes[left].lo, m_nodes[left].hi);
-        const double dr = box_squared(p, m_nodes[right].lo, m_nodes[right].hi);
+        const Node& node = m_nodes[pending.index];
+        const double d0 = box_squared(q, node.lo[0], node.hi[0]);
+        const double d1 = box_squared(q, node.lo[1], node.hi[1]);
         // The nearer child is popped first; when the point is in both boxes (or as near to
         // each), the one whose centre is nearer. On a noisy surface, whose leaves' boxes overlap,
         // that visits a third fewer nodes (measured on pmc sample --large's bumpy sphere).
-        bool left_first = dl < dr;
-        if (dl == dr) {
-            double cl = 0, cr = 0;
+        bool first_is_0 = d0 < d1;
+        if (d0 == d1) {
+            double c0 = 0, c1 = 0;
             for (int k = 0; k < 3; ++k) {
-                const double a = 0.5 * (m_nodes[left].lo[k] + m_nodes[left].hi[k]) - p[k];
-                const double b = 0.5 * (m_nodes[right].lo[k] + m_nodes[right].hi[k]) - p[k];
-                cl += a * a;
-                cr += b * b;
+                const double a = 0.5 * (double(node.lo[0][k]) + double(node.hi[0][k])) - q[k];
+                const double b = 0.5 * (double(node.lo[1][k]) + double(node.hi[1][k])) - q[k];
+                c0 += a * a;
+                c1 += b * b;
             }
-            left_first = cl <= cr;
+            first_is_0 = c0 <= c1;
         }
-        if (left_first) {
-            if (dr < best)
-                stack[top++] = right;
-            if (dl < best)
-                stack[top++] = left;
-        } else {
-            if (dl < best)
-                stack[top++] = left;
-            if (dr < best)
-                stack[top++] = right;
+        const int near_side = first_is_0 ? 0 : 1;
+        const double near_distance = first_is_0 ? d0 : d1;
+        const double far_distance = first_is_0 ? d1 : d0;
+        if (far_distance < best) {
+            const int side = 1 - near_side;
+            prefetch_child(node.child[side], node.count[side]);
+            stack[top++] = {node.child[side], node.count[side], far_distance};
         }
+        if (near_distance < best)
+            stack[top++] = {node.child[near_side], node.count[near_side], near_distance};
     }
     return best;
+}
+
+void TriangleBvh::prefetch_child(std::uint32_t index, std::uint32_t count) const {
+#if defined(__GNUC__)
+    if (count == 0) {
+        __builtin_prefetch(&m_nodes[index]);
+    } else {
+        __builtin_prefetch(&m_triangles[index]);
+        __builtin_prefetch(&m_triangles[index + count - 1]);
+    }
+#else
+    (void)index;
+    (void)count;
+#endif
 }
 
 }  // namespace pmc::codec

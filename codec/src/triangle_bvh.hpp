@@ -12,6 +12,7 @@
 #include <span>
 #include <vector>
 
+#include "bounding_box.hpp"
 #include "large_array.hpp"
 #include "pmc/codec/mesh.hpp"
 
@@ -40,17 +41,31 @@ class TriangleBvh {
     struct Triangle {
         Vec3d a, ab, ac;  // a vertex and the two edges from it
     };
-    struct Node {
-        Vec3d lo, hi;
-        std::uint32_t first = 0;  // leaf: first triangle; inner: index of the right child
-        std::uint32_t count = 0;  // leaf: triangles (> 0); inner: 0 (the left child follows)
+    // An inner node holds its two children's boxes, so that a query reads one cache line per
+    // node it opens. The boxes are floats relative to m_origin, rounded outwards (and widened
+    // by m_slack, which covers the rounding of a query point's own offset from m_origin): they
+    // hold the double boxes, so pruning by them stays exact, at half the memory.
+    struct alignas(64) Node {
+        float lo[2][3], hi[2][3];
+        std::uint32_t child[2];  // leaf: first triangle; inner: node index
+        std::uint32_t count[2];  // leaf: triangles (> 0); inner: 0
     };
-    std::uint32_t build_node(std::uint32_t begin, std::uint32_t end, int bit);
+    struct ChildBox {  // a child being built, its box in doubles; empty by default
+        Vec3d lo{1, 1, 1}, hi{0, 0, 0};
+        std::uint32_t index = 0, count = 0;
+    };
+    void set_frame(const BoundingBox& extent);
+    ChildBox leaf_box(std::uint32_t begin, std::uint32_t end) const;
+    void set_child(Node& node, int side, const ChildBox& child) const;
+    ChildBox build_node(std::uint32_t begin, std::uint32_t end, int bit);
     double search(const Vec3d& p, double best, std::uint32_t* nearest) const;
+    void prefetch_child(std::uint32_t index, std::uint32_t count) const;
 
     // Large arrays (large_array.hpp): a 1M-face mesh's hierarchy is hundreds of megabytes.
     LargeVector<Triangle> m_triangles;  // in leaf order
     LargeVector<Node> m_nodes;          // depth first, the root at 0
+    Vec3d m_origin{0, 0, 0};
+    double m_slack = 0;
     LargeVector<std::uint32_t> m_codes;
     LargeVector<std::uint32_t> m_order, m_scratch;
 };
@@ -58,8 +73,12 @@ class TriangleBvh {
 // The point of the triangle (a, a + ab, a + ac) nearest to p, degenerate triangles included.
 Vec3d closest_point_on_triangle(const Vec3d& p, const Vec3d& a, const Vec3d& ab, const Vec3d& ac);
 
-// Reorders points along a Morton curve over their bounding box, so that queries made in that
-// order (with nearest_squared()'s hint) stay near each other in the tree and in memory.
+// The points' indices along a Morton curve over their bounding box (ties in index order), so
+// that queries made in that order (with nearest_squared()'s hint) stay near each other in the
+// tree and in memory.
+std::vector<std::uint32_t> spatial_order(std::span<const Vec3d> points);
+
+// Reorders points into their spatial_order().
 void sort_spatially(std::vector<Vec3d>& points);
 
 // The squared distance from p to that point.

@@ -92,6 +92,40 @@ TEST(TriangleBvh, NearestDistanceIsTheMinimumOverEveryTriangle) {
     }
 }
 
+// The hierarchy keeps its boxes as floats around its own centre: a small object far from the
+// origin, and coordinates beyond the float range or below its normal numbers, must still get
+// the exact minimum (the boxes are rounded outwards, never inwards).
+TEST(TriangleBvh, NearestDistanceHoldsAtAnyOffsetAndScale) {
+    const Mesh sphere = triangulate(io::synthetic::bumpy_sphere(2, 5), Triangulation::fan);
+    struct Frame {
+        double scale;
+        Vec3d offset;
+    };
+    for (const Frame& frame : {Frame{1e-3, {1e7, -3e6, 5e5}}, Frame{1e45, {0, 0, 0}},
+                               Frame{1e-45, {0, 0, 0}}, Frame{1e-41, {3e-41, 0, 0}}}) {
+        Mesh moved = sphere;
+        for (Vec3d& p : moved.positions) {
+            for (int k = 0; k < 3; ++k)
+                p[k] = p[k] * frame.scale + frame.offset[k];
+        }
+        TriangleBvh bvh;
+        bvh.build(moved.positions, moved.face_indices);
+        for (int i = 0; i < 200; ++i) {
+            const double t = 0.37 * i, r = 0.3 + 0.008 * i;
+            Vec3d p{r * std::cos(t) * std::sin(0.7 * t), r * std::sin(t) * std::sin(0.7 * t),
+                    r * std::cos(0.7 * t)};
+            for (int k = 0; k < 3; ++k)
+                p[k] = p[k] * frame.scale + frame.offset[k];
+            // Both formulas round at the coordinates' magnitude, not the distance's.
+            const double magnitude = std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
+            const double expected = brute_nearest(moved, p);
+            EXPECT_NEAR(std::sqrt(bvh.nearest_squared(p)), expected,
+                        1e-9 * expected + 1e-13 * magnitude)
+                << "scale " << frame.scale << ", point " << i;
+        }
+    }
+}
+
 TEST(TriangleBvh, HandlesDegenerateTriangles) {
     // A sliver whose corners are collinear: its distance is that of the segment.
     const std::vector<Vec3d> points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
@@ -146,6 +180,40 @@ TEST(SurfaceDistance, MeterAgreesWithBruteForceOnTheSameSamples) {
     EXPECT_NEAR(measured.rms, std::max(rms_ab, rms_ba) / diagonal, 1e-12);
     EXPECT_NEAR(measured.hausdorff, std::max(max_ab, max_ba) / diagonal, 1e-12);
     EXPECT_GT(measured.rms, 0.005);  // the spheres really are apart
+}
+
+// The encoder queues every LOD and measures their distances back to the reference together;
+// each figure must be the one that surface gets measured alone, bit for bit.
+TEST(SurfaceDistance, QueuedSurfacesGetTheFiguresTheyGetAlone) {
+    const Mesh reference = triangulate(io::synthetic::bumpy_sphere(2, 3), Triangulation::fan);
+    std::vector<Mesh> others = {
+        triangulate(io::synthetic::triangle_sphere(1), Triangulation::fan),
+        triangulate(io::synthetic::bumpy_sphere(2, 9), Triangulation::fan),
+        Mesh{},  // no triangles: infinitely far
+        triangulate(io::synthetic::mixed_degree_surface(6), Triangulation::fan),
+    };
+    for (Vec3d& p : others[0].positions) {
+        for (double& c : p)
+            c *= 1.05;
+    }
+    DistortionMeter queued(reference.positions, reference.face_indices, 500);
+    for (const Mesh& other : others)
+        queued.add(other.positions, other.face_indices);
+    const std::vector<SurfaceDistance> together = queued.results();
+    ASSERT_EQ(together.size(), others.size());
+    for (std::size_t i = 0; i < others.size(); ++i) {
+        DistortionMeter alone(reference.positions, reference.face_indices, 500);
+        const SurfaceDistance d = alone.measure(others[i].positions, others[i].face_indices);
+        EXPECT_EQ(together[i].rms, d.rms) << "surface " << i;
+        EXPECT_EQ(together[i].hausdorff, d.hausdorff) << "surface " << i;
+    }
+    EXPECT_TRUE(std::isinf(together[2].rms));
+    EXPECT_GT(together[1].rms, 0);
+    // The queue starts afresh after results().
+    queued.add(others[3].positions, others[3].face_indices);
+    const std::vector<SurfaceDistance> again = queued.results();
+    ASSERT_EQ(again.size(), 1u);
+    EXPECT_EQ(again[0].rms, together[3].rms);
 }
 
 TEST(SurfaceDistance, ParallelPlanesAreTheirGapApart) {
