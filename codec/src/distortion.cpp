@@ -50,6 +50,12 @@ void sample_corners(std::span<const Vec3d> points, std::span<const std::uint32_t
     }
 }
 
+// A LOD's hierarchy answers only the reference's samples (2,500 by default) before the next LOD
+// replaces it, so its build, not its queries, is the cost: leaves of 16 triangles build in
+// two thirds of the time of 4's and answer those queries about as fast. The reference's
+// hierarchy answers every LOD's samples and keeps the default leaves.
+constexpr std::uint32_t k_candidate_leaf_triangles = 16;
+
 // Vertices checked for the maximum besides the area samples: the maximum is often at a corner
 // (a cut-off tip, a moved vertex), and a quarter of the area samples' cost finds most of them.
 std::uint32_t corner_samples(std::uint32_t area_samples) {
@@ -160,7 +166,7 @@ void DistortionMeter::add(std::span<const Vec3d> input_points,
         return;
     }
     const std::span<const Vec3d> points = scaled(input_points);
-    m_candidate.build(points, triangles);
+    m_candidate.build(points, triangles, k_candidate_leaf_triangles);
     sample_surface(points, triangles, m_samples, m_candidate_samples);
     sample_corners(points, triangles, corner_samples(m_samples), m_candidate_corners);
     sort_spatially(m_candidate_samples);

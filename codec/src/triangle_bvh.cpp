@@ -9,7 +9,6 @@
 namespace pmc::codec {
 namespace {
 
-constexpr std::uint32_t k_leaf_triangles = 4;
 constexpr int k_morton_bits_per_axis = 10;
 
 double dot(const Vec3d& a, const Vec3d& b) {
@@ -154,7 +153,9 @@ void sort_spatially(std::vector<Vec3d>& points) {
     points.swap(sorted);
 }
 
-void TriangleBvh::build(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles) {
+void TriangleBvh::build(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles,
+                        std::uint32_t leaf_triangles) {
+    m_leaf_triangles = std::max<std::uint32_t>(leaf_triangles, 1);
     const std::size_t n = triangles.size() / 3;
     m_triangles.clear();
     m_nodes.clear();
@@ -202,8 +203,8 @@ void TriangleBvh::build(std::span<const Vec3d> points, std::span<const std::uint
     }
     std::swap(m_codes, m_scratch);  // codes in sorted order, for the splits
     set_frame(extent);
-    m_nodes.reserve(n / k_leaf_triangles + 2);
-    if (n <= k_leaf_triangles) {
+    m_nodes.reserve(n / m_leaf_triangles + 2);
+    if (n <= m_leaf_triangles) {
         m_nodes.push_back({});
         set_child(m_nodes[0], 0, leaf_box(0, static_cast<std::uint32_t>(n)));
         set_child(m_nodes[0], 1, ChildBox{});  // empty: no point is ever near it
@@ -258,7 +259,7 @@ void TriangleBvh::set_child(Node& node, int side, const ChildBox& child) const {
 }
 
 TriangleBvh::ChildBox TriangleBvh::build_node(std::uint32_t begin, std::uint32_t end, int bit) {
-    if (end - begin <= k_leaf_triangles)
+    if (end - begin <= m_leaf_triangles)
         return leaf_box(begin, end);
     const auto index = static_cast<std::uint32_t>(m_nodes.size());
     m_nodes.push_back({});

@@ -20,9 +20,11 @@ namespace pmc::codec {
 
 class TriangleBvh {
   public:
-    // `triangles` holds 3 indices into `points` per triangle. Replaces any earlier content; the
-    // buffers are reused.
-    void build(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles);
+    // `triangles` holds 3 indices into `points` per triangle; a leaf holds up to
+    // `leaf_triangles` of them (fewer nodes: a cheaper build, queries that test more
+    // triangles). Replaces any earlier content; the buffers are reused.
+    void build(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles,
+               std::uint32_t leaf_triangles = 4);
 
     bool empty() const { return m_triangles.empty(); }
 
@@ -64,6 +66,7 @@ class TriangleBvh {
     // Large arrays (large_array.hpp): a 1M-face mesh's hierarchy is hundreds of megabytes.
     LargeVector<Triangle> m_triangles;  // in leaf order
     LargeVector<Node> m_nodes;          // depth first, the root at 0
+    std::uint32_t m_leaf_triangles = 4;
     Vec3d m_origin{0, 0, 0};
     double m_slack = 0;
     LargeVector<std::uint32_t> m_codes;

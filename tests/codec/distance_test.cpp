@@ -76,8 +76,6 @@ Mesh flat_grid(int nx, int ny, double z) {
 
 TEST(TriangleBvh, NearestDistanceIsTheMinimumOverEveryTriangle) {
     const Mesh sphere = triangulate(io::synthetic::bumpy_sphere(2, 7), Triangulation::fan);
-    TriangleBvh bvh;
-    bvh.build(sphere.positions, sphere.face_indices);
     // Points inside, on and far outside the surface, and on a degenerate triangle's line.
     std::vector<Vec3d> points;
     for (int i = 0; i < 400; ++i) {
@@ -86,9 +84,18 @@ TEST(TriangleBvh, NearestDistanceIsTheMinimumOverEveryTriangle) {
         points.push_back({r * std::cos(t) * std::sin(0.7 * t), r * std::sin(t) * std::sin(0.7 * t),
                           r * std::cos(0.7 * t)});
     }
-    for (const Vec3d& p : points) {
-        const double expected = brute_nearest(sphere, p);
-        EXPECT_NEAR(std::sqrt(bvh.nearest_squared(p)), expected, 1e-12 * (1 + expected));
+    // Every leaf size, down to one triangle and up to the whole mesh in one leaf.
+    for (const std::uint32_t leaf : {1u, 4u, 16u, 5000u}) {
+        TriangleBvh bvh;
+        bvh.build(sphere.positions, sphere.face_indices, leaf);
+        std::uint32_t hint = 0;
+        for (const Vec3d& p : points) {
+            const double expected = brute_nearest(sphere, p);
+            EXPECT_NEAR(std::sqrt(bvh.nearest_squared(p)), expected, 1e-12 * (1 + expected))
+                << "leaves of " << leaf;
+            EXPECT_NEAR(std::sqrt(bvh.nearest_squared(p, hint)), expected, 1e-12 * (1 + expected))
+                << "leaves of " << leaf << ", from a hint";
+        }
     }
 }
 
