@@ -211,7 +211,7 @@ Vec3d newell_normal(std::span<const Vec3d> positions, std::span<const std::uint3
     largest = 0;
     for (std::size_t i = 0; i < face.size(); ++i) {
         Vec3d p = positions[face[i]];
-        Vec3d q = positions[face[(i + 1) % face.size()]];
+        Vec3d q = positions[face[i + 1 == face.size() ? 0 : i + 1]];
         for (int k = 0; k < 3; ++k) {
             largest = std::max(largest, std::abs(p[k]));
             if constexpr (Scaled) {
@@ -226,31 +226,51 @@ Vec3d newell_normal(std::span<const Vec3d> positions, std::span<const std::uint3
     return n;
 }
 
-// Each face's unit Newell normal (zero when degenerate), into `normals`; a face at an extreme
-// scale is measured again at one near 1 (unit_scale.hpp), which gives the normal it has there.
-void face_normals(const Mesh& mesh, LargeVector<Vec3d>& normals) {
-    normals.resize(mesh.face_count());
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-        const auto face = mesh.face(f);
-        double largest = 0;
-        Vec3d n = newell_normal<false>(mesh.positions, face, 1.0, largest);
-        if (const double scale = unit_scale(largest); scale != 1)
-            n = newell_normal<true>(mesh.positions, face, scale, largest);
-        const double len = length(n);
-        normals[f] = len > 0 ? Vec3d{n[0] / len, n[1] / len, n[2] / len} : Vec3d{0, 0, 0};
-    }
+// Face f's unit Newell normal (zero when degenerate); a face at an extreme scale is measured
+// again at one near 1 (unit_scale.hpp), which gives the normal it has there.
+Vec3d face_normal(const Mesh& mesh, std::size_t f) {
+    const auto face = mesh.face(f);
+    double largest = 0;
+    Vec3d n = newell_normal<false>(mesh.positions, face, 1.0, largest);
+    if (const double scale = unit_scale(largest); scale != 1)
+        n = newell_normal<true>(mesh.positions, face, scale, largest);
+    const double len = length(n);
+    return len > 0 ? Vec3d{n[0] / len, n[1] / len, n[2] / len} : Vec3d{0, 0, 0};
 }
+
+// The normals of the faces across polygon edges, each computed when first asked for: only
+// the faces beside polygons are (most of a triangulated LOD's faces are triangles).
+class FaceNormals {
+  public:
+    void reset(std::size_t faces) {
+        m_normals.resize(faces);
+        m_known.assign(faces, 0);
+    }
+    const Vec3d& of(const Mesh& mesh, std::uint32_t f) {
+        if (m_known[f] == 0) {
+            m_normals[f] = face_normal(mesh, f);
+            m_known[f] = 1;
+        }
+        return m_normals[f];
+    }
+
+  private:
+    LargeVector<Vec3d> m_normals;
+    LargeVector<std::uint8_t> m_known;
+};
 
 // The working arrays of faces_across().
 struct Adjacency {
     LargeVector<std::uint32_t> face_of, next_vertex, start, by_vertex, fill, across;
 };
 
-// For every corner c of every face, the face across the edge from c to the next corner
+// For every corner c of every polygon (a face of more than 3 corners, the only faces the
+// surface rule looks across from), the face across the edge from c to the next corner
 // (UINT32_MAX on a boundary, or where the edge is not shared by exactly two faces), into
-// a.across: the corners are bucketed by their vertex (a counting sort), and corner a -> b
-// finds its partner b -> a among b's corners. Deterministic (no hashing); work
-// O(corners * valence).
+// a.across; other corners get UINT32_MAX, or their face across when a polygon is across. The
+// corners are bucketed by their vertex (a counting sort), and corner a -> b finds its partner
+// b -> a among b's corners; a pair found answers both corners. Deterministic (no hashing);
+// work O(polygon corners * valence).
 void faces_across(const Mesh& mesh, Adjacency& a) {
     const std::size_t corners = mesh.face_indices.size();
     a.face_of.resize(corners);
@@ -259,7 +279,7 @@ void faces_across(const Mesh& mesh, Adjacency& a) {
         const auto face = mesh.face(f);
         for (std::size_t i = 0; i < face.size(); ++i) {
             a.face_of[mesh.face_offsets[f] + i] = f;
-            a.next_vertex[mesh.face_offsets[f] + i] = face[(i + 1) % face.size()];
+            a.next_vertex[mesh.face_offsets[f] + i] = face[i + 1 == face.size() ? 0 : i + 1];
         }
     }
     a.start.assign(mesh.vertex_count() + 1, 0);
@@ -273,6 +293,8 @@ void faces_across(const Mesh& mesh, Adjacency& a) {
         a.by_vertex[a.fill[mesh.face_indices[c]]++] = c;
     a.across.assign(corners, UINT32_MAX);
     for (std::uint32_t c = 0; c < corners; ++c) {
+        if (a.across[c] != UINT32_MAX || mesh.face_degree(a.face_of[c]) <= 3)
+            continue;  // answered with its partner, or not a polygon's
         const std::uint32_t from = mesh.face_indices[c], to = a.next_vertex[c];
         std::uint32_t partner = UINT32_MAX, opposite = 0, alongside = 0;
         for (std::uint32_t i = a.start[to]; i < a.start[to + 1]; ++i) {
@@ -288,8 +310,11 @@ void faces_across(const Mesh& mesh, Adjacency& a) {
             const std::uint32_t d = a.by_vertex[i];
             alongside += d != c && a.next_vertex[d] == to;
         }
-        if (opposite == 1 && alongside == 0)
+        // The partner's own test finds c alone each way, so it passes exactly when c's does.
+        if (opposite == 1 && alongside == 0) {
             a.across[c] = a.face_of[partner];
+            a.across[partner] = a.face_of[c];
+        }
     }
 }
 
@@ -304,7 +329,7 @@ void triangulate_polygon(std::span<const Vec3d> positions, std::span<const std::
 
 struct Triangulator::Scratch {
     SurfaceTriangulator surface;
-    LargeVector<Vec3d> normals;
+    FaceNormals normals;
     std::vector<Vec3d> outside;
     Adjacency adjacency;
 };
@@ -322,7 +347,7 @@ void Triangulator::run(const Mesh& mesh, Triangulation rule,
     for (std::size_t f = 0; f < mesh.face_count() && !polygons; ++f)
         polygons = mesh.face_degree(f) > 3;
     if (rule == Triangulation::surface && polygons) {
-        face_normals(mesh, s.normals);
+        s.normals.reset(mesh.face_count());
         faces_across(mesh, s.adjacency);
     }
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
@@ -330,7 +355,8 @@ void Triangulator::run(const Mesh& mesh, Triangulation rule,
         if (rule == Triangulation::surface && mesh.face_degree(f) > 3) {
             for (std::uint32_t c = mesh.face_offsets[f]; c < mesh.face_offsets[f + 1]; ++c) {
                 const std::uint32_t across = s.adjacency.across[c];
-                s.outside.push_back(across == UINT32_MAX ? Vec3d{0, 0, 0} : s.normals[across]);
+                s.outside.push_back(across == UINT32_MAX ? Vec3d{0, 0, 0}
+                                                         : s.normals.of(mesh, across));
             }
         }
         triangulate_with(s.surface, mesh.positions, mesh.face(f), s.outside, rule, triangles);
