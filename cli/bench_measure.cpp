@@ -33,10 +33,13 @@ void record_mesh_shape(const Mesh& mesh, BenchRow& row) {
     row.polygon_restore_bytes = added_edge_flag_bytes(row.added_edges);
 }
 
+enum class WithoutDistortion { skip, time };
+
 // Encodes `options.runs` times (the stream is deterministic, so the first is kept), then decodes
-// the stream as often and checks the result is the whole mesh.
+// the stream as often and checks the result is the whole mesh; with WithoutDistortion::time,
+// also encodes as often without the distortion measurement.
 std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& options,
-                                       PmcMeasure& out) {
+                                       WithoutDistortion without, PmcMeasure& out) {
     codec::EncodeOptions encode_options;
     encode_options.bits = options.bits;
     encode_options.exact_positions = options.exact_positions;
@@ -66,6 +69,17 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
                    std::to_string(mesh.face_count());
         }
     }
+    encode_options.measure_distortion = false;
+    std::vector<double> plain_times;
+    for (int run = 0; without == WithoutDistortion::time && run < options.runs; ++run) {
+        const auto start = Clock::now();
+        Result<codec::Encoded> result = codec::encode(mesh, encode_options);
+        plain_times.push_back(seconds_since(start));
+        if (!result.ok())
+            return describe_failure("pmc encode without distortion", result.error());
+        out.bytes_without_distortion = result->bytes.size();
+    }
+    out.encode_seconds_without_distortion = median(std::move(plain_times));
     out.lods = static_cast<std::uint32_t>(encoded->info.lods.size());
     out.bytes = encoded->bytes.size();
     out.stats = encoded->stats;
@@ -102,7 +116,7 @@ std::optional<std::string> measure_draco(const Mesh& mesh, const BenchOptions& o
 
 std::optional<std::string> measure_with_attributes(const Mesh& mesh, const BenchOptions& options,
                                                    AttributeMeasure& out) {
-    if (auto error = measure_pmc(mesh, options, out.pmc))
+    if (auto error = measure_pmc(mesh, options, WithoutDistortion::skip, out.pmc))
         return "with attributes: " + *error;
     storage::DracoAttributeOptions draco_options;
     draco_options.position_bits = options.bits;
@@ -132,7 +146,7 @@ Mesh without_attributes(const Mesh& mesh) {
 
 std::optional<std::string> measure_positions_only(const Mesh& mesh, const BenchOptions& options,
                                                   BenchRow& row) {
-    if (auto error = measure_pmc(mesh, options, row.pmc))
+    if (auto error = measure_pmc(mesh, options, WithoutDistortion::time, row.pmc))
         return error;
     for (const int level : k_bench_draco_levels) {
         DracoMeasure draco;

@@ -41,6 +41,10 @@ struct PmcMeasure {
     codec::EncodeStats stats;
     double encode_seconds = 0;
     double decode_seconds = 0;
+    // The same encode without the per-LOD distortion measurement (pmc encode --no-distortion),
+    // for the positions-only row: what the measurement costs.
+    double encode_seconds_without_distortion = 0;
+    std::uint64_t bytes_without_distortion = 0;
 };
 
 struct DracoMeasure {

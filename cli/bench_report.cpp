@@ -76,7 +76,8 @@ std::vector<TableColumn> text_columns() {
                                         {"", "V", Align::right},
                                         {"", "F", Align::right},
                                         {"", "LODs", Align::right}};
-    const char* pmc_headers[] = {"bytes", "conn", "geom", "base", "bpv", "enc ms", "dec ms"};
+    const char* pmc_headers[] = {"bytes", "conn",   "geom",  "base",
+                                 "bpv",   "enc ms", "nd ms", "dec ms"};
     for (const char* header : pmc_headers)
         columns.push_back({"pmc (bpv: conn geom base total)", header, Align::right});
     for (const int level : k_bench_draco_levels) {
@@ -102,6 +103,7 @@ std::vector<std::string> text_cells(const BenchRow& row) {
     cells.push_back(fixed(base_bits_per_vertex(row), 2));
     cells.push_back(fixed(bytes_per_vertex_in_bits(row.pmc.bytes, v), 2));
     cells.push_back(milliseconds(row.pmc.encode_seconds));
+    cells.push_back(milliseconds(row.pmc.encode_seconds_without_distortion));
     cells.push_back(milliseconds(row.pmc.decode_seconds));
     for (const DracoMeasure& draco : row.draco) {
         cells.push_back(std::to_string(draco.bytes));
@@ -213,7 +215,8 @@ void write_text_legend(std::ostream& out) {
     out << "bpv: bits per vertex. conn: information content of the connectivity symbols over "
            "all LOD chunks; geom: the rest of the chunks' coded size (residuals, each chunk's "
            "coder flush);\n"
-           "base: stream header, LOD table and base mesh; bpv = 8 * bytes / V.\n"
+           "base: stream header, LOD table and base mesh; bpv = 8 * bytes / V. nd ms: the "
+           "encode without the per-LOD distortion measurement (pmc encode --no-distortion).\n"
            "draco+polygons: Draco level "
         << k_bench_reference_draco_level
         << " plus the Shannon entropy (rounded up to bytes) of the fan triangulation's "
@@ -243,6 +246,8 @@ void write_json_pmc(JsonWriter& json, const BenchRow& row) {
     json.field("total", bytes_per_vertex_in_bits(row.pmc.bytes, v));
     json.end_object();
     json.field("encode_seconds", row.pmc.encode_seconds);
+    json.field("encode_seconds_without_distortion", row.pmc.encode_seconds_without_distortion);
+    json.field("bytes_without_distortion", row.pmc.bytes_without_distortion);
     json.field("decode_seconds", row.pmc.decode_seconds);
     json.key("restore");
     json.begin_object();
@@ -399,6 +404,16 @@ void write_json_summary(JsonWriter& json, const BenchSummary& summary,
     write_json_median(json, "polygon", summary.polygon);
     write_json_median(json, "triangle", summary.triangle);
     write_json_median(json, "attributes", summary.attributes);
+    json.key("distortion_cost");
+    json.begin_object();
+    json.key("median");
+    if (summary.distortion_cost_median)
+        json.value(*summary.distortion_cost_median);
+    else
+        json.null();
+    json.field("max", summary.distortion_cost_max);
+    json.field("max_mesh", summary.distortion_cost_max_mesh);
+    json.end_object();
     json.end_object();
 }
 
@@ -423,6 +438,19 @@ BenchSummary summarize(const std::vector<BenchRow>& rows) {
     summary.polygon = ratio_median(rows, MeshClass::polygon);
     summary.triangle = ratio_median(rows, MeshClass::triangle);
     summary.attributes = ratio_median(rows, MeshClass::attributes);
+    std::vector<double> costs;
+    for (const BenchRow& row : rows) {
+        if (row.error || !(row.pmc.encode_seconds_without_distortion > 0))
+            continue;
+        const double cost = row.pmc.encode_seconds / row.pmc.encode_seconds_without_distortion;
+        costs.push_back(cost);
+        if (cost > summary.distortion_cost_max) {
+            summary.distortion_cost_max = cost;
+            summary.distortion_cost_max_mesh = row.label;
+        }
+    }
+    if (!costs.empty())
+        summary.distortion_cost_median = median(std::move(costs));
     return summary;
 }
 
@@ -442,6 +470,12 @@ void write_bench_text(std::ostream& out, const std::vector<BenchRow>& rows,
         << "median pmc/draco (level " << k_bench_reference_draco_level << ", polygons restored):\n"
         << ratio_line("all meshes", summary.all) << ratio_line("polygon meshes", summary.polygon)
         << ratio_line("triangle meshes", summary.triangle);
+    if (summary.distortion_cost_median) {
+        out << "pmc encode time with the distortion measurement / without: median "
+            << fixed(*summary.distortion_cost_median, 2) << ", largest "
+            << fixed(summary.distortion_cost_max, 2) << " (" << summary.distortion_cost_max_mesh
+            << ")\n";
+    }
     if (summary.attributes.meshes > 0) {
         out << "median pmc/draco with attributes (level " << k_bench_reference_draco_level
             << ", same attributes and quantization, polygons restored):\n"

@@ -39,6 +39,11 @@ struct BenchSummary {
     RatioMedian polygon;     // some face of degree > 3
     RatioMedian triangle;    // triangles only
     RatioMedian attributes;  // meshes with attributes: pmc's full stream / Draco with them
+    // pmc's encode time with the distortion measurement over its time without, across the
+    // measured meshes: the median, and the largest with its mesh's label.
+    std::optional<double> distortion_cost_median;
+    double distortion_cost_max = 0;
+    std::string distortion_cost_max_mesh;
 };
 
 BenchSummary summarize(const std::vector<BenchRow>& rows);

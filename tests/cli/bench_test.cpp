@@ -197,6 +197,30 @@ TEST_F(PmcBench, MeasuresSizesAndPricesPolygonRestorationOnlyForPolygonMeshes) {
     EXPECT_EQ(sphere["draco_polygons_bytes"].as_uint(), sphere["draco"][1]["bytes"].as_uint());
 }
 
+// The bench also times each encode without the distortion measurement: the same stream but for
+// the two distance codes (4 bytes) in every LOD's entry, and the summary relates the times.
+TEST_F(PmcBench, TimesTheEncodeWithoutTheDistortionMeasurementToo) {
+    const BenchRun run = pmc_bench({write_mesh_set(), "--json", "--runs", "1"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const JsonValue report = parse_or_fail(run.out);
+    for (std::size_t i = 0; i < 2; ++i) {
+        const JsonValue& pmc = report["meshes"][i]["pmc"];
+        EXPECT_GT(pmc["encode_seconds_without_distortion"].as_double(), 0.0);
+        EXPECT_EQ(pmc["bytes_without_distortion"].as_uint(),
+                  pmc["bytes"].as_uint() - 4 * pmc["lods"].as_uint());
+    }
+    const JsonValue& cost = report["summary"]["distortion_cost"];
+    ASSERT_TRUE(cost["median"].is_number());
+    EXPECT_GT(cost["median"].as_double(), 0.0);
+    EXPECT_GE(cost["max"].as_double(), cost["median"].as_double());
+    const std::string worst = cost["max_mesh"].as_string();
+    EXPECT_TRUE(worst == "quads.obj" || worst == "sub/sphere.off") << worst;
+    const BenchRun text = pmc_bench({write_mesh_set(), "--runs", "1"});
+    ASSERT_EQ(text.exit_code, 0) << text.err;
+    EXPECT_NE(text.out.find("with the distortion measurement / without: median"), std::string::npos)
+        << text.out;
+}
+
 TEST_F(PmcBench, SummarizesTheMedianRatiosOfTheMeasuredMeshes) {
     const BenchRun run = pmc_bench({write_mesh_set(), "--json", "--runs", "1"});
     ASSERT_EQ(run.exit_code, 0) << run.err;
