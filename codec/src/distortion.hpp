@@ -32,7 +32,7 @@ class DistortionMeter {
 
     // Queues the symmetric distance from the reference to these triangles (distance.hpp): the
     // reference's samples are measured against them now (their hierarchy is not kept), their
-    // own samples are kept for results().
+    // own samples are kept for results(): memory O(samples) per surface queued.
     void add(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles);
 
     // The distances of the surfaces add() queued since the last call, in the order added. The

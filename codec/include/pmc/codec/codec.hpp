@@ -41,7 +41,9 @@ struct EncodeOptions {
     // not depend on it to decode, so it is not recorded.
     bool error_driven_decimation = true;
     // Each LOD's distance to the input (distance.hpp), measured at encode time and stored in
-    // the LOD table; distortion_samples area samples per surface and LOD.
+    // the LOD table; distortion_samples area samples per surface and LOD. Every LOD's samples
+    // (and a quarter as many vertices) are kept until the encoder measures them all
+    // together: about 45 bytes each, 3 MB for 27 LODs at the default.
     bool measure_distortion = true;
     std::uint32_t distortion_samples = k_default_distortion_samples;
     // The full stream restores the input's coordinates bit for bit (exact_positions.hpp), at
