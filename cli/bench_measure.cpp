@@ -35,6 +35,24 @@ void record_mesh_shape(const Mesh& mesh, BenchRow& row) {
 
 enum class WithoutDistortion { skip, time };
 
+// Encodes `runs` times, each encode's time into `times`; the first stream into `first` (the
+// stream is deterministic). `step` names a failure.
+std::optional<std::string> time_encodes(const Mesh& mesh, const codec::EncodeOptions& options,
+                                        int runs, const std::string& step,
+                                        std::vector<double>& times,
+                                        std::optional<codec::Encoded>& first) {
+    for (int run = 0; run < runs; ++run) {
+        const auto start = Clock::now();
+        Result<codec::Encoded> result = codec::encode(mesh, options);
+        times.push_back(seconds_since(start));
+        if (!result.ok())
+            return describe_failure(step, result.error());
+        if (!first)
+            first = std::move(result).value();
+    }
+    return std::nullopt;
+}
+
 // Encodes `options.runs` times (the stream is deterministic, so the first is kept), then decodes
 // the stream as often and checks the result is the whole mesh; with WithoutDistortion::time,
 // also encodes as often without the distortion measurement.
@@ -46,15 +64,9 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
     apply_attribute_precision(options.attributes, encode_options);
     std::optional<codec::Encoded> encoded;
     std::vector<double> encode_times, decode_times;
-    for (int run = 0; run < options.runs; ++run) {
-        const auto start = Clock::now();
-        Result<codec::Encoded> result = codec::encode(mesh, encode_options);
-        encode_times.push_back(seconds_since(start));
-        if (!result.ok())
-            return describe_failure("pmc encode", result.error());
-        if (!encoded)
-            encoded = std::move(result).value();
-    }
+    if (auto error =
+            time_encodes(mesh, encode_options, options.runs, "pmc encode", encode_times, encoded))
+        return error;
     for (int run = 0; run < options.runs; ++run) {
         const auto start = Clock::now();
         const Result<codec::Decoded> decoded = codec::decode(encoded->bytes);
@@ -69,17 +81,16 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
                    std::to_string(mesh.face_count());
         }
     }
-    encode_options.measure_distortion = false;
-    std::vector<double> plain_times;
-    for (int run = 0; without == WithoutDistortion::time && run < options.runs; ++run) {
-        const auto start = Clock::now();
-        Result<codec::Encoded> result = codec::encode(mesh, encode_options);
-        plain_times.push_back(seconds_since(start));
-        if (!result.ok())
-            return describe_failure("pmc encode without distortion", result.error());
-        out.bytes_without_distortion = result->bytes.size();
+    if (without == WithoutDistortion::time) {
+        encode_options.measure_distortion = false;
+        std::optional<codec::Encoded> plain;
+        std::vector<double> plain_times;
+        if (auto error = time_encodes(mesh, encode_options, options.runs,
+                                      "pmc encode without distortion", plain_times, plain))
+            return error;
+        out.bytes_without_distortion = plain ? plain->bytes.size() : 0;
+        out.encode_seconds_without_distortion = median(std::move(plain_times));
     }
-    out.encode_seconds_without_distortion = median(std::move(plain_times));
     out.lods = static_cast<std::uint32_t>(encoded->info.lods.size());
     out.bytes = encoded->bytes.size();
     out.stats = encoded->stats;

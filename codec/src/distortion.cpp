@@ -136,24 +136,35 @@ DistortionMeter::DistortionMeter(std::span<const Vec3d> input_points,
     sort_spatially(m_reference_corners);
 }
 
-DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
-                                                     std::span<const Vec3d> area_samples,
-                                                     std::span<const Vec3d> corner_samples) {
+DistortionMeter::OneSided DistortionMeter::summarize(std::span<const double> area_squared,
+                                                     std::span<const double> corner_squared) {
     OneSided out;
     double sum = 0;
-    // The samples are in spatial order (sort_spatially()), so each query starts from the last
-    // one's nearest triangle (triangle_bvh.hpp).
-    std::uint32_t hint = 0;
-    for (const Vec3d& p : area_samples) {
-        const double d = target.nearest_squared(p, hint);
+    for (const double d : area_squared) {
         sum += d;
         out.max = std::max(out.max, d);
     }
-    for (const Vec3d& p : corner_samples)
-        out.max = std::max(out.max, target.nearest_squared(p, hint));
-    out.rms = area_samples.empty() ? 0 : std::sqrt(sum / static_cast<double>(area_samples.size()));
+    for (const double d : corner_squared)
+        out.max = std::max(out.max, d);
+    out.rms = area_squared.empty() ? 0 : std::sqrt(sum / static_cast<double>(area_squared.size()));
     out.max = std::sqrt(out.max);
     return out;
+}
+
+DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
+                                                     std::span<const Vec3d> area_samples,
+                                                     std::span<const Vec3d> corner_samples) {
+    // The samples are in spatial order (sort_spatially()), so each query starts from the last
+    // one's nearest triangle (triangle_bvh.hpp).
+    m_squared.resize(area_samples.size() + corner_samples.size());
+    std::uint32_t hint = 0;
+    std::size_t i = 0;
+    for (const Vec3d& p : area_samples)
+        m_squared[i++] = target.nearest_squared(p, hint);
+    for (const Vec3d& p : corner_samples)
+        m_squared[i++] = target.nearest_squared(p, hint);
+    const std::span<const double> squared(m_squared);
+    return summarize(squared.first(area_samples.size()), squared.subspan(area_samples.size()));
 }
 
 void DistortionMeter::add(std::span<const Vec3d> input_points,
@@ -195,23 +206,15 @@ std::vector<SurfaceDistance> DistortionMeter::results() {
             out.push_back({inf, inf});
             continue;
         }
-        if (q.begin == q.end) {  // nothing to measure against
+        if (q.begin == q.end) {  // no reference surface: nothing to measure against
             out.push_back({});
             continue;
         }
         // Summed in each surface's own sample order, so the figures are those of a pass over
         // that surface alone.
-        OneSided backward;
-        double sum = 0;
-        for (std::size_t i = q.begin; i < q.corners; ++i) {
-            sum += squared[i];
-            backward.max = std::max(backward.max, squared[i]);
-        }
-        for (std::size_t i = q.corners; i < q.end; ++i)
-            backward.max = std::max(backward.max, squared[i]);
-        const std::size_t area = q.corners - q.begin;
-        backward.rms = area == 0 ? 0 : std::sqrt(sum / static_cast<double>(area));
-        backward.max = std::sqrt(backward.max);
+        const std::span<const double> all(squared);
+        const OneSided backward = summarize(all.subspan(q.begin, q.corners - q.begin),
+                                            all.subspan(q.corners, q.end - q.corners));
         out.push_back({std::max(q.forward.rms, backward.rms) / m_diagonal,
                        std::max(q.forward.max, backward.max) / m_diagonal});
     }

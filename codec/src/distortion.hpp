@@ -47,8 +47,12 @@ class DistortionMeter {
     struct OneSided {
         double rms = 0, max = 0;
     };
-    static OneSided one_sided(const TriangleBvh& target, std::span<const Vec3d> area_samples,
-                              std::span<const Vec3d> corner_samples);
+    // RMS over the area samples' squared distances, maximum over those and the corners'.
+    static OneSided summarize(std::span<const double> area_squared,
+                              std::span<const double> corner_squared);
+    // The distances from these samples to `target`.
+    OneSided one_sided(const TriangleBvh& target, std::span<const Vec3d> area_samples,
+                       std::span<const Vec3d> corner_samples);
     // A queued surface: its samples are m_queued_samples[begin, corners) (area samples, in
     // spatial order) and [corners, end) (vertices, for the maximum).
     struct Queued {
@@ -71,6 +75,7 @@ class DistortionMeter {
     std::vector<Vec3d> m_candidate_samples, m_candidate_corners;
     std::vector<Queued> m_queued;
     std::vector<Vec3d> m_queued_samples;
+    std::vector<double> m_squared;  // one_sided()'s distances
 };
 
 }  // namespace pmc::codec

@@ -5,6 +5,7 @@
 // coarsest first (format.hpp).
 
 #include <algorithm>
+#include <cassert>
 #include <limits>
 #include <optional>
 #include <string>

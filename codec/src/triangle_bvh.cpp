@@ -352,27 +352,12 @@ double TriangleBvh::search(const Vec3d& p, double best, std::uint32_t* nearest) 
         const double far_distance = first_is_0 ? d1 : d0;
         if (far_distance < best) {
             const int side = 1 - near_side;
-            prefetch_child(node.child[side], node.count[side]);
             stack[top++] = {node.child[side], node.count[side], far_distance};
         }
         if (near_distance < best)
             stack[top++] = {node.child[near_side], node.count[near_side], near_distance};
     }
     return best;
-}
-
-void TriangleBvh::prefetch_child(std::uint32_t index, std::uint32_t count) const {
-#if defined(__GNUC__)
-    if (count == 0) {
-        __builtin_prefetch(&m_nodes[index]);
-    } else {
-        __builtin_prefetch(&m_triangles[index]);
-        __builtin_prefetch(&m_triangles[index + count - 1]);
-    }
-#else
-    (void)index;
-    (void)count;
-#endif
 }
 
 }  // namespace pmc::codec

@@ -61,7 +61,6 @@ class TriangleBvh {
     void set_child(Node& node, int side, const ChildBox& child) const;
     ChildBox build_node(std::uint32_t begin, std::uint32_t end, int bit);
     double search(const Vec3d& p, double best, std::uint32_t* nearest) const;
-    void prefetch_child(std::uint32_t index, std::uint32_t count) const;
 
     // Large arrays (large_array.hpp): a 1M-face mesh's hierarchy is hundreds of megabytes.
     LargeVector<Triangle> m_triangles;  // in leaf order

@@ -7,6 +7,7 @@
 #include "pmc/codec/triangulate.hpp"
 
 #include "large_array.hpp"
+#include "stamp_set.hpp"
 #include "unit_scale.hpp"
 
 namespace pmc::codec {
@@ -244,19 +245,19 @@ class FaceNormals {
   public:
     void reset(std::size_t faces) {
         m_normals.resize(faces);
-        m_known.assign(faces, 0);
+        m_known.reset(faces);
     }
     const Vec3d& of(const Mesh& mesh, std::uint32_t f) {
-        if (m_known[f] == 0) {
+        if (!m_known.contains(f)) {
             m_normals[f] = face_normal(mesh, f);
-            m_known[f] = 1;
+            m_known.insert(f);
         }
         return m_normals[f];
     }
 
   private:
     LargeVector<Vec3d> m_normals;
-    LargeVector<std::uint8_t> m_known;
+    StampSet m_known;
 };
 
 // The working arrays of faces_across().
