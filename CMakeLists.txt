@@ -64,6 +64,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 add_subdirectory(codec)
+add_subdirectory(parallel)
 add_subdirectory(storage)
 add_subdirectory(daemon)
 add_subdirectory(cli)

@@ -10,7 +10,7 @@ add_library(pmc_cli STATIC ${PMC_CLI_SOURCES})
 # Boost's own code, not ours).
 set_source_files_properties(serve/http_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 target_include_directories(pmc_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pmc_cli PUBLIC pmc_storage pmc_io pmc_codec CLI11::CLI11 pmc_sanitize
+target_link_libraries(pmc_cli PUBLIC pmc_storage pmc_io pmc_codec pmc_parallel CLI11::CLI11 pmc_sanitize
                               spdlog::spdlog Boost::headers Threads::Threads
                               PRIVATE pmc_warnings draco::draco OpenMeshCore OpenMeshTools)
 endif()

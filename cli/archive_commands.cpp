@@ -26,6 +26,7 @@
 #include "pmc/io/byte_size.hpp"
 #include "pmc/io/file.hpp"
 #include "pmc/io/printable.hpp"
+#include "pmc/parallel/tbb_concurrency.hpp"
 #include "pmc/storage/archiver.hpp"
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/paths.hpp"
@@ -103,6 +104,7 @@ bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_fil
     request.name = *name;
     request.options.bits = args.bits;
     request.options.exact_positions = args.exact_positions;
+    request.options.concurrency = &parallel::tbb_concurrency();
     apply_attribute_precision(args.attributes, request.options);
     request.draco_baseline = !args.no_draco_baseline;
     request.max_file_bytes = max_file_bytes;

@@ -2,11 +2,13 @@
 
 #include "pmc/codec/codec.hpp"
 #include "pmc/io/mesh_file.hpp"
+#include "pmc/parallel/tbb_concurrency.hpp"
 #include "pmc/storage/draco_baseline.hpp"
 
 #include <algorithm>
 #include <cassert>
 #include <chrono>
+#include <ctime>
 #include <optional>
 #include <span>
 #include <string>
@@ -35,16 +37,23 @@ void record_mesh_shape(const Mesh& mesh, BenchRow& row) {
 
 enum class WithoutDistortion { skip, time };
 
-// Encodes `runs` times, each encode's time into `times`; the first stream into `first` (the
-// stream is deterministic). `step` names a failure.
+// The process's CPU time so far, every thread's, in seconds.
+double process_cpu_seconds() {
+    return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
+// Encodes `runs` times, each encode's time and CPU time into `times` and `cpu_times`; the first
+// stream into `first` (the stream is deterministic). `step` names a failure.
 std::optional<std::string> time_encodes(const Mesh& mesh, const codec::EncodeOptions& options,
                                         int runs, const std::string& step,
-                                        std::vector<double>& times,
+                                        std::vector<double>& times, std::vector<double>& cpu_times,
                                         std::optional<codec::Encoded>& first) {
     for (int run = 0; run < runs; ++run) {
         const auto start = Clock::now();
+        const double cpu_start = process_cpu_seconds();
         Result<codec::Encoded> result = codec::encode(mesh, options);
         times.push_back(seconds_since(start));
+        cpu_times.push_back(process_cpu_seconds() - cpu_start);
         if (!result.ok())
             return describe_failure(step, result.error());
         if (!first)
@@ -61,11 +70,12 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
     codec::EncodeOptions encode_options;
     encode_options.bits = options.bits;
     encode_options.exact_positions = options.exact_positions;
+    encode_options.concurrency = &parallel::tbb_concurrency();  // as pmc encode runs
     apply_attribute_precision(options.attributes, encode_options);
     std::optional<codec::Encoded> encoded;
-    std::vector<double> encode_times, decode_times;
-    if (auto error =
-            time_encodes(mesh, encode_options, options.runs, "pmc encode", encode_times, encoded))
+    std::vector<double> encode_times, encode_cpu_times, decode_times;
+    if (auto error = time_encodes(mesh, encode_options, options.runs, "pmc encode", encode_times,
+                                  encode_cpu_times, encoded))
         return error;
     for (int run = 0; run < options.runs; ++run) {
         const auto start = Clock::now();
@@ -84,17 +94,20 @@ std::optional<std::string> measure_pmc(const Mesh& mesh, const BenchOptions& opt
     if (without == WithoutDistortion::time) {
         encode_options.measure_distortion = false;
         std::optional<codec::Encoded> plain;
-        std::vector<double> plain_times;
-        if (auto error = time_encodes(mesh, encode_options, options.runs,
-                                      "pmc encode without distortion", plain_times, plain))
+        std::vector<double> plain_times, plain_cpu_times;
+        if (auto error =
+                time_encodes(mesh, encode_options, options.runs, "pmc encode without distortion",
+                             plain_times, plain_cpu_times, plain))
             return error;
         out.bytes_without_distortion = plain ? plain->bytes.size() : 0;
         out.encode_seconds_without_distortion = median(std::move(plain_times));
+        out.encode_cpu_seconds_without_distortion = median(std::move(plain_cpu_times));
     }
     out.lods = static_cast<std::uint32_t>(encoded->info.lods.size());
     out.bytes = encoded->bytes.size();
     out.stats = encoded->stats;
     out.encode_seconds = median(std::move(encode_times));
+    out.encode_cpu_seconds = median(std::move(encode_cpu_times));
     out.decode_seconds = median(std::move(decode_times));
     return std::nullopt;
 }

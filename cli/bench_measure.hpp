@@ -40,10 +40,12 @@ struct PmcMeasure {
     // LOD's figures (a mesh that is not a 2-manifold, or exact positions).
     codec::EncodeStats stats;
     double encode_seconds = 0;
+    double encode_cpu_seconds = 0;  // of every thread of the process, during the encode
     double decode_seconds = 0;
     // The same encode without the per-LOD distortion measurement (pmc encode --no-distortion),
     // for the positions-only row: what the measurement costs.
     double encode_seconds_without_distortion = 0;
+    double encode_cpu_seconds_without_distortion = 0;
     std::uint64_t bytes_without_distortion = 0;
 };
 

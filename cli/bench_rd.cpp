@@ -4,6 +4,7 @@
 
 #include "bench_measure.hpp"
 #include "pmc/io/mesh_file.hpp"
+#include "pmc/parallel/tbb_concurrency.hpp"
 
 namespace pmc::cli {
 namespace {
@@ -12,6 +13,7 @@ std::optional<std::string> measure_lods(const Mesh& mesh, const RdOptions& optio
     codec::EncodeOptions encode_options;
     encode_options.bits = options.bits;
     encode_options.error_driven_decimation = !options.plain_decimation;
+    encode_options.concurrency = &parallel::tbb_concurrency();
     Result<codec::Encoded> encoded = codec::encode(mesh, encode_options);
     if (!encoded.ok())
         return describe_failure("pmc encode", encoded.error());

@@ -247,6 +247,9 @@ void write_json_pmc(JsonWriter& json, const BenchRow& row) {
     json.end_object();
     json.field("encode_seconds", row.pmc.encode_seconds);
     json.field("encode_seconds_without_distortion", row.pmc.encode_seconds_without_distortion);
+    json.field("encode_cpu_seconds", row.pmc.encode_cpu_seconds);
+    json.field("encode_cpu_seconds_without_distortion",
+               row.pmc.encode_cpu_seconds_without_distortion);
     json.field("bytes_without_distortion", row.pmc.bytes_without_distortion);
     json.field("decode_seconds", row.pmc.decode_seconds);
     json.key("restore");
@@ -387,6 +390,19 @@ void write_json_median(JsonWriter& json, const char* name, const RatioMedian& me
     json.end_object();
 }
 
+void write_json_time_ratio(JsonWriter& json, const char* name, const TimeRatio& ratio) {
+    json.key(name);
+    json.begin_object();
+    json.key("median");
+    if (ratio.median)
+        json.value(*ratio.median);
+    else
+        json.null();
+    json.field("max", ratio.max);
+    json.field("max_mesh", ratio.max_mesh);
+    json.end_object();
+}
+
 void write_json_summary(JsonWriter& json, const BenchSummary& summary,
                         const BenchOptions& options) {
     json.key("summary");
@@ -404,16 +420,8 @@ void write_json_summary(JsonWriter& json, const BenchSummary& summary,
     write_json_median(json, "polygon", summary.polygon);
     write_json_median(json, "triangle", summary.triangle);
     write_json_median(json, "attributes", summary.attributes);
-    json.key("distortion_cost");
-    json.begin_object();
-    json.key("median");
-    if (summary.distortion_cost_median)
-        json.value(*summary.distortion_cost_median);
-    else
-        json.null();
-    json.field("max", summary.distortion_cost_max);
-    json.field("max_mesh", summary.distortion_cost_max_mesh);
-    json.end_object();
+    write_json_time_ratio(json, "distortion_cost", summary.distortion_cost);
+    write_json_time_ratio(json, "distortion_cpu_cost", summary.distortion_cpu_cost);
     json.end_object();
 }
 
@@ -429,6 +437,26 @@ std::string format_face_degrees(const BenchRow& row) {
     return text;
 }
 
+// row.pmc.*with / row.pmc.*without over the rows that measured both.
+TimeRatio time_ratio(const std::vector<BenchRow>& rows, double PmcMeasure::*with,
+                     double PmcMeasure::*without) {
+    TimeRatio ratio;
+    std::vector<double> values;
+    for (const BenchRow& row : rows) {
+        if (row.error || !(row.pmc.*without > 0))
+            continue;
+        const double value = row.pmc.*with / row.pmc.*without;
+        values.push_back(value);
+        if (value > ratio.max) {
+            ratio.max = value;
+            ratio.max_mesh = row.label;
+        }
+    }
+    if (!values.empty())
+        ratio.median = median(std::move(values));
+    return ratio;
+}
+
 BenchSummary summarize(const std::vector<BenchRow>& rows) {
     BenchSummary summary;
     summary.meshes = rows.size();
@@ -438,19 +466,10 @@ BenchSummary summarize(const std::vector<BenchRow>& rows) {
     summary.polygon = ratio_median(rows, MeshClass::polygon);
     summary.triangle = ratio_median(rows, MeshClass::triangle);
     summary.attributes = ratio_median(rows, MeshClass::attributes);
-    std::vector<double> costs;
-    for (const BenchRow& row : rows) {
-        if (row.error || !(row.pmc.encode_seconds_without_distortion > 0))
-            continue;
-        const double cost = row.pmc.encode_seconds / row.pmc.encode_seconds_without_distortion;
-        costs.push_back(cost);
-        if (cost > summary.distortion_cost_max) {
-            summary.distortion_cost_max = cost;
-            summary.distortion_cost_max_mesh = row.label;
-        }
-    }
-    if (!costs.empty())
-        summary.distortion_cost_median = median(std::move(costs));
+    summary.distortion_cost = time_ratio(rows, &PmcMeasure::encode_seconds,
+                                         &PmcMeasure::encode_seconds_without_distortion);
+    summary.distortion_cpu_cost = time_ratio(rows, &PmcMeasure::encode_cpu_seconds,
+                                             &PmcMeasure::encode_cpu_seconds_without_distortion);
     return summary;
 }
 
@@ -470,11 +489,17 @@ void write_bench_text(std::ostream& out, const std::vector<BenchRow>& rows,
         << "median pmc/draco (level " << k_bench_reference_draco_level << ", polygons restored):\n"
         << ratio_line("all meshes", summary.all) << ratio_line("polygon meshes", summary.polygon)
         << ratio_line("triangle meshes", summary.triangle);
-    if (summary.distortion_cost_median) {
-        out << "pmc encode time with the distortion measurement / without: median "
-            << fixed(*summary.distortion_cost_median, 2) << ", largest "
-            << fixed(summary.distortion_cost_max, 2) << " (" << summary.distortion_cost_max_mesh
-            << ")\n";
+    const auto ratio_text = [](const TimeRatio& ratio) {
+        return "median " + fixed(*ratio.median, 2) + ", largest " + fixed(ratio.max, 2) + " (" +
+               ratio.max_mesh + ")";
+    };
+    if (summary.distortion_cost.median) {
+        out << "pmc encode time with the distortion measurement / without: "
+            << ratio_text(summary.distortion_cost) << "\n";
+    }
+    if (summary.distortion_cpu_cost.median) {
+        out << "pmc encode CPU time (all threads) with the distortion measurement / without: "
+            << ratio_text(summary.distortion_cpu_cost) << "\n";
     }
     if (summary.attributes.meshes > 0) {
         out << "median pmc/draco with attributes (level " << k_bench_reference_draco_level

@@ -32,6 +32,13 @@ struct RatioMedian {
     std::optional<double> ratio;  // their median ratio; empty when there are none
 };
 
+// A ratio of times across the measured meshes: its median, and the largest with its mesh.
+struct TimeRatio {
+    std::optional<double> median;  // empty when no mesh was measured
+    double max = 0;
+    std::string max_mesh;
+};
+
 struct BenchSummary {
     std::size_t meshes = 0;  // rows, failed ones included
     std::size_t failed = 0;
@@ -39,11 +46,10 @@ struct BenchSummary {
     RatioMedian polygon;     // some face of degree > 3
     RatioMedian triangle;    // triangles only
     RatioMedian attributes;  // meshes with attributes: pmc's full stream / Draco with them
-    // pmc's encode time with the distortion measurement over its time without, across the
-    // measured meshes: the median, and the largest with its mesh's label.
-    std::optional<double> distortion_cost_median;
-    double distortion_cost_max = 0;
-    std::string distortion_cost_max_mesh;
+    // pmc's encode time with the distortion measurement over its time without: wall-clock
+    // time, and CPU time (all the process's threads: the measurement runs beside the
+    // decimation, so it costs more CPU than time).
+    TimeRatio distortion_cost, distortion_cpu_cost;
 };
 
 BenchSummary summarize(const std::vector<BenchRow>& rows);

@@ -32,6 +32,7 @@
 #include "pmc/io/mesh_file.hpp"
 #include "pmc/io/printable.hpp"
 #include "pmc/io/synthetic.hpp"
+#include "pmc/parallel/tbb_concurrency.hpp"
 
 namespace pmc::cli {
 
@@ -170,6 +171,7 @@ void run_encode(const EncodeArgs& args) {
     options.connectivity_prediction = !args.no_connectivity_prediction;
     options.adaptive_quantization = args.adaptive_quantization;
     options.measure_distortion = !args.no_distortion;
+    options.concurrency = &parallel::tbb_concurrency();
     options.error_driven_decimation = !args.plain_decimation;
     options.exact_positions = args.exact_positions;
     apply_attribute_precision(args.attributes, options);

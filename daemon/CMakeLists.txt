@@ -5,7 +5,7 @@ if(PMC_DAEMON_SOURCES AND TARGET pmc_storage)
   add_library(pmc_daemon STATIC ${PMC_DAEMON_SOURCES})
   target_include_directories(pmc_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(pmc_daemon PUBLIC pmc_storage pmc_sanitize TBB::tbb spdlog::spdlog
+  target_link_libraries(pmc_daemon PUBLIC pmc_storage pmc_parallel pmc_sanitize TBB::tbb spdlog::spdlog
                                    Threads::Threads PRIVATE pmc_warnings)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
     add_executable(pmcd main.cpp)

@@ -56,6 +56,10 @@ void sample_corners(std::span<const Vec3d> points, std::span<const std::uint32_t
 // hierarchy answers every LOD's samples and keeps the default leaves.
 constexpr std::uint32_t k_candidate_leaf_triangles = 16;
 
+// Queries per batch when they run in parallel: enough to amortize a batch's start (its first
+// query starts from no nearby hint), small enough that 2,500 samples make several batches.
+constexpr std::size_t k_query_batch = 512;
+
 // Vertices checked for the maximum besides the area samples: the maximum is often at a corner
 // (a cut-off tip, a moved vertex), and a quarter of the area samples' cost finds most of them.
 std::uint32_t corner_samples(std::uint32_t area_samples) {
@@ -123,8 +127,10 @@ std::span<const Vec3d> DistortionMeter::scaled(std::span<const Vec3d> points) {
 }
 
 DistortionMeter::DistortionMeter(std::span<const Vec3d> input_points,
-                                 std::span<const std::uint32_t> triangles, std::uint32_t samples)
+                                 std::span<const std::uint32_t> triangles, std::uint32_t samples,
+                                 Concurrency* concurrency)
     : m_samples(std::max<std::uint32_t>(samples, 1)),
+      m_concurrency(concurrency),
       m_scale(unit_scale(largest_magnitude(input_points, triangles))),
       m_reference_empty(triangles.empty()) {
     const std::span<const Vec3d> points = scaled(input_points);
@@ -151,19 +157,33 @@ DistortionMeter::OneSided DistortionMeter::summarize(std::span<const double> are
     return out;
 }
 
+void DistortionMeter::query(const TriangleBvh& target, std::span<const Vec3d> points,
+                            std::span<const std::uint32_t> order, std::span<double> squared) {
+    // Points in spatial order (sort_spatially(), spatial_order()): each query starts from the
+    // last one's nearest triangle (triangle_bvh.hpp). A batch starts afresh, and every answer
+    // is the exact nearest distance, so how the points are batched changes no figure.
+    const auto batch = [&](std::size_t b) {
+        const std::size_t end = std::min(squared.size(), (b + 1) * k_query_batch);
+        std::uint32_t hint = 0;
+        for (std::size_t i = b * k_query_batch; i < end; ++i)
+            squared[i] = target.nearest_squared(points[order.empty() ? i : order[i]], hint);
+    };
+    const std::size_t batches = (squared.size() + k_query_batch - 1) / k_query_batch;
+    if (m_concurrency != nullptr && batches > 1) {
+        m_concurrency->for_each(batches, batch);
+        return;
+    }
+    for (std::size_t b = 0; b < batches; ++b)
+        batch(b);
+}
+
 DistortionMeter::OneSided DistortionMeter::one_sided(const TriangleBvh& target,
                                                      std::span<const Vec3d> area_samples,
                                                      std::span<const Vec3d> corner_samples) {
-    // The samples are in spatial order (sort_spatially()), so each query starts from the last
-    // one's nearest triangle (triangle_bvh.hpp).
     m_squared.resize(area_samples.size() + corner_samples.size());
-    std::uint32_t hint = 0;
-    std::size_t i = 0;
-    for (const Vec3d& p : area_samples)
-        m_squared[i++] = target.nearest_squared(p, hint);
-    for (const Vec3d& p : corner_samples)
-        m_squared[i++] = target.nearest_squared(p, hint);
-    const std::span<const double> squared(m_squared);
+    const std::span<double> squared(m_squared);
+    query(target, area_samples, {}, squared.first(area_samples.size()));
+    query(target, corner_samples, {}, squared.subspan(area_samples.size()));
     return summarize(squared.first(area_samples.size()), squared.subspan(area_samples.size()));
 }
 
@@ -194,10 +214,12 @@ void DistortionMeter::add(std::span<const Vec3d> input_points,
 
 std::vector<SurfaceDistance> DistortionMeter::results() {
     // Every queued sample's squared distance to the reference, queried in spatial order.
+    const std::vector<std::uint32_t> order = spatial_order(m_queued_samples);
+    std::vector<double> in_order(m_queued_samples.size());
+    query(m_reference, m_queued_samples, order, in_order);
     std::vector<double> squared(m_queued_samples.size());
-    std::uint32_t hint = 0;
-    for (const std::uint32_t i : spatial_order(m_queued_samples))
-        squared[i] = m_reference.nearest_squared(m_queued_samples[i], hint);
+    for (std::size_t i = 0; i < order.size(); ++i)
+        squared[order[i]] = in_order[i];
     std::vector<SurfaceDistance> out;
     out.reserve(m_queued.size());
     for (const Queued& q : m_queued) {

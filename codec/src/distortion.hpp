@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "pmc/codec/concurrency.hpp"
 #include "pmc/codec/distance.hpp"
 #include "triangle_bvh.hpp"
 
@@ -27,8 +28,9 @@ void sample_surface(std::span<const Vec3d> points, std::span<const std::uint32_t
 class DistortionMeter {
   public:
     // `triangles`: 3 indices into `points` per triangle. `samples`: area samples per surface.
+    // With `concurrency`, the queries run on it in batches (the figures are the same).
     DistortionMeter(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles,
-                    std::uint32_t samples);
+                    std::uint32_t samples, Concurrency* concurrency = nullptr);
 
     // Queues the symmetric distance from the reference to these triangles (distance.hpp): the
     // reference's samples are measured against them now (their hierarchy is not kept), their
@@ -53,6 +55,10 @@ class DistortionMeter {
     // The distances from these samples to `target`.
     OneSided one_sided(const TriangleBvh& target, std::span<const Vec3d> area_samples,
                        std::span<const Vec3d> corner_samples);
+    // squared[i] = the squared distance from points[order[i]] to `target` (order empty: i),
+    // the points queried in that order, in batches on m_concurrency when there is one.
+    void query(const TriangleBvh& target, std::span<const Vec3d> points,
+               std::span<const std::uint32_t> order, std::span<double> squared);
     // A queued surface: its samples are m_queued_samples[begin, corners) (area samples, in
     // spatial order) and [corners, end) (vertices, for the maximum).
     struct Queued {
@@ -65,6 +71,7 @@ class DistortionMeter {
     std::span<const Vec3d> scaled(std::span<const Vec3d> points);
 
     std::uint32_t m_samples;
+    Concurrency* m_concurrency;
     double m_scale = 1;  // a power of two
     std::vector<Vec3d> m_scaled;
     double m_diagonal = 0;

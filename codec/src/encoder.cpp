@@ -17,7 +17,6 @@
 #include "corner_twins.hpp"
 #include "decimation.hpp"
 #include "decision_log.hpp"
-#include "distortion.hpp"
 #include "face_conquest.hpp"
 #include "format.hpp"
 #include "geometry.hpp"
@@ -25,8 +24,8 @@
 #include "input_order.hpp"
 #include "lifting.hpp"
 #include "lod_chunk.hpp"
+#include "lod_distortion.hpp"
 #include "pmc/codec/codec.hpp"
-#include "pmc/codec/triangulate.hpp"
 #include "pmc/codec/validate.hpp"
 #include "quantize.hpp"
 #include "restore_chunk.hpp"
@@ -104,11 +103,8 @@ class Encoder {
           m_precision(options.bits),
           m_volume(volume),
           m_original(std::move(original)) {
-        if (options.measure_distortion) {
-            const Mesh reference = triangulate(input, Triangulation::surface);
-            m_meter.emplace(reference.positions, reference.face_indices,
-                            options.distortion_samples);
-        }
+        if (options.measure_distortion)
+            m_distortion.emplace(input, options.distortion_samples, options.concurrency);
         m_lods.push_back(input_record(static_cast<Index>(input.face_count()), component_starts));
         if (m_options.lifting)
             m_state.lift_sums = &m_lift_sums;
@@ -261,6 +257,8 @@ class Encoder {
             m_decimated = true;
             m_lods.push_back(record_coded());
         }
+        if (m_distortion)
+            m_distortion->finish();  // measured while the logs are coded
     }
 
     // After a step that found (too) few centres: the next tries more, with the gate open if it
@@ -564,30 +562,25 @@ class Encoder {
     }
 
     // Queues the mesh as it is now, as the decoder will output it at this LOD, to be measured
-    // against the input by take_distortion().
+    // against the input (lod_distortion.hpp); take_distortion() collects the figures.
     void measure_distortion() {
-        if (!m_meter)
+        if (!m_distortion)
             return;
         Grid grid = m_grid;
         grid.coarsening = m_options.bits - m_precision;
-        m_lod_positions.resize(m_mesh.vertex_slots());
-        for (Index v = 0; v < m_mesh.vertex_slots(); ++v)
-            m_lod_positions[v] = grid.position(m_mesh.position(v));
-        m_mesh.to_mesh(m_lod_positions, m_lod_mesh);
-        m_triangulator.run(m_lod_mesh, Triangulation::surface, m_lod_triangles);
-        m_meter->add(m_lod_mesh.positions, m_lod_triangles);
+        m_distortion->add(m_mesh, grid);
     }
 
-    // Every LOD's distortion into its record (the meter measured them in the order m_lods
-    // holds them), and the meter's memory back.
+    // Every LOD's distortion into its record (they were queued in the order m_lods holds
+    // them), and the measurement's memory back.
     void take_distortion() {
-        if (!m_meter)
+        if (!m_distortion)
             return;
-        const std::vector<SurfaceDistance> figures = m_meter->results();
+        const std::vector<SurfaceDistance> figures = m_distortion->results();
         assert(figures.size() == m_lods.size());
         for (std::size_t k = 0; k < m_lods.size(); ++k)
             m_lods[k].distortion = figures[k];
-        m_meter.reset();
+        m_distortion.reset();
     }
 
     // Compacts the mesh in the conquest order the last pass over it collected and numbered
@@ -782,14 +775,9 @@ class Encoder {
 
     HalfedgeMesh m_mesh;
     EncodeOptions m_options;
-    Grid m_grid;                             // the input's (full precision)
-    std::optional<DistortionMeter> m_meter;  // the input triangulated, when measuring
-    // measure_distortion()'s buffers, kept from LOD to LOD.
-    std::vector<Vec3d> m_lod_positions;
-    Mesh m_lod_mesh;
-    std::vector<std::uint32_t> m_lod_triangles;
-    Triangulator m_triangulator;
-    bool m_last_convex_step_large = false;  // see decimate_all()
+    Grid m_grid;                                // the input's (full precision)
+    std::optional<LodDistortion> m_distortion;  // when measuring
+    bool m_last_convex_step_large = false;      // see decimate_all()
     std::vector<Index> m_departures, m_isolated;
     DecimationState m_state;
     std::vector<LodRecord> m_lods;

@@ -9,6 +9,7 @@
 #include "pmc/daemon/signals.hpp"
 #include "pmc/io/file.hpp"
 #include "pmc/io/printable.hpp"
+#include "pmc/parallel/tbb_concurrency.hpp"
 #include "pmc/storage/archiver.hpp"
 #include "pmc/storage/claims.hpp"
 #include "pmc/storage/paths.hpp"
@@ -411,6 +412,7 @@ void Daemon::Impl::submit(const fs::path& source) {
     request.options.attribute_bits = config.attribute_bits;
     request.options.normal_bits = config.normal_bits;
     request.options.exact_attributes = config.exact_attributes;
+    request.options.concurrency = &parallel::tbb_concurrency();  // the scheduler isolates it
     request.draco_baseline = config.draco_baseline == DracoBaseline::yes;
     // Opened beneath its root: no link on the way is followed, even one renamed in meanwhile.
     request.open.beneath = *root;

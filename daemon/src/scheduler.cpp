@@ -74,7 +74,9 @@ void Scheduler::Impl::run_task(const storage::ArchiveRequest& request) {
         }
         ++running;
     }
-    results.push(prepare_safely(request));
+    // Isolated: while the encode waits for its own distortion job (tbb_concurrency.hpp), this
+    // thread may run that job, never another mesh's task.
+    results.push(tbb::this_task_arena::isolate([&] { return prepare_safely(request); }));
     {
         std::lock_guard lock(mutex);
         --running;

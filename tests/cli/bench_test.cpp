@@ -206,6 +206,8 @@ TEST_F(PmcBench, TimesTheEncodeWithoutTheDistortionMeasurementToo) {
     for (std::size_t i = 0; i < 2; ++i) {
         const JsonValue& pmc = report["meshes"][i]["pmc"];
         EXPECT_GT(pmc["encode_seconds_without_distortion"].as_double(), 0.0);
+        EXPECT_GT(pmc["encode_cpu_seconds"].as_double(), 0.0);
+        EXPECT_GT(pmc["encode_cpu_seconds_without_distortion"].as_double(), 0.0);
         EXPECT_EQ(pmc["bytes_without_distortion"].as_uint(),
                   pmc["bytes"].as_uint() - 4 * pmc["lods"].as_uint());
     }
@@ -215,9 +217,17 @@ TEST_F(PmcBench, TimesTheEncodeWithoutTheDistortionMeasurementToo) {
     EXPECT_GE(cost["max"].as_double(), cost["median"].as_double());
     const std::string worst = cost["max_mesh"].as_string();
     EXPECT_TRUE(worst == "quads.obj" || worst == "sub/sphere.off") << worst;
+    const JsonValue& cpu = report["summary"]["distortion_cpu_cost"];
+    ASSERT_TRUE(cpu["median"].is_number());
+    EXPECT_GT(cpu["median"].as_double(), 0.0);
+    EXPECT_GE(cpu["max"].as_double(), cpu["median"].as_double());
     const BenchRun text = pmc_bench({write_mesh_set(), "--runs", "1"});
     ASSERT_EQ(text.exit_code, 0) << text.err;
-    EXPECT_NE(text.out.find("with the distortion measurement / without: median"), std::string::npos)
+    EXPECT_NE(text.out.find("time with the distortion measurement / without: median"),
+              std::string::npos)
+        << text.out;
+    EXPECT_NE(text.out.find("CPU time (all threads) with the distortion measurement / without:"),
+              std::string::npos)
         << text.out;
 }
 

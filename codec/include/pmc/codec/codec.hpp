@@ -1,7 +1,8 @@
 #pragma once
 // The codec's facade: encode a mesh into a progressive stream, decode any prefix of a stream,
 // inspect a stream's header and LOD table. Pure functions: no files, threads or logging
-// (beyond the memory they keep for reuse; see release_cached_memory()).
+// (beyond the memory they keep for reuse; see release_cached_memory()); encode() runs work on
+// a caller's threads only when given EncodeOptions::concurrency.
 // Thread-safety: every function may be called concurrently on different data.
 // Safety: decode() and inspect() treat their input as hostile. Any byte string yields either
 // an error or a valid mesh; counts are validated before allocation (see DecodeLimits).
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pmc/codec/concurrency.hpp"
 #include "pmc/codec/distance.hpp"
 #include "pmc/codec/mesh.hpp"
 #include "pmc/codec/status.hpp"
@@ -46,6 +48,9 @@ struct EncodeOptions {
     // together: about 45 bytes each, 3 MB for 27 LODs at the default.
     bool measure_distortion = true;
     std::uint32_t distortion_samples = k_default_distortion_samples;
+    // Where the measurement may run beside the decimation (concurrency.hpp); none: on the
+    // calling thread. Not owned; it must outlive encode(). The stream does not depend on it.
+    Concurrency* concurrency = nullptr;
     // The full stream restores the input's coordinates bit for bit (exact_positions.hpp), at
     // the cost of a restore LOD that codes how far each lies from its grid position; every LOD
     // before it stays on the grid. Recorded in the stream.
