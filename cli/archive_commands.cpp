@@ -31,6 +31,7 @@
 #include "pmc/storage/catalog.hpp"
 #include "pmc/storage/paths.hpp"
 #include "pmc/storage/source_stamp.hpp"
+#include "thread_option.hpp"
 
 namespace pmc::cli {
 
@@ -65,6 +66,7 @@ struct AddArgs {
     bool no_draco_baseline = false;
     bool force = false;
     bool exact_positions = false;
+    unsigned threads = 0;
     AttributePrecision attributes;
 };
 
@@ -92,7 +94,7 @@ void print_outcome(const storage::ArchiveOutcome& outcome) {
 
 // One file of `pmc add`; false when it failed (recorded in the catalog when it has a name).
 bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_file_bytes,
-             storage::Archiver& archiver) {
+             codec::Concurrency* concurrency, storage::Archiver& archiver) {
     const Result<std::string> name = storage::archive_name(file, args.root);
     if (!name.ok()) {
         // No name, so nothing to record: said here, and counted as a failure.
@@ -104,7 +106,7 @@ bool add_one(const AddArgs& args, const std::string& file, std::uint64_t max_fil
     request.name = *name;
     request.options.bits = args.bits;
     request.options.exact_positions = args.exact_positions;
-    request.options.concurrency = &parallel::tbb_concurrency();
+    request.options.concurrency = concurrency;
     apply_attribute_precision(args.attributes, request.options);
     request.draco_baseline = !args.no_draco_baseline;
     request.max_file_bytes = max_file_bytes;
@@ -192,9 +194,10 @@ void run_add(const AddArgs& args) {
     }
     storage::Archive archive = open_archive(args.location, storage::ArchiveAccess::write);
     storage::Archiver archiver(archive.catalog, archive.store);
+    const parallel::EncodeThreads threads(args.threads);
     std::size_t failed = 0;
     for (const std::string& file : files) {
-        failed += add_one(args, file, max_file_bytes, archiver) ? 0 : 1;
+        failed += add_one(args, file, max_file_bytes, threads.concurrency(), archiver) ? 0 : 1;
     }
     if (failed > 0) {
         throw CommandError(std::to_string(failed) + " of " + std::to_string(files.size()) +
@@ -229,6 +232,7 @@ void add_add(CLI::App& app) {
     command->add_flag("--force", args->force, "Archive again even when the source is unchanged");
     command->add_flag("--exact-positions", args->exact_positions,
                       "Keep every coordinate bit for bit (default: quantized to --bits)");
+    add_thread_option(*command, args->threads);
     add_attribute_options(*command, args->attributes);
     command->callback([args] { run_add(*args); });
 }

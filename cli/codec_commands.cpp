@@ -33,6 +33,7 @@
 #include "pmc/io/printable.hpp"
 #include "pmc/io/synthetic.hpp"
 #include "pmc/parallel/tbb_concurrency.hpp"
+#include "thread_option.hpp"
 
 namespace pmc::cli {
 
@@ -155,6 +156,7 @@ struct EncodeArgs {
     bool no_distortion = false;
     bool plain_decimation = false;
     bool exact_positions = false;
+    unsigned threads = 0;
     AttributePrecision attributes;
 };
 
@@ -171,7 +173,8 @@ void run_encode(const EncodeArgs& args) {
     options.connectivity_prediction = !args.no_connectivity_prediction;
     options.adaptive_quantization = args.adaptive_quantization;
     options.measure_distortion = !args.no_distortion;
-    options.concurrency = &parallel::tbb_concurrency();
+    const parallel::EncodeThreads threads(args.threads);
+    options.concurrency = threads.concurrency();
     options.error_driven_decimation = !args.plain_decimation;
     options.exact_positions = args.exact_positions;
     apply_attribute_precision(args.attributes, options);
@@ -210,6 +213,7 @@ void add_encode(CLI::App& app) {
     command->add_flag("--exact-positions", args->exact_positions,
                       "The full stream restores every coordinate bit for bit (the LODs before it "
                       "stay on the grid)");
+    add_thread_option(*command, args->threads);
     add_attribute_options(*command, args->attributes);
     command->callback([args] { run_encode(*args); });
 }

@@ -1,5 +1,6 @@
 #include "pmc/parallel/tbb_concurrency.hpp"
 
+#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_group.h>
 
@@ -49,5 +50,21 @@ TbbConcurrency& tbb_concurrency() {
     static TbbConcurrency instance;
     return instance;
 }
+
+struct EncodeThreads::Cap {
+    tbb::global_control control;
+};
+
+EncodeThreads::EncodeThreads(unsigned threads) {
+    if (threads == 1)
+        return;
+    if (threads > 1) {
+        m_cap = std::make_unique<Cap>(
+            Cap{tbb::global_control(tbb::global_control::max_allowed_parallelism, threads)});
+    }
+    m_concurrency = &tbb_concurrency();
+}
+
+EncodeThreads::~EncodeThreads() = default;
 
 }  // namespace pmc::parallel

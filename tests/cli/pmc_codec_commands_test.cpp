@@ -271,6 +271,24 @@ TEST_F(PmcCommand, InfoReportsEachLodsStoredDistortionUnlessItWasNotMeasured) {
     EXPECT_NE(refused.err.find("stores no per-LOD errors"), std::string::npos) << refused.err;
 }
 
+// --threads: how many threads the encode may use; the stream does not depend on it.
+TEST_F(PmcCommand, EncodeGivesTheSameStreamWhateverItsThreads) {
+    const fs::path input = sample_file("bumpy_sphere");
+    ASSERT_FALSE(input.empty());
+    ASSERT_EQ(pmc({"encode", input.string(), "-o", path("all.pmc")}).exit_code, 0);
+    for (const char* threads : {"1", "2", "3"}) {
+        const std::string name = std::string("threads") + threads + ".pmc";
+        const CommandRun run =
+            pmc({"encode", input.string(), "-o", path(name), "--threads", threads});
+        ASSERT_EQ(run.exit_code, 0) << run.err;
+        EXPECT_EQ(temp_dir().read_file(name), temp_dir().read_file("all.pmc")) << threads;
+    }
+    const CommandRun refused =
+        pmc({"encode", input.string(), "-o", path("bad.pmc"), "--threads", "-1"});
+    EXPECT_NE(refused.exit_code, 0);
+    EXPECT_NE(refused.err.find("--threads"), std::string::npos) << refused.err;
+}
+
 // --max-error: the coarsest LOD whose stored RMS (or maximum) is within the bound, and only
 // its prefix is decoded; with --max-bytes, the finest LOD that fits, which must meet it.
 TEST_F(PmcCommand, MaxErrorPicksTheCoarsestLodWithinIt) {

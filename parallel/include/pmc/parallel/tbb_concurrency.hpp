@@ -21,4 +21,22 @@ class TbbConcurrency final : public codec::Concurrency {
 // The process's instance.
 TbbConcurrency& tbb_concurrency();
 
+// The threads a command lets its encodes use (pmc encode --threads): 0, every core the process
+// may run on; 1, none but the caller's (concurrency() is null: the measurement runs between
+// the decimation's steps); N, the pool capped at N threads while this object lives.
+class EncodeThreads {
+  public:
+    explicit EncodeThreads(unsigned threads);
+    ~EncodeThreads();
+    EncodeThreads(const EncodeThreads&) = delete;
+    EncodeThreads& operator=(const EncodeThreads&) = delete;
+
+    codec::Concurrency* concurrency() const { return m_concurrency; }
+
+  private:
+    struct Cap;
+    std::unique_ptr<Cap> m_cap;
+    codec::Concurrency* m_concurrency = nullptr;
+};
+
 }  // namespace pmc::parallel
