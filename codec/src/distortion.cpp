@@ -126,16 +126,31 @@ std::span<const Vec3d> DistortionMeter::scaled(std::span<const Vec3d> points) {
     return m_scaled;
 }
 
-DistortionMeter::DistortionMeter(std::span<const Vec3d> input_points,
+DistortionMeter::DistortionMeter(std::span<const Vec3d> points,
                                  std::span<const std::uint32_t> triangles, std::uint32_t samples,
+                                 Concurrency* concurrency)
+    : DistortionMeter(Mesh{std::vector<Vec3d>(points.begin(), points.end()),
+                           {},
+                           std::vector<std::uint32_t>(triangles.begin(), triangles.end())},
+                      samples, concurrency) {}
+
+DistortionMeter::DistortionMeter(Mesh&& triangulated, std::uint32_t samples,
                                  Concurrency* concurrency)
     : m_samples(std::max<std::uint32_t>(samples, 1)),
       m_concurrency(concurrency),
-      m_scale(unit_scale(largest_magnitude(input_points, triangles))),
-      m_reference_empty(triangles.empty()) {
-    const std::span<const Vec3d> points = scaled(input_points);
+      m_scale(unit_scale(largest_magnitude(triangulated.positions, triangulated.face_indices))),
+      m_reference_empty(triangulated.face_indices.empty()),
+      m_reference_points(std::move(triangulated.positions)),
+      m_reference_triangles(std::move(triangulated.face_indices)) {
+    if (m_scale != 1) {
+        for (Vec3d& p : m_reference_points) {
+            for (double& c : p)
+                c *= m_scale;
+        }
+    }
+    const std::span<const Vec3d> points(m_reference_points);
+    const std::span<const std::uint32_t> triangles(m_reference_triangles);
     m_diagonal = bounding_diagonal(points, triangles);
-    m_reference.build(points, triangles);
     sample_surface(points, triangles, m_samples, m_reference_samples);
     sample_corners(points, triangles, corner_samples(m_samples), m_reference_corners);
     sort_spatially(m_reference_samples);
@@ -213,6 +228,13 @@ void DistortionMeter::add(std::span<const Vec3d> input_points,
 }
 
 std::vector<SurfaceDistance> DistortionMeter::results() {
+    if (m_reference.empty() && !m_reference_empty) {
+        // The LODs' hierarchy is no longer needed: the reference's takes its memory.
+        std::swap(m_reference, m_candidate);
+        m_reference.build(m_reference_points, m_reference_triangles);
+        std::vector<Vec3d>().swap(m_reference_points);
+        std::vector<std::uint32_t>().swap(m_reference_triangles);
+    }
     // Every queued sample's squared distance to the reference, queried in spatial order.
     const std::vector<std::uint32_t> order = spatial_order(m_queued_samples);
     std::vector<double> in_order(m_queued_samples.size());

@@ -1,10 +1,12 @@
 #pragma once
 // The distortion meter behind surface_distance() (distance.hpp), shaped for the encoder, which
-// measures every LOD against one reference: the reference's hierarchy and samples are made
-// once, each LOD's hierarchy as it is added. The distances from the LODs' samples back to the
-// reference are measured together, at results(): in one pass over the samples of every LOD in
-// spatial order, each query finds the reference's triangles near it still in cache from the
-// one before, where a pass per LOD, with samples far apart, finds none.
+// measures every LOD against one reference: the reference's samples are made once, each LOD's
+// hierarchy as it is added. The distances from the LODs' samples back to the reference are
+// measured together, at results(): in one pass over the samples of every LOD in spatial order,
+// each query finds the reference's triangles near it still in cache from the one before, where
+// a pass per LOD, with samples far apart, finds none. The reference's hierarchy is built only
+// then, in the memory the LODs' hierarchies used: the two largest hierarchies (the reference's
+// and the full-resolution LOD's, alike in size) never take memory at the same time.
 
 #include <cstdint>
 #include <span>
@@ -31,6 +33,8 @@ class DistortionMeter {
     // With `concurrency`, the queries run on it in batches (the figures are the same).
     DistortionMeter(std::span<const Vec3d> points, std::span<const std::uint32_t> triangles,
                     std::uint32_t samples, Concurrency* concurrency = nullptr);
+    // The same, keeping `triangulated`'s buffers (a mesh of triangles only) instead of copies.
+    DistortionMeter(Mesh&& triangulated, std::uint32_t samples, Concurrency* concurrency = nullptr);
 
     // Queues the symmetric distance from the reference to these triangles (distance.hpp): the
     // reference's samples are measured against them now (their hierarchy is not kept), their
@@ -76,6 +80,9 @@ class DistortionMeter {
     std::vector<Vec3d> m_scaled;
     double m_diagonal = 0;
     bool m_reference_empty = true;
+    // The reference's points (times m_scale) and triangles, until results() builds m_reference.
+    std::vector<Vec3d> m_reference_points;
+    std::vector<std::uint32_t> m_reference_triangles;
     TriangleBvh m_reference;
     std::vector<Vec3d> m_reference_samples, m_reference_corners;
     TriangleBvh m_candidate;

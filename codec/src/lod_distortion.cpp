@@ -39,10 +39,8 @@ void LodDistortion::add(const HalfedgeMesh& mesh, const Grid& grid) {
         m_positions[v] = grid.position(mesh.position(v));
     mesh.to_mesh(m_positions, surface);
     run([this, &surface] {
-        if (!m_meter) {
-            const Mesh reference = triangulate(m_input, Triangulation::surface);
-            m_meter.emplace(reference.positions, reference.face_indices, m_samples, m_concurrency);
-        }
+        if (!m_meter)
+            m_meter.emplace(triangulate(m_input, Triangulation::surface), m_samples, m_concurrency);
         m_triangulator.run(surface, Triangulation::surface, m_triangles);
         m_meter->add(surface.positions, m_triangles);
     });
