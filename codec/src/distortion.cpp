@@ -275,9 +275,8 @@ SurfaceDistance DistortionMeter::measure(std::span<const Vec3d> points,
 
 SurfaceDistance surface_distance(const Mesh& reference, const Mesh& other,
                                  const DistanceOptions& options) {
-    const Mesh a = triangulate(reference, options.triangulation);
+    DistortionMeter meter(triangulate(reference, options.triangulation), options.samples);
     const Mesh b = triangulate(other, options.triangulation);
-    DistortionMeter meter(a.positions, a.face_indices, options.samples);
     return meter.measure(b.positions, b.face_indices);
 }
 
