@@ -121,6 +121,9 @@ class StepRunner {
             h = m_mesh.rotate(h);
         } while (h != h0);
         const std::size_t d = m_spokes.size();
+        m_chord = false;
+        if (d == 2 && m_state.chords && !m_convex_only && !m_pairing)
+            return chord_allowed(v);
         if (d < 3)
             return false;
         if (m_hole_slot != k_no_slot && !boundary_centre_allowed())
@@ -154,6 +157,58 @@ class StepRunner {
             if (m_triangle[i] && m_mesh.is_hole(m_mesh.face(m_mesh.twin(m_mesh.next(m_spokes[i])))))
                 return false;
         }
+        return true;
+    }
+
+    // A vertex with two edges, a and b its neighbours (decimation.hpp's chord vertices): its
+    // two faces merge into one (one face and its hole for an ear, whose hole gives up the
+    // corner), with no re-edging. The merged face repeats no vertex and has at least 3; an ear's
+    // hole keeps 3 corners, gains no edge a-b it already has, and its neighbours are not
+    // vertices of the cut. Fills m_chord_face with the merged face's vertices. Work: O(degrees
+    // of the two faces + valence of a).
+    bool chord_allowed(Index v) {
+        const Index a = m_border[0], b = m_border[1];
+        m_chord_face.clear();
+        if (m_hole_slot != k_no_slot) {
+            if (is_cut_vertex(m_state.fixed[a]) || is_cut_vertex(m_state.fixed[b]))
+                return false;
+            if (m_state.quadrics != nullptr && m_state.cost[v] > m_state.max_boundary_cost)
+                return false;
+            const Index face_spoke = m_spokes[m_hole_slot == 0 ? 1 : 0];
+            if (!has_corners(m_spokes[m_hole_slot], 4) || !has_corners(face_spoke, 4))
+                return false;
+            for (Index s = m_mesh.rotate(m_mesh.twin(m_spokes[0]));; s = m_mesh.rotate(s)) {
+                if (m_mesh.to(s) == b)
+                    return false;
+                if (s == m_mesh.twin(m_spokes[0]))
+                    break;
+            }
+            for (Index g = m_mesh.next(face_spoke); g != m_mesh.prev(face_spoke);
+                 g = m_mesh.next(g))
+                m_chord_face.push_back(m_mesh.to(g));
+            m_chord_face.push_back(m_mesh.to(face_spoke));
+            m_chord = true;
+            return true;
+        }
+        const std::uint32_t tag = next_tag();
+        for (Index g = m_mesh.next(m_spokes[0]); g != m_mesh.prev(m_spokes[0]);
+             g = m_mesh.next(g)) {
+            m_state.tag[m_mesh.to(g)] = tag;
+            m_chord_face.push_back(m_mesh.to(g));
+        }
+        m_chord_face.push_back(a);
+        for (Index g = m_mesh.next(m_spokes[1]); g != m_mesh.prev(m_spokes[1]);
+             g = m_mesh.next(g)) {
+            const Index u = m_mesh.to(g);
+            if (u == a)
+                break;
+            if (m_state.tag[u] == tag)
+                return false;
+            m_chord_face.push_back(u);
+        }
+        if (m_chord_face.size() < 3)
+            return false;
+        m_chord = true;
         return true;
     }
 
@@ -310,7 +365,28 @@ class StepRunner {
         return true;
     }
 
+    // Centre v's patch, its residual against `prediction`, added to the lifting sums of the
+    // vertices of its future patch face (when the step lifts).
+    Patch make_patch(Index v, const IVec3& prediction, std::span<const Index> face_vertices) {
+        Patch patch;
+        patch.centre = v;
+        for (int k = 0; k < 3; ++k)
+            patch.residual[k] = m_mesh.position(v)[k] - prediction[k];
+        if (m_state.lift_sums != nullptr) {
+            for (const Index a : face_vertices) {
+                auto& acc = (*m_state.lift_sums)[a];
+                for (int k = 0; k < 3; ++k)
+                    acc[k] += patch.residual[k];
+            }
+        }
+        return patch;
+    }
+
     void remove_centre(Index v) {
+        if (m_chord) {
+            remove_chord(v);
+            return;
+        }
         if (m_dry_run) {  // lock and queue as a removal would, change nothing
             ++m_dry_run_centres;
             for (const Index a : m_border) {
@@ -339,17 +415,7 @@ class StepRunner {
                 prediction[k] =
                     static_cast<std::int32_t>(div_round(sum[k], static_cast<std::int64_t>(d)));
         }
-        Patch patch;
-        patch.centre = v;
-        for (int k = 0; k < 3; ++k)
-            patch.residual[k] = m_mesh.position(v)[k] - prediction[k];
-        if (m_state.lift_sums != nullptr) {
-            for (const Index a : m_border) {
-                auto& acc = (*m_state.lift_sums)[a];
-                for (int k = 0; k < 3; ++k)
-                    acc[k] += patch.residual[k];
-            }
-        }
+        Patch patch = make_patch(v, prediction, m_border);
         // Re-edging: cut the triangle (a_i+1, v, a_i) off every larger face around v. The
         // hole's corner is cut off the same way, but its edge a-b is no inserted edge: it stays
         // between the patch face and the hole, and the decoder knows it without a symbol.
@@ -379,6 +445,41 @@ class StepRunner {
             queue_neighbours(a);
     }
 
+    // Removes chord vertex v (chord_allowed() said yes): its residual is taken against the
+    // midpoint of its neighbours a and b, and every vertex of the merged face is locked.
+    void remove_chord(Index v) {
+        if (m_dry_run) {
+            ++m_dry_run_centres;
+        } else {
+            const bool ear = m_hole_slot != k_no_slot;
+            const Index a = m_border[0], b = m_border[1];
+            Patch patch =
+                make_patch(v, midpoint(m_mesh.position(a), m_mesh.position(b)), m_chord_face);
+            Index hole_edge = k_none;
+            if (ear) {
+                hole_edge = m_mesh.split_corner(m_mesh.prev(m_spokes[m_hole_slot])) >> 1;
+                fit_state(m_mesh, m_state);
+            }
+            patch.face = m_mesh.remove_vertex_of_polygons(v, m_spokes);
+            if (m_state.quadrics != nullptr)
+                hand_on_quadric(v, m_border, *m_state.quadrics);
+            auto& patches = m_state.result.patches;
+            PatchMark& mark = m_state.face_patch[patch.face];
+            mark = {m_state.step, static_cast<Index>(patches.size()), patch.residual, ear,
+                    hole_edge};
+            mark.chord = true;
+            mark.chord_ends = {a, b};
+            patches.push_back(patch);
+            ++m_state.result.chords;
+        }
+        for (const Index u : m_chord_face) {
+            m_marked += m_state.vertex_mark[u] != m_state.step;
+            m_state.vertex_mark[u] = m_state.step;
+        }
+        for (const Index u : m_chord_face)
+            queue_neighbours(u);
+    }
+
     HalfedgeMesh& m_mesh;
     DecimationState& m_state;
     bool m_convex_only;
@@ -395,6 +496,8 @@ class StepRunner {
     Candidate m_pair, m_first;
     std::vector<DVec3> m_points;
     std::vector<std::uint8_t> m_triangle;
+    bool m_chord = false;             // can_be_centre() found a chord vertex (chord_allowed())
+    std::vector<Index> m_chord_face;  // then: the vertices of its merged face
 };
 
 }  // namespace
@@ -471,6 +574,7 @@ const DecimationResult& decimation_step(HalfedgeMesh& mesh, std::span<const Inde
     ++state.step;
     fit_state(mesh, state);
     state.result.patches.clear();
+    state.result.chords = 0;
     StepRunner runner(mesh, state, convex_only, false, 0);
     runner.run(departures);
     return state.result;

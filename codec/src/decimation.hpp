@@ -30,8 +30,20 @@
 // (removal_cost.hpp): the conquest's order and locks stay, only the costly vertices (creases,
 // corners, curved spots) wait for a later, coarser step.
 //
+// A vertex with only two edges, to a and b (a chord vertex, DecimationState::chords, format
+// 13), cannot be a patch's centre: re-edging would cut the same corner off both its faces. It
+// goes as a chord instead, in steps without the convex rule (the encoder allows chords in the
+// coarse steps only, format.hpp's chords_allowed()): its two faces merge into one,
+// with no re-edging, when that face repeats no vertex and keeps at least 3; the decoder puts
+// it back on a chord of the face between a and b, its residual taken against their midpoint.
+// On a boundary (an ear: one face and a hole) the hole gives up the corner as for a boundary
+// centre, with the same rules, and the face must keep 3 corners. Polygon meshes leave such
+// vertices behind (a border vertex of degree 3 loses its spoke), and without chords they stay
+// down to the base mesh.
+//
 // The decoder never sees this order: it only needs the faces and edges the step marked.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -62,6 +74,8 @@ struct PatchMark {
     IVec3 residual{};          // that patch's residual
     bool boundary = false;     // its centre was a boundary vertex
     Index hole_edge = k_none;  // then: the edge (halfedge >> 1) its hole gave up the corner to
+    bool chord = false;        // its centre was a chord vertex (two edges, to chord_ends)
+    std::array<Index, 2> chord_ends{k_none, k_none};
 };
 
 // What DecimationState::fixed holds per vertex.
@@ -78,6 +92,7 @@ inline bool is_cut_vertex(std::uint8_t fixed) {
 
 struct DecimationResult {
     LargeVector<Patch> patches;
+    std::uint64_t chords = 0;  // of them, chord vertices' (an ear's too)
 };
 
 // State kept across steps; marks are stamped with the step number, so nothing is cleared.
@@ -90,6 +105,7 @@ struct DecimationState {
     bool boundary_centres = false;             // boundary vertices may be centres (format 10)
     bool several_hole_edges = false;           // a boundary centre's patch face may have other
                                                // hole edges (format 11)
+    bool chords = false;                       // chord vertices may be centres (format 13)
     LargeVector<std::uint32_t> vertex_mark;    // == step: visited or locked in this step
     LargeVector<PatchMark> face_patch;         // per face slot
     LargeVector<std::uint32_t> edge_inserted;  // == step: inserted by re-edging in this step

@@ -51,6 +51,8 @@ class Decoder {
         coding.boundary_centres = m_header.version >= k_boundary_centres_version;
         coding.several_hole_edges = m_header.version >= k_several_hole_edges_version;
         coding.edge_angles = m_header.version >= k_edge_angle_version;
+        coding.chords = m_header.version >= k_chord_version &&
+                        chords_allowed(entry.vertices, m_header.vertices);
         LodContent content;
         if (Status s = code_lod_chunk(reader, m_mesh, m_departures, nullptr, coding, new_vertices,
                                       m_models, content, m_scratch);
@@ -77,8 +79,13 @@ class Decoder {
                                                                          : LiftBoundaries::move);
         }
         for (const PatchResidual& p : content.patches) {
-            const IVec3 b = p.hole_edge == k_none ? face_barycentre(m_mesh, p.face)
-                                                  : edge_midpoint(m_mesh, p.hole_edge);
+            const bool chord = p.chord_a != k_none;
+            const Index chord_ends[2] = {chord ? m_mesh.to(p.chord_a) : k_none,
+                                         chord ? m_mesh.to(p.chord_b) : k_none};
+            const IVec3 b =
+                chord ? midpoint(m_mesh.position(chord_ends[0]), m_mesh.position(chord_ends[1]))
+                : p.hole_edge == k_none ? face_barycentre(m_mesh, p.face)
+                                        : edge_midpoint(m_mesh, p.hole_edge);
             IVec3 pos;
             for (int a = 0; a < 3; ++a) {
                 const std::int64_t c = static_cast<std::int64_t>(b[a]) + p.residual[a];
@@ -86,7 +93,7 @@ class Decoder {
                     return corrupt_lod(k, "position out of range");
                 pos[a] = static_cast<std::int32_t>(c);
             }
-            m_mesh.insert_vertex(p.face, pos);
+            const Index v = m_mesh.insert_vertex(p.face, pos);
             m_creation.push_back(static_cast<Index>(m_creation.size()));
             if (p.hole_edge != k_none) {
                 // A boundary centre: the fan's triangle on the hole edge goes back to the hole,
@@ -97,6 +104,24 @@ class Decoder {
                     return corrupt_lod(k, "a departure edge is given to a hole");
                 }
                 m_mesh.remove_edge(m_mesh.twin(p.hole_edge));
+            }
+            if (chord) {
+                // A chord vertex keeps only its spokes to the two corners it joins: the others
+                // go, and the fan's triangles merge into its two faces (an ear's one).
+                m_spokes.clear();
+                const Index h0 = m_mesh.vertex_halfedge(v);
+                Index h = h0;
+                do {
+                    const Index u = m_mesh.to(h);
+                    if (u != chord_ends[0] && u != chord_ends[1])
+                        m_spokes.push_back(h);
+                    h = m_mesh.rotate(h);
+                } while (h != h0);
+                for (const Index s : m_spokes) {
+                    if (!m_mesh.can_remove_edge(s))
+                        return corrupt_lod(k, "impossible chord");
+                    m_mesh.remove_edge(s);
+                }
             }
         }
         for (const Index h : content.inserted_edges) {
@@ -161,6 +186,10 @@ class Decoder {
             p.face = map.face[p.face];
             if (p.hole_edge != k_none)
                 p.hole_edge = map.halfedge[p.hole_edge];
+            if (p.chord_a != k_none) {
+                p.chord_a = map.halfedge[p.chord_a];
+                p.chord_b = map.halfedge[p.chord_b];
+            }
         }
         for (Index& h : content.inserted_edges)
             h = map.halfedge[h];
@@ -185,6 +214,7 @@ class Decoder {
     LodModels m_models;  // carried from chunk to chunk (lod_models.hpp)
     LiftSums m_lift_sums;
     std::vector<Index> m_isolated;  // base vertices no face uses (they never gain faces)
+    std::vector<Index> m_spokes;    // apply_chunk()'s scratch: a chord vertex's spokes to drop
     LargeVector<Index> m_creation;  // creation index (output number) of every vertex id
     LargeVector<Index> m_renumbered_creation;
 };

@@ -46,6 +46,12 @@ constexpr double k_fine_gate_share = 0.9;
 constexpr std::uint64_t k_small_input_vertices = 4096;
 constexpr std::uint64_t k_small_lod_vertices = 256;
 constexpr std::uint64_t k_min_step_centres = 6;
+constexpr std::uint64_t k_min_large_step_centres = 2;
+// Below 1 / k_small_base_divisor of the input's vertices, a large input's LOD 0 is far below 1%
+// of its stream already: its steps there must remove k_min_step_centres too.
+constexpr std::uint64_t k_small_base_divisor = 512;
+// And any step there at least 1 / k_min_step_divisor of the live vertices.
+constexpr std::uint64_t k_min_step_divisor = 16;
 // A step that removes at least 2 / k_regular_step_divisor of the live vertices (a quad mesh's
 // every other vertex) follows a regular pattern, which the gate would break.
 constexpr std::uint64_t k_regular_step_divisor = 5;
@@ -190,6 +196,13 @@ class Encoder {
         }
     }
 
+    // The input's vertex count, when the stream restores an input other than the surface
+    // decimated (set before decimate_all()); the header's count (stream_header()).
+    void set_restored_vertices(std::uint64_t n) { m_restored_vertices = n; }
+    std::uint64_t stream_vertices() const {
+        return m_restored_vertices != 0 ? m_restored_vertices : m_lods.front().vertices;
+    }
+
     // The stream carries these attributes (set before decimate_all()).
     void set_attributes(const SurfaceAttributes* attributes) { m_attributes = attributes; }
 
@@ -213,6 +226,8 @@ class Encoder {
             // the pace it needs (convex_step_pays()): that sphere's dry run was 6% of its
             // encode, and the corpus's total size changed by -0.005% at 10 bits, -0.003% at 12.
             const std::uint64_t live = m_mesh.live_vertices();
+            // Chord vertices (decimation.hpp) go in the coarse steps only (format.hpp).
+            m_state.chords = chords_allowed(live, stream_vertices());
             if (m_state.quadrics != nullptr)
                 set_error_gate(live);
             if (phase == ConvexOnly::yes && !m_last_convex_step_large) {
@@ -227,14 +242,23 @@ class Encoder {
             // each LOD's record (its entry, checksum and coder flush) costs about as much as a
             // few base mesh vertices, so a smaller step makes the stream larger for a LOD barely
             // coarser than the one after it. A gated step is made however small, so that the
-            // costly vertices still wait for the last steps; and a large mesh keeps such steps:
-            // its stream is long enough that a small LOD 0 (the first thing a viewer fetches)
-            // is worth a few bytes more in all.
-            if (m_lods.front().vertices < k_small_input_vertices && live < k_small_lod_vertices &&
+            // costly vertices still wait for the last steps. A large mesh keeps smaller steps,
+            // down to k_min_large_step_centres, until its base mesh is small against its stream
+            // (k_small_base_divisor): a small LOD 0 (the first thing a viewer fetches) is worth
+            // a few bytes more in all, but a LOD of one more vertex costs its record, about
+            // three base mesh vertices. And every step there removes 1/16 of the live vertices
+            // at least: more, smaller LODs near the base push every finer LOD's end further, so
+            // a budget of a few percent of the stream buys a coarser LOD.
+            const std::uint64_t min_centres =
+                std::max(m_lods.front().vertices < k_small_input_vertices ||
+                                 live * k_small_base_divisor < stream_vertices()
+                             ? k_min_step_centres
+                             : k_min_large_step_centres,
+                         live / k_min_step_divisor);
+            if (live < k_small_lod_vertices &&
                 (m_state.quadrics == nullptr ||
                  m_state.max_cost == std::numeric_limits<float>::infinity()) &&
-                count_centres(m_mesh, m_departures, m_state, phase, k_min_step_centres) <
-                    k_min_step_centres) {
+                count_centres(m_mesh, m_departures, m_state, phase, min_centres) < min_centres) {
                 if (!widen_step(phase))
                     break;
                 continue;
@@ -253,6 +277,7 @@ class Encoder {
                 continue;
             }
             m_open_gate = false;
+            m_chord_vertices += step.chords;
             m_chunks.push_back(code_step(step));
             m_decimated = true;
             m_lods.push_back(record_coded());
@@ -376,6 +401,7 @@ class Encoder {
         out.bytes = write_header(header);
         header.size = out.bytes.size();
         out.stats.base_mesh_bytes = base.bytes.size();
+        out.stats.chord_vertices = m_chord_vertices;
         // Each record: the LOD's entry, its chunk, and their CRC (format.hpp).
         const auto append_record = [&](std::size_t k, std::span<const std::uint8_t> chunk) {
             out.stats.header_bytes +=
@@ -508,6 +534,7 @@ class Encoder {
         header.step = m_grid.step;
         const LodRecord& full = m_restore_record ? *m_restore_record : m_lods.front();
         header.vertices = full.vertices;
+        assert(header.vertices == stream_vertices());
         header.faces = full.faces;
         const std::size_t lod_count = m_lods.size();
         header.lod_count = lod_count + (m_restore_record ? 1 : 0);
@@ -752,6 +779,7 @@ class Encoder {
         coding.boundary_centres = true;
         coding.several_hole_edges = true;
         coding.edge_angles = true;
+        coding.chords = m_state.chords;
         StepChunk chunk(m_layout);
         chunk.lifted = lifted;
         // One entry per face and per patch edge (about 6 per patch on triangle meshes), and 6
@@ -797,6 +825,8 @@ class Encoder {
     LodScratch m_scratch;
     Quadrics m_quadrics, m_renumbered_quadrics;  // the error gate's (decimation.hpp)
     bool m_open_gate = false;                    // see set_error_gate()
+    std::uint64_t m_restored_vertices = 0;       // see set_restored_vertices()
+    std::uint64_t m_chord_vertices = 0;          // EncodeStats::chord_vertices
     bool m_decimated = false;                    // a decimation step has been coded
     bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
     const SurfaceAttributes* m_attributes = nullptr;
@@ -833,6 +863,8 @@ Result<Encoded> encode_surface(const Mesh& mesh, LargeVector<Index>& twins,
     Encoder encoder(std::move(hm), mesh, grid, options, volume, order.component_starts,
                     std::move(original));
     encoder.set_attributes(attributes);
+    if (restore != nullptr)
+        encoder.set_restored_vertices(restore->input.vertex_count());
     if (restore != nullptr && restore->cut != nullptr)
         encoder.hold_cut_vertices(restore->input, *restore->cut);
     encoder.decimate_all();

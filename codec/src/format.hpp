@@ -1,5 +1,5 @@
 #pragma once
-// The pmc stream, version 12. All integers little-endian; varint = LEB128 (7 bits a byte);
+// The pmc stream, version 13. All integers little-endian; varint = LEB128 (7 bits a byte);
 // zigzag = a signed value as a varint (0, -1, 1, -2, ... as 0, 1, 2, 3, ...).
 //
 //   stream      := header lod_record{lod_count}
@@ -80,7 +80,10 @@
 // predicted at that edge's midpoint and goes back into the hole's loop; a boundary centre whose
 // hole edge repeats an earlier one's positions (a seam pair) may take that one's residual with one
 // symbol (lod_chunk.hpp). Vertices on holes are not lifted (lifting.hpp), and the base mesh refers
-// copies to each other by copy (base_mesh.hpp).
+// copies to each other by copy (base_mesh.hpp). From version 13 a patch face of a coarse LOD's
+// chunk (chords_allowed()) may be a chord vertex's (a vertex with two edges, between two faces
+// or in one face beside a hole): the chunk says which two of its corners the vertex joins, and
+// the decoder splits the face there (lod_chunk.hpp, decimation.hpp).
 //
 // Restore LOD: an input that is not a 2-manifold surface (non-manifold edges or vertices,
 // inconsistent orientation, faces of fewer than 3 vertices or with a vertex twice, lines,
@@ -135,13 +138,29 @@ inline constexpr std::uint8_t k_magic[4] = {'P', 'M', 'C', 0x1a};
 // other hole edges, and the chunk says which is its (lod_chunk.hpp).
 // 12: an edge symbol's context has the angle the edge subtends at its patch's centre instead
 // of the patch's degree, and the angles of the face across at the edge's ends (lod_chunk.hpp).
+// 13: chord vertices (two edges) removed too: in a chunk of a coarse LOD (chords_allowed()),
+// each patch face says whether its centre was one, and which corners it joins (lod_chunk.hpp,
+// decimation.hpp).
 // Versions before 8 would decode to different symbols, so they are refused.
-inline constexpr std::uint16_t k_format_version = 12;
+inline constexpr std::uint16_t k_format_version = 13;
 inline constexpr std::uint16_t k_boundary_centres_version = 10;
 inline constexpr std::uint16_t k_unlifted_steps_version = 11;
 inline constexpr std::uint16_t k_base_neighbour_mean_version = 11;
 inline constexpr std::uint16_t k_several_hole_edges_version = 11;
 inline constexpr std::uint16_t k_edge_angle_version = 12;
+inline constexpr std::uint16_t k_chord_version = 13;
+// Version 13 on: the chunk that makes a LOD of `lod_vertices` (its entry's count) has chord
+// symbols when the stream has at least k_chord_stream_vertices (the header's count) and the LOD
+// fewer than 1 / k_chord_divisor of them. Chords are what keeps a large mesh's coarse LODs from
+// shrinking; in the fine steps their merged faces cost more in later steps than they save, and
+// a small mesh's stream gains more by the LOD records they would add than by a smaller LOD 0.
+inline constexpr std::uint64_t k_chord_divisor = 32;
+inline constexpr std::uint64_t k_chord_stream_vertices = 4096;
+inline bool chords_allowed(std::uint64_t lod_vertices, std::uint64_t stream_vertices) {
+    return stream_vertices >= k_chord_stream_vertices &&
+           lod_vertices <
+               stream_vertices / k_chord_divisor + (stream_vertices % k_chord_divisor != 0 ? 1 : 0);
+}
 // Stability: version 8 is the first stable version. Every later build decodes every version
 // from k_first_stable_version to k_format_version, byte for byte as the build that wrote it
 // (tests/codec/golden/stable holds streams of each with what they decode to, and never

@@ -301,6 +301,15 @@ Index HalfedgeMesh::remove_vertex(Index v) {
     return remove_vertex(v, spokes);
 }
 
+Index HalfedgeMesh::finish_vertex_removal(Index v, Index merged, std::span<const Index> spokes) {
+    m_face_he[merged] = m_he[spokes[0]].next;
+    for (const Index spoke : spokes)
+        free_edge(spoke);
+    m_vertex_he[v] = k_none;
+    --m_live_vertices;
+    return merged;
+}
+
 Index HalfedgeMesh::remove_vertex(Index v, std::span<const Index> spokes) {
     const std::size_t d = spokes.size();
     const Index merged = m_he[spokes[0]].face;
@@ -316,12 +325,31 @@ Index HalfedgeMesh::remove_vertex(Index v, std::span<const Index> spokes) {
         if (m_vertex_he[a] == twin(spokes[i]))
             m_vertex_he[a] = g;
     }
-    m_face_he[merged] = m_he[spokes[0]].next;
-    for (std::size_t i = 0; i < d; ++i)
-        free_edge(spokes[i]);
-    m_vertex_he[v] = k_none;
-    --m_live_vertices;
-    return merged;
+    return finish_vertex_removal(v, merged, spokes);
+}
+
+Index HalfedgeMesh::remove_vertex_of_polygons(Index v, std::span<const Index> spokes) {
+    // Face i is (v, a_i, ..., a_i+1): its path without v runs from next(spoke_i) to the
+    // halfedge before prev(spoke_i) = a_i+1 -> v, and is followed by face i+1's path.
+    const std::size_t d = spokes.size();
+    const Index merged = m_he[spokes[0]].face;
+    for (std::size_t i = 0; i < d; ++i) {
+        const Index into_v = m_he[spokes[i]].prev;
+        for (Index g = m_he[spokes[i]].next; g != into_v; g = m_he[g].next)
+            m_he[g].face = merged;
+    }
+    for (std::size_t i = 1; i < d; ++i)
+        free_face(m_he[spokes[i]].face);
+    for (std::size_t i = 0; i < d; ++i) {
+        const Index last = m_he[m_he[spokes[i]].prev].prev;
+        const Index first_next = m_he[spokes[i + 1 == d ? 0 : i + 1]].next;
+        const Index a = m_he[spokes[i]].to;
+        if (m_vertex_he[a] == twin(spokes[i]))
+            m_vertex_he[a] = m_he[spokes[i]].next;
+        m_he[last].next = first_next;
+        m_he[first_next].prev = last;
+    }
+    return finish_vertex_removal(v, merged, spokes);
 }
 
 // Face i of `faces` becomes face i; fails unless `faces` lists every live face exactly once.

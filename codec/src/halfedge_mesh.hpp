@@ -111,6 +111,10 @@ class HalfedgeMesh {
     // The same given v's outgoing halfedges in rotate() order from vertex_halfedge(v), which
     // the caller has already walked (re-edging does not change them).
     Index remove_vertex(Index v, std::span<const Index> spokes);
+    // The same when the faces around v may be any polygons (a chord vertex, decimation.hpp):
+    // each face's path from one spoke's end to the next joins the merged polygon. Work: O(sum
+    // of the faces' degrees).
+    Index remove_vertex_of_polygons(Index v, std::span<const Index> spokes);
     // Vertex insertion (decoder): adds a vertex at `p` inside face f, joined to all of f's
     // vertices (a fan of triangles). Returns the new vertex.
     Index insert_vertex(Index f, const IVec3& p);
@@ -175,6 +179,8 @@ class HalfedgeMesh {
     bool number_faces(std::span<const Index> faces, Renumbering& map) const;
     bool apply_renumbering(std::span<const Index> faces, std::span<const Index> isolated,
                            Renumbering& map);
+    // The end of both remove_vertex() variants: `merged` takes the polygon, the spokes and v go.
+    Index finish_vertex_removal(Index v, Index merged, std::span<const Index> spokes);
     Index new_face(bool hole);
     Index new_edge();
     void free_face(Index f);

@@ -19,6 +19,10 @@ struct PatchResidual {
     Index face;
     IVec3 residual;
     Index hole_edge = k_none;  // a boundary centre's: the face's halfedge on the hole
+    // A chord vertex's (decimation.hpp): halfedges of the face whose ends (to()) are the two
+    // corners it joins; k_none for a patch's centre. An ear's are its hole edge and the one
+    // before it.
+    Index chord_a = k_none, chord_b = k_none;
 };
 
 enum class LiftDirection { forward, inverse };

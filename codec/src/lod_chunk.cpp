@@ -427,6 +427,43 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 if (boundary)
                     hole_edge = scratch.hole_edges[chosen];
             }
+            // A chord vertex's face (decimation.hpp) says so; an ear's two corners are its hole
+            // edge's ends, another's are said corner by corner from the gate (none once the
+            // corners left are the ends still to find).
+            int chord = 0;
+            Index chord_a = k_none, chord_b = k_none;
+            if (options.chords) {
+                if constexpr (!Io::k_decoding)
+                    chord = truth->face_patch[f].chord ? 1 : 0;
+                bool ok = io.bit(models.chord[hole_edge != k_none ? 1 : 0], chord);
+                if (ok && chord && hole_edge != k_none) {
+                    chord_a = hole_edge;
+                    chord_b = mesh.prev(hole_edge);
+                } else if (ok && chord) {
+                    int found = 0;
+                    Index h = gate;
+                    for (std::uint32_t i = 0; ok && found < 2 && i < degree;
+                         ++i, h = mesh.next(h)) {
+                        int end = 0;
+                        if constexpr (!Io::k_decoding) {
+                            const auto& ends = truth->face_patch[f].chord_ends;
+                            end = mesh.to(h) == ends[0] || mesh.to(h) == ends[1] ? 1 : 0;
+                        }
+                        if (degree - i == static_cast<std::uint32_t>(2 - found))
+                            end = 1;
+                        else
+                            ok = io.bit(models.chord_corner[found], end);
+                        if (ok && end)
+                            (found++ == 0 ? chord_a : chord_b) = h;
+                    }
+                    ok = ok && found == 2;
+                }
+                if (!ok) {
+                    failed = true;
+                    failure = "face symbols run past the chunk";
+                    return;
+                }
+            }
             // A boundary centre whose hole edge has the positions of an earlier one's in this
             // chunk (the other half of a seam pair, decimation.hpp) says whether it also has
             // that one's residual, and then codes none.
@@ -447,7 +484,7 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
             }
             if (!same) {
                 if (!code_residual(io, models, mesh, gate, face_normal(), options,
-                                   hole_edge != k_none, scratch.laplacians, residual)) {
+                                   hole_edge != k_none || chord, scratch.laplacians, residual)) {
                     failed = true;
                     failure = "residual out of range";
                     return;
@@ -455,7 +492,9 @@ Status code_lod_chunk(Io& io, const HalfedgeMesh& mesh, std::span<const Index> d
                 if (hole_edge != k_none)
                     scratch.twins.set_residual(residual);
             }
-            content.patches.push_back({f, residual, hole_edge});
+            content.patches.push_back({f, residual, hole_edge, chord_a, chord_b});
+            if (chord)
+                return;  // no re-edging: its edges carry no symbol
             std::optional<DVec3> centre;
             if (options.edge_angles) {
                 const IVec3 at =
@@ -504,6 +543,12 @@ template Status code_lod_chunk<SymbolReader>(SymbolReader&, const HalfedgeMesh&,
 void append_patch_rings(const HalfedgeMesh& mesh, std::span<const PatchResidual> patches,
                         std::span<const Index> names, PatchRings& rings) {
     for (const PatchResidual& p : patches) {
+        if (p.chord_a != k_none) {
+            rings.ids.push_back(names[mesh.to(p.chord_a)]);
+            rings.ids.push_back(names[mesh.to(p.chord_b)]);
+            rings.offsets.push_back(static_cast<std::uint32_t>(rings.ids.size()));
+            continue;
+        }
         const Index first = mesh.face_halfedge(p.face);
         Index h = first;
         do {

@@ -6,11 +6,16 @@
 //      and the face has exactly one hole edge, "the centre was on that edge" (decimation.hpp;
 //      from format 11 a face with any hole edges says "the centre was on a hole edge", and one
 //      with several then which: "is it this one?" for each but the last, from the gate);
-//      a boundary centre whose hole edge has the end positions of an earlier one's in this
-//      chunk (a seam pair's second half) then says "same residual as that one" and, when so,
-//      codes none; otherwise the residual minus the curvature prediction (none for a boundary
-//      centre), rotated into the patch's Frenet frame (tangential and normal components
-//      modelled separately);
+//      from format 13, in a chunk that may have chord vertices (format.hpp's chords_allowed(),
+//      decimation.hpp), each patch face then says whether its centre was one (context: on a
+//      hole edge, an ear, or not); one inside the surface says which two
+//      corners it joins, corner by corner from the gate; a chord's residual is taken against the
+//      midpoint of those corners, has no curvature prediction, and its face's edges carry no edge
+//      symbol (nothing was re-edged); a boundary centre whose hole edge has the end positions of an
+//      earlier one's in this chunk (a seam pair's second half) then says "same residual as that
+//      one" and, when so, codes none; otherwise the residual minus the curvature prediction (none
+//      for a boundary centre), rotated into the patch's Frenet frame (tangential and normal
+//      components modelled separately);
 //   2. edge symbols: per edge with a patch face on a side and no hole face, "was inserted by
 //      re-edging". Context: the degree of the face across, or that both faces are patches;
 //      the patch face's degree, or from format 12 the angle a-c-b the edge subtends at the
@@ -57,6 +62,10 @@ struct LodCodingOptions {
     bool several_hole_edges = false;
     // From format 12: an edge symbol's context has the angle at its patch's centre.
     bool edge_angles = false;
+    // From format 13, in a coarse LOD's chunk (format.hpp's chords_allowed()): every patch face
+    // says whether its centre was a chord vertex (decimation.hpp), and which two corners it
+    // joins.
+    bool chords = false;
 };
 
 // What the encoder knows about the step it is coding (nullptr when decoding).
@@ -164,7 +173,8 @@ extern template Status code_lod_chunk<SymbolReader>(SymbolReader&, const Halfedg
                                                     const LodCodingOptions&, std::uint64_t,
                                                     LodModels&, LodContent&, LodScratch&);
 
-// The ring of every patch in `patches` (the vertices of its face in `mesh`, each named by
+// The ring of every patch in `patches` (the vertices of its face in `mesh`, a chord vertex's
+// the two corners it joins, each named by
 // names[vertex id]), as attribute_chunk.hpp predicts an inserted vertex's attributes from:
 // ring i is ids[offsets[i] .. offsets[i + 1]). Both sides call it before the centres go in.
 struct PatchRings {

@@ -44,6 +44,12 @@ struct LodModels {
     // Whether a boundary centre has the residual of the earlier one whose hole edge has its
     // hole edge's positions (a seam pair's second half, lod_chunk.hpp).
     std::array<BitModel, 1> boundary_twin{};
+    // Format 13, in a coarse LOD's chunk: per patch face whether its centre was a chord vertex
+    // (decimation.hpp; context: an ear, on a hole edge, or not), and for one inside the
+    // surface, corner by corner from the gate, whether it is one of the two it joins (context:
+    // how many were found before).
+    std::array<BitModel, 2> chord{};
+    std::array<BitModel, 2> chord_corner{};
     // One model for both tangential components, one for the normal (Section 3.1.4). Measured
     // on the corpus: separate t1/t2 models or per-degree contexts dilute the statistics and
     // cost 0.1-0.6 bpv.

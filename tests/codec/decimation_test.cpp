@@ -4,16 +4,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "decimation.hpp"
+#include "geometry.hpp"
 #include "halfedge_fixture.hpp"
 #include "halfedge_mesh.hpp"
 #include "lifting.hpp"
 #include "pmc/codec/triangulate.hpp"
+#include "pmc/codec/validate.hpp"
 #include "pmc/io/synthetic.hpp"
 
 namespace pmc::codec {
@@ -221,6 +224,91 @@ TEST(Decimation, BoundaryCentresGiveTheirCornerToOneHoleEdgeAndShortenTheHole) {
         }
         if (several) {
             EXPECT_GT(with_several, 0u);
+        }
+    }
+}
+
+// The vertices of face f.
+std::vector<Index> face_vertices(const HalfedgeMesh& mesh, Index f) {
+    std::vector<Index> vertices;
+    const Index h0 = mesh.face_halfedge(f);
+    Index h = h0;
+    do {
+        vertices.push_back(mesh.to(h));
+        h = mesh.next(h);
+    } while (h != h0);
+    return vertices;
+}
+
+// A grid and a sphere whose edges are split leave a vertex with two edges on every old edge:
+// inside, between two faces; on the grid's border, an ear (one face and the hole). Such a
+// vertex can only go as a chord (decimation.hpp): its faces merge into one without re-edging,
+// and it lies between the two corners its mark names.
+TEST(Decimation, ChordVerticesMergeTheirFacesWhenTheStepAllowsThem) {
+    const std::pair<const char*, Mesh> inputs[] = {
+        {"split quad grid", io::synthetic::split_edges(io::synthetic::quad_grid(8, 6))},
+        {"split bumpy sphere", io::synthetic::split_edges(io::synthetic::bumpy_sphere(2, 3))}};
+    for (const auto& [name, input] : inputs) {
+        SCOPED_TRACE(name);
+        for (const bool chords : {false, true}) {
+            for (const ConvexOnly convex : {ConvexOnly::yes, ConvexOnly::no}) {
+                SCOPED_TRACE(std::string(chords ? "chords" : "no chords") +
+                             (convex == ConvexOnly::yes ? ", convex only" : ""));
+                StepSetup setup(input);
+                auto& [mesh, departures, state] = setup;
+                state.boundary_centres = true;
+                state.several_hole_edges = true;
+                state.chords = chords;
+                std::vector<std::uint32_t> valence(mesh.vertex_slots());
+                std::vector<std::uint8_t> was_boundary(mesh.vertex_slots());
+                for (Index v = 0; v < mesh.vertex_slots(); ++v) {
+                    valence[v] = mesh.vertex_valence(v);
+                    was_boundary[v] = mesh.is_boundary_vertex(v) ? 1 : 0;
+                }
+                const std::size_t corners_before = hole_corners(mesh);
+                const DecimationResult step = decimation_step(mesh, departures, state, convex);
+                std::uint64_t chord_count = 0, ears = 0, boundary_centres = 0;
+                for (const Patch& p : step.patches) {
+                    const PatchMark& mark = state.face_patch[p.face];
+                    EXPECT_EQ(mark.chord, valence[p.centre] == 2) << "centre " << p.centre;
+                    boundary_centres += mark.boundary ? 1 : 0;
+                    if (!mark.chord)
+                        continue;
+                    ++chord_count;
+                    ears += mark.boundary ? 1 : 0;
+                    EXPECT_EQ(mark.boundary, was_boundary[p.centre] != 0);
+                    const std::vector<Index> corners = face_vertices(mesh, p.face);
+                    EXPECT_GE(corners.size(), 3u);
+                    for (const Index end : mark.chord_ends) {
+                        EXPECT_NE(std::find(corners.begin(), corners.end(), end), corners.end());
+                    }
+                    // Its residual is taken against the midpoint of the corners it joins.
+                    const IVec3 mid = midpoint(mesh.position(mark.chord_ends[0]),
+                                               mesh.position(mark.chord_ends[1]));
+                    for (int k = 0; k < 3; ++k)
+                        EXPECT_EQ(p.residual[k], mesh.position(p.centre)[k] - mid[k]);
+                    if (mark.boundary) {
+                        EXPECT_TRUE(is_hole_edge_of(mesh, p.face, mark.hole_edge));
+                    }
+                }
+                EXPECT_EQ(step.chords, chord_count);
+                if (!chords || convex == ConvexOnly::yes) {
+                    EXPECT_EQ(chord_count, 0u);
+                } else {
+                    EXPECT_GT(chord_count, 0u);
+                    if (std::string(name) == "split quad grid") {
+                        EXPECT_GT(ears, 0u);
+                    }
+                }
+                // Every boundary centre (ears too) gives the hole one corner.
+                EXPECT_EQ(hole_corners(mesh), corners_before - boundary_centres);
+                std::vector<Vec3d> positions(mesh.vertex_slots());
+                for (Index v = 0; v < mesh.vertex_slots(); ++v) {
+                    const IVec3& q = mesh.position(v);
+                    positions[v] = {double(q[0]), double(q[1]), double(q[2])};
+                }
+                EXPECT_TRUE(validate_mesh(mesh.to_mesh(positions)).ok());
+            }
         }
     }
 }

@@ -187,7 +187,9 @@ std::vector<GoldenCase> golden_cases() {
             {"box-plain-12.pmc", golden_box(5), plain},
             {"odd-box-12.pmc", golden_odd_box(5), {}},
             {"terrain-exact-12.pmc", golden_terrain(8), exact},
-            {"box-attributes-12.pmc", golden_attributed_box(4), {}}};
+            {"box-attributes-12.pmc", golden_attributed_box(4), {}},
+            // Large enough for the coarse steps that remove chord vertices (format 13).
+            {"terrain-64-12.pmc", golden_terrain(64), {}}};
 }
 
 std::vector<std::uint8_t> read_file(const std::filesystem::path& path) {
@@ -197,10 +199,12 @@ std::vector<std::uint8_t> read_file(const std::filesystem::path& path) {
 
 TEST(GoldenStream, EncoderReproducesAndDecoderReadsTheGoldenBytes) {
     const bool update = std::getenv("PMC_UPDATE_GOLDEN") != nullptr;
+    std::uint64_t chord_vertices = 0;
     for (const GoldenCase& c : golden_cases()) {
         SCOPED_TRACE(c.file);
         auto encoded = encode(c.mesh, c.options);
         ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+        chord_vertices += encoded->stats.chord_vertices;
         const auto path = k_golden_dir / c.file;
         if (update) {
             std::ofstream out(path, std::ios::binary);
@@ -218,6 +222,7 @@ TEST(GoldenStream, EncoderReproducesAndDecoderReadsTheGoldenBytes) {
         EXPECT_EQ(decoded->mesh.attributes.size(), c.mesh.attributes.size());
         EXPECT_EQ(decoded->mesh.metadata, c.mesh.metadata);
     }
+    EXPECT_GT(chord_vertices, 0u) << "no golden stream pins the chord symbols (format 13)";
 }
 
 }  // namespace

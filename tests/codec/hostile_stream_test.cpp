@@ -26,7 +26,9 @@ std::vector<std::vector<std::uint8_t>> sample_streams() {
     std::vector<Mesh> meshes = {io::synthetic::tetrahedron(), io::synthetic::quad_torus(8, 6),
                                 io::synthetic::grid_with_holes(8, 2),
                                 io::synthetic::mixed_degree_surface(6),
-                                io::synthetic::several_components()};
+                                io::synthetic::several_components(),
+                                // its coarse chunks remove chord vertices (format 13)
+                                io::synthetic::split_edges(io::synthetic::quad_grid(60, 40))};
     for (const char* odd : {"mobius_strip_9", "joined_tetrahedra", "duplicate_faces",
                             "points_and_lines", "degenerate_faces"}) {
         for (const io::synthetic::NamedMesh& m : io::synthetic::odd_meshes()) {
@@ -35,12 +37,16 @@ std::vector<std::vector<std::uint8_t>> sample_streams() {
         }
     }
     std::vector<std::vector<std::uint8_t>> streams;
+    std::uint64_t chord_vertices = 0;
     for (const Mesh& m : meshes) {
         auto e = encode(m);
         EXPECT_TRUE(e.ok()) << e.error().message;
-        if (e.ok())
+        if (e.ok()) {
             streams.push_back(e->bytes);
+            chord_vertices += e->stats.chord_vertices;
+        }
     }
+    EXPECT_GT(chord_vertices, 0u) << "no sample stream has chord symbols";
     // Attribute sections (format.hpp): each kind, progressive and last-LOD-only, quantized and
     // exact.
     EncodeOptions exact_attributes;

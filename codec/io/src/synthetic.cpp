@@ -385,6 +385,32 @@ Mesh interleave_unused_vertices(const Mesh& mesh, int count, int stride) {
 
 }  // namespace
 
+Mesh split_edges(const Mesh& mesh) {
+    Mesh out;
+    out.positions = mesh.positions;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> middle;
+    for (std::size_t f = 0; f + 1 < mesh.face_offsets.size(); ++f) {
+        std::vector<std::uint32_t> face;
+        const std::uint32_t begin = mesh.face_offsets[f], end = mesh.face_offsets[f + 1];
+        for (std::uint32_t c = begin; c < end; ++c) {
+            const std::uint32_t a = mesh.face_indices[c];
+            const std::uint32_t b = mesh.face_indices[c + 1 == end ? begin : c + 1];
+            const auto key = std::minmax(a, b);
+            auto [it, added] = middle.try_emplace({key.first, key.second},
+                                                  static_cast<std::uint32_t>(out.positions.size()));
+            if (added) {
+                const Vec3d& p = mesh.positions[a];
+                const Vec3d& q = mesh.positions[b];
+                out.positions.push_back({(p[0] + q[0]) / 2, (p[1] + q[1]) / 2, (p[2] + q[2]) / 2});
+            }
+            face.push_back(a);
+            face.push_back(it->second);
+        }
+        out.add_face(face);
+    }
+    return out;
+}
+
 Mesh quad_grid(int nx, int ny) {
     return quad_cells(nx, ny, [](int, int) { return true; });
 }
@@ -716,6 +742,8 @@ std::vector<NamedMesh> test_families() {
     add("single_triangle", single_polygon(3));
     add("single_quad", single_polygon(4));
     add("single_polygon_25", single_polygon(25));
+    add("split_edges_quad_grid_6x4", split_edges(quad_grid(6, 4)));
+    add("split_edges_mixed_degree_30", split_edges(mixed_degree_surface(30)));
     return families;
 }
 

@@ -146,6 +146,9 @@ struct EncodeStats {
     // changes across them (seams, material borders), which cut_edges includes.
     std::uint64_t attribute_bytes = 0;
     std::uint64_t seam_edges = 0;
+    // Vertices the decimation removed as chords (vertices of two edges, format 13), of all the
+    // LOD chunks' inserted vertices.
+    std::uint64_t chord_vertices = 0;
 };
 
 struct Encoded {

@@ -22,6 +22,9 @@ Mesh large_polygon_prism(int sides);              // prism: two sides-gons + qua
 Mesh grid_with_holes(int n, int holes);           // quad grid with square holes cut out
 Mesh several_components();                        // a few disjoint closed components
 Mesh with_unused_vertices(Mesh mesh, int extra);  // appends vertices no face uses
+// Every edge split at its midpoint, each face's degree doubled: the new vertices have two edges
+// each (inside, between two faces; on a border, in one face beside the hole).
+Mesh split_edges(const Mesh& mesh);
 Mesh tetrahedron();
 Mesh single_polygon(int sides);                           // one open face
 Mesh bumpy_sphere(int subdivisions, std::uint32_t seed);  // sphere with deterministic noise
