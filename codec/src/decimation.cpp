@@ -471,6 +471,7 @@ class StepRunner {
             mark.chord_ends = {a, b};
             patches.push_back(patch);
             ++m_state.result.chords;
+            m_state.result.ears += ear ? 1 : 0;
         }
         for (const Index u : m_chord_face) {
             m_marked += m_state.vertex_mark[u] != m_state.step;
@@ -574,7 +575,7 @@ const DecimationResult& decimation_step(HalfedgeMesh& mesh, std::span<const Inde
     ++state.step;
     fit_state(mesh, state);
     state.result.patches.clear();
-    state.result.chords = 0;
+    state.result.chords = state.result.ears = 0;
     StepRunner runner(mesh, state, convex_only, false, 0);
     runner.run(departures);
     return state.result;

@@ -92,7 +92,8 @@ inline bool is_cut_vertex(std::uint8_t fixed) {
 
 struct DecimationResult {
     LargeVector<Patch> patches;
-    std::uint64_t chords = 0;  // of them, chord vertices' (an ear's too)
+    std::uint64_t chords = 0;  // of them, chord vertices' (ears too)
+    std::uint64_t ears = 0;    // of those, ears'
 };
 
 // State kept across steps; marks are stamped with the step number, so nothing is cleared.

@@ -278,6 +278,7 @@ class Encoder {
             }
             m_open_gate = false;
             m_chord_vertices += step.chords;
+            m_ear_vertices += step.ears;
             m_chunks.push_back(code_step(step));
             m_decimated = true;
             m_lods.push_back(record_coded());
@@ -402,6 +403,7 @@ class Encoder {
         header.size = out.bytes.size();
         out.stats.base_mesh_bytes = base.bytes.size();
         out.stats.chord_vertices = m_chord_vertices;
+        out.stats.ear_vertices = m_ear_vertices;
         // Each record: the LOD's entry, its chunk, and their CRC (format.hpp).
         const auto append_record = [&](std::size_t k, std::span<const std::uint8_t> chunk) {
             out.stats.header_bytes +=
@@ -827,6 +829,7 @@ class Encoder {
     bool m_open_gate = false;                    // see set_error_gate()
     std::uint64_t m_restored_vertices = 0;       // see set_restored_vertices()
     std::uint64_t m_chord_vertices = 0;          // EncodeStats::chord_vertices
+    std::uint64_t m_ear_vertices = 0;            // EncodeStats::ear_vertices
     bool m_decimated = false;                    // a decimation step has been coded
     bool m_regular_pattern = false;              // the last step removed 2/5 of the live vertices
     const SurfaceAttributes* m_attributes = nullptr;

@@ -292,6 +292,7 @@ TEST(Decimation, ChordVerticesMergeTheirFacesWhenTheStepAllowsThem) {
                     }
                 }
                 EXPECT_EQ(step.chords, chord_count);
+                EXPECT_EQ(step.ears, ears);
                 if (!chords || convex == ConvexOnly::yes) {
                     EXPECT_EQ(chord_count, 0u);
                 } else {

@@ -144,6 +144,26 @@ TEST(CodecRoundTrip, OpenSurfacesDecimateTheirBoundariesToo) {
     expect_round_trip(strip, {});
 }
 
+TEST(CodecRoundTrip, ChordVerticesAndEarsComeBackInEveryLod) {
+    // Meshes of 4,096 vertices or more remove vertices of two edges as chords in their coarse
+    // steps (format 13); on a boundary, as ears. These two have both: every LOD must decode to
+    // a valid surface with the LOD table's counts, and the whole stream to the input.
+    for (const NamedMesh& input :
+         {NamedMesh{"split quad grid 60 x 40",
+                    io::synthetic::split_edges(io::synthetic::quad_grid(60, 40))},
+          NamedMesh{"split hexagon patch 30",
+                    io::synthetic::split_edges(io::synthetic::hexagon_patch(30))}}) {
+        SCOPED_TRACE(input.name);
+        auto encoded = encode(input.mesh);
+        ASSERT_TRUE(encoded.ok()) << encoded.error().message;
+        EXPECT_GT(encoded->stats.chord_vertices, encoded->stats.ear_vertices);
+        if (input.name == "split hexagon patch 30") {
+            EXPECT_GT(encoded->stats.ear_vertices, 0u);
+        }
+        expect_round_trip(input, {});
+    }
+}
+
 TEST(CodecRoundTrip, AdaptiveQuantizationInterleavesRefinementLods) {
     // At 16 bits Lee's rule wants far fewer bits for the coarse LODs.
     EncodeOptions options;

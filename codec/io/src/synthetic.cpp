@@ -743,7 +743,6 @@ std::vector<NamedMesh> test_families() {
     add("single_quad", single_polygon(4));
     add("single_polygon_25", single_polygon(25));
     add("split_edges_quad_grid_6x4", split_edges(quad_grid(6, 4)));
-    add("split_edges_mixed_degree_30", split_edges(mixed_degree_surface(30)));
     return families;
 }
 

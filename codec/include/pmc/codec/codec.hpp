@@ -149,6 +149,7 @@ struct EncodeStats {
     // Vertices the decimation removed as chords (vertices of two edges, format 13), of all the
     // LOD chunks' inserted vertices.
     std::uint64_t chord_vertices = 0;
+    std::uint64_t ear_vertices = 0;  // of them, ears (on a boundary, in one face)
 };
 
 struct Encoded {
